@@ -1,0 +1,115 @@
+<!--
+  The tracked vehicle of Ozdemir, Kilic and Unlusoy (ISTVS 2016), Table 1, for trackforce.
+
+  Frames: the hull body's origin is the vehicle's centre of gravity (CoG), x forward, y left,
+  z up. The hull moves in the plane on three joints (slide X, slide Y, hinge Z about world axes),
+  so it keeps its height H above the ground and gravity does no work on it.
+
+  Everything trackforce needs is declared here and read back from the compiled model:
+    * mass properties: the hull's <inertial> (13 200 kg, Iz = 22 325 kg m^2 about the CoG);
+    * one box site per loaded track shoe, `shoe_<right|left>_<i>`, i = 1 (front) ... n (rear):
+      its position is the shoe centre in the hull frame, its half-sizes are (pl/2, pw/2, -);
+    * the site `sensor`: the GPS antenna whose ground path is reported;
+    * <custom> numerics prefixed `tf_` (units in the comments beside them).
+  Track 1 is the RIGHT track (y < 0), track 2 the LEFT track (y > 0): MODEL.md section 1.
+
+  The hull box collides with other geoms of a scene (walls, crates) but sits 0.45 m above the
+  ground, so it never touches the floor; wheels and track outlines are visual only.
+  This file carries no <option>: the scene that includes or attaches it sets the time step.
+-->
+<mujoco model="paper">
+  <compiler angle="radian"/>
+
+  <default>
+    <default class="tf_visual">
+      <geom contype="0" conaffinity="0" group="1" density="0"/>
+    </default>
+    <default class="tf_shoe">
+      <site type="box" size="0.207 0.028 0.005" group="3" rgba="0.9 0.6 0.1 1"/>
+    </default>
+  </default>
+
+  <asset>
+    <material name="tf_hull" rgba="0.42 0.45 0.33 1"/>
+    <material name="tf_track" rgba="0.15 0.15 0.15 1"/>
+    <material name="tf_wheel" rgba="0.3 0.3 0.3 1"/>
+  </asset>
+
+  <worldbody>
+    <!-- z = H = 1.028 m: the CoG height above the ground plane z = 0. -->
+    <body name="hull" pos="0 0 1.028">
+      <joint name="slide_x" type="slide" axis="1 0 0" damping="0"/>
+      <joint name="slide_y" type="slide" axis="0 1 0" damping="0"/>
+      <joint name="yaw" type="hinge" axis="0 0 1" damping="0"/>
+      <!-- Ixx and Iyy take no part in planar motion; they only make the inertia valid. -->
+      <inertial pos="0 0 0" mass="13200" diaginertia="9000 20000 22325"/>
+
+      <!-- Collision body: x -2.6..2.6, y -1.35..1.35, z 0.45..2.0 m above the ground. -->
+      <geom name="hull_collision" type="box" pos="0 0 0.197" size="2.6 1.35 0.775"
+            material="tf_hull" density="0" friction="0.5 0.005 0.0001"/>
+
+      <!-- Track outlines (visual): the upper run and the ground run of each track. -->
+      <geom class="tf_visual" name="track_right_upper" type="box" pos="0.056 -1.12 -0.35"
+            size="2.75 0.2 0.03" material="tf_track"/>
+      <geom class="tf_visual" name="track_right_lower" type="box" pos="0.021 -1.12 -1.013"
+            size="1.55 0.2 0.015" material="tf_track"/>
+      <geom class="tf_visual" name="track_left_upper" type="box" pos="0.126 1.12 -0.35"
+            size="2.75 0.2 0.03" material="tf_track"/>
+      <geom class="tf_visual" name="track_left_lower" type="box" pos="0.091 1.12 -1.013"
+            size="1.55 0.2 0.015" material="tf_track"/>
+
+      <!-- Road wheels (visual), radius 0.3 m, axles 0.3 m above the ground. -->
+      <geom class="tf_visual" name="wheel_right_1" type="cylinder" pos="1.355 -1.12 -0.728" euler="1.5708 0 0" size="0.3 0.09" material="tf_wheel"/>
+      <geom class="tf_visual" name="wheel_right_2" type="cylinder" pos="0.688 -1.12 -0.728" euler="1.5708 0 0" size="0.3 0.09" material="tf_wheel"/>
+      <geom class="tf_visual" name="wheel_right_3" type="cylinder" pos="0.022 -1.12 -0.728" euler="1.5708 0 0" size="0.3 0.09" material="tf_wheel"/>
+      <geom class="tf_visual" name="wheel_right_4" type="cylinder" pos="-0.645 -1.12 -0.728" euler="1.5708 0 0" size="0.3 0.09" material="tf_wheel"/>
+      <geom class="tf_visual" name="wheel_right_5" type="cylinder" pos="-1.313 -1.12 -0.728" euler="1.5708 0 0" size="0.3 0.09" material="tf_wheel"/>
+      <geom class="tf_visual" name="wheel_left_1" type="cylinder" pos="1.425 1.12 -0.728" euler="1.5708 0 0" size="0.3 0.09" material="tf_wheel"/>
+      <geom class="tf_visual" name="wheel_left_2" type="cylinder" pos="0.758 1.12 -0.728" euler="1.5708 0 0" size="0.3 0.09" material="tf_wheel"/>
+      <geom class="tf_visual" name="wheel_left_3" type="cylinder" pos="0.092 1.12 -0.728" euler="1.5708 0 0" size="0.3 0.09" material="tf_wheel"/>
+      <geom class="tf_visual" name="wheel_left_4" type="cylinder" pos="-0.575 1.12 -0.728" euler="1.5708 0 0" size="0.3 0.09" material="tf_wheel"/>
+      <geom class="tf_visual" name="wheel_left_5" type="cylinder" pos="-1.243 1.12 -0.728" euler="1.5708 0 0" size="0.3 0.09" material="tf_wheel"/>
+
+      <!-- Loaded track shoes, one under each road wheel, on the ground (z = -H). -->
+      <site class="tf_shoe" name="shoe_right_1" pos="1.355 -1.12 -1.028"/>
+      <site class="tf_shoe" name="shoe_right_2" pos="0.688 -1.12 -1.028"/>
+      <site class="tf_shoe" name="shoe_right_3" pos="0.022 -1.12 -1.028"/>
+      <site class="tf_shoe" name="shoe_right_4" pos="-0.645 -1.12 -1.028"/>
+      <site class="tf_shoe" name="shoe_right_5" pos="-1.313 -1.12 -1.028"/>
+      <site class="tf_shoe" name="shoe_left_1" pos="1.425 1.12 -1.028"/>
+      <site class="tf_shoe" name="shoe_left_2" pos="0.758 1.12 -1.028"/>
+      <site class="tf_shoe" name="shoe_left_3" pos="0.092 1.12 -1.028"/>
+      <site class="tf_shoe" name="shoe_left_4" pos="-0.575 1.12 -1.028"/>
+      <site class="tf_shoe" name="shoe_left_5" pos="-1.243 1.12 -1.028"/>
+
+      <!-- The paper's GPS antenna, (x, y) = (-0.931, -0.625) m. -->
+      <site name="sensor" pos="-0.931 -0.625 0.97" size="0.05" rgba="1 0 0 1"/>
+    </body>
+  </worldbody>
+
+  <actuator>
+    <!-- Commanded track speeds Vt, m/s (the paper's kinematic input). These actuators apply no
+         force (gain 0); trackforce reads their ctrl. Right = track 1, left = track 2. -->
+    <general name="track_right" joint="yaw" gainprm="0" biastype="none"/>
+    <general name="track_left" joint="yaw" gainprm="0" biastype="none"/>
+  </actuator>
+
+  <custom>
+    <!-- Marks the hull as a trackforce vehicle; the value is the declaration format version. -->
+    <numeric name="tf_vehicle" data="1"/>
+    <!-- H, m: CoG height above the ground (load transfer, Eqs. 23-27). -->
+    <numeric name="tf_cog_height" data="1.028"/>
+    <!-- Tp, N: static track pretension (Eqs. 28-39). -->
+    <numeric name="tf_pretension" data="7770"/>
+    <!-- kx, ky: cells per shoe along x and along y (Fig. 2b). -->
+    <numeric name="tf_cells" data="2 2"/>
+    <!-- theta_f, deg, right then left: track approach angle at the front wheel (Eqs. 40-41). -->
+    <numeric name="tf_approach_deg" data="21.5 21.5"/>
+    <!-- theta_r, deg, right then left: track departure angle at the rear wheel (Eqs. 42-43). -->
+    <numeric name="tf_departure_deg" data="29.6 29.6"/>
+    <!-- r_s, m: sprocket pitch radius (not in the paper; turns sprocket speeds into track speeds). -->
+    <numeric name="tf_sprocket_radius" data="0.25"/>
+    <!-- Terrain under this vehicle: mu (-), K (m), f_r (-) (Eqs. 55-65); a scene may override. -->
+    <numeric name="tf_terrain" data="0.9 0.075 0"/>
+  </custom>
+</mujoco>

@@ -1,0 +1,288 @@
+"""trackforce.record: the .rrd file read back holds the run's columns exactly, and the 3-D data."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+rr = pytest.importorskip("rerun")
+
+from trackforce.record import LOAD_SCALE, SHEAR_SCALE, Recording, write_rrd  # noqa: E402
+from trackforce.record import rerun_log  # noqa: E402
+
+N_WHEELS = 5
+
+
+@dataclass(frozen=True)
+class Geometry:
+    wheel_x_right: tuple = (1.355, 0.688, 0.022, -0.645, -1.313)
+    wheel_x_left: tuple = (1.355, 0.688, 0.022, -0.645, -1.313)
+    y_right: float = -1.12
+    y_left: float = 1.12
+    shoe_length: float = 0.414
+    shoe_width: float = 0.056
+    cells: tuple = (2, 2)
+    cog_height: float = 1.028
+    sensor: tuple = (-0.931, -0.625)
+    hull_size: tuple = (5.0, 2.2, 1.6)
+    mass: float = 13200.0
+    gravity: float = 9.81
+
+
+def synthetic_columns(rows: int = 2001, dt: float = 1e-3, n: int = N_WHEELS) -> dict[str, np.ndarray]:
+    """A vehicle driving a circle of radius 10 m at 5 m/s, every SCENARIO.md column present."""
+    t = np.arange(rows) * dt
+    v, w = 5.0, 0.5
+    yaw = w * t
+    c = {"t": t, "x": v / w * np.sin(yaw), "y": v / w * (1.0 - np.cos(yaw)), "yaw": yaw,
+         "vx": np.full(rows, v) + 0.01 * np.sin(7.0 * t), "vy": 0.05 * np.sin(3.0 * t),
+         "omega": w + 0.001 * np.cos(5.0 * t), "ax": np.zeros(rows), "ay": np.full(rows, v * w),
+         "omega_dot": np.zeros(rows)}
+    c["speed"] = np.hypot(c["vx"], c["vy"])
+    c["beta"] = np.arctan2(c["vy"], c["vx"])
+    c["kappa"] = c["omega"] / c["speed"]
+    c["vt_right"] = np.full(rows, v + 1.12 * w)
+    c["vt_left"] = np.full(rows, v - 1.12 * w)
+    c["force_right"] = 1.0e4 * np.sin(t) + 1.0 / 3.0
+    c["force_left"] = -1.0e4 * np.sin(t) - 1.0 / 7.0
+    for k in ("tension_front_right", "tension_rear_right", "tension_front_left", "tension_rear_left"):
+        c[k] = 7770.0 + 100.0 * np.cos(t + len(k))
+    for side, s in (("right", 1.0), ("left", -1.0)):
+        for i in range(1, n + 1):
+            c[f"load_{side}_{i}"] = 12950.0 + s * 1000.0 * (i - 3) * np.sin(t) + np.pi * i
+    sx, sy = Geometry().sensor
+    c["sensor_x"] = c["x"] + sx * np.cos(yaw) - sy * np.sin(yaw)
+    c["sensor_y"] = c["y"] + sx * np.sin(yaw) + sy * np.cos(yaw)
+    for side in ("right", "left"):
+        c[f"resistance_{side}"] = np.full(rows, 100.0)
+        c[f"liftoff_{side}"] = np.zeros(rows)
+    for side, s in (("right", 1.0), ("left", -1.0)):
+        for i in range(1, n + 1):
+            c[f"qx_{side}_{i}"] = s * 2000.0 * np.sin(t + i)
+            c[f"qy_{side}_{i}"] = -s * 1500.0 * np.cos(t + i) + 1e-3 * i
+            c[f"mz_{side}_{i}"] = 10.0 * np.sin(t * i)
+            c[f"slip_{side}_{i}"] = 0.01 * t * i
+    for side in ("right", "left"):
+        c[f"sprocket_torque_{side}"] = 0.25 * c[f"force_{side}"]
+        c[f"power_{side}"] = c[f"force_{side}"] * c[f"vt_{side}"]
+    return c
+
+
+def synthetic_result(rows: int = 2001, dt: float = 1e-3):
+    return SimpleNamespace(columns=synthetic_columns(rows, dt), geometry=Geometry(),
+                           scenario=SimpleNamespace(name="circle"))
+
+
+def read_rrd(path) -> dict[str, list]:
+    """Entity path -> the record batches of its chunks (recording store only)."""
+    out: dict[str, list] = {}
+    for chunk in rr.chunk.RrdReader(str(path)).stream():
+        out.setdefault(str(chunk.entity_path), []).append(chunk.to_record_batch())
+    return out
+
+
+def temporal(batches, component: str):
+    """(times int64 ns, list of per-row values) of a component over an entity's temporal chunks."""
+    times, values = [], []
+    for b in batches:
+        if "sim_time" not in b.schema.names or component not in b.schema.names:
+            continue
+        assert str(b.schema.field("sim_time").type) == "duration[ns]"
+        times.append(b.column("sim_time").cast("int64").to_numpy())
+        values.extend(b.column(component).to_pylist())
+    times = np.concatenate(times)
+    order = np.argsort(times, kind="stable")
+    return times[order], [values[i] for i in order]
+
+
+def scalars(batches):
+    times, values = temporal(batches, "Scalars:scalars")
+    assert all(len(v) == 1 for v in values)
+    return times, np.array([v[0] for v in values], dtype=np.float64)
+
+
+@pytest.fixture(scope="module")
+def default_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("rrd") / "circle.rrd"
+    result = synthetic_result()
+    write_rrd(result, path)
+    return path, result, read_rrd(path)
+
+
+def test_plots_hold_the_columns_exactly_at_the_logged_times(default_file):
+    _, result, entities = default_file
+    rows = np.arange(0, 2001, 20)  # 1 kHz rows, 50 Hz default; row 2000 is a multiple already
+    for name in ("vx", "omega", "yaw"):
+        times, values = scalars(entities[f"/plots/{name}"])
+        np.testing.assert_array_equal(times, rows * 1_000_000)
+        np.testing.assert_array_equal(values, result.columns[name][rows])
+        assert values.dtype == np.float64
+
+
+def test_every_column_but_t_is_plotted(default_file):
+    _, result, entities = default_file
+    assert "/plots/t" not in entities
+    for name in result.columns:
+        if name != "t":
+            times, values = scalars(entities[f"/plots/{name}"])
+            assert values.size == 101
+            np.testing.assert_array_equal(values, result.columns[name][::20])
+
+
+def test_pose_and_arrows_are_present(default_file):
+    _, result, entities = default_file
+    c, rows = result.columns, np.arange(0, 2001, 20)
+    times, trans = temporal(entities["/world/vehicle"], "Transform3D:translation")
+    np.testing.assert_array_equal(times, rows * 1_000_000)
+    trans = np.array([v[0] for v in trans])
+    np.testing.assert_allclose(trans[:, 0], c["x"][rows], atol=1e-5)
+    np.testing.assert_allclose(trans[:, 1], c["y"][rows], atol=1e-5)
+    np.testing.assert_allclose(trans[:, 2], Geometry().cog_height, atol=1e-6)
+    _, quat = temporal(entities["/world/vehicle"], "Transform3D:quaternion")
+    quat = np.array([v[0] for v in quat])
+    np.testing.assert_allclose(2.0 * np.arctan2(quat[:, 2], quat[:, 3]),
+                               np.angle(np.exp(1j * c["yaw"][rows])), atol=1e-5)
+
+    _, vectors = temporal(entities["/world/vehicle/shear/right"], "Arrows3D:vectors")
+    static = [b for b in entities["/world/vehicle/shear/right"] if "sim_time" not in b.schema.names]
+    origins = static[0].column("Arrows3D:origins").to_pylist()[0]
+    assert len(vectors) == rows.size and all(len(v) == N_WHEELS for v in vectors)
+    vec = np.array(vectors)  # (N, n, 3)
+    qx = np.column_stack([c[f"qx_right_{i}"][rows] for i in range(1, N_WHEELS + 1)])
+    np.testing.assert_allclose(vec[:, :, 0], qx * SHEAR_SCALE, rtol=1e-6)
+    org = np.array(origins)  # static: the shoe centres on the ground, body frame
+    np.testing.assert_allclose(org[:, 0], Geometry().wheel_x_right, rtol=1e-6)
+    np.testing.assert_allclose(org[:, 1], Geometry().y_right, rtol=1e-6)
+    np.testing.assert_allclose(org[:, 2], -Geometry().cog_height, rtol=1e-6)
+
+    _, loads = temporal(entities["/world/vehicle/load/left"], "Arrows3D:vectors")
+    load = np.array(loads)
+    np.testing.assert_allclose(load[:, 2, 2], c["load_left_3"][rows] * LOAD_SCALE, rtol=1e-6)
+
+    for static in ("/world/vehicle/hull", "/world/vehicle/track_right", "/world/vehicle/wheels_left",
+                   "/world/vehicle/shoes_right", "/world/path/cog", "/world/path/sensor"):
+        assert static in entities, static
+    strip = entities["/world/path/sensor"][0].column("LineStrips3D:strips").to_pylist()[0][0]
+    np.testing.assert_allclose(np.array(strip)[:, 1], c["sensor_y"][rows], atol=1e-5)
+
+
+def test_the_file_verifies_and_carries_a_blueprint(default_file):
+    path, _, _ = default_file
+    exe = shutil.which("rerun")
+    cmd = [exe] if exe else [sys.executable, "-m", "rerun"]
+    proc = subprocess.run(cmd + ["rrd", "verify", str(path)], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    reader = rr.chunk.RrdReader(str(path))
+    assert [s.application_id for s in reader.recordings()] == ["trackforce"]
+    assert len(reader.blueprints()) == 1
+
+
+def test_plots_every_step_and_log_rate(tmp_path):
+    result = synthetic_result(rows=1001)
+    path = write_rrd(result, tmp_path / "all.rrd", log_rate=30.0, plots_every_step=True)
+    entities = read_rrd(path)
+    times, values = scalars(entities["/plots/beta"])
+    np.testing.assert_array_equal(times, np.arange(1001) * 1_000_000)
+    np.testing.assert_array_equal(values, result.columns["beta"])
+    times, _ = temporal(entities["/world/vehicle"], "Transform3D:translation")
+    # every round(1000 / 30) = 33rd row, then the last (1000 is not a multiple of 33)
+    np.testing.assert_array_equal(times, np.append(np.arange(0, 1001, 33), 1000) * 1_000_000)
+
+
+def test_times_are_exact_nanoseconds_for_an_awkward_step(tmp_path):
+    dt = 1.0 / 3000.0
+    result = synthetic_result(rows=301, dt=dt)
+    path = write_rrd(result, tmp_path / "odd.rrd", plots_every_step=True)
+    times, _ = scalars(read_rrd(path)["/plots/vx"])
+    np.testing.assert_array_equal(times, np.round(result.columns["t"] * 1e9).astype(np.int64))
+
+
+def test_missing_optional_columns_are_skipped(tmp_path):
+    result = synthetic_result(rows=201)
+    result.columns = {k: v for k, v in result.columns.items()
+                      if not k.startswith(("qx_", "qy_", "tension_", "sensor_"))}
+    entities = read_rrd(write_rrd(result, tmp_path / "few.rrd"))
+    assert "/world/vehicle/shear/right" not in entities
+    assert "/world/path/sensor" not in entities
+    assert "/world/vehicle/load/right" in entities
+
+
+def test_an_exception_mid_write_leaves_no_file(tmp_path, monkeypatch):
+    def boom(*args, **kwargs):
+        raise RuntimeError("disk on fire")
+
+    monkeypatch.setattr(rerun_log, "_log_plots", boom)
+    target = tmp_path / "out.rrd"
+    with pytest.raises(RuntimeError, match="disk on fire"):
+        write_rrd(synthetic_result(rows=201), target)
+    assert list(tmp_path.iterdir()) == []
+
+    target.write_bytes(b"previous")  # an older file at the path is left as it was
+    with pytest.raises(RuntimeError):
+        write_rrd(synthetic_result(rows=201), target)
+    assert list(tmp_path.iterdir()) == [target] and target.read_bytes() == b"previous"
+
+
+def test_bad_arguments_are_named(tmp_path):
+    result = synthetic_result(rows=11)
+    with pytest.raises(ValueError, match="log_rate"):
+        write_rrd(result, tmp_path / "a.rrd", log_rate=0.0)
+    result.columns = dict(result.columns, vx=np.zeros(3))
+    with pytest.raises(ValueError, match="vx"):
+        write_rrd(result, tmp_path / "a.rrd")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_recording_writes_what_write_rrd_writes(tmp_path):
+    result = synthetic_result(rows=401)
+    names = list(result.columns)
+    table = np.column_stack([result.columns[k] for k in names])
+    with Recording(tmp_path / "loop.rrd", result.geometry, log_rate=50.0, name="circle") as rec:
+        for row in table:
+            rec.append(dict(zip(names, row.tolist())))
+        assert len(rec) == 401
+    write_rrd(result, tmp_path / "batch.rrd", log_rate=50.0)
+    loop, batch = read_rrd(tmp_path / "loop.rrd"), read_rrd(tmp_path / "batch.rrd")
+    assert set(loop) == set(batch)
+    for name in ("vx", "omega", "yaw", "load_left_5"):
+        t1, v1 = scalars(loop[f"/plots/{name}"])
+        t2, v2 = scalars(batch[f"/plots/{name}"])
+        np.testing.assert_array_equal(t1, t2)
+        np.testing.assert_array_equal(v1, v2)
+    with pytest.raises(RuntimeError, match="closed"):
+        rec.append(dict(zip(names, table[0].tolist())))
+
+
+def test_recording_rejects_changing_rows_and_discards_on_exception(tmp_path):
+    geometry = Geometry()
+    rec = Recording(tmp_path / "r.rrd", geometry)
+    with pytest.raises(ValueError, match="'yaw'"):
+        rec.append({"t": 0.0, "x": 0.0, "y": 0.0})
+    rec.append({"t": 0.0, "x": 0.0, "y": 0.0, "yaw": 0.0})
+    with pytest.raises(ValueError, match="'yaw'"):
+        rec.append({"t": 0.001, "x": 0.0, "y": 0.0})
+    with pytest.raises(ValueError, match="extra"):
+        rec.append({"t": 0.001, "x": 0.0, "y": 0.0, "yaw": 0.0, "extra": 1.0})
+    with pytest.raises(ValueError, match="log_rate"):
+        Recording(tmp_path / "r.rrd", geometry, log_rate=-1.0)
+
+    with pytest.raises(ZeroDivisionError):
+        with Recording(tmp_path / "r.rrd", geometry) as rec:
+            rec.append({"t": 0.0, "x": 0.0, "y": 0.0, "yaw": 0.0})
+            1 / 0
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_importing_record_imports_neither_mujoco_nor_numba():
+    code = ("import sys, trackforce.record; "
+            "bad = [m for m in ('mujoco', 'numba', 'rerun') if m in sys.modules]; "
+            "assert not bad, bad")
+    root = Path(__file__).resolve().parents[1]
+    subprocess.run([sys.executable, "-c", code], check=True, cwd=root, timeout=60)

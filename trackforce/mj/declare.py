@@ -1,0 +1,294 @@
+"""The vehicle as the MJCF declares it: reading the compiled model, editing the spec.
+
+A trackforce vehicle in an MJCF model (see ``mjcf/paper/paper.xml``) is a hull body ``<p>hull``
+with joints ``<p>slide_x``, ``<p>slide_y`` (slides along world X, Y) and ``<p>yaw`` (hinge
+about world Z); box sites ``<p>shoe_right_<i>`` and ``<p>shoe_left_<i>`` (i = 1 front ... n
+rear) at the loaded shoe centres with half-sizes (pl/2, pw/2, -); an optional site
+``<p>sensor``; actuators ``<p>track_right``, ``<p>track_left`` whose ctrl is the commanded
+track speed [m/s]; and custom numerics (units in ``NUMERICS``). ``<p>`` is the attachment
+prefix ("" for a vehicle included directly). The compiled model is the single source of truth:
+mass and yaw inertia come from the hull's subtree, gravity from ``opt.gravity``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from ..physics.params import Terrain, Track, Vehicle
+
+MARKER = "tf_vehicle"
+NUMERICS = {
+    # name: (size, meaning [unit])
+    "tf_vehicle": (1, "declaration format version (marks the hull as a trackforce vehicle)"),
+    "tf_cog_height": (1, "H, CoG height above the ground [m]"),
+    "tf_pretension": (1, "Tp, track pretension [N]"),
+    "tf_cells": (2, "kx, ky, cells per shoe along x and y [-]"),
+    "tf_approach_deg": (2, "theta_f, approach angle, right then left [deg]"),
+    "tf_departure_deg": (2, "theta_r, departure angle, right then left [deg]"),
+    "tf_sprocket_radius": (1, "r_s, sprocket pitch radius [m]"),
+    "tf_terrain": (3, "mu [-], K [m], f_r [-] of the ground under this vehicle"),
+}
+
+
+class DeclarationError(ValueError):
+    """The MJCF model lacks, or has a bad, trackforce declaration (the message names it)."""
+
+
+@dataclass(frozen=True)
+class Declared:
+    """One vehicle found in a compiled model: its parameters and where its state lives."""
+
+    prefix: str
+    vehicle: Vehicle
+    terrain: Terrain
+    hull: int                 # body id
+    origin: tuple[float, float]  # ground (X, Y) of the CoG at qpos = 0 [m]
+    qpos: tuple[int, int, int]  # qpos addresses of slide_x, slide_y, yaw
+    dof: tuple[int, int, int]   # dof addresses of the same joints
+    actuators: tuple[int, int]  # actuator ids of track_right, track_left (-1: none)
+
+
+def find_prefixes(model: mujoco.MjModel) -> list[str]:
+    """Prefixes of every trackforce vehicle in the model, in declaration order."""
+    out = []
+    for i in range(model.nnumeric):
+        name = model.numeric(i).name
+        if name.endswith(MARKER):
+            out.append(name[: -len(MARKER)])
+    return out
+
+
+def _numeric(model, prefix, name):
+    size = NUMERICS[name][0]
+    try:
+        num = model.numeric(prefix + name)
+    except KeyError:
+        raise DeclarationError(f"vehicle {prefix or '(no prefix)'}: missing <numeric name=\"{prefix + name}\"> "
+                               f"({NUMERICS[name][1]})") from None
+    data = np.asarray(num.data, float)
+    if data.size != size:
+        raise DeclarationError(f"numeric {prefix + name} must have {size} value(s), has {data.size}")
+    if not np.all(np.isfinite(data)):
+        raise DeclarationError(f"numeric {prefix + name} must be finite")
+    return data
+
+
+def _id(model, objtype, name, what):
+    i = mujoco.mj_name2id(model, objtype, name)
+    if i < 0:
+        raise DeclarationError(f"vehicle declaration: missing {what} {name!r}")
+    return i
+
+
+def yaw_inertia(model: mujoco.MjModel, data: mujoco.MjData, body: int) -> float:
+    """Iz [kg m^2] of the body's subtree about the vertical axis through the body's CoM."""
+    c = data.xipos[body]
+    total = 0.0
+    for b in range(model.nbody):
+        a = b
+        while a != 0 and a != body:
+            a = model.body_parentid[a]
+        if a != body:
+            continue
+        r = data.ximat[b].reshape(3, 3)
+        inertia = r @ np.diag(model.body_inertia[b]) @ r.T
+        d = data.xipos[b] - c
+        total += inertia[2, 2] + model.body_mass[b] * (d[0] ** 2 + d[1] ** 2)
+    return float(total)
+
+
+def read_vehicle(model: mujoco.MjModel, prefix: str = "") -> Declared:
+    """The vehicle declared under ``prefix`` in a compiled model; raises DeclarationError."""
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    hull = _id(model, mujoco.mjtObj.mjOBJ_BODY, prefix + "hull", "body")
+    joints = []
+    for jn, jt, axis in (("slide_x", mujoco.mjtJoint.mjJNT_SLIDE, (1, 0, 0)),
+                         ("slide_y", mujoco.mjtJoint.mjJNT_SLIDE, (0, 1, 0)),
+                         ("yaw", mujoco.mjtJoint.mjJNT_HINGE, (0, 0, 1))):
+        jid = _id(model, mujoco.mjtObj.mjOBJ_JOINT, prefix + jn, "joint")
+        if model.jnt_type[jid] != jt or model.jnt_bodyid[jid] != hull:
+            raise DeclarationError(f"joint {prefix + jn} must be a {'slide' if jn != 'yaw' else 'hinge'} of {prefix}hull")
+        if not np.allclose(data.xaxis[jid], axis, atol=1e-9):
+            raise DeclarationError(f"joint {prefix + jn} must point along world {axis} (do not rotate the attachment frame)")
+        joints.append(jid)
+    # The vehicle frame: origin at the hull's CoM, axes the hull body's (z up by the joints).
+    ipos = model.body_ipos[hull]
+    if abs(ipos[0]) > 1e-9 or abs(ipos[1]) > 1e-9 or np.any(np.abs(model.jnt_pos[joints[2]][:2]) > 1e-9):
+        raise DeclarationError(f"{prefix}hull: its centre of mass and its yaw joint must lie on the body's z axis "
+                               f"(inertial pos and joint pos with x = y = 0)")
+    tracks = []
+    angles_f = _numeric(model, prefix, "tf_approach_deg")
+    angles_r = _numeric(model, prefix, "tf_departure_deg")
+    shoe_sizes = set()
+    for side, name in enumerate(("right", "left")):
+        xs, ys = [], []
+        i = 1
+        while (sid := mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{prefix}shoe_{name}_{i}")) >= 0:
+            if model.site_bodyid[sid] != hull:
+                raise DeclarationError(f"site {prefix}shoe_{name}_{i} must belong to {prefix}hull")
+            p = model.site_pos[sid] - ipos
+            xs.append(float(p[0]))
+            ys.append(float(p[1]))
+            shoe_sizes.add((round(float(model.site_size[sid][0]), 12), round(float(model.site_size[sid][1]), 12)))
+            i += 1
+        if len(xs) < 2:
+            raise DeclarationError(f"vehicle {prefix or '(no prefix)'}: needs sites {prefix}shoe_{name}_1, "
+                                   f"{prefix}shoe_{name}_2, ... (at least two shoes per track), found {len(xs)}")
+        if max(ys) - min(ys) > 1e-9:
+            raise DeclarationError(f"sites {prefix}shoe_{name}_*: all shoes of a track must share one y")
+        try:
+            tracks.append(Track(y=ys[0], wheel_x=tuple(xs), approach_deg=float(angles_f[side]),
+                                departure_deg=float(angles_r[side]), name=name))
+        except ValueError as e:
+            raise DeclarationError(f"{prefix}shoe_{name}_*: {e}") from None
+    if len(shoe_sizes) != 1:
+        raise DeclarationError(f"vehicle {prefix or '(no prefix)'}: all shoe sites must have the same size")
+    (hl, hw), = shoe_sizes
+    sensor = (0.0, 0.0)
+    sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, prefix + "sensor")
+    if sid >= 0:
+        p = model.site_pos[sid] - ipos
+        sensor = (float(p[0]), float(p[1]))
+    cells = _numeric(model, prefix, "tf_cells")
+    terr = _numeric(model, prefix, "tf_terrain")
+    try:
+        vehicle = Vehicle(
+            mass=float(model.body_subtreemass[hull]),
+            yaw_inertia=yaw_inertia(model, data, hull),
+            cog_height=float(_numeric(model, prefix, "tf_cog_height")[0]),
+            pretension=float(_numeric(model, prefix, "tf_pretension")[0]),
+            shoe_length=2.0 * hl, shoe_width=2.0 * hw,
+            cells=(int(round(cells[0])), int(round(cells[1]))),
+            right=tracks[0], left=tracks[1],
+            gravity=float(np.linalg.norm(model.opt.gravity)),
+            sensor=sensor,
+            sprocket_radius=float(_numeric(model, prefix, "tf_sprocket_radius")[0]))
+        terrain = Terrain(friction=float(terr[0]), shear_modulus=float(terr[1]), motion_resistance=float(terr[2]))
+    except ValueError as e:
+        raise DeclarationError(f"vehicle {prefix or '(no prefix)'}: {e}") from None
+    acts = tuple(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{prefix}track_{n}") for n in ("right", "left"))
+    return Declared(prefix=prefix, vehicle=vehicle, terrain=terrain, hull=hull,
+                    origin=(float(data.xipos[hull][0]), float(data.xipos[hull][1])),
+                    qpos=tuple(int(model.jnt_qposadr[j]) for j in joints),
+                    dof=tuple(int(model.jnt_dofadr[j]) for j in joints),
+                    actuators=acts)
+
+
+# ------------------------------------------------------------------------------------------
+# Editing a spec before it is compiled (scenario overrides). Each function changes the MJCF
+# declaration itself, so the compiled model stays the single source of truth.
+# ------------------------------------------------------------------------------------------
+
+def set_numeric(spec: mujoco.MjSpec, prefix: str, name: str, values) -> None:
+    num = spec.numeric(prefix + name)
+    if num is None:
+        raise DeclarationError(f"missing <numeric name=\"{prefix + name}\">")
+    num.data = [float(v) for v in np.atleast_1d(values)]
+
+
+def get_numeric(spec: mujoco.MjSpec, prefix: str, name: str) -> list[float]:
+    num = spec.numeric(prefix + name)
+    if num is None:
+        raise DeclarationError(f"missing <numeric name=\"{prefix + name}\">")
+    return list(num.data)
+
+
+def _hull(spec, prefix):
+    body = spec.body(prefix + "hull")
+    if body is None:
+        raise DeclarationError(f"missing body {prefix + 'hull'!r}")
+    return body
+
+
+def set_mass(spec, prefix, mass):
+    _hull(spec, prefix).mass = float(mass)
+
+
+def set_yaw_inertia(spec, prefix, iz):
+    body = _hull(spec, prefix)
+    ixx, iyy, _ = body.inertia
+    # Ixx, Iyy take no part in planar motion; keep the triangle inequality satisfied.
+    ixx = max(ixx, 0.5 * iz)
+    iyy = max(iyy, 0.5 * iz)
+    body.inertia = [ixx, iyy, float(iz)]
+
+
+def set_cog_height(spec, prefix, h):
+    set_numeric(spec, prefix, "tf_cog_height", h)
+
+
+def _shoe_sites(spec, prefix, side):
+    out = []
+    i = 1
+    while (s := spec.site(f"{prefix}shoe_{side}_{i}")) is not None:
+        out.append(s)
+        i += 1
+    return out
+
+
+def set_shoe_size(spec, prefix, length=None, width=None):
+    for side in ("right", "left"):
+        for s in _shoe_sites(spec, prefix, side):
+            size = list(s.size)
+            if length is not None:
+                size[0] = 0.5 * float(length)
+            if width is not None:
+                size[1] = 0.5 * float(width)
+            s.size = size
+
+
+def set_track(spec, prefix, side, y=None, wheel_x=None):
+    """Move the shoes of one track: a new lateral line ``y`` and/or new wheel positions [m,
+    relative to the hull's CoM]. Sites are rebuilt when the wheel count changes."""
+    body = _hull(spec, prefix)
+    sites = _shoe_sites(spec, prefix, side)
+    ipos = np.array(body.ipos, float)
+    if not sites:
+        raise DeclarationError(f"missing sites {prefix}shoe_{side}_*")
+    z = float(sites[0].pos[2])
+    size = list(sites[0].size)
+    ys = [float(s.pos[1]) for s in sites]
+    xs = [float(s.pos[0] - ipos[0]) for s in sites]
+    new_y = ys[0] - ipos[1] if y is None else float(y)
+    new_x = xs if wheel_x is None else [float(v) for v in wheel_x]
+    for s in sites:
+        spec.delete(s)
+    for i, x in enumerate(new_x, start=1):
+        body.add_site(name=f"{prefix}shoe_{side}_{i}", pos=[x + ipos[0], new_y + ipos[1], z], size=size,
+                      type=mujoco.mjtGeom.mjGEOM_BOX, group=3, rgba=[0.9, 0.6, 0.1, 1])
+
+
+def set_sensor(spec, prefix, xy):
+    body = _hull(spec, prefix)
+    ipos = np.array(body.ipos, float)
+    s = spec.site(prefix + "sensor")
+    pos = [xy[0] + ipos[0], xy[1] + ipos[1], 0.0]
+    if s is None:
+        body.add_site(name=prefix + "sensor", pos=pos, size=[0.05])
+    else:
+        s.pos = [pos[0], pos[1], float(s.pos[2])]
+
+
+def set_angle(spec, prefix, name, side, deg):
+    vals = get_numeric(spec, prefix, name)
+    vals[0 if side == "right" else 1] = float(deg)
+    set_numeric(spec, prefix, name, vals)
+
+
+def set_terrain(spec, prefix, friction=None, shear_modulus=None, motion_resistance=None):
+    vals = get_numeric(spec, prefix, "tf_terrain")
+    for k, v in enumerate((friction, shear_modulus, motion_resistance)):
+        if v is not None:
+            vals[k] = float(v)
+    set_numeric(spec, prefix, "tf_terrain", vals)
+
+
+def ensure_userdata(spec: mujoco.MjSpec, size: int) -> None:
+    """Make room for ``size`` doubles of track history in MjData.userdata."""
+    spec.nuserdata = max(int(spec.nuserdata), int(size))

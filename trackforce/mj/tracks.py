@@ -1,0 +1,311 @@
+"""``Tracks``: the track-terrain forces of every tracked vehicle in a compiled MuJoCo model.
+
+    tracks = Tracks(model)          # finds every vehicle declared in the model
+    tracks.apply(data)              # before each mj_step: writes xfrc_applied of each hull
+    tracks.outputs(data, "a/")      # the SCENARIO.md columns of vehicle "a/" now
+
+Each step, for each vehicle, one compiled call (``_apply``) reads the hull's qpos, qvel and qacc
+and the commanded track speeds (ctrl of ``<p>track_right``/``<p>track_left``, m/s), evaluates
+the model (``physics.step.evaluate``) and writes the wrench at the hull's CoM into
+``data.xfrc_applied[hull] = [F_X, F_Y, 0, 0, 0, M_z]`` (world frame, MODEL.md section 9).
+
+State. The track history of a vehicle is float64 state that lives in ``data.userdata`` when the
+model has room for it (``add_vehicle`` and ``trackforce run`` make room), so ``mj_copyData``,
+``mj_getState``/``mj_setState`` and rollouts carry it; the history advances only when
+``data.time`` has moved on by exactly one time step, and is rebuilt from the current state (the
+steady pre-history of MODEL.md section 5) on any other jump. A derived int32 cache (contact
+window deques) is kept per MjData and revalidated against the state each call. Trackforce owns
+``userdata[0:Tracks.userdata_size]``.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import random
+import warnings
+import weakref
+
+import mujoco
+import numba
+import numpy as np
+from numba import njit
+
+from ..physics import history, outputs, step
+from ..physics.params import P_X0, P_Y0, Options, Terrain, pack, stability_speed
+from .declare import DeclarationError, Declared, find_prefixes, read_vehicle
+from .native import call_mj, f64_ptr, function_address
+
+# Layout of the int64 ``io`` array of one vehicle in one MjData.
+IO_QPOS, IO_QVEL, IO_QACC, IO_XFRC, IO_CTRL = range(5)        # addresses of MjData arrays
+IO_QX, IO_QY, IO_QYAW, IO_DX, IO_DY, IO_DYAW, IO_HULL, IO_ACT1, IO_ACT2, IO_NQ, IO_NV, IO_NU, IO_NBODY = range(5, 18)
+IO_SIZE = 18
+
+
+@njit(cache=True)
+def _apply(par, st, dq, diag, io, t, epoch):
+    """Evaluate one vehicle in one MjData (addresses in ``io``) and write its xfrc_applied."""
+    qpos = numba.carray(f64_ptr(io[IO_QPOS]), io[IO_NQ])
+    qvel = numba.carray(f64_ptr(io[IO_QVEL]), io[IO_NV])
+    qacc = numba.carray(f64_ptr(io[IO_QACC]), io[IO_NV])
+    xfrc = numba.carray(f64_ptr(io[IO_XFRC]), 6 * io[IO_NBODY])
+    ctrl = numba.carray(f64_ptr(io[IO_CTRL]), max(io[IO_NU], 1))
+    vt1 = ctrl[io[IO_ACT1]] if io[IO_ACT1] >= 0 else 0.0
+    vt2 = ctrl[io[IO_ACT2]] if io[IO_ACT2] >= 0 else 0.0
+    dx, dy, dyaw = io[IO_DX], io[IO_DY], io[IO_DYAW]
+    step.evaluate(par, st, dq, diag, t, qpos[io[IO_QX]], qpos[io[IO_QY]], qpos[io[IO_QYAW]],
+                  qvel[dx], qvel[dy], qvel[dyaw], qacc[dx], qacc[dy], vt1, vt2, epoch)
+    b = 6 * io[IO_HULL]
+    xfrc[b] = diag[step.G_FX]
+    xfrc[b + 1] = diag[step.G_FY]
+    xfrc[b + 2] = 0.0
+    xfrc[b + 3] = 0.0
+    xfrc[b + 4] = 0.0
+    xfrc[b + 5] = diag[step.G_MZ]
+
+
+@njit(cache=True)
+def _row(par, diag, io, row, t, r_s):
+    qpos = numba.carray(f64_ptr(io[IO_QPOS]), io[IO_NQ])
+    qvel = numba.carray(f64_ptr(io[IO_QVEL]), io[IO_NV])
+    psi = qpos[io[IO_QYAW]]
+    c, s = math.cos(psi), math.sin(psi)
+    vxw, vyw = qvel[io[IO_DX]], qvel[io[IO_DY]]
+    outputs.write_row(par, diag, row, t, qpos[io[IO_QX]], qpos[io[IO_QY]], psi,
+                      c * vxw + s * vyw, -s * vxw + c * vyw, qvel[io[IO_DYAW]], r_s)
+
+
+@njit(cache=True)
+def profile_value(time, values, t):
+    """Piecewise-linear input at t: a repeated time is a step (the later value applies from that
+    instant); the first value holds before the first time, the last after the last."""
+    n = time.shape[0]
+    if t < time[0]:
+        return values[0]
+    lo = 0
+    hi = n - 1
+    if t >= time[hi]:
+        return values[hi]
+    while hi - lo > 1:                       # last index with time <= t
+        mid = (lo + hi) // 2
+        if time[mid] <= t:
+            lo = mid
+        else:
+            hi = mid
+    return values[lo] + (t - time[lo]) * (values[lo + 1] - values[lo]) / (time[lo + 1] - time[lo])
+
+
+@njit(cache=True)
+def _finite_state(io):
+    qpos = numba.carray(f64_ptr(io[IO_QPOS]), io[IO_NQ])
+    qvel = numba.carray(f64_ptr(io[IO_QVEL]), io[IO_NV])
+    for a in (io[IO_QX], io[IO_QY], io[IO_QYAW]):
+        if not math.isfinite(qpos[a]):
+            return False
+    for a in (io[IO_DX], io[IO_DY], io[IO_DYAW]):
+        if not math.isfinite(qvel[a]):
+            return False
+    return True
+
+
+@njit(cache=True)
+def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, prof, t, dt, n0, n1, n_last,
+            stride, out, r0, r_s):
+    """Steps n0 .. n1-1 of a run in one compiled loop, and the final row when n1 == n_last + 1.
+
+    Each step: the input profile ``prof`` (rows: time, right, left [m/s]) is written into the
+    track actuators' ctrl, the forces are applied (``_apply``) and ``mj_step`` runs. Rows whose
+    step index is a multiple of ``stride`` (and the last, n_last) go to ``out[r0:]``.
+    ``t`` is data.time at step n0; it is advanced the way MuJoCo advances it.
+    Returns (rows written, data.time after, index of the step that went non-finite or -1).
+    """
+    ctrl = numba.carray(f64_ptr(io[IO_CTRL]), max(io[IO_NU], 1))
+    r = r0
+    for n in range(n0, n1):
+        v1 = profile_value(prof[0], prof[1], t)
+        v2 = profile_value(prof[0], prof[2], t)
+        if io[IO_ACT1] >= 0:
+            ctrl[io[IO_ACT1]] = v1
+        if io[IO_ACT2] >= 0:
+            ctrl[io[IO_ACT2]] = v2
+        _apply(par, st, dq, diag, io, t, epoch)
+        if not (math.isfinite(diag[step.G_FX]) and math.isfinite(diag[step.G_FY]) and math.isfinite(diag[step.G_MZ])):
+            return r - r0, t, n
+        if n % stride == 0 or n == n_last:
+            _row(par, diag, io, out[r], n * dt, r_s)
+            r += 1
+        if n == n_last:
+            call_mj(fn_forward, m_ptr, d_ptr)
+        else:
+            call_mj(fn_step, m_ptr, d_ptr)
+            t = t + dt
+            if not _finite_state(io):
+                return r - r0, t, n + 1
+    return r - r0, t, -1
+
+
+class _Slot:
+    """One vehicle of the model: its declaration, flat parameters and place in userdata."""
+
+    def __init__(self, decl: Declared, par: np.ndarray, offset: int):
+        self.decl = decl
+        self.par = par
+        self.offset = offset
+        self.size = history.state_size(par)
+        self.columns = outputs.column_names(decl.vehicle.right.n, decl.vehicle.left.n)
+
+
+class _Bound:
+    """Arrays of one vehicle bound to one MjData (the per-data cache)."""
+
+    def __init__(self, slot: _Slot, model, data, in_userdata: bool):
+        self.data_ref = weakref.ref(data) if _weakrefable(data) else (lambda d=data: d)
+        if in_userdata:
+            self.st = data.userdata[slot.offset:slot.offset + slot.size]
+        else:
+            self.st = np.zeros(slot.size)
+        self.dq = np.zeros(history.cache_size(slot.par), np.int32)
+        self.diag = np.zeros(step.diag_size(slot.par))
+        d = slot.decl
+        io = np.zeros(IO_SIZE, np.int64)
+        io[IO_QPOS] = data.qpos.ctypes.data
+        io[IO_QVEL] = data.qvel.ctypes.data
+        io[IO_QACC] = data.qacc.ctypes.data
+        io[IO_XFRC] = data.xfrc_applied.ctypes.data
+        io[IO_CTRL] = data.ctrl.ctypes.data if model.nu else data.qpos.ctypes.data
+        io[IO_QX], io[IO_QY], io[IO_QYAW] = d.qpos
+        io[IO_DX], io[IO_DY], io[IO_DYAW] = d.dof
+        io[IO_HULL] = d.hull
+        io[IO_ACT1], io[IO_ACT2] = d.actuators
+        io[IO_NQ], io[IO_NV], io[IO_NU], io[IO_NBODY] = model.nq, model.nv, model.nu, model.nbody
+        self.io = io
+        # Keep the MjData arrays alive as long as their addresses are in use.
+        self._keep = (data.qpos, data.qvel, data.qacc, data.xfrc_applied, data.ctrl)
+
+
+def _weakrefable(obj) -> bool:
+    try:
+        weakref.ref(obj)
+        return True
+    except TypeError:
+        return False
+
+
+_EPOCHS = itertools.count(random.randrange(1, 2**30))
+
+
+def _new_epoch() -> int:
+    """A history tag unique within the process (history.ensure_cache)."""
+    return 1 + next(_EPOCHS) % (2**31 - 2)
+
+
+class Tracks:
+    """Track-terrain forces for every trackforce vehicle in a compiled model.
+
+    Args:
+      model: the compiled MjModel; every vehicle declared in it (``declare`` module) is found.
+      slip: slip-displacement model, "paper" or "material" (MODEL.md section 5).
+      slip_speed_eps: v_eps [m/s]; None: max(0.01, 1.5 v_min) for the model's time step. A value
+        below v_min (the explicit-step stability limit, MODEL.md section 6) warns.
+      history: T_h [s], the longest contact window.
+      load_iterations: extra load passes within a step (MODEL.md section 8, Decision 1).
+      terrain: a ``Terrain`` for every vehicle; None: each vehicle's ``tf_terrain`` numeric.
+    """
+
+    def __init__(self, model: mujoco.MjModel, *, slip: str = "paper", slip_speed_eps: float | None = None,
+                 history: float = 30.0, load_iterations: int = 0, terrain: Terrain | None = None):
+        self.model = model
+        prefixes = find_prefixes(model)
+        if not prefixes:
+            raise DeclarationError("the model has no trackforce vehicle (no <numeric name=\"...tf_vehicle\">)")
+        self.options = Options(slip=slip, slip_speed_eps=slip_speed_eps, history=history,
+                               load_iterations=load_iterations)
+        dt = float(model.opt.timestep)
+        self.slots: dict[str, _Slot] = {}
+        offset = 0
+        for p in prefixes:
+            decl = read_vehicle(model, p)
+            terr = terrain if terrain is not None else decl.terrain
+            vmin = stability_speed(decl.vehicle, terr, dt)
+            if slip_speed_eps is not None and slip_speed_eps < vmin:
+                warnings.warn(f"trackforce: vehicle {p or '(no prefix)'}: slip_speed_eps = {slip_speed_eps:g} m/s is "
+                              f"below the stability limit v_min = {vmin:.4g} m/s at time step {dt:g} s; "
+                              f"expect chatter near standstill", stacklevel=2)
+            par = pack(decl.vehicle, terr, self.options, dt)
+            par[P_X0], par[P_Y0] = decl.origin
+            slot = _Slot(decl, par, offset)
+            self.slots[p] = slot
+            offset += slot.size
+        self.userdata_size = offset
+        self.in_userdata = model.nuserdata >= offset
+        self._bound: dict[int, list[_Bound]] = {}
+        self._fn_step = function_address("mj_step")
+        self._fn_forward = function_address("mj_forward")
+
+    # -- binding ---------------------------------------------------------------------------
+    @property
+    def prefixes(self) -> list[str]:
+        return list(self.slots)
+
+    def _bind(self, data: mujoco.MjData) -> list[_Bound]:
+        key = id(data)
+        bound = self._bound.get(key)
+        if bound is not None and bound[0].data_ref() is data:
+            return bound
+        if not self.in_userdata and not getattr(self, "_warned_userdata", False):
+            warnings.warn(f"trackforce: the model has nuserdata = {self.model.nuserdata} < {self.userdata_size}; the "
+                          f"track history is kept outside MjData (copies and restored states will not carry it)",
+                          stacklevel=3)
+            self._warned_userdata = True
+        bound = [_Bound(s, self.model, data, self.in_userdata) for s in self.slots.values()]
+        self._bound[key] = bound
+        if _weakrefable(data):
+            weakref.finalize(data, self._bound.pop, key, None)
+        return bound
+
+    def _slot_index(self, prefix: str) -> int:
+        if prefix not in self.slots:
+            raise KeyError(f"no tracked vehicle with prefix {prefix!r}; vehicles: {', '.join(map(repr, self.slots))}")
+        return list(self.slots).index(prefix)
+
+    # -- the per-step API --------------------------------------------------------------------
+    def apply(self, data: mujoco.MjData) -> None:
+        """Compute the track forces of every vehicle and write them into ``data.xfrc_applied``."""
+        t = data.time
+        for s, b in zip(self.slots.values(), self._bind(data)):
+            _apply(s.par, b.st, b.dq, b.diag, b.io, t, _new_epoch())
+
+    def reset(self, data: mujoco.MjData) -> None:
+        """Forget the history: the next evaluation rebuilds the steady pre-history from the state."""
+        for b in self._bind(data):
+            b.st[history.S_VALID] = 0.0
+
+    def outputs(self, data: mujoco.MjData, prefix: str = "") -> dict[str, float]:
+        """The SCENARIO.md columns of one vehicle at the current state (row semantics: the forces
+        that are applied over the coming step). Evaluates the model if needed."""
+        i = self._slot_index(prefix)
+        s, b = list(self.slots.values())[i], self._bind(data)[i]
+        _apply(s.par, b.st, b.dq, b.diag, b.io, data.time, _new_epoch())
+        row = np.empty(len(s.columns))
+        _row(s.par, b.diag, b.io, row, data.time, s.decl.vehicle.sprocket_radius)
+        return dict(zip(s.columns, row.tolist()))
+
+    def columns(self, prefix: str = "") -> list[str]:
+        return list(self.slots[list(self.slots)[self._slot_index(prefix)]].columns)
+
+    # -- the compiled loop -------------------------------------------------------------------
+    def rollout_chunk(self, data, prefix, prof, n0, n1, n_last, stride, out, r0):
+        """Run steps n0..n1-1 of a single-vehicle run compiled (see ``rollout``)."""
+        i = self._slot_index(prefix)
+        s, b = list(self.slots.values())[i], self._bind(data)[i]
+        epoch = _new_epoch()
+        rows, t, bad = rollout(s.par, b.st, b.dq, b.diag, b.io, epoch, self._fn_step, self._fn_forward,
+                               self.model._address, data._address, prof, data.time,
+                               float(self.model.opt.timestep), n0, n1, n_last, stride, out, r0,
+                               s.decl.vehicle.sprocket_radius)
+        return rows, bad
+
+    def diagnostics(self, data, prefix: str = "") -> np.ndarray:
+        """The raw ``diag`` array of the last evaluation (slots: ``physics.step.G_*``)."""
+        i = self._slot_index(prefix)
+        return self._bind(data)[i].diag

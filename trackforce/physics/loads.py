@@ -1,0 +1,153 @@
+"""Normal loads under the track shoes: MODEL.md section 8, the paper's Eqs. 18-54.
+
+    P_ij = PS_ij + alpha_ij + beta_ij + delta_ij                                  (Eq. 18)
+
+static share PS (Eq. 19), lateral transfer alpha (Eq. 23), longitudinal transfer beta
+(Eqs. 24-27), and the suspension change delta from the track tensions (Eqs. 28-54). Track 1 is
+the right track at y = -L1, track 2 the left at y = +L2; wheels are numbered front to rear.
+
+Decisions (MODEL.md section 8): a_x, a_y and the tractive forces F_j come from the previous
+step; a negative load is clamped to zero and counted as a lift-off (the paper does not
+redistribute it, so sum(P) < m g while a wheel is off). With n_j wheels on track j, n_j replaces
+n in Eqs. 19, 23 and the 3x3 system.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .params import (P_G, P_H, P_LG, P_MASS, P_N1, P_N2, P_OFF_WX, P_SINF1, P_SINF2, P_SINR1,
+                     P_SINR2, P_TP, P_Y1, P_Y2, Vehicle, pack, Terrain, Options)
+
+
+@njit(cache=True)
+def track_tensions(tp, f):
+    """Front and rear track tensions (T_1j, T_nj) [N] for tractive force f [N] (Eqs. 28-39).
+
+    A driving track (f > 0) is tight at the rear, slack at the front; a track cannot push, so
+    past Tp = |f|/2 the slack side goes to zero and the tight side carries all of f.
+    """
+    if tp - 0.5 * f <= 0.0:
+        return 0.0, f
+    if tp + 0.5 * f <= 0.0:
+        return -f, 0.0
+    return tp - 0.5 * f, tp + 0.5 * f
+
+
+@njit(cache=True)
+def normal_loads(par, ax, ay, f1, f2, p_out, t_out):
+    """Normal load of every loaded shoe [N] (Eqs. 18-54) and the track tensions it used.
+
+    Args:
+      par: flat parameters (``params.pack``).
+      ax, ay: body-frame acceleration of the CoG [m/s^2] (the previous step's).
+      f1, f2: tractive force of the right and left track [N] (the previous step's).
+      p_out: (n1 + n2,) out: loads, right track front to rear then left track, clamped >= 0.
+      t_out: (4,) out: T_11, T_n1, T_12, T_n2 [N].
+
+    Returns:
+      (liftoff_right, liftoff_left): how many shoes of each track were clamped at zero load.
+    """
+    m, g, h, tp, lg = par[P_MASS], par[P_G], par[P_H], par[P_TP], par[P_LG]
+    n1, n2 = int(par[P_N1]), int(par[P_N2])
+    off = int(par[P_OFF_WX])
+    l1, l2 = -par[P_Y1], par[P_Y2]
+    b = l1 + l2
+    mg = m * g
+
+    # Eqs. 28-43: tensions and their vertical pulls on the first and last wheels.
+    t11, tn1 = track_tensions(tp, f1)
+    t12, tn2 = track_tensions(tp, f2)
+    t_out[0], t_out[1], t_out[2], t_out[3] = t11, tn1, t12, tn2
+    v11, vn1 = t11 * par[P_SINF1], tn1 * par[P_SINR1]
+    v12, vn2 = t12 * par[P_SINF2], tn2 * par[P_SINR2]
+
+    ntot = n1 + n2
+    for j in range(2):
+        n = n1 if j == 0 else n2
+        base = 0 if j == 0 else n1
+        # Eq. 19 and Eq. 23: static share and lateral transfer (the right track gains in a left turn).
+        ps = mg * (l2 if j == 0 else l1) / (b * n)
+        alpha = (1.0 if j == 0 else -1.0) * m * ay * h / (n * b)
+        # Eqs. 24-27: longitudinal transfer about the track's mean wheel position.
+        xo = 0.0
+        for i in range(n):
+            xo += par[off + base + i]
+        xo /= n
+        s2 = 0.0
+        for i in range(n):
+            d = par[off + base + i] - xo
+            s2 += d * d
+        bp = -m * ax * h / (2.0 * s2)
+        for i in range(n):
+            p_out[base + i] = ps + alpha + bp * (par[off + base + i] - xo)
+
+    # Eqs. 44-54: suspension changes Delta_ij = gamma*L_ij + gamma_j, L_ij = L_G - xw_ij.
+    # Rows 1-2: each track's Delta balances its tension pulls; row 3: the pitch moment about O1-O2.
+    ps1, ps2 = mg * l2 / (b * n1), mg * l1 / (b * n2)
+    sl1 = 0.0
+    sl2 = 0.0
+    sll = 0.0
+    spsl = 0.0
+    for i in range(ntot):
+        li = lg - par[off + i]
+        if i < n1:
+            sl1 += li
+            spsl += ps1 * li
+        else:
+            sl2 += li
+            spsl += ps2 * li
+        sll += li * li
+    lf1, ln1 = lg - par[off], lg - par[off + n1 - 1]
+    lf2, ln2 = lg - par[off + n1], lg - par[off + ntot - 1]
+    r1 = mg * l2 / b - n1 * ps1 + v11 + vn1
+    r2 = mg * l1 / b - n2 * ps2 + v12 + vn2
+    r3 = mg * lg - spsl + v11 * lf1 + vn1 * ln1 + v12 * lf2 + vn2 * ln2
+    # Eliminate gamma_1, gamma_2 (rows 1-2) from row 3; the pivot is sum_j sum_i (L_ij - mean_j)^2 > 0.
+    gamma = (r3 - sl1 * r1 / n1 - sl2 * r2 / n2) / (sll - sl1 * sl1 / n1 - sl2 * sl2 / n2)
+    gamma1 = (r1 - sl1 * gamma) / n1
+    gamma2 = (r2 - sl2 * gamma) / n2
+
+    lift1 = 0
+    lift2 = 0
+    for i in range(ntot):
+        delta = gamma * (lg - par[off + i]) + (gamma1 if i < n1 else gamma2)
+        if i == 0:
+            delta -= v11
+        elif i == n1 - 1:
+            delta -= vn1
+        elif i == n1:
+            delta -= v12
+        elif i == ntot - 1:
+            delta -= vn2
+        p = p_out[i] + delta
+        if p < 0.0 or not p == p:
+            p = 0.0
+            if i < n1:
+                lift1 += 1
+            else:
+                lift2 += 1
+        p_out[i] = p
+    return lift1, lift2
+
+
+def loads(vehicle: Vehicle, ax: float = 0.0, ay: float = 0.0, forces=(0.0, 0.0), lever_origin: float = 0.0):
+    """Shoe loads [N] and tensions for a vehicle: the Python face of ``normal_loads``.
+
+    Returns (P_right, P_left, tensions, liftoffs) with P_* front to rear and tensions
+    (T_11, T_n1, T_12, T_n2) [N].
+    """
+    par = pack(vehicle, Terrain(), Options(slip_speed_eps=0.0), 1e-3, lever_origin)
+    n1 = vehicle.right.n
+    p = np.zeros(n1 + vehicle.left.n)
+    t = np.zeros(4)
+    lifts = normal_loads(par, float(ax), float(ay), float(forces[0]), float(forces[1]), p, t)
+    return p[:n1].copy(), p[n1:].copy(), t, lifts
+
+
+def static_cell_loads(vehicle: Vehicle) -> np.ndarray:
+    """Load of each cell at rest [N], in ``params.cell_geometry`` order (MODEL.md section 6)."""
+    pr, pl, _, _ = loads(vehicle)
+    per = vehicle.cells[0] * vehicle.cells[1]
+    return np.repeat(np.concatenate([pr, pl]), per) / per

@@ -1,0 +1,331 @@
+"""Parameters of the track-terrain model as frozen dataclasses, and their flat float64 layout.
+
+Units are SI throughout: m, s, kg, N, rad (angles given in degrees say so in their name).
+Frames (MODEL.md section 1): vehicle frame x forward, y left, z up, origin at the CoG. Track 1
+is the RIGHT track (y < 0), track 2 the LEFT track (y > 0).
+
+Each dataclass validates itself on construction and raises ``ValueError`` naming the field, so
+a bad value is caught where it enters (a scenario, an MJCF file, a user's script), never inside a
+kernel. ``pack`` turns them into the one flat float64 array the kernels read; the slot names
+below (``P_*``) are module constants, which numba folds into the compiled code.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+SLIP_MODELS = ("paper", "material")
+"""Slip-displacement models of MODEL.md section 5."""
+
+RIGHT, LEFT = 0, 1
+TRACK_NAMES = ("right", "left")
+
+
+def _finite(owner: str, name: str, value: float) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{owner}.{name} must be a number, got {value!r}") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{owner}.{name} must be finite, got {value!r}")
+    return value
+
+
+def _positive(owner: str, name: str, value: float) -> float:
+    value = _finite(owner, name, value)
+    if value <= 0.0:
+        raise ValueError(f"{owner}.{name} must be > 0, got {value:g}")
+    return value
+
+
+def _non_negative(owner: str, name: str, value: float) -> float:
+    value = _finite(owner, name, value)
+    if value < 0.0:
+        raise ValueError(f"{owner}.{name} must be >= 0, got {value:g}")
+    return value
+
+
+@dataclass(frozen=True)
+class Track:
+    """One track: its line and the shoes under its road wheels.
+
+    Attributes:
+      y: lateral position of the track centre line from the CoG [m]; right track < 0 < left.
+      wheel_x: x of each loaded shoe centre (one per road wheel) from the CoG [m], front to rear.
+      approach_deg: approach angle theta_f of the track at the front wheel [deg] (Eqs. 40-41).
+      departure_deg: departure angle theta_r of the track at the rear wheel [deg] (Eqs. 42-43).
+    """
+
+    y: float
+    wheel_x: tuple[float, ...]
+    approach_deg: float = 0.0
+    departure_deg: float = 0.0
+    name: str = field(default="track", compare=False)
+
+    def __post_init__(self):
+        owner = f"Track({self.name})"
+        object.__setattr__(self, "y", _finite(owner, "y", self.y))
+        xs = tuple(_finite(owner, "wheel_x", x) for x in self.wheel_x)
+        if len(xs) < 2:
+            raise ValueError(f"{owner}.wheel_x needs at least two wheels, got {len(xs)}")
+        for a, b in zip(xs, xs[1:]):
+            if not a > b:
+                raise ValueError(f"{owner}.wheel_x must run front to rear (strictly decreasing), got {list(xs)}")
+        object.__setattr__(self, "wheel_x", xs)
+        for name in ("approach_deg", "departure_deg"):
+            v = _finite(owner, name, getattr(self, name))
+            if not 0.0 <= v < 90.0:
+                raise ValueError(f"{owner}.{name} must be in [0, 90) degrees, got {v:g}")
+            object.__setattr__(self, name, v)
+
+    @property
+    def n(self) -> int:
+        """Number of loaded shoes (road wheels)."""
+        return len(self.wheel_x)
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """The vehicle: mass properties, track geometry and shoes (MODEL.md sections 1, 3, 8).
+
+    Attributes:
+      mass: m, mass of the hull's whole subtree [kg].
+      yaw_inertia: Iz about the CoG [kg m^2].
+      cog_height: H, CoG height above the ground [m].
+      pretension: Tp, static track tension [N].
+      shoe_length: pl, shoe length along x [m].
+      shoe_width: pw, shoe width along y [m].
+      cells: (kx, ky), cells per shoe along x and y.
+      right, left: the two tracks (track 1 and track 2).
+      gravity: g [m/s^2].
+      sensor: (x, y) of the reported sensor point on the hull [m].
+      sprocket_radius: r_s [m], turns sprocket speeds into track speeds.
+    """
+
+    mass: float
+    yaw_inertia: float
+    cog_height: float
+    pretension: float
+    shoe_length: float
+    shoe_width: float
+    cells: tuple[int, int]
+    right: Track
+    left: Track
+    gravity: float = 9.81
+    sensor: tuple[float, float] = (0.0, 0.0)
+    sprocket_radius: float = 0.25
+
+    def __post_init__(self):
+        o = "Vehicle"
+        for name in ("mass", "yaw_inertia", "cog_height", "shoe_length", "shoe_width", "gravity",
+                     "sprocket_radius"):
+            object.__setattr__(self, name, _positive(o, name, getattr(self, name)))
+        object.__setattr__(self, "pretension", _non_negative(o, "pretension", self.pretension))
+        cells = tuple(self.cells)
+        if len(cells) != 2 or any(isinstance(c, bool) or int(c) != c or int(c) < 1 for c in cells):
+            raise ValueError(f"{o}.cells must be two integers >= 1 (kx, ky), got {list(self.cells)}")
+        object.__setattr__(self, "cells", (int(cells[0]), int(cells[1])))
+        sensor = tuple(_finite(o, "sensor", v) for v in self.sensor)
+        if len(sensor) != 2:
+            raise ValueError(f"{o}.sensor must be (x, y), got {list(self.sensor)}")
+        object.__setattr__(self, "sensor", sensor)
+        if not self.right.y < 0.0 < self.left.y:
+            raise ValueError(f"{o}: the right track must be at y < 0 and the left at y > 0, "
+                             f"got right.y = {self.right.y:g}, left.y = {self.left.y:g}")
+
+    @property
+    def tracks(self) -> tuple[Track, Track]:
+        return (self.right, self.left)
+
+    @property
+    def tread(self) -> float:
+        """B = L1 + L2 [m]."""
+        return self.left.y - self.right.y
+
+    def contact_span(self, j: int) -> tuple[float, float]:
+        """(x_lead, x_trail) of track j [m]: leading edge of shoe 1, trailing edge of shoe n (section 5)."""
+        xs = self.tracks[j].wheel_x
+        return xs[0] + 0.5 * self.shoe_length, xs[-1] - 0.5 * self.shoe_length
+
+    def replace(self, **changes) -> "Vehicle":
+        return replace(self, **changes)
+
+
+@dataclass(frozen=True)
+class Terrain:
+    """Firm ground (MODEL.md sections 6-7).
+
+    Attributes:
+      friction: mu, the shear-stress ceiling over the normal pressure [-].
+      shear_modulus: K, shear deformation modulus [m].
+      motion_resistance: f_r, rolling-resistance coefficient [-].
+    """
+
+    friction: float = 0.9
+    shear_modulus: float = 0.075
+    motion_resistance: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "friction", _non_negative("Terrain", "friction", self.friction))
+        object.__setattr__(self, "shear_modulus", _positive("Terrain", "shear_modulus", self.shear_modulus))
+        object.__setattr__(self, "motion_resistance",
+                           _non_negative("Terrain", "motion_resistance", self.motion_resistance))
+
+
+@dataclass(frozen=True)
+class Options:
+    """Model options (MODEL.md sections 5, 6, 8).
+
+    Attributes:
+      slip: "paper" (Eqs. 13-14 as printed) or "material" (Wong-Chiang, transient).
+      slip_speed_eps: v_eps [m/s] regularising the slip direction; None: the default
+        max(0.01, 1.5 v_min) for the time step (see ``default_slip_speed_eps``).
+      history: T_h, the longest contact window [s].
+      load_iterations: extra load/force passes within a step (0: previous step's accelerations).
+    """
+
+    slip: str = "paper"
+    slip_speed_eps: float | None = None
+    history: float = 30.0
+    load_iterations: int = 0
+
+    def __post_init__(self):
+        if self.slip not in SLIP_MODELS:
+            raise ValueError(f"Options.slip must be one of {', '.join(SLIP_MODELS)}, got {self.slip!r}")
+        if self.slip_speed_eps is not None:
+            object.__setattr__(self, "slip_speed_eps",
+                               _non_negative("Options", "slip_speed_eps", self.slip_speed_eps))
+        object.__setattr__(self, "history", _positive("Options", "history", self.history))
+        li = self.load_iterations
+        if isinstance(li, bool) or int(li) != li or int(li) < 0:
+            raise ValueError(f"Options.load_iterations must be an integer >= 0, got {li!r}")
+        object.__setattr__(self, "load_iterations", int(li))
+
+
+def cell_geometry(vehicle: Vehicle):
+    """Cell centres of every loaded shoe in the vehicle frame (Fig. 2b, MODEL.md section 3).
+
+    Returns (track, shoe, xc, yc): arrays of length ncell = (n1 + n2)·kx·ky, ordered by track,
+    then shoe front to rear, then k (along x, rear to front as k grows), then m (along y).
+    """
+    kx, ky = vehicle.cells
+    pl, pw = vehicle.shoe_length, vehicle.shoe_width
+    xp = -pl / 2 + (np.arange(kx) + 0.5) * pl / kx
+    yp = -pw / 2 + (np.arange(ky) + 0.5) * pw / ky
+    track, shoe, xc, yc = [], [], [], []
+    for j, tr in enumerate(vehicle.tracks):
+        for i, xw in enumerate(tr.wheel_x):
+            for k in range(kx):
+                for m in range(ky):
+                    track.append(j)
+                    shoe.append(i)
+                    xc.append(xw + xp[k])
+                    yc.append(tr.y + yp[m])
+    return (np.array(track, np.int64), np.array(shoe, np.int64), np.array(xc), np.array(yc))
+
+
+def stability_speed(vehicle: Vehicle, terrain: Terrain, dt: float) -> float:
+    """v_min [m/s] of MODEL.md section 6: the smallest v_eps an explicit step of dt keeps stable.
+
+    Near zero slip the regularised force is a damper with coefficient mu·P/v_eps; an explicit
+    step is stable while that damper's rate times dt stays below 2, for translation (rate mu·g/v_eps)
+    and yaw (rate mu·sum(P_c r_c^2)/(Iz v_eps)), with P_c the static load of cell c.
+    """
+    from .loads import static_cell_loads  # local: loads imports this module
+
+    _, _, xc, yc = cell_geometry(vehicle)
+    pc = static_cell_loads(vehicle)
+    yaw_rate = float(np.sum(pc * (xc**2 + yc**2))) / vehicle.yaw_inertia
+    return 0.5 * terrain.friction * dt * max(vehicle.gravity, yaw_rate)
+
+
+def default_slip_speed_eps(vehicle: Vehicle, terrain: Terrain, dt: float) -> float:
+    """The default v_eps = max(0.01 m/s, 1.5 v_min) for time step dt (MODEL.md section 6)."""
+    return max(0.01, 1.5 * stability_speed(vehicle, terrain, dt))
+
+
+# --------------------------------------------------------------------------------------------
+# Flat layout. The kernels read one float64 array ``par``: fixed scalar slots, then per-track
+# wheel x positions, then per-cell geometry. Offsets of the variable parts sit in the header.
+# --------------------------------------------------------------------------------------------
+P_MASS, P_IZ, P_H, P_G, P_TP, P_MU, P_K, P_FR, P_VEPS, P_DT = range(10)
+P_PL, P_PW, P_KX, P_KY, P_N1, P_N2, P_SLIP, P_NH, P_ITER, P_NCELL = range(10, 20)
+P_Y1, P_Y2, P_SINF1, P_SINF2, P_SINR1, P_SINR2 = range(20, 26)
+P_LEAD1, P_LEAD2, P_TRAIL1, P_TRAIL2 = range(26, 30)
+P_OFF_WX, P_OFF_CELL, P_NCOL, P_OFF_COL, P_SX, P_SY, P_LG = range(30, 37)
+P_X0, P_Y0 = 37, 38   # ground position of the CoG at qpos = 0 (set by the MuJoCo layer) [m]
+P_HEADER = 40
+"""Per-cell block: track, shoe index (global over both tracks), xc, yc, column index."""
+CELL_TRACK, CELL_SHOE, CELL_X, CELL_Y, CELL_COL = range(5)
+CELL_STRIDE = 5
+"""Per-column block (cells of one track sharing one xc): track, xc, a = x_lead - xc, b = xc - x_trail."""
+COL_TRACK, COL_X, COL_A, COL_B = range(4)
+COL_STRIDE = 4
+
+
+def history_samples(history: float, dt: float) -> int:
+    """Samples kept per signal: the window is never longer than N·dt = round(T_h/dt)·dt."""
+    return max(2, int(round(history / dt)))
+
+
+def pack(vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, lever_origin: float = 0.0
+         ) -> np.ndarray:
+    """Flat float64 parameter array for the kernels (layout: the ``P_*`` slots above).
+
+    ``lever_origin`` is L_G of Eqs. 44-54 [m]; the loads do not depend on it (a test checks).
+    """
+    dt = _positive("timestep", "dt", dt)
+    kx, ky = vehicle.cells
+    n1, n2 = vehicle.right.n, vehicle.left.n
+    track, shoe, xc, yc = cell_geometry(vehicle)
+    ncell = len(xc)
+    # Columns: cells of a track that share xc share their contact window (section 5).
+    cols: list[tuple[int, float]] = []
+    col_of_cell = np.empty(ncell, np.int64)
+    for c in range(ncell):
+        key = (int(track[c]), float(xc[c]))
+        if key not in cols:
+            cols.append(key)
+        col_of_cell[c] = cols.index(key)
+    eps = options.slip_speed_eps
+    if eps is None:
+        eps = default_slip_speed_eps(vehicle, terrain, dt)
+
+    off_wx = P_HEADER
+    off_cell = off_wx + n1 + n2
+    off_col = off_cell + CELL_STRIDE * ncell
+    par = np.zeros(off_col + COL_STRIDE * len(cols))
+    par[P_MASS], par[P_IZ], par[P_H], par[P_G] = vehicle.mass, vehicle.yaw_inertia, vehicle.cog_height, vehicle.gravity
+    par[P_TP], par[P_MU], par[P_K], par[P_FR] = vehicle.pretension, terrain.friction, terrain.shear_modulus, terrain.motion_resistance
+    par[P_VEPS], par[P_DT] = eps, dt
+    par[P_PL], par[P_PW], par[P_KX], par[P_KY] = vehicle.shoe_length, vehicle.shoe_width, kx, ky
+    par[P_N1], par[P_N2] = n1, n2
+    par[P_SLIP] = SLIP_MODELS.index(options.slip)
+    par[P_NH] = history_samples(options.history, dt)
+    par[P_ITER] = options.load_iterations
+    par[P_NCELL] = ncell
+    par[P_Y1], par[P_Y2] = vehicle.right.y, vehicle.left.y
+    par[P_SINF1] = math.sin(math.radians(vehicle.right.approach_deg))
+    par[P_SINF2] = math.sin(math.radians(vehicle.left.approach_deg))
+    par[P_SINR1] = math.sin(math.radians(vehicle.right.departure_deg))
+    par[P_SINR2] = math.sin(math.radians(vehicle.left.departure_deg))
+    (par[P_LEAD1], par[P_TRAIL1]), (par[P_LEAD2], par[P_TRAIL2]) = vehicle.contact_span(0), vehicle.contact_span(1)
+    par[P_OFF_WX], par[P_OFF_CELL], par[P_NCOL], par[P_OFF_COL] = off_wx, off_cell, len(cols), off_col
+    par[P_SX], par[P_SY] = vehicle.sensor
+    par[P_LG] = lever_origin
+    par[off_wx:off_wx + n1] = vehicle.right.wheel_x
+    par[off_wx + n1:off_cell] = vehicle.left.wheel_x
+    cell = par[off_cell:off_col].reshape(ncell, CELL_STRIDE)
+    cell[:, CELL_TRACK] = track
+    cell[:, CELL_SHOE] = shoe + np.where(track == 0, 0, n1)
+    cell[:, CELL_X] = xc
+    cell[:, CELL_Y] = yc
+    cell[:, CELL_COL] = col_of_cell
+    col = par[off_col:].reshape(len(cols), COL_STRIDE)
+    for c, (j, x) in enumerate(cols):
+        lead, trail = vehicle.contact_span(j)
+        col[c] = (j, x, lead - x, x - trail)
+    return par

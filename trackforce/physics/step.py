@@ -1,0 +1,196 @@
+"""One force evaluation, in the order of MODEL.md: kinematics -> loads -> slip -> shear -> wrench.
+
+``evaluate`` is the whole model for one vehicle at one instant. It reads the hull state and the
+track speeds, brings the track history to the current time (``history.sync``), computes the
+shoe loads from the previous step's acceleration and tractive forces (section 8, Decision 1),
+the slip displacement of every cell (section 5), the cell shear forces (section 6), the motion
+resistance (section 7), and the wrench on the hull at the CoG (section 9, Eqs. 66-68). All
+inputs and outputs are SI; frames as MODEL.md section 1.
+
+Outputs go into ``diag``, a flat float64 array whose slots are the ``G_*`` constants below:
+the world-frame wrench to write into ``xfrc_applied`` (G_FX, G_FY, G_MZ), the body-frame force,
+track forces F_j, resistances R_j, tensions, lift-off counts, the accelerations the loads used,
+then per shoe (right track front to rear, then left) P, Qx, Qy, Mz and the mean slip
+displacement, then per cell the slip displacement and slip velocity.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .history import NSIG, S_FRESH, S_HEADF, S_NEWEST, S_PREVF, S_RING, SIG_PSI, SYNC_INTERMEDIATE, sync, window_start
+from .loads import normal_loads
+from .params import (CELL_COL, CELL_SHOE, CELL_STRIDE, CELL_TRACK, CELL_X, CELL_Y, P_FR, P_ITER, P_K, P_KX,
+                     P_KY, P_MASS, P_MU, P_N1, P_N2, P_NCELL, P_NCOL, P_OFF_CELL, P_SLIP, P_VEPS, P_Y1, P_Y2)
+from .shear import cell_force, motion_resistance
+from .slip import slip_displacement, slip_velocity
+
+G_FX, G_FY, G_MZ = 0, 1, 2            # world-frame wrench at the CoG [N, N, N m]
+G_FXB, G_FYB = 3, 4                   # body-frame force [N]
+G_F1, G_F2 = 5, 6                     # tractive force F_j = sum_i Qx_ij [N]
+G_R1, G_R2 = 7, 8                     # motion resistance R_j [N]
+G_T = 9                               # T_11, T_n1, T_12, T_n2 [N] (4 slots)
+G_LIFT1, G_LIFT2 = 13, 14             # shoes clamped at zero load
+G_AX, G_AY = 15, 16                   # body-frame acceleration the loads used [m/s^2]
+G_VX, G_VY = 17, 18                   # body-frame velocity [m/s]
+G_SYNC = 19                           # what history.sync did (SYNC_*)
+G_VT1, G_VT2 = 20, 21                 # track speeds used [m/s]
+G_SHOE = 24                           # then 5 blocks of ntot: P, Qx, Qy, Mz, mean slip
+
+
+def diag_size(par) -> int:
+    """Length of the ``diag`` array for parameters ``par``."""
+    ntot = int(par[P_N1]) + int(par[P_N2])
+    return G_SHOE + 5 * ntot + 3 * int(par[P_NCELL]) + NSIG * int(par[P_NCOL])
+
+
+@njit(cache=True)
+def _shear_pass(par, diag, off_p, off_cell, vx, om, vt1, vt2):
+    """Cell forces from the loads in diag (section 6), summed per shoe; resistance (section 7).
+
+    Returns the body-frame (Fx, Fy, Mz) and writes shoe sums, F_j and R_j into diag."""
+    ncell = int(par[P_NCELL])
+    n1 = int(par[P_N1])
+    ntot = n1 + int(par[P_N2])
+    per = par[P_KX] * par[P_KY]
+    mu, k, veps = par[P_MU], par[P_K], par[P_VEPS]
+    oqx, oqy, omz = off_p + ntot, off_p + 2 * ntot, off_p + 3 * ntot
+    ocj = off_p + 5 * ntot
+    ocx, ocy = ocj + ncell, ocj + 2 * ncell
+    for i in range(ntot):
+        diag[oqx + i] = 0.0
+        diag[oqy + i] = 0.0
+        diag[omz + i] = 0.0
+    for c in range(ncell):
+        base = off_cell + CELL_STRIDE * c
+        shoe = int(par[base + CELL_SHOE])
+        fx, fy = cell_force(diag[off_p + shoe] / per, mu, k, diag[ocj + c], diag[ocx + c], diag[ocy + c], veps)
+        diag[oqx + shoe] += fx
+        diag[oqy + shoe] += fy
+        diag[omz + shoe] += par[base + CELL_X] * fy - par[base + CELL_Y] * fx
+    fxb = 0.0
+    fyb = 0.0
+    mzb = 0.0
+    f1 = 0.0
+    f2 = 0.0
+    load1 = 0.0
+    load2 = 0.0
+    for i in range(ntot):
+        fyb += diag[oqy + i]
+        mzb += diag[omz + i]
+        if i < n1:
+            f1 += diag[oqx + i]
+            load1 += diag[off_p + i]
+        else:
+            f2 += diag[oqx + i]
+            load2 += diag[off_p + i]
+    y1, y2 = par[P_Y1], par[P_Y2]
+    r1 = motion_resistance(par[P_FR], load1, vx, om, y1, veps)
+    r2 = motion_resistance(par[P_FR], load2, vx, om, y2, veps)
+    fxb = f1 + f2 + r1 + r2                                   # Eq. 66
+    mzb += -y1 * r1 - y2 * r2                                 # Eq. 68
+    diag[G_F1], diag[G_F2], diag[G_R1], diag[G_R2] = f1, f2, r1, r2
+    return fxb, fyb, mzb
+
+
+@njit(cache=True)
+def evaluate(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, axw, ayw, vt1, vt2, epoch):
+    """The model at time t [s] for a hull at (x, y, psi) [m, m, rad] moving at world-frame
+    (vxw, vyw) [m/s] and om [rad/s], with tracks at vt1 (right), vt2 (left) [m/s].
+
+    (axw, ayw) [m/s^2] is the world-frame CoG acceleration of the previous step as MuJoCo
+    computed it (qacc of the slide joints); it is turned into the body frame with the yaw at
+    which it was computed. The first evaluation after a (re)build of the history uses zero
+    acceleration and tractive force (MODEL.md section 8, Decision 1). ``epoch`` tags a rebuilt
+    history (any integer in [1, 2**31)).
+
+    Writes everything into ``diag`` (``G_*`` slots); returns nothing.
+    """
+    c, s = math.cos(psi), math.sin(psi)
+    vx = c * vxw + s * vyw                                    # body-frame velocity (Eqs. 1-9)
+    vy = -s * vxw + c * vyw
+    head = np.empty(NSIG)
+    code = sync(par, st, dq, head, t, x, y, psi, vx, vy, om, vt1, vt2, epoch)
+
+    # Loads' inputs: the previous step's acceleration and tractive forces.
+    if st[S_FRESH] == 1.0:
+        ax = 0.0
+        ay = 0.0
+        f1 = 0.0
+        f2 = 0.0
+    else:
+        psi_prev = st[S_RING + int(st[S_NEWEST]) * NSIG + SIG_PSI]
+        cp, sp = math.cos(psi_prev), math.sin(psi_prev)
+        ax = cp * axw + sp * ayw
+        ay = -sp * axw + cp * ayw
+        f1 = st[S_PREVF]
+        f2 = st[S_PREVF + 1]
+
+    # Slip velocity and displacement of every cell (sections 4-5); independent of the loads.
+    ncell = int(par[P_NCELL])
+    ncol = int(par[P_NCOL])
+    n1 = int(par[P_N1])
+    ntot = n1 + int(par[P_N2])
+    off_p = G_SHOE
+    ocj = off_p + 5 * ntot
+    ocx, ocy = ocj + ncell, ocj + 2 * ncell
+    ocol = ocj + 3 * ncell
+    model = int(par[P_SLIP])
+    start = np.empty(NSIG)
+    for col in range(ncol):
+        window_start(par, st, dq, head, col, start)
+        for k in range(NSIG):
+            diag[ocol + NSIG * col + k] = start[k]
+    off_cell = int(par[P_OFF_CELL])
+    oslip = off_p + 4 * ntot
+    for i in range(ntot):
+        diag[oslip + i] = 0.0
+    for cc in range(ncell):
+        base = off_cell + CELL_STRIDE * cc
+        j = int(par[base + CELL_TRACK])
+        col = int(par[base + CELL_COL])
+        xc, yc = par[base + CELL_X], par[base + CELL_Y]
+        vsx, vsy = slip_velocity(vx, vy, om, vt1 if j == 0 else vt2, xc, yc)
+        for k in range(NSIG):
+            start[k] = diag[ocol + NSIG * col + k]
+        disp = slip_displacement(model, head, start, j, xc, yc)
+        diag[ocj + cc] = disp
+        diag[ocx + cc] = vsx
+        diag[ocy + cc] = vsy
+        diag[oslip + int(par[base + CELL_SHOE])] += disp
+    per = par[P_KX] * par[P_KY]
+    for i in range(ntot):
+        diag[oslip + i] /= per
+
+    # Loads (section 8) -> shear (sections 6-7); optionally iterated to consistency.
+    m = par[P_MASS]
+    tens = diag[G_T:G_T + 4]
+    loads_view = diag[off_p:off_p + ntot]
+    fxb = 0.0
+    fyb = 0.0
+    mzb = 0.0
+    for it in range(int(par[P_ITER]) + 1):
+        if it > 0:
+            ax = fxb / m
+            ay = fyb / m
+            f1 = diag[G_F1]
+            f2 = diag[G_F2]
+        lift1, lift2 = normal_loads(par, ax, ay, f1, f2, loads_view, tens)
+        fxb, fyb, mzb = _shear_pass(par, diag, off_p, off_cell, vx, om, vt1, vt2)
+
+    diag[G_LIFT1] = lift1
+    diag[G_LIFT2] = lift2
+    diag[G_AX], diag[G_AY] = ax, ay
+    diag[G_VX], diag[G_VY] = vx, vy
+    diag[G_VT1], diag[G_VT2] = vt1, vt2
+    diag[G_SYNC] = code
+    diag[G_FXB], diag[G_FYB] = fxb, fyb
+    diag[G_FX] = c * fxb - s * fyb                            # body -> world at the current yaw
+    diag[G_FY] = s * fxb + c * fyb
+    diag[G_MZ] = mzb
+    if code != SYNC_INTERMEDIATE:
+        st[S_HEADF] = diag[G_F1]
+        st[S_HEADF + 1] = diag[G_F2]

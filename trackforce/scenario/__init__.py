@@ -1,0 +1,1 @@
+"""Scenario files (SCENARIO.md): loading and validating TOML, running them, writing outputs."""

@@ -1,0 +1,85 @@
+"""The run's CSV output (SCENARIO.md, Outputs): one header line, one row per output step.
+
+Numbers are written in their shortest round-trip form (``repr`` of a Python float), so they read
+back exactly. The file is written to a temporary name in the target folder and renamed into
+place when complete, so a reader never sees a partial file and an error leaves none behind.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["read_csv", "write_csv"]
+
+
+def write_csv(columns: Mapping[str, np.ndarray], path: str | os.PathLike) -> None:
+    """Write ``columns`` (name -> 1-D array, all the same length) to ``path``, atomically.
+
+    Float columns are written as ``repr(float)`` (``nan`` and ``inf`` as such), integer columns
+    as integers and booleans as 0/1. Raises ValueError for unequal lengths, a non-1-D column or
+    a name that cannot stand in a header; OSError if the folder cannot be written. On any error
+    the temporary file is removed and an existing file at ``path`` is left as it was.
+    """
+    names = list(columns)
+    if not names:
+        raise ValueError("write_csv: no columns")
+    for name in names:
+        if not isinstance(name, str) or not name or any(c in name for c in ',"\r\n'):
+            raise ValueError(f"write_csv: column name {name!r} cannot stand in a CSV header")
+    texts = []
+    nrow = None
+    for name in names:
+        col = np.asarray(columns[name])
+        if col.ndim != 1:
+            raise ValueError(f"write_csv: column {name!r} must be 1-D, got shape {col.shape}")
+        if nrow is None:
+            nrow = len(col)
+        elif len(col) != nrow:
+            raise ValueError(f"write_csv: column {name!r} has {len(col)} rows, "
+                             f"{names[0]!r} has {nrow}")
+        texts.append(_column_text(col))
+    body = "\n".join(map(",".join, zip(*texts)))
+    text = ",".join(names) + "\n" + (body + "\n" if nrow else "")
+
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def read_csv(path: str | os.PathLike) -> dict[str, np.ndarray]:
+    """Read a file written by :func:`write_csv`: name -> float64 array, in the header's order."""
+    with open(path, encoding="utf-8") as fh:
+        names = fh.readline().rstrip("\r\n").split(",")
+        rows = [line.rstrip("\r\n").split(",") for line in fh if line.strip()]
+    data = np.array(rows, dtype=np.float64).reshape(len(rows), len(names))
+    return {name: data[:, j].copy() for j, name in enumerate(names)}
+
+
+def _column_text(col: np.ndarray) -> list[str]:
+    kind = col.dtype.kind
+    if kind == "b":
+        return list(map(str, col.astype(np.int64).tolist()))
+    if kind in "iu":
+        return list(map(str, col.tolist()))
+    return list(map(repr, col.astype(np.float64, copy=False).tolist()))
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask

@@ -1,0 +1,231 @@
+"""Running a scenario: build the model, set the initial state, step, collect the outputs.
+
+The scenario's overrides edit the vehicle's MJCF (an ``MjSpec``) before it is compiled, so the
+compiled model stays the single source of truth; ``Tracks`` then reads the vehicle back from it
+and the run steps in one compiled loop (``Tracks.rollout_chunk``), a chunk of rows at a time.
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from ..mj import declare
+from ..mj.declare import DeclarationError
+from ..mj.tracks import Tracks
+from ..mj.vehicles import builtin_names, scene_path
+from ..physics.params import Vehicle
+from .spec import InputProfile, Scenario, ScenarioError
+
+CHUNK_ROWS = 4096
+
+
+class NonFiniteError(RuntimeError):
+    """The simulation went non-finite; the message says at which time and what."""
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """What a recording needs to draw the vehicle (body frame, m)."""
+
+    wheel_x_right: tuple[float, ...]
+    wheel_x_left: tuple[float, ...]
+    y_right: float
+    y_left: float
+    shoe_length: float
+    shoe_width: float
+    cells: tuple[int, int]
+    cog_height: float
+    sensor: tuple[float, float]
+    hull_size: tuple[float, float, float]
+    mass: float
+    gravity: float
+
+    @classmethod
+    def of(cls, v: Vehicle, hull_size=None) -> "Geometry":
+        xs = v.right.wheel_x + v.left.wheel_x
+        if hull_size is None:
+            hull_size = (max(xs) - min(xs) + 1.5, v.tread + 0.5, 1.5)
+        return cls(v.right.wheel_x, v.left.wheel_x, v.right.y, v.left.y, v.shoe_length, v.shoe_width,
+                   v.cells, v.cog_height, v.sensor, tuple(hull_size), v.mass, v.gravity)
+
+
+@dataclass
+class RunResult:
+    """A finished run: ``columns`` maps SCENARIO.md column names to arrays, one entry per row."""
+
+    scenario: Scenario
+    columns: dict[str, np.ndarray]
+    wall_time: float
+    vehicle: Vehicle
+    geometry: Geometry
+    timestep: float
+    steps: int
+    info: dict = field(default_factory=dict)
+
+
+def _err(scn: Scenario, key: str, msg: str) -> ScenarioError:
+    return ScenarioError(msg, file=scn.path, key=key)
+
+
+def build_spec(scn: Scenario) -> mujoco.MjSpec:
+    """The scenario's model as an MjSpec, with every [vehicle] and [terrain] override applied."""
+    vs = scn.vehicle
+    if vs.model in builtin_names():
+        path = scene_path(vs.model)
+    else:
+        path = Path(vs.model)
+        if scn.path is not None and not path.is_absolute():
+            path = Path(scn.path).parent / path
+    if not path.is_file():
+        raise _err(scn, "vehicle.model", f"no built-in vehicle or MJCF file {vs.model!r} "
+                   f"(built-in: {', '.join(builtin_names())})")
+    try:
+        spec = mujoco.MjSpec.from_file(str(path))
+    except Exception as e:  # MuJoCo raises ValueError with the parser's message
+        first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        raise _err(scn, "vehicle.model", f"cannot load MJCF {str(path)!r}: {first}") from None
+    prefixes = [n.name[: -len(declare.MARKER)] for n in spec.numerics if n.name.endswith(declare.MARKER)]
+    if len(prefixes) != 1:
+        raise _err(scn, "vehicle.model", f"{str(path)!r} must declare exactly one trackforce vehicle "
+                   f"(a <numeric name=\"tf_vehicle\">), found {len(prefixes)}")
+    p = prefixes[0]
+    try:
+        if vs.mass is not None:
+            declare.set_mass(spec, p, vs.mass)
+        if vs.yaw_inertia is not None:
+            declare.set_yaw_inertia(spec, p, vs.yaw_inertia)
+        if vs.cog_height is not None:
+            declare.set_cog_height(spec, p, vs.cog_height)
+        if vs.pretension is not None:
+            declare.set_numeric(spec, p, "tf_pretension", vs.pretension)
+        if vs.shoe_length is not None or vs.shoe_width is not None:
+            declare.set_shoe_size(spec, p, vs.shoe_length, vs.shoe_width)
+        if vs.cells is not None:
+            declare.set_numeric(spec, p, "tf_cells", list(vs.cells))
+        if vs.sprocket_radius is not None:
+            declare.set_numeric(spec, p, "tf_sprocket_radius", vs.sprocket_radius)
+        for side, tr in (("right", vs.right), ("left", vs.left)):
+            if tr.y is not None or tr.wheel_x is not None:
+                declare.set_track(spec, p, side, tr.y, tr.wheel_x)
+            if tr.approach_deg is not None:
+                declare.set_angle(spec, p, "tf_approach_deg", side, tr.approach_deg)
+            if tr.departure_deg is not None:
+                declare.set_angle(spec, p, "tf_departure_deg", side, tr.departure_deg)
+        t = scn.terrain
+        declare.set_terrain(spec, p, t.friction, t.shear_modulus, t.motion_resistance)
+        if scn.output.sensor is not None:
+            declare.set_sensor(spec, p, scn.output.sensor)
+    except DeclarationError as e:
+        raise _err(scn, "vehicle.model", str(e)) from None
+    if scn.timestep is not None:
+        spec.option.timestep = scn.timestep
+    return spec
+
+
+def _track_speeds(scn: Scenario, prof: InputProfile, r_s: float) -> np.ndarray:
+    """The input profile as track speeds [m/s]: rows time, right, left."""
+    scale = {"m/s": 1.0, "km/h": 1.0 / 3.6, "rad/s": r_s, "rpm": r_s * 2.0 * math.pi / 60.0}.get(prof.unit)
+    if scale is None:
+        raise _err(scn, "input.unit", f"unit {prof.unit!r} needs a drivetrain; use m/s, km/h, rad/s or rpm")
+    return np.ascontiguousarray(np.vstack([np.asarray(prof.time, float), scale * np.asarray(prof.right, float),
+                                           scale * np.asarray(prof.left, float)]))
+
+
+def prepare(scn: Scenario):
+    """Model, data and Tracks for a scenario, with the initial state set (nothing stepped)."""
+    spec = build_spec(scn)
+    # Room for the track history in userdata: a first compile tells the size.
+    try:
+        model = spec.compile()
+    except Exception as e:
+        first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        raise _err(scn, "vehicle.model", f"the MJCF does not compile: {first}") from None
+    m = scn.model
+    opts = dict(slip=m.slip, slip_speed_eps=m.slip_speed_eps, history=m.history, load_iterations=m.load_iterations)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            probe = Tracks(model, **opts)
+    except (DeclarationError, ValueError) as e:
+        raise _err(scn, "vehicle.model", str(e)) from None
+    declare.ensure_userdata(spec, probe.userdata_size)
+    model = spec.compile()
+    tracks = Tracks(model, **opts)
+    data = mujoco.MjData(model)
+    prefix = tracks.prefixes[0]
+    decl = tracks.slots[prefix].decl
+    ini = scn.initial
+    qx, qy, qyaw = decl.qpos
+    dx, dy, dyaw = decl.dof
+    data.qpos[qx] = ini.x - decl.origin[0]
+    data.qpos[qy] = ini.y - decl.origin[1]
+    data.qpos[qyaw] = ini.yaw
+    c, s = math.cos(ini.yaw), math.sin(ini.yaw)
+    data.qvel[dx] = c * ini.vx - s * ini.vy
+    data.qvel[dy] = s * ini.vx + c * ini.vy
+    data.qvel[dyaw] = ini.omega
+    return model, data, tracks, prefix
+
+
+def run_scenario(scn: Scenario, progress=None) -> RunResult:
+    """Run a scenario headless. ``progress(fraction)`` is called about every 0.1 s of wall time.
+
+    Raises ScenarioError (bad input found while building) or NonFiniteError.
+    """
+    model, data, tracks, prefix = prepare(scn)
+    slot = tracks.slots[prefix]
+    vehicle = slot.decl.vehicle
+    dt = float(model.opt.timestep)
+    n_steps = max(1, int(round(scn.duration / dt)))
+    stride = 1
+    if scn.output.rate is not None:
+        stride = max(1, int(round(1.0 / (scn.output.rate * dt))))
+    prof = _track_speeds(scn, scn.input, vehicle.sprocket_radius)
+    names = slot.columns
+    n_rows = n_steps // stride + 1 + (1 if n_steps % stride else 0)
+    out = np.empty((n_rows, len(names)))
+    wall0 = _time.perf_counter()
+    last_report = wall0
+    n, r = 0, 0
+    # Chunks of steps, so progress can be reported and long runs stay responsive.
+    chunk = max(stride, (CHUNK_ROWS // 1) * stride)
+    while n <= n_steps:
+        n1 = min(n + chunk, n_steps + 1)
+        rows, bad = tracks.rollout_chunk(data, prefix, prof, n, n1, n_steps, stride, out, r)
+        r += rows
+        if bad >= 0:
+            raise NonFiniteError(f"{scn.path or scn.name}: the simulation went non-finite at t = {bad * dt:.6g} s "
+                                 f"(step {bad}): hull state or track forces are NaN or infinite")
+        n = n1
+        now = _time.perf_counter()
+        if progress is not None and now - last_report > 0.1:
+            progress(min(1.0, n / (n_steps + 1)))
+            last_report = now
+    wall = _time.perf_counter() - wall0
+    if progress is not None:
+        progress(1.0)
+    out = out[:r]
+    if not np.all(np.isfinite(out)):
+        bad_row = int(np.argmax(~np.all(np.isfinite(out), axis=1)))
+        raise NonFiniteError(f"{scn.path or scn.name}: non-finite output at t = {out[bad_row, 0]:.6g} s")
+    columns = {name: out[:, k].copy() for k, name in enumerate(names)}
+    size = model.geom_size[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, prefix + "hull_collision")] \
+        if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, prefix + "hull_collision") >= 0 else None
+    geometry = Geometry.of(vehicle, None if size is None else tuple(2.0 * size))
+    return RunResult(scenario=scn, columns=columns, wall_time=wall, vehicle=vehicle, geometry=geometry,
+                     timestep=dt, steps=n_steps, info={"v_eps": float(slot.par[8])})
+
+
+def run(scenario, progress=None) -> dict[str, np.ndarray]:
+    """Run a scenario (a path to a TOML file, or a ``Scenario``) and return its output columns."""
+    if not isinstance(scenario, Scenario):
+        from .load import load_scenario
+        scenario = load_scenario(scenario)
+    return run_scenario(scenario, progress).columns

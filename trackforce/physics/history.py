@@ -262,7 +262,10 @@ def sync(par, st, dq, head, t, x, y, psi, vx, vy, om, vt1, vt2, epoch):
 
 @njit(cache=True, inline="always")
 def _key(st, dq, base, lo, i, c, sig, sign):
-    return sign * st[S_RING + dq[base + (lo + i) % c] * NSIG + sig]
+    k = lo + i                              # 0 <= lo, i < c: a conditional subtraction wraps
+    if k >= c:
+        k -= c
+    return sign * st[S_RING + dq[base + k] * NSIG + sig]
 
 
 @njit(cache=True)
@@ -273,9 +276,16 @@ def _last_below(st, dq, base, lo, size, c, sig, sign, thr, hint):
     if size == 0:
         return -1
     kt = sign * thr
+    # The front holds the smallest key: nothing below the threshold at all (the usual answer on
+    # the side the track is not moving towards).
+    if _key(st, dq, base, lo, 0, c, sig, sign) >= kt:
+        return -1
     i = hint
     if i < 0 or i >= size:
         i = size - 1
+    # The common case, a window of unchanged length: the answer is exactly the hint.
+    if _key(st, dq, base, lo, i, c, sig, sign) < kt and (i + 1 == size or _key(st, dq, base, lo, i + 1, c, sig, sign) >= kt):
+        return i
     if _key(st, dq, base, lo, i, c, sig, sign) < kt:
         # Answer is at i or after: gallop towards the newest end.
         step = 1
@@ -334,16 +344,25 @@ def window_start(par, st, dq, head, col, out):
         lo = dq[D_LO + d]
         size = dq[D_SIZE + d]
         hslot = D_HINT + 2 * col + side
-        hint = (dq[hslot] - lo) % c
+        hint = dq[hslot] - lo
+        if hint < 0:
+            hint += c
         i = _last_below(st, dq, base, lo, size, c, sig, sign, thr, hint)
         if i < 0:
             continue
-        pos = dq[base + (lo + i) % c]
-        dq[hslot] = (lo + i) % c
-        age = (newest - pos) % c
+        slot = lo + i
+        if slot >= c:
+            slot -= c
+        pos = dq[base + slot]
+        # Next step the window of a steadily moving track ends one sample later: predict that.
+        dq[hslot] = slot + 1 if slot + 1 < c else 0
+        age = newest - pos
+        if age < 0:
+            age += c
         if age < best_age:
             s_k = _ring(st, pos, sig)
-            s_n = head[sig] if age == 0 else _ring(st, (pos + 1) % c, sig)
+            nxt = pos + 1 if pos + 1 < c else 0
+            s_n = head[sig] if age == 0 else _ring(st, nxt, sig)
             best_age = age
             best_f = (thr - s_k) / (s_n - s_k)
     if best_age == c:
@@ -352,10 +371,13 @@ def window_start(par, st, dq, head, col, out):
         for k in range(NSIG):
             out[k] = _ring(st, pos, k)
         return c * dt
-    pos = (newest - best_age) % c
+    pos = newest - best_age
+    if pos < 0:
+        pos += c
+    nxt = pos + 1 if pos + 1 < c else 0
     f = min(max(best_f, 0.0), 1.0)
     for k in range(NSIG):
         v0 = _ring(st, pos, k)
-        v1 = head[k] if best_age == 0 else _ring(st, (pos + 1) % c, k)
+        v1 = head[k] if best_age == 0 else _ring(st, nxt, k)
         out[k] = v0 + f * (v1 - v0)
     return (best_age + 1 - f) * dt

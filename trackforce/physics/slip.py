@@ -38,25 +38,25 @@ def slip_velocity(vx, vy, omega, vt, xc, yc):
     return vx - yc * omega - vt, vy + xc * omega
 
 
-@njit(cache=True)
-def slip_displacement(model, head, start, j, xc, yc):
+@njit(cache=True, inline="always")
+def slip_displacement(model, head, ch, sh, start, o, c0, s0, j, xc, yc):
     """Slip displacement magnitude j [m] of a cell (Eqs. 13-14, MODEL.md section 5).
 
     Args:
       model: SLIP_PAPER or SLIP_MATERIAL.
-      head, start: history signals (A, B, psi, S1, S2) now and at the window start tau0.
+      head: history signals (A, B, psi, S1, S2) now; ch, sh: cos and sin of head psi.
+      start, o: the signals at the window start tau0 are start[o:o + 5]; c0, s0: cos, sin of
+        their psi (only the material model uses the trigonometric values).
       j: track index (0 right, 1 left). xc, yc: cell centre in the vehicle frame [m].
     """
-    dpsi = head[SIG_PSI] - start[SIG_PSI]
-    ds = head[SIG_S1 + j] - start[SIG_S1 + j]
+    dpsi = head[SIG_PSI] - start[o + SIG_PSI]
+    ds = head[SIG_S1 + j] - start[o + SIG_S1 + j]
     if model == SLIP_PAPER:
-        jx = head[SIG_A] - start[SIG_A] - yc * dpsi - ds
-        jy = head[SIG_B] - start[SIG_B] + xc * dpsi
+        jx = head[SIG_A] - start[o + SIG_A] - yc * dpsi - ds
+        jy = head[SIG_B] - start[o + SIG_B] + xc * dpsi
         return math.sqrt(jx * jx + jy * jy)
-    # material: J = P(t) - P(tau0), the material entered at x_entry = xc + dS in the hull frame.
-    c, s = math.cos(head[SIG_PSI]), math.sin(head[SIG_PSI])
-    c0, s0 = math.cos(start[SIG_PSI]), math.sin(start[SIG_PSI])
+    # material: J = P(t) - P(tau0); the material entered at x_entry = xc + dS in the hull frame.
     xe = xc + ds
-    jx = (head[SIG_A] + c * xc - s * yc) - (start[SIG_A] + c0 * xe - s0 * yc)
-    jy = (head[SIG_B] + s * xc + c * yc) - (start[SIG_B] + s0 * xe + c0 * yc)
+    jx = (head[SIG_A] + ch * xc - sh * yc) - (start[o + SIG_A] + c0 * xe - s0 * yc)
+    jy = (head[SIG_B] + sh * xc + ch * yc) - (start[o + SIG_B] + s0 * xe + c0 * yc)
     return math.sqrt(jx * jx + jy * jy)

@@ -26,7 +26,7 @@ from .loads import normal_loads
 from .params import (CELL_COL, CELL_SHOE, CELL_STRIDE, CELL_TRACK, CELL_X, CELL_Y, P_FR, P_ITER, P_K, P_KX,
                      P_KY, P_MASS, P_MU, P_N1, P_N2, P_NCELL, P_NCOL, P_OFF_CELL, P_SLIP, P_VEPS, P_Y1, P_Y2)
 from .shear import cell_force, motion_resistance
-from .slip import slip_displacement, slip_velocity
+from .slip import SLIP_MATERIAL, slip_displacement, slip_velocity
 
 G_FX, G_FY, G_MZ = 0, 1, 2            # world-frame wrench at the CoG [N, N, N m]
 G_FXB, G_FYB = 3, 4                   # body-frame force [N]
@@ -39,12 +39,13 @@ G_VX, G_VY = 17, 18                   # body-frame velocity [m/s]
 G_SYNC = 19                           # what history.sync did (SYNC_*)
 G_VT1, G_VT2 = 20, 21                 # track speeds used [m/s]
 G_SHOE = 24                           # then 5 blocks of ntot: P, Qx, Qy, Mz, mean slip
+COLBLK = NSIG + 2                     # per column scratch: signals at tau0, cos and sin of their psi
 
 
 def diag_size(par) -> int:
     """Length of the ``diag`` array for parameters ``par``."""
     ntot = int(par[P_N1]) + int(par[P_N2])
-    return G_SHOE + 5 * ntot + 3 * int(par[P_NCELL]) + NSIG * int(par[P_NCOL])
+    return G_SHOE + 5 * ntot + 3 * int(par[P_NCELL]) + COLBLK * int(par[P_NCOL]) + NSIG
 
 
 @njit(cache=True)
@@ -112,7 +113,16 @@ def evaluate(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, axw, ayw, vt1, vt2, 
     c, s = math.cos(psi), math.sin(psi)
     vx = c * vxw + s * vyw                                    # body-frame velocity (Eqs. 1-9)
     vy = -s * vxw + c * vyw
-    head = np.empty(NSIG)
+    ncell = int(par[P_NCELL])
+    ncol = int(par[P_NCOL])
+    n1 = int(par[P_N1])
+    ntot = n1 + int(par[P_N2])
+    off_p = G_SHOE
+    ocj = off_p + 5 * ntot
+    ocx, ocy = ocj + ncell, ocj + 2 * ncell
+    ocol = ocj + 3 * ncell
+    ohead = ocol + COLBLK * ncol
+    head = diag[ohead:ohead + NSIG]
     code = sync(par, st, dq, head, t, x, y, psi, vx, vy, om, vt1, vt2, epoch)
 
     # Loads' inputs: the previous step's acceleration and tractive forces.
@@ -130,20 +140,14 @@ def evaluate(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, axw, ayw, vt1, vt2, 
         f2 = st[S_PREVF + 1]
 
     # Slip velocity and displacement of every cell (sections 4-5); independent of the loads.
-    ncell = int(par[P_NCELL])
-    ncol = int(par[P_NCOL])
-    n1 = int(par[P_N1])
-    ntot = n1 + int(par[P_N2])
-    off_p = G_SHOE
-    ocj = off_p + 5 * ntot
-    ocx, ocy = ocj + ncell, ocj + 2 * ncell
-    ocol = ocj + 3 * ncell
     model = int(par[P_SLIP])
-    start = np.empty(NSIG)
     for col in range(ncol):
-        window_start(par, st, dq, head, col, start)
-        for k in range(NSIG):
-            diag[ocol + NSIG * col + k] = start[k]
+        o = ocol + COLBLK * col
+        window_start(par, st, dq, head, col, diag[o:o + NSIG])
+        if model == SLIP_MATERIAL:
+            diag[o + NSIG] = math.cos(diag[o + SIG_PSI])
+            diag[o + NSIG + 1] = math.sin(diag[o + SIG_PSI])
+    ch, sh = math.cos(head[SIG_PSI]), math.sin(head[SIG_PSI])
     off_cell = int(par[P_OFF_CELL])
     oslip = off_p + 4 * ntot
     for i in range(ntot):
@@ -151,12 +155,10 @@ def evaluate(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, axw, ayw, vt1, vt2, 
     for cc in range(ncell):
         base = off_cell + CELL_STRIDE * cc
         j = int(par[base + CELL_TRACK])
-        col = int(par[base + CELL_COL])
+        o = ocol + COLBLK * int(par[base + CELL_COL])
         xc, yc = par[base + CELL_X], par[base + CELL_Y]
         vsx, vsy = slip_velocity(vx, vy, om, vt1 if j == 0 else vt2, xc, yc)
-        for k in range(NSIG):
-            start[k] = diag[ocol + NSIG * col + k]
-        disp = slip_displacement(model, head, start, j, xc, yc)
+        disp = slip_displacement(model, head, ch, sh, diag, o, diag[o + NSIG], diag[o + NSIG + 1], j, xc, yc)
         diag[ocj + cc] = disp
         diag[ocx + cc] = vsx
         diag[ocy + cc] = vsy

@@ -234,7 +234,7 @@ def _track(r: _Reader, tbl: dict, dotted: str) -> TrackOverrides:
         key = f"{dotted}.wheel_x"
         xs = r.array(tbl, key)
         if len(xs) < 2:
-            raise r.error(key, f"needs at least two wheels, got {len(xs)}")
+            raise r.error(key, f"needs at least two wheels, got {_count(len(xs), 'value')}")
         for i in range(len(xs) - 1):
             if not xs[i] > xs[i + 1]:
                 raise r.error(key, "must run front to rear (strictly decreasing): value "
@@ -300,7 +300,7 @@ def _input(r: _Reader, tbl: dict, drivetrain: str) -> InputProfile:
         raise r.error("input.time", "needs at least one value")
     for k in ("right", "left"):
         if len(values[k]) != n:
-            raise r.error(f"input.{k}", f"has {len(values[k])} values but time has {n}; "
+            raise r.error(f"input.{k}", f"has {_count(len(values[k]), 'value')} but time has {n}; "
                                         "they must have the same length")
     time = values["time"]
     for i in range(n - 1):
@@ -549,8 +549,13 @@ def _unknown(key: str, value: Any, dotted: str) -> str:
     homes = [t for t, keys in _KEYS.items() if t and t != dotted and key in keys]
     if homes:
         return f"unknown {kind} '{key}'; it belongs in " + " or ".join(f"[{t}]" for t in homes)
-    where = "tables" if dotted == "" else "keys"
-    return f"unknown {kind} '{key}'; the {where} are {', '.join(allowed)}"
+    if isinstance(value, dict):
+        tables = [k for k in allowed
+                  if (f"{dotted}.{k}" if dotted else k) in _KEYS or dotted == "expect"]
+        if tables:
+            full = [f"[{dotted}.{k}]" if dotted else f"[{k}]" for k in tables]
+            return f"unknown table '{key}'; the tables here are {', '.join(full)}"
+    return f"unknown {kind} '{key}'; the keys here are {', '.join(allowed)}"
 
 
 def _describe(value: Any) -> str:
@@ -583,6 +588,10 @@ def _show(value: Any) -> str:
     if isinstance(value, list):
         return _shorten("[" + ", ".join(_show(v) for v in value) + "]")
     return _shorten(str(value))
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
 
 
 def _shorten(text: str, limit: int = 60) -> str:

@@ -160,6 +160,8 @@ def prepare(scn: Scenario):
     tracks = Tracks(model, **opts)
     data = mujoco.MjData(model)
     prefix = tracks.prefixes[0]
+    from .load import check_expect_columns
+    check_expect_columns(scn, tracks.columns(prefix))
     decl = tracks.slots[prefix].decl
     ini = scn.initial
     qx, qy, qyaw = decl.qpos

@@ -1,0 +1,481 @@
+"""The `trackforce` command: exit statuses, short messages, no stray output files.
+
+The simulator and the recorder are replaced by fakes (``sys.modules`` entries), so these tests
+need neither MuJoCo nor rerun and run in a fraction of a second.
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+import types
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from trackforce import cli
+from trackforce.cli import main
+from trackforce.scenario.csvout import read_csv
+from trackforce.scenario.spec import ScenarioError
+
+GOOD = """
+[run]
+duration = 2.0
+[input]
+time = [0.0, 1.0]
+right = [0.0, 1.0]
+left = [0.0, 1.5]
+"""
+
+
+class NonFiniteError(RuntimeError):
+    """Stands in for trackforce.scenario.runner.NonFiniteError."""
+
+
+class FakeRunner:
+    """A stand-in for trackforce.scenario.runner: records its calls, returns small columns."""
+
+    def __init__(self):
+        self.calls = []
+        self.fail = {}  # scenario name -> exception to raise
+        self.progress_steps = 0  # calls of progress(fraction) per run
+        self.wall_time = 0.5
+
+    def columns(self, scn):
+        t = np.linspace(0.0, scn.duration, 5)
+        return {"t": t, "x": 1.5 * t, "y": -0.25 * t, "yaw": np.radians(10.0) * t / scn.duration,
+                "beta": np.array([0.0, 0.02, 0.05, 0.03, 0.01]),
+                "load_right_1": np.array([100.0, 90.0, 80.0, 85.0, 95.0])}
+
+    def run_scenario(self, scn, progress=None):
+        self.calls.append((scn, progress))
+        if scn.name in self.fail:
+            raise self.fail[scn.name]
+        if progress is not None:
+            for k in range(1, self.progress_steps + 1):
+                progress(k / self.progress_steps)
+        return types.SimpleNamespace(columns=self.columns(scn), wall_time=self.wall_time, scenario=scn)
+
+
+@pytest.fixture
+def runner(monkeypatch):
+    fake = FakeRunner()
+    mod = types.ModuleType("trackforce.scenario.runner")
+    mod.run_scenario = fake.run_scenario
+    mod.NonFiniteError = NonFiniteError
+    monkeypatch.setitem(sys.modules, "trackforce.scenario.runner", mod)
+    return fake
+
+
+@pytest.fixture
+def recorder(monkeypatch):
+    calls = []
+    mod = types.ModuleType("trackforce.record")
+
+    def write_rrd(result, path, log_rate=None):
+        calls.append((result, Path(path), log_rate))
+        Path(path).write_bytes(b"RRF2")
+        return Path(path)
+
+    mod.write_rrd = write_rrd
+    monkeypatch.setitem(sys.modules, "trackforce.record", mod)
+    return calls
+
+
+def scenario(folder: Path, name: str = "s", text: str = GOOD) -> Path:
+    path = folder / f"{name}.toml"
+    path.write_text(text)
+    return path
+
+
+def files(folder: Path) -> list[str]:
+    return sorted(p.name for p in folder.iterdir())
+
+
+def assert_bad_input(rc, capsys, *fragments, max_lines=3):
+    out, err = capsys.readouterr()
+    assert rc == 2, err
+    assert "Traceback" not in err
+    assert 1 <= len(err.strip().splitlines()) <= max_lines, err
+    for fragment in fragments:
+        assert fragment in err, err
+    return out, err
+
+
+# ------------------------------------------------------------------------------------------
+# Bad input: exit 2, a short message, nothing run, nothing written
+# ------------------------------------------------------------------------------------------
+
+def test_bad_scenario(tmp_path, capsys, runner):
+    path = scenario(tmp_path, text=GOOD.replace("duration = 2.0", "duration = -5"))
+    rc = main(["run", str(path), "--csv", str(tmp_path / "out.csv")])
+    _, err = assert_bad_input(rc, capsys, str(path), "[run] duration: must be > 0, got -5")
+    assert err.startswith("trackforce: error: ")
+    assert runner.calls == []
+    assert files(tmp_path) == ["s.toml"]
+
+
+def test_missing_scenario_file(tmp_path, capsys, runner):
+    rc = main(["run", str(tmp_path / "nope.toml")])
+    assert_bad_input(rc, capsys, "nope.toml", "No such file")
+
+
+def test_one_bad_file_and_none_runs(tmp_path, capsys, runner):
+    good = scenario(tmp_path, "a")
+    bad = scenario(tmp_path, "b", GOOD + "[vehicle]\nmass = true\n")
+    out_dir = tmp_path / "results"
+    out_dir.mkdir()
+    rc = main(["run", str(good), str(bad), "--out-dir", str(out_dir)])
+    assert_bad_input(rc, capsys, "b.toml", "[vehicle] mass", "boolean")
+    assert runner.calls == []
+    assert files(out_dir) == []
+
+
+def test_every_bad_file_is_reported(tmp_path, capsys, runner):
+    a = scenario(tmp_path, "a", "[run]\nduration = 1\n")
+    b = scenario(tmp_path, "b", "[run\n")
+    rc = main(["run", str(a), str(b)])
+    _, err = assert_bad_input(rc, capsys, "a.toml: input", "b.toml: not valid TOML", max_lines=2)
+    assert runner.calls == []
+
+
+def test_out_dir_must_exist(tmp_path, capsys, runner):
+    rc = main(["run", str(scenario(tmp_path)), "--out-dir", str(tmp_path / "results")])
+    assert_bad_input(rc, capsys, "--out-dir", "results", "no such folder")
+    assert runner.calls == []
+
+
+def test_csv_folder_must_exist(tmp_path, capsys, runner):
+    rc = main(["run", str(scenario(tmp_path)), "--csv", str(tmp_path / "nope" / "out.csv")])
+    assert_bad_input(rc, capsys, "--csv", "does not exist")
+    assert runner.calls == []
+
+
+def test_rrd_folder_must_exist(tmp_path, capsys, runner, recorder):
+    rc = main(["run", str(scenario(tmp_path)), "--rrd", str(tmp_path / "nope" / "out.rrd")])
+    assert_bad_input(rc, capsys, "--rrd", "does not exist")
+
+
+def test_csv_is_not_a_folder(tmp_path, capsys, runner):
+    rc = main(["run", str(scenario(tmp_path)), "--csv", str(tmp_path)])
+    assert_bad_input(rc, capsys, "is a folder")
+
+
+@pytest.mark.parametrize("extra, fragment", [
+    (["--csv", "out.csv"], "--out-dir"),
+    (["--rrd", "out.rrd"], "--out-dir"),
+    (["--rrd"], "--out-dir"),
+])
+def test_several_scenarios_need_out_dir(tmp_path, capsys, runner, recorder, extra, fragment):
+    a, b = scenario(tmp_path, "a"), scenario(tmp_path, "b")
+    rc = main(["run", str(a), str(b), *extra])
+    assert_bad_input(rc, capsys, fragment)
+    assert runner.calls == []
+
+
+@pytest.mark.parametrize("extra, fragment", [
+    (["--rrd"], "--rrd needs a file name"),
+    (["--log-rate", "30"], "--log-rate"),
+    (["--csv", "o.csv", "--out-dir", "."], "do not go together"),
+    (["--rrd", "o.rrd", "--out-dir", "."], "takes no file name with --out-dir"),
+    (["--csv", "same.out", "--rrd", "same.out"], "same file"),
+])
+def test_inconsistent_options(tmp_path, capsys, runner, recorder, monkeypatch, extra, fragment):
+    monkeypatch.chdir(tmp_path)
+    rc = main(["run", str(scenario(tmp_path)), *extra])
+    assert_bad_input(rc, capsys, fragment)
+    assert runner.calls == []
+    assert files(tmp_path) == ["s.toml"]
+
+
+def test_rrd_does_not_swallow_a_scenario(tmp_path, capsys, runner, recorder):
+    a, b = scenario(tmp_path, "a"), scenario(tmp_path, "b")
+    rc = main(["run", "--rrd", str(a), str(b)])
+    assert_bad_input(rc, capsys, "refusing to write over a scenario")
+    assert a.read_text() == GOOD
+    assert runner.calls == []
+
+
+def test_output_never_overwrites_the_input_csv(tmp_path, capsys, runner):
+    (tmp_path / "speeds.csv").write_text("time,right,left\n0,1,1\n")
+    path = scenario(tmp_path, text='[run]\nduration = 1.0\n[input]\ncsv = "speeds.csv"\n')
+    rc = main(["run", str(path), "--csv", str(tmp_path / "speeds.csv")])
+    assert_bad_input(rc, capsys, "refusing to write the csv output over the input")
+    assert (tmp_path / "speeds.csv").read_text() == "time,right,left\n0,1,1\n"
+
+
+def test_two_scenarios_with_one_name(tmp_path, capsys, runner):
+    (tmp_path / "one").mkdir()
+    (tmp_path / "two").mkdir()
+    out_dir = tmp_path / "results"
+    out_dir.mkdir()
+    rc = main(["run", str(scenario(tmp_path / "one")), str(scenario(tmp_path / "two")),
+               "--out-dir", str(out_dir)])
+    assert_bad_input(rc, capsys, "would both write")
+    assert files(out_dir) == []
+
+
+@pytest.mark.parametrize("argv", [
+    ["run", "x.toml", "--bogus"],
+    ["run", "x.toml", "--log-rate", "-1", "--rrd", "o.rrd"],
+    ["run", "x.toml", "--log-rate", "nan", "--rrd", "o.rrd"],
+    ["run"],
+    ["frobnicate"],
+    [],
+])
+def test_command_line_errors_are_short(capsys, runner, argv):
+    rc = main(argv)
+    assert_bad_input(rc, capsys, "error:", max_lines=2)
+    assert runner.calls == []
+
+
+# ------------------------------------------------------------------------------------------
+# Errors during a run: exit 2 or 3, no output left (and an older file untouched)
+# ------------------------------------------------------------------------------------------
+
+def test_setup_error_from_the_runner(tmp_path, capsys, runner):
+    path = scenario(tmp_path)
+    runner.fail["s"] = ScenarioError("cannot load MJCF 'x.xml': bad", file=path, key="vehicle.model")
+    rc = main(["run", str(path), "--csv", str(tmp_path / "out.csv")])
+    assert_bad_input(rc, capsys, "[vehicle] model: cannot load MJCF")
+    assert files(tmp_path) == ["s.toml"]
+
+
+def test_non_finite_run(tmp_path, capsys, runner):
+    path = scenario(tmp_path)
+    runner.fail["s"] = NonFiniteError(f"{path}: the simulation went non-finite at t = 1.25 s (step 1250)")
+    (tmp_path / "out.csv").write_text("old\n")
+    rc = main(["run", str(path), "--csv", str(tmp_path / "out.csv")])
+    out, err = capsys.readouterr()
+    assert rc == 3
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert "non-finite at t = 1.25 s" in err and err.count(str(path)) == 1
+    assert (tmp_path / "out.csv").read_text() == "old\n"
+    assert files(tmp_path) == ["out.csv", "s.toml"]
+
+
+def test_non_finite_in_a_later_scenario_leaves_no_output(tmp_path, capsys, runner, recorder):
+    a, b = scenario(tmp_path, "a"), scenario(tmp_path, "b")
+    runner.fail["b"] = NonFiniteError("went non-finite at t = 0.5 s")
+    out_dir = tmp_path / "results"
+    out_dir.mkdir()
+    rc = main(["run", str(a), str(b), "--out-dir", str(out_dir), "--rrd"])
+    out, err = capsys.readouterr()
+    assert rc == 3 and f"{b}: went non-finite at t = 0.5 s" in err
+    assert files(out_dir) == []
+    assert len(runner.calls) == 2
+
+
+def test_write_error(tmp_path, capsys, runner, monkeypatch):
+    mod = types.ModuleType("trackforce.record")
+
+    def write_rrd(result, path, log_rate=None):
+        raise OSError(28, "No space left on device")
+
+    mod.write_rrd = write_rrd
+    monkeypatch.setitem(sys.modules, "trackforce.record", mod)
+    path = scenario(tmp_path)
+    rc = main(["run", str(path), "--csv", str(tmp_path / "o.csv"), "--rrd", str(tmp_path / "o.rrd")])
+    assert_bad_input(rc, capsys, "cannot write", "o.rrd", "No space left on device")
+    assert files(tmp_path) == ["s.toml"]
+
+
+def test_interrupt_is_quiet(tmp_path, capsys, runner):
+    path = scenario(tmp_path)
+    runner.fail["s"] = KeyboardInterrupt()
+    rc = main(["run", str(path), "--csv", str(tmp_path / "out.csv")])
+    out, err = capsys.readouterr()
+    assert rc == 130 and err == ""
+    assert files(tmp_path) == ["s.toml"]
+
+
+def test_unknown_expect_column_is_bad_input(tmp_path, capsys, runner):
+    path = scenario(tmp_path, text=GOOD + "[expect.max]\nbetta = 0.1\n")
+    rc = main(["run", str(path), "--csv", str(tmp_path / "out.csv")])
+    assert_bad_input(rc, capsys, "[expect.max] betta: unknown column 'betta'; did you mean 'beta'?")
+    assert files(tmp_path) == ["s.toml"]
+
+
+# ------------------------------------------------------------------------------------------
+# Successful runs
+# ------------------------------------------------------------------------------------------
+
+SUMMARY = re.compile(r"^s: final x=3\.000 m y=-0\.500 m yaw=10\.00° \| 2 s simulated in 0\.50 s "
+                     r"\(4\.00x real time\)$")
+
+
+def test_run_writes_the_csv_and_prints_a_summary(tmp_path, capsys, runner):
+    path = scenario(tmp_path)
+    (tmp_path / "out.csv").write_text("old\n")
+    rc = main(["run", str(path), "--csv", str(tmp_path / "out.csv")])
+    out, err = capsys.readouterr()
+    assert rc == 0 and err == ""
+    assert SUMMARY.match(out.strip()), out
+    back = read_csv(tmp_path / "out.csv")
+    expected = runner.columns(runner.calls[0][0])
+    assert list(back) == list(expected)
+    for k in expected:
+        np.testing.assert_array_equal(back[k], expected[k])
+    assert files(tmp_path) == ["out.csv", "s.toml"]
+
+
+def test_run_without_outputs_still_runs(tmp_path, capsys, runner):
+    a, b = scenario(tmp_path, "a"), scenario(tmp_path, "s")
+    rc = main(["run", str(a), str(b)])
+    out, err = capsys.readouterr()
+    assert rc == 0 and len(runner.calls) == 2
+    assert out.splitlines()[0].startswith("a: final x=") and SUMMARY.match(out.splitlines()[1])
+    assert files(tmp_path) == ["a.toml", "s.toml"]
+
+
+def test_quiet(tmp_path, capsys, runner):
+    rc = main(["run", str(scenario(tmp_path)), "--quiet"])
+    out, err = capsys.readouterr()
+    assert rc == 0 and out == "" and err == ""
+    assert runner.calls[0][1] is None
+
+
+def test_out_dir_with_rrd(tmp_path, capsys, runner, recorder):
+    a, b = scenario(tmp_path, "a"), scenario(tmp_path, "b")
+    out_dir = tmp_path / "results"
+    out_dir.mkdir()
+    rc = main(["run", str(a), str(b), "--out-dir", str(out_dir), "--rrd", "--log-rate", "25"])
+    assert rc == 0, capsys.readouterr().err
+    assert files(out_dir) == ["a.csv", "a.rrd", "b.csv", "b.rrd"]
+    assert [c[2] for c in recorder] == [25.0, 25.0]
+    assert [c[0].scenario.name for c in recorder] == ["a", "b"]
+
+
+def test_out_dir_with_one_scenario(tmp_path, capsys, runner):
+    out_dir = tmp_path / "results"
+    out_dir.mkdir()
+    rc = main(["run", str(scenario(tmp_path)), "--out-dir", str(out_dir)])
+    assert rc == 0
+    assert files(out_dir) == ["s.csv"]
+
+
+def test_single_rrd(tmp_path, capsys, runner, recorder):
+    path = scenario(tmp_path)
+    rc = main(["run", str(path), "--rrd", str(tmp_path / "out.rrd")])
+    assert rc == 0
+    assert (tmp_path / "out.rrd").read_bytes() == b"RRF2"
+    assert recorder[0][2] is None
+    assert files(tmp_path) == ["out.rrd", "s.toml"]
+
+
+def test_rrd_is_imported_only_when_asked(tmp_path, capsys, runner, monkeypatch):
+    monkeypatch.setitem(sys.modules, "trackforce.record", None)  # any import of it would fail
+    assert main(["run", str(scenario(tmp_path)), "--csv", str(tmp_path / "o.csv")]) == 0
+
+
+# ------------------------------------------------------------------------------------------
+# [expect]
+# ------------------------------------------------------------------------------------------
+
+def test_expectations_hold(tmp_path, capsys, runner):
+    path = scenario(tmp_path, text=GOOD + "[expect.final]\nx = [2.9, 3.1]\n[expect.max]\nbeta = 0.05\n"
+                                          "[expect.min]\nload_right_1 = 80.0\n")
+    rc = main(["run", str(path)])
+    out, err = capsys.readouterr()
+    assert rc == 0 and err == ""
+
+
+def test_expectations_fail(tmp_path, capsys, runner):
+    path = scenario(tmp_path, text=GOOD + "[expect.final]\nx = [2.9, 3.1]\nyaw = [0.2, 0.3]\n"
+                                          "[expect.max]\nbeta = 0.04\n[expect.min]\nload_right_1 = 90.0\n")
+    rc = main(["run", str(path), "--csv", str(tmp_path / "out.csv")])
+    out, err = capsys.readouterr()
+    assert rc == 1
+    lines = err.strip().splitlines()
+    assert lines == [f"{path}: expect.final.yaw: 0.174533 not in [0.2, 0.3]",
+                     f"{path}: expect.max.beta: max 0.05 at t = 1 s exceeds 0.04",
+                     f"{path}: expect.min.load_right_1: min 80 at t = 1 s is below 90"]
+    assert SUMMARY.match(out.strip())
+    assert (tmp_path / "out.csv").is_file()  # outputs are still written
+
+
+def test_a_failed_expectation_does_not_stop_the_other_runs(tmp_path, capsys, runner):
+    a = scenario(tmp_path, "a", GOOD + "[expect.final]\nx = [0.0, 1.0]\n")
+    b = scenario(tmp_path, "b")
+    out_dir = tmp_path / "results"
+    out_dir.mkdir()
+    rc = main(["run", str(a), str(b), "--out-dir", str(out_dir)])
+    assert rc == 1 and len(runner.calls) == 2
+    assert files(out_dir) == ["a.csv", "b.csv"]
+
+
+# ------------------------------------------------------------------------------------------
+# Progress bar
+# ------------------------------------------------------------------------------------------
+
+class Clock:
+    def __init__(self, step):
+        self.now, self.step = 0.0, step
+
+    def __call__(self):
+        self.now += self.step
+        return self.now
+
+
+def test_no_progress_when_stderr_is_not_a_terminal(tmp_path, capsys, runner, monkeypatch):
+    monkeypatch.setattr(cli, "_clock", Clock(1.0))
+    runner.progress_steps = 10
+    assert main(["run", str(scenario(tmp_path))]) == 0
+    assert runner.calls[0][1] is None
+    assert capsys.readouterr().err == ""
+
+
+def test_progress_bar_on_a_terminal_after_two_seconds(tmp_path, capsys, runner, monkeypatch):
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    monkeypatch.setattr(cli, "_clock", Clock(0.5))
+    runner.progress_steps = 10
+    assert main(["run", str(scenario(tmp_path))]) == 0
+    out, err = capsys.readouterr()
+    assert "\r" in err and "100%" in err and "[####" in err
+    assert err.endswith("\r") and err.split("\r")[-2].strip() == ""  # the bar is erased at the end
+    assert "50%" not in err.split("\r")[1]  # the first drawing came after 2 s, not before
+    assert SUMMARY.match(out.strip())
+
+
+def test_no_progress_bar_for_a_quick_run(tmp_path, capsys, runner, monkeypatch):
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    monkeypatch.setattr(cli, "_clock", Clock(0.01))
+    runner.progress_steps = 10
+    assert main(["run", str(scenario(tmp_path))]) == 0
+    assert runner.calls[0][1] is not None
+    assert capsys.readouterr().err == ""
+
+
+# ------------------------------------------------------------------------------------------
+# check, --version, --help
+# ------------------------------------------------------------------------------------------
+
+def test_check(tmp_path, capsys):
+    good = scenario(tmp_path, "a")
+    bad = scenario(tmp_path, "b", GOOD.replace("[run]", "[rnu]"))
+    assert main(["check", str(good)]) == 0
+    assert capsys.readouterr().out == f"{good}: ok\n"
+    assert main(["check", str(good), str(bad)]) == 2
+    out, err = capsys.readouterr()
+    assert out == f"{good}: ok\n"
+    assert "b.toml: rnu: unknown table 'rnu'; did you mean 'run'?" in err and "Traceback" not in err
+
+
+def test_version(capsys):
+    assert main(["--version"]) == 0
+    assert re.match(r"^trackforce \S+\n$", capsys.readouterr().out)
+
+
+def test_run_help_documents_every_option(capsys):
+    assert main(["run", "--help"]) == 0
+    out = capsys.readouterr().out
+    for option in ("--csv", "--rrd", "--out-dir", "--log-rate", "--quiet", "SCENARIO.toml"):
+        assert option in out
+    assert "exit status" in out
+
+
+def test_top_level_help(capsys):
+    assert main(["--help"]) == 0
+    out = capsys.readouterr().out
+    assert "run" in out and "check" in out and "--version" in out

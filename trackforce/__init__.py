@@ -17,6 +17,9 @@ def __getattr__(name):
     if name == "Tracks":
         from .mj.tracks import Tracks
         return Tracks
+    if name in ("add_vehicle", "set_drivetrain"):
+        from .mj import scene
+        return getattr(scene, name)
     if name in ("run", "run_scenario"):
         from .scenario import runner
         return getattr(runner, name)
@@ -29,5 +32,5 @@ def __getattr__(name):
     raise AttributeError(f"module 'trackforce' has no attribute {name!r}")
 
 
-__all__ = ["Options", "Terrain", "Track", "Tracks", "Vehicle", "load_scenario", "run", "run_scenario",
+__all__ = ["Options", "Terrain", "Track", "Tracks", "add_vehicle", "Vehicle", "load_scenario", "run", "run_scenario",
            "write_rrd", "Recording", "__version__"]

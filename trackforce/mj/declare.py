@@ -47,9 +47,11 @@ class Declared:
     terrain: Terrain
     hull: int                 # body id
     origin: tuple[float, float]  # ground (X, Y) of the CoG at qpos = 0 [m]
+    yaw0: float                # ground yaw of the hull at qpos = 0 [rad]
     qpos: tuple[int, int, int]  # qpos addresses of slide_x, slide_y, yaw
     dof: tuple[int, int, int]   # dof addresses of the same joints
-    actuators: tuple[int, int]  # actuator ids of track_right, track_left (-1: none)
+    actuators: tuple[int, int]  # actuator ids of track_right, track_left
+    sprockets: tuple[int, int]  # dof addresses of the sprocket joints (-1, -1: kinematic tracks)
 
 
 def find_prefixes(model: mujoco.MjModel) -> list[str]:
@@ -173,8 +175,22 @@ def read_vehicle(model: mujoco.MjModel, prefix: str = "") -> Declared:
     except ValueError as e:
         raise DeclarationError(f"vehicle {prefix or '(no prefix)'}: {e}") from None
     acts = tuple(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{prefix}track_{n}") for n in ("right", "left"))
+    for a, n in zip(acts, ("right", "left")):
+        if a < 0:
+            raise DeclarationError(f"vehicle {prefix or '(no prefix)'}: missing actuator {prefix}track_{n} "
+                                   f"(its ctrl is the commanded track speed)")
+    sprockets = []
+    for n in ("right", "left"):
+        jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"{prefix}sprocket_{n}")
+        if jid >= 0 and model.jnt_type[jid] != mujoco.mjtJoint.mjJNT_HINGE:
+            raise DeclarationError(f"joint {prefix}sprocket_{n} must be a hinge")
+        sprockets.append(int(model.jnt_dofadr[jid]) if jid >= 0 else -1)
+    if (sprockets[0] < 0) != (sprockets[1] < 0):
+        raise DeclarationError(f"vehicle {prefix or '(no prefix)'}: declare both sprocket joints or neither")
+    xm = data.xmat[hull].reshape(3, 3)
     return Declared(prefix=prefix, vehicle=vehicle, terrain=terrain, hull=hull,
                     origin=(float(data.xipos[hull][0]), float(data.xipos[hull][1])),
+                    yaw0=float(math.atan2(xm[1, 0], xm[0, 0])), sprockets=tuple(sprockets),
                     qpos=tuple(int(model.jnt_qposadr[j]) for j in joints),
                     dof=tuple(int(model.jnt_dofadr[j]) for j in joints),
                     actuators=acts)

@@ -32,14 +32,15 @@ import numpy as np
 from numba import njit
 
 from ..physics import history, outputs, step
-from ..physics.params import P_X0, P_Y0, Options, Terrain, pack, stability_speed
+from ..physics.params import P_RS, P_X0, P_Y0, P_YAW0, Options, Terrain, pack, stability_speed
 from .declare import DeclarationError, Declared, find_prefixes, read_vehicle
 from .native import call_mj, f64_ptr, function_address
 
 # Layout of the int64 ``io`` array of one vehicle in one MjData.
 IO_QPOS, IO_QVEL, IO_QACC, IO_XFRC, IO_CTRL = range(5)        # addresses of MjData arrays
 IO_QX, IO_QY, IO_QYAW, IO_DX, IO_DY, IO_DYAW, IO_HULL, IO_ACT1, IO_ACT2, IO_NQ, IO_NV, IO_NU, IO_NBODY = range(5, 18)
-IO_SIZE = 18
+IO_QFRC, IO_SPR1, IO_SPR2 = 18, 19, 20   # qfrc_applied address; sprocket dofs (-1: kinematic tracks)
+IO_SIZE = 21
 
 
 @njit(cache=True)
@@ -50,11 +51,22 @@ def _apply(par, st, dq, diag, io, t, epoch):
     qacc = numba.carray(f64_ptr(io[IO_QACC]), io[IO_NV])
     xfrc = numba.carray(f64_ptr(io[IO_XFRC]), 6 * io[IO_NBODY])
     ctrl = numba.carray(f64_ptr(io[IO_CTRL]), max(io[IO_NU], 1))
-    vt1 = ctrl[io[IO_ACT1]] if io[IO_ACT1] >= 0 else 0.0
-    vt2 = ctrl[io[IO_ACT2]] if io[IO_ACT2] >= 0 else 0.0
     dx, dy, dyaw = io[IO_DX], io[IO_DY], io[IO_DYAW]
-    step.evaluate(par, st, dq, diag, t, qpos[io[IO_QX]], qpos[io[IO_QY]], qpos[io[IO_QYAW]],
+    r_s = par[P_RS]
+    if io[IO_SPR1] >= 0:
+        # Drivetrain (MODEL.md section 9a): the track speed is r_s times the sprocket's speed.
+        vt1 = r_s * qvel[io[IO_SPR1]]
+        vt2 = r_s * qvel[io[IO_SPR2]]
+    else:
+        vt1 = ctrl[io[IO_ACT1]]
+        vt2 = ctrl[io[IO_ACT2]]
+    step.evaluate(par, st, dq, diag, t, qpos[io[IO_QX]], qpos[io[IO_QY]], qpos[io[IO_QYAW]] + par[P_YAW0],
                   qvel[dx], qvel[dy], qvel[dyaw], qacc[dx], qacc[dy], vt1, vt2, epoch)
+    if io[IO_SPR1] >= 0:
+        # The ground's tractive force reacts on each sprocket as the torque -r_s F_j.
+        qfrc = numba.carray(f64_ptr(io[IO_QFRC]), io[IO_NV])
+        qfrc[io[IO_SPR1]] = -r_s * diag[step.G_F1]
+        qfrc[io[IO_SPR2]] = -r_s * diag[step.G_F2]
     b = 6 * io[IO_HULL]
     xfrc[b] = diag[step.G_FX]
     xfrc[b + 1] = diag[step.G_FY]
@@ -68,7 +80,7 @@ def _apply(par, st, dq, diag, io, t, epoch):
 def _row(par, diag, io, row, t, r_s):
     qpos = numba.carray(f64_ptr(io[IO_QPOS]), io[IO_NQ])
     qvel = numba.carray(f64_ptr(io[IO_QVEL]), io[IO_NV])
-    psi = qpos[io[IO_QYAW]]
+    psi = qpos[io[IO_QYAW]] + par[P_YAW0]
     c, s = math.cos(psi), math.sin(psi)
     vxw, vyw = qvel[io[IO_DX]], qvel[io[IO_DY]]
     outputs.write_row(par, diag, row, t, qpos[io[IO_QX]], qpos[io[IO_QY]], psi,
@@ -144,6 +156,9 @@ def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, pro
     return r - r0, t, -1
 
 
+_INSTALLED = None   # the Tracks whose callback is installed (MuJoCo's callback is process-global)
+
+
 class _Slot:
     """One vehicle of the model: its declaration, flat parameters and place in userdata."""
 
@@ -178,9 +193,11 @@ class _Bound:
         io[IO_HULL] = d.hull
         io[IO_ACT1], io[IO_ACT2] = d.actuators
         io[IO_NQ], io[IO_NV], io[IO_NU], io[IO_NBODY] = model.nq, model.nv, model.nu, model.nbody
+        io[IO_QFRC] = data.qfrc_applied.ctypes.data
+        io[IO_SPR1], io[IO_SPR2] = d.sprockets
         self.io = io
         # Keep the MjData arrays alive as long as their addresses are in use.
-        self._keep = (data.qpos, data.qvel, data.qacc, data.xfrc_applied, data.ctrl)
+        self._keep = (data.qpos, data.qvel, data.qacc, data.xfrc_applied, data.ctrl, data.qfrc_applied)
 
 
 def _weakrefable(obj) -> bool:
@@ -226,19 +243,27 @@ class Tracks:
         for p in prefixes:
             decl = read_vehicle(model, p)
             terr = terrain if terrain is not None else decl.terrain
-            vmin = stability_speed(decl.vehicle, terr, dt)
+            i_s = float(model.dof_armature[decl.sprockets[0]]) if decl.sprockets[0] >= 0 else None
+            vmin = stability_speed(decl.vehicle, terr, dt, i_s)
+            name = p or "(no prefix)"
             if slip_speed_eps is not None and slip_speed_eps < vmin:
-                warnings.warn(f"trackforce: vehicle {p or '(no prefix)'}: slip_speed_eps = {slip_speed_eps:g} m/s is "
-                              f"below the stability limit v_min = {vmin:.4g} m/s at time step {dt:g} s; "
-                              f"expect chatter near standstill", stacklevel=2)
-            par = pack(decl.vehicle, terr, self.options, dt)
+                warnings.warn(f"trackforce: vehicle {name}: slip_speed_eps = {slip_speed_eps:g} m/s is below the "
+                              f"stability limit v_min = {vmin:.4g} m/s at time step {dt:g} s; expect chatter or "
+                              f"divergence near zero slip", stacklevel=2)
+            elif slip_speed_eps is None and 1.5 * vmin > 0.01:
+                warnings.warn(f"trackforce: vehicle {name}: at time step {dt:g} s the default slip_speed_eps rises to "
+                              f"{1.5 * vmin:.3g} m/s for stability (v_min = {vmin:.3g} m/s); a smaller time step "
+                              f"keeps the slip model sharper", stacklevel=2)
+            par = pack(decl.vehicle, terr, self.options, dt, sprocket_inertia=i_s)
             par[P_X0], par[P_Y0] = decl.origin
+            par[P_YAW0] = decl.yaw0
             slot = _Slot(decl, par, offset)
             self.slots[p] = slot
             offset += slot.size
         self.userdata_size = offset
         self.in_userdata = model.nuserdata >= offset
         self._bound: dict[int, list[_Bound]] = {}
+        self._callback_fn = None
         self._fn_step = function_address("mj_step")
         self._fn_forward = function_address("mj_forward")
 
@@ -293,9 +318,63 @@ class Tracks:
     def columns(self, prefix: str = "") -> list[str]:
         return list(self.slots[list(self.slots)[self._slot_index(prefix)]].columns)
 
+    # -- the control callback ------------------------------------------------------------
+    def install(self) -> None:
+        """Apply the forces from MuJoCo's control callback, so plain ``mj_step``, ``mj_forward``,
+        rollouts and the viewer use them. Only one ``Tracks`` can be installed at a time (a
+        second ``install()`` of the same one does nothing; another one is refused).
+
+        Limitation (MuJoCo, see NOTES): while a Python control callback is installed MuJoCo
+        calls it during every model compile too, and the compile fails. Compile first, or
+        ``uninstall()`` around a compile. The callback applies the forces only to data of this
+        Tracks' model and ignores every other model.
+        """
+        global _INSTALLED
+        current = mujoco.get_mjcb_control()
+        if _INSTALLED is self and current is self._callback_fn:
+            return
+        if current is not None:
+            owner = "another trackforce.Tracks" if _INSTALLED is not None else "another control callback"
+            raise RuntimeError(f"trackforce: cannot install: {owner} is installed (mujoco.set_mjcb_control); "
+                               f"uninstall it first")
+        model_address = self.model._address
+
+        def _control(m, d):
+            if m._address == model_address:
+                self.apply(d)
+
+        self._callback_fn = _control
+        mujoco.set_mjcb_control(_control)
+        _INSTALLED = self
+
+    def uninstall(self) -> None:
+        """Remove the control callback installed by ``install`` (no-op if it is not installed)."""
+        global _INSTALLED
+        if _INSTALLED is self:
+            if mujoco.get_mjcb_control() is self._callback_fn:
+                mujoco.set_mjcb_control(None)
+            _INSTALLED = None
+            self._callback_fn = None
+
+    @property
+    def installed(self) -> bool:
+        return _INSTALLED is self
+
+    def __enter__(self):
+        self.install()
+        return self
+
+    def __exit__(self, *exc):
+        self.uninstall()
+
     # -- the compiled loop -------------------------------------------------------------------
     def rollout_chunk(self, data, prefix, prof, n0, n1, n_last, stride, out, r0):
         """Run steps n0..n1-1 of a single-vehicle run compiled (see ``rollout``)."""
+        if mujoco.get_mjcb_control() is not None:
+            raise RuntimeError("trackforce: a compiled rollout cannot run while a control callback is "
+                               "installed (mj_step would call it); uninstall it first")
+        if len(self.slots) != 1:
+            raise RuntimeError("trackforce: the compiled rollout drives a model with exactly one vehicle")
         i = self._slot_index(prefix)
         s, b = list(self.slots.values())[i], self._bind(data)[i]
         epoch = _new_epoch()

@@ -227,24 +227,34 @@ def cell_geometry(vehicle: Vehicle):
     return (np.array(track, np.int64), np.array(shoe, np.int64), np.array(xc), np.array(yc))
 
 
-def stability_speed(vehicle: Vehicle, terrain: Terrain, dt: float) -> float:
+def stability_speed(vehicle: Vehicle, terrain: Terrain, dt: float, sprocket_inertia: float | None = None) -> float:
     """v_min [m/s] of MODEL.md section 6: the smallest v_eps an explicit step of dt keeps stable.
 
     Near zero slip the regularised force is a damper with coefficient mu·P/v_eps; an explicit
     step is stable while that damper's rate times dt stays below 2, for translation (rate mu·g/v_eps)
     and yaw (rate mu·sum(P_c r_c^2)/(Iz v_eps)), with P_c the static load of cell c.
+
+    With a drivetrain (MODEL.md section 9a) the same damper acts on each sprocket through the
+    reaction torque -r_s F_j: rate mu·r_s^2·P_j/(I_s v_eps), P_j the static load of track j and
+    I_s the inertia reflected to the sprocket [kg m^2]. This term is not in MODEL.md; for the
+    Table 1 vehicle with I_s = 40 kg m^2 and r_s = 0.25 m it is the largest (v_min = 0.046 m/s
+    at dt = 1 ms, against 0.0054 m/s for the hull).
     """
     from .loads import static_cell_loads  # local: loads imports this module
 
     _, _, xc, yc = cell_geometry(vehicle)
     pc = static_cell_loads(vehicle)
-    yaw_rate = float(np.sum(pc * (xc**2 + yc**2))) / vehicle.yaw_inertia
-    return 0.5 * terrain.friction * dt * max(vehicle.gravity, yaw_rate)
+    rates = [vehicle.gravity, float(np.sum(pc * (xc**2 + yc**2))) / vehicle.yaw_inertia]
+    if sprocket_inertia is not None:
+        n1 = vehicle.right.n * vehicle.cells[0] * vehicle.cells[1]
+        p_track = max(float(np.sum(pc[:n1])), float(np.sum(pc[n1:])))
+        rates.append(vehicle.sprocket_radius**2 * p_track / sprocket_inertia)
+    return 0.5 * terrain.friction * dt * max(rates)
 
 
-def default_slip_speed_eps(vehicle: Vehicle, terrain: Terrain, dt: float) -> float:
+def default_slip_speed_eps(vehicle: Vehicle, terrain: Terrain, dt: float, sprocket_inertia: float | None = None) -> float:
     """The default v_eps = max(0.01 m/s, 1.5 v_min) for time step dt (MODEL.md section 6)."""
-    return max(0.01, 1.5 * stability_speed(vehicle, terrain, dt))
+    return max(0.01, 1.5 * stability_speed(vehicle, terrain, dt, sprocket_inertia))
 
 
 # --------------------------------------------------------------------------------------------
@@ -257,7 +267,9 @@ P_Y1, P_Y2, P_SINF1, P_SINF2, P_SINR1, P_SINR2 = range(20, 26)
 P_LEAD1, P_LEAD2, P_TRAIL1, P_TRAIL2 = range(26, 30)
 P_OFF_WX, P_OFF_CELL, P_NCOL, P_OFF_COL, P_SX, P_SY, P_LG = range(30, 37)
 P_X0, P_Y0 = 37, 38   # ground position of the CoG at qpos = 0 (set by the MuJoCo layer) [m]
-P_HEADER = 40
+P_YAW0 = 39           # ground yaw of the hull at qpos = 0 (set by the MuJoCo layer) [rad]
+P_RS = 40             # sprocket radius r_s [m]
+P_HEADER = 44
 """Per-cell block: track, shoe index (global over both tracks), xc, yc, column index."""
 CELL_TRACK, CELL_SHOE, CELL_X, CELL_Y, CELL_COL = range(5)
 CELL_STRIDE = 5
@@ -271,8 +283,8 @@ def history_samples(history: float, dt: float) -> int:
     return max(2, int(round(history / dt)))
 
 
-def pack(vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, lever_origin: float = 0.0
-         ) -> np.ndarray:
+def pack(vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, lever_origin: float = 0.0,
+         sprocket_inertia: float | None = None) -> np.ndarray:
     """Flat float64 parameter array for the kernels (layout: the ``P_*`` slots above).
 
     ``lever_origin`` is L_G of Eqs. 44-54 [m]; the loads do not depend on it (a test checks).
@@ -292,7 +304,7 @@ def pack(vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, lever_
         col_of_cell[c] = cols.index(key)
     eps = options.slip_speed_eps
     if eps is None:
-        eps = default_slip_speed_eps(vehicle, terrain, dt)
+        eps = default_slip_speed_eps(vehicle, terrain, dt, sprocket_inertia)
 
     off_wx = P_HEADER
     off_cell = off_wx + n1 + n2
@@ -316,6 +328,7 @@ def pack(vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, lever_
     par[P_OFF_WX], par[P_OFF_CELL], par[P_NCOL], par[P_OFF_COL] = off_wx, off_cell, len(cols), off_col
     par[P_SX], par[P_SY] = vehicle.sensor
     par[P_LG] = lever_origin
+    par[P_RS] = vehicle.sprocket_radius
     par[off_wx:off_wx + n1] = vehicle.right.wheel_x
     par[off_wx + n1:off_cell] = vehicle.left.wheel_x
     cell = par[off_cell:off_col].reshape(ncell, CELL_STRIDE)

@@ -19,6 +19,7 @@ import numpy as np
 from ..mj import declare
 from ..mj.declare import DeclarationError
 from ..mj.tracks import Tracks
+from ..mj.scene import set_drivetrain
 from ..mj.vehicles import builtin_names, scene_path
 from ..physics.params import Vehicle
 from .spec import InputProfile, Scenario, ScenarioError
@@ -122,7 +123,11 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
         declare.set_terrain(spec, p, t.friction, t.shear_modulus, t.motion_resistance)
         if scn.output.sensor is not None:
             declare.set_sensor(spec, p, scn.output.sensor)
-    except DeclarationError as e:
+        set_drivetrain(spec, p, vs.drivetrain,
+                       40.0 if vs.sprocket_inertia is None else vs.sprocket_inertia,
+                       2.0e4 if vs.servo_gain is None else vs.servo_gain,
+                       1.5e4 if vs.torque_limit is None else vs.torque_limit)
+    except (DeclarationError, ValueError) as e:
         raise _err(scn, "vehicle.model", str(e)) from None
     if scn.timestep is not None:
         spec.option.timestep = scn.timestep
@@ -130,10 +135,14 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
 
 
 def _track_speeds(scn: Scenario, prof: InputProfile, r_s: float) -> np.ndarray:
-    """The input profile as track speeds [m/s]: rows time, right, left."""
-    scale = {"m/s": 1.0, "km/h": 1.0 / 3.6, "rad/s": r_s, "rpm": r_s * 2.0 * math.pi / 60.0}.get(prof.unit)
+    """The input profile in the track actuators' ctrl units: track speeds [m/s] (kinematic and
+    servo drivetrains) or sprocket torques [N m] (torque drivetrain). Rows: time, right, left."""
+    torque = scn.vehicle.drivetrain == "torque"
+    scales = {"N m": 1.0} if torque else {"m/s": 1.0, "km/h": 1.0 / 3.6, "rad/s": r_s, "rpm": r_s * 2.0 * math.pi / 60.0}
+    scale = scales.get(prof.unit)
     if scale is None:
-        raise _err(scn, "input.unit", f"unit {prof.unit!r} needs a drivetrain; use m/s, km/h, rad/s or rpm")
+        raise _err(scn, "input.unit", f"unit {prof.unit!r} does not fit drivetrain {scn.vehicle.drivetrain!r}; "
+                   f"use {', '.join(scales)}")
     return np.ascontiguousarray(np.vstack([np.asarray(prof.time, float), scale * np.asarray(prof.right, float),
                                            scale * np.asarray(prof.left, float)]))
 
@@ -168,11 +177,21 @@ def prepare(scn: Scenario):
     dx, dy, dyaw = decl.dof
     data.qpos[qx] = ini.x - decl.origin[0]
     data.qpos[qy] = ini.y - decl.origin[1]
-    data.qpos[qyaw] = ini.yaw
+    data.qpos[qyaw] = ini.yaw - decl.yaw0
     c, s = math.cos(ini.yaw), math.sin(ini.yaw)
     data.qvel[dx] = c * ini.vx - s * ini.vy
     data.qvel[dy] = s * ini.vx + c * ini.vy
     data.qvel[dyaw] = ini.omega
+    if decl.sprockets[0] >= 0:
+        # Sprockets start turning with their tracks: at the commanded speed (servo) or rolling
+        # without slip (torque).
+        r_s = decl.vehicle.sprocket_radius
+        if scn.vehicle.drivetrain == "servo":
+            v0 = _track_speeds(scn, scn.input, r_s)[1:, 0]
+        else:
+            v0 = (ini.vx - decl.vehicle.right.y * ini.omega, ini.vx - decl.vehicle.left.y * ini.omega)
+        data.qvel[decl.sprockets[0]] = v0[0] / r_s
+        data.qvel[decl.sprockets[1]] = v0[1] / r_s
     return model, data, tracks, prefix
 
 

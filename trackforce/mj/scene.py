@@ -1,0 +1,141 @@
+"""Putting tracked vehicles into a user's MuJoCo scene: ``add_vehicle`` and the drivetrain.
+
+    spec = mujoco.MjSpec.from_file("my_scene.xml")
+    trackforce.add_vehicle(spec, "paper", prefix="a/", pos=(0.0, 0.0), yaw_deg=0.0)
+    model = spec.compile()
+
+``add_vehicle`` attaches a vehicle's MJCF (hull with its three planar joints, visuals, sites,
+custom fields, actuators) under ``prefix``, placed at ``pos`` [m] and turned by ``yaw_deg``
+without turning its slide joints away from world X and Y, and makes room for its track history
+in ``userdata``. Everything it adds is ordinary MJCF, so a model saved to XML afterwards works
+the same.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import mujoco
+
+from ..physics.params import history_samples
+from . import declare
+from .vehicles import builtin_names, vehicle_path
+
+DRIVETRAINS = ("kinematic", "servo", "torque")
+_SPROCKET_MASS = 1e-3   # kg: a sprocket body needs a mass; it is taken off the hull's
+_HISTORY_HEADER = 24    # physics.history.S_RING (kept in step with it by a test)
+
+
+def _load_vehicle(vehicle) -> mujoco.MjSpec:
+    if isinstance(vehicle, mujoco.MjSpec):
+        return vehicle.copy() if hasattr(vehicle, "copy") else vehicle
+    name = str(vehicle)
+    if name in builtin_names():
+        return mujoco.MjSpec.from_file(str(vehicle_path(name)))
+    path = Path(name)
+    if not path.is_file():
+        raise ValueError(f"add_vehicle: unknown vehicle {name!r}: not a built-in vehicle "
+                         f"({', '.join(builtin_names())}) and no such MJCF file")
+    return mujoco.MjSpec.from_file(str(path))
+
+
+def state_doubles(timestep: float, history: float = 30.0) -> int:
+    """userdata doubles one vehicle's track history takes at this time step and horizon."""
+    return _HISTORY_HEADER + 5 * history_samples(history, timestep)
+
+
+def set_drivetrain(spec: mujoco.MjSpec, prefix: str, mode: str, sprocket_inertia: float = 40.0,
+                   servo_gain: float = 2.0e4, torque_limit: float | None = 1.5e4) -> None:
+    """Give the vehicle under ``prefix`` sprockets driven by MuJoCo actuators (MODEL.md section 9a).
+
+    mode: "kinematic" (ctrl of ``track_*`` is the track speed [m/s]; nothing changes), "servo"
+    (a velocity servo on each sprocket: ctrl is the commanded track speed [m/s], the gain
+    ``servo_gain`` [N m s/rad] acts on the sprocket speed and the torque is limited to
+    ``torque_limit`` [N m]) or "torque" (ctrl is the sprocket torque [N m], limited to
+    ``torque_limit`` if given). Each sprocket is a hinge ``<p>sprocket_<side>`` with the inertia
+    ``sprocket_inertia`` [kg m^2] of sprocket, track and driveline reflected to it (armature).
+    """
+    if mode not in DRIVETRAINS:
+        raise ValueError(f"drivetrain must be one of {', '.join(DRIVETRAINS)}, got {mode!r}")
+    if mode == "kinematic":
+        return
+    for name, v in (("sprocket_inertia", sprocket_inertia), ("servo_gain", servo_gain)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise ValueError(f"{name} must be > 0, got {v!r}")
+    if torque_limit is not None and not (math.isfinite(torque_limit) and torque_limit > 0):
+        raise ValueError(f"torque_limit must be > 0, got {torque_limit!r}")
+    hull = spec.body(prefix + "hull")
+    if hull is None:
+        raise declare.DeclarationError(f"missing body {prefix + 'hull'!r}")
+    if spec.joint(prefix + "sprocket_right") is not None:
+        raise ValueError(f"vehicle {prefix or '(no prefix)'} already has a drivetrain")
+    r_s = declare.get_numeric(spec, prefix, "tf_sprocket_radius")[0]
+    h = declare.get_numeric(spec, prefix, "tf_cog_height")[0]
+    hull.mass = hull.mass - 2 * _SPROCKET_MASS
+    for side in ("right", "left"):
+        first = spec.site(f"{prefix}shoe_{side}_1")
+        y = float(first.pos[1])
+        x = float(first.pos[0]) + 0.45
+        body = hull.add_body(name=f"{prefix}sprocket_{side}_body", pos=[x, y, -h + 0.55])
+        body.mass = _SPROCKET_MASS
+        body.inertia = [1e-4, 1e-4, 1e-4]
+        body.explicitinertial = True
+        body.add_joint(name=f"{prefix}sprocket_{side}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 1, 0],
+                       armature=float(sprocket_inertia))
+        body.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[r_s, 0.1, 0], quat=[0.7071068, 0.7071068, 0, 0],
+                      contype=0, conaffinity=0, group=1, density=0, rgba=[0.25, 0.25, 0.25, 1])
+        old = spec.actuator(f"{prefix}track_{side}")
+        if old is not None:
+            spec.delete(old)
+        act = spec.add_actuator(name=f"{prefix}track_{side}", target=f"{prefix}sprocket_{side}",
+                                trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        if mode == "servo":
+            # Actuator length = r_s * sprocket angle, so ctrl is a track speed [m/s]; the joint
+            # torque is r_s * kv * (ctrl - r_s * omega_s): kv = servo_gain / r_s^2.
+            act.set_to_velocity(kv=float(servo_gain) / r_s**2)
+            act.gear = [r_s, 0, 0, 0, 0, 0]
+            if torque_limit is not None:
+                act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+                act.forcerange = [-torque_limit / r_s, torque_limit / r_s]
+        else:
+            act.set_to_motor()
+            act.gear = [1, 0, 0, 0, 0, 0]
+            if torque_limit is not None:
+                act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+                act.forcerange = [-torque_limit, torque_limit]
+
+
+def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0, 0.0), yaw_deg: float = 0.0, *,
+                drivetrain: str = "kinematic", sprocket_inertia: float = 40.0, servo_gain: float = 2.0e4,
+                torque_limit: float | None = 1.5e4, history: float = 30.0) -> str:
+    """Attach a tracked vehicle to ``spec`` and return its prefix.
+
+    Args:
+      spec: the scene; set its time step before calling (the history's size depends on it).
+      vehicle: a built-in vehicle name ("paper"), or a path to a vehicle MJCF file.
+      prefix: prepended to every name of the vehicle ("a/" gives "a/hull", "a/track_right").
+      pos: (x, y) of the CoG on the ground [m]. yaw_deg: initial heading [deg], counter-clockwise.
+      drivetrain, sprocket_inertia, servo_gain, torque_limit: see ``set_drivetrain``.
+      history: T_h [s] the vehicle's history is sized for (``Tracks(history=...)`` must not exceed it).
+    """
+    if not isinstance(prefix, str):
+        raise TypeError(f"add_vehicle: prefix must be a string, got {prefix!r}")
+    if spec.numeric(prefix + declare.MARKER) is not None:
+        raise ValueError(f"add_vehicle: the scene already has a vehicle with prefix {prefix!r}")
+    child = _load_vehicle(vehicle)
+    if child.numeric(declare.MARKER) is None:
+        raise declare.DeclarationError(f"add_vehicle: {vehicle!r} declares no trackforce vehicle "
+                                       f"(no <numeric name=\"tf_vehicle\">)")
+    set_drivetrain(child, "", drivetrain, sprocket_inertia, servo_gain, torque_limit)
+    yaw = math.radians(float(yaw_deg))
+    if yaw != 0.0:
+        # Turn the hull, and its slide axes back, so they still run along world X and Y.
+        c, s = math.cos(yaw), math.sin(yaw)
+        child.body("hull").quat = [math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)]
+        child.joint("slide_x").axis = [c, -s, 0]
+        child.joint("slide_y").axis = [s, c, 0]
+    frame = spec.worldbody.add_frame(pos=[float(pos[0]), float(pos[1]), 0.0])
+    spec.attach(child, frame=frame, prefix=prefix)
+    spec.nuserdata = int(spec.nuserdata) + state_doubles(float(spec.option.timestep), history)
+    return prefix

@@ -48,7 +48,6 @@ def _apply(par, st, dq, diag, io, t, epoch):
     """Evaluate one vehicle in one MjData (addresses in ``io``) and write its xfrc_applied."""
     qpos = numba.carray(f64_ptr(io[IO_QPOS]), io[IO_NQ])
     qvel = numba.carray(f64_ptr(io[IO_QVEL]), io[IO_NV])
-    qacc = numba.carray(f64_ptr(io[IO_QACC]), io[IO_NV])
     xfrc = numba.carray(f64_ptr(io[IO_XFRC]), 6 * io[IO_NBODY])
     ctrl = numba.carray(f64_ptr(io[IO_CTRL]), max(io[IO_NU], 1))
     dx, dy, dyaw = io[IO_DX], io[IO_DY], io[IO_DYAW]
@@ -61,7 +60,7 @@ def _apply(par, st, dq, diag, io, t, epoch):
         vt1 = ctrl[io[IO_ACT1]]
         vt2 = ctrl[io[IO_ACT2]]
     step.evaluate(par, st, dq, diag, t, qpos[io[IO_QX]], qpos[io[IO_QY]], qpos[io[IO_QYAW]] + par[P_YAW0],
-                  qvel[dx], qvel[dy], qvel[dyaw], qacc[dx], qacc[dy], vt1, vt2, epoch)
+                  qvel[dx], qvel[dy], qvel[dyaw], vt1, vt2, epoch)
     if io[IO_SPR1] >= 0:
         # The ground's tractive force reacts on each sprocket as the torque -r_s F_j.
         qfrc = numba.carray(f64_ptr(io[IO_QFRC]), io[IO_NV])

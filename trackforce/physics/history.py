@@ -46,7 +46,8 @@ S_HEADV = 11          # vx, vy, vt1, vt2 at the head
 S_HEADF = 15          # F1, F2 computed at the head
 S_PREVV = 17          # vx, vy, vt1, vt2 at the newest committed sample
 S_PREVF = 21          # F1, F2 computed at the newest committed sample
-S_RING = 24
+S_HEADA = 23          # ax, ay (body frame) the loads used at the head
+S_RING = 26
 
 # Layout of the int32 cache ``dq``: 4 deques (min S1, max S1, min S2, max S2).
 D_EPOCH, D_COUNT = 0, 1

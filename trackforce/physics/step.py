@@ -21,9 +21,9 @@ import math
 import numpy as np
 from numba import njit
 
-from .history import NSIG, S_FRESH, S_HEADF, S_NEWEST, S_PREVF, S_RING, SIG_PSI, SYNC_INTERMEDIATE, sync, window_start
+from .history import NSIG, S_FRESH, S_HEADA, S_HEADF, S_NEWEST, S_PREVF, S_PREVV, S_RING, SIG_PSI, SYNC_INTERMEDIATE, sync, window_start
 from .loads import normal_loads
-from .params import (CELL_COL, CELL_SHOE, CELL_STRIDE, CELL_TRACK, CELL_X, CELL_Y, P_FR, P_ITER, P_K, P_KX,
+from .params import (CELL_COL, CELL_SHOE, CELL_STRIDE, CELL_TRACK, CELL_X, CELL_Y, P_DT, P_FR, P_ITER, P_K, P_KX,
                      P_KY, P_MASS, P_MU, P_N1, P_N2, P_NCELL, P_NCOL, P_OFF_CELL, P_SLIP, P_VEPS, P_Y1, P_Y2)
 from .shear import cell_force, motion_resistance
 from .slip import SLIP_MATERIAL, slip_displacement, slip_velocity
@@ -98,15 +98,14 @@ def _shear_pass(par, diag, off_p, off_cell, vx, om, vt1, vt2):
 
 
 @njit(cache=True)
-def evaluate(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, axw, ayw, vt1, vt2, epoch):
+def evaluate(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
     """The model at time t [s] for a hull at (x, y, psi) [m, m, rad] moving at world-frame
     (vxw, vyw) [m/s] and om [rad/s], with tracks at vt1 (right), vt2 (left) [m/s].
 
-    (axw, ayw) [m/s^2] is the world-frame CoG acceleration of the previous step as MuJoCo
-    computed it (qacc of the slide joints); it is turned into the body frame with the yaw at
-    which it was computed. The first evaluation after a (re)build of the history uses zero
-    acceleration and tractive force (MODEL.md section 8, Decision 1). ``epoch`` tags a rebuilt
-    history (any integer in [1, 2**31)).
+    The loads use the previous step's body-frame acceleration, taken from the velocity change
+    over that step, and its tractive forces; the first evaluation after a (re)build of the history
+    uses zero acceleration and tractive force (MODEL.md section 8, Decision 1). ``epoch`` tags a
+    rebuilt history (any integer in [1, 2**31)).
 
     Writes everything into ``diag`` (``G_*`` slots); returns nothing.
     """
@@ -125,19 +124,30 @@ def evaluate(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, axw, ayw, vt1, vt2, 
     head = diag[ohead:ohead + NSIG]
     code = sync(par, st, dq, head, t, x, y, psi, vx, vy, om, vt1, vt2, epoch)
 
-    # Loads' inputs: the previous step's acceleration and tractive forces.
+    # Loads' inputs: the previous step's acceleration and tractive forces (section 8, Decision 1).
+    # The acceleration is the hull's velocity change over the previous step, in the body frame of
+    # that step's yaw: with MuJoCo's Euler step this is its qacc (to rounding), it includes every
+    # force MuJoCo applied (walls, payloads), and unlike qacc it is carried by the saved state.
     if st[S_FRESH] == 1.0:
         ax = 0.0
         ay = 0.0
         f1 = 0.0
         f2 = 0.0
     else:
-        psi_prev = st[S_RING + int(st[S_NEWEST]) * NSIG + SIG_PSI]
-        cp, sp = math.cos(psi_prev), math.sin(psi_prev)
-        ax = cp * axw + sp * ayw
-        ay = -sp * axw + cp * ayw
         f1 = st[S_PREVF]
         f2 = st[S_PREVF + 1]
+        if code == SYNC_INTERMEDIATE:
+            ax = st[S_HEADA]
+            ay = st[S_HEADA + 1]
+        else:
+            psi_prev = st[S_RING + int(st[S_NEWEST]) * NSIG + SIG_PSI]
+            cp, sp = math.cos(psi_prev), math.sin(psi_prev)
+            dt = par[P_DT]
+            ax = (cp * vxw + sp * vyw - st[S_PREVV]) / dt
+            ay = (-sp * vxw + cp * vyw - st[S_PREVV + 1]) / dt
+    if code != SYNC_INTERMEDIATE:
+        st[S_HEADA] = ax
+        st[S_HEADA + 1] = ay
 
     # Slip velocity and displacement of every cell (sections 4-5); independent of the loads.
     model = int(par[P_SLIP])

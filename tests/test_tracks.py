@@ -1,0 +1,275 @@
+"""The drop-in API: add_vehicle, Tracks (apply, outputs, install, reset), state in MjData,
+drivetrain, and its agreement with `trackforce run`."""
+
+import copy
+import warnings
+
+import mujoco
+import numpy as np
+import pytest
+
+import trackforce
+from trackforce.mj import declare
+from trackforce.mj.scene import add_vehicle, state_doubles
+from trackforce.mj.tracks import Tracks, profile_value
+from trackforce.physics import history
+from trackforce.scenario.runner import run_scenario
+from trackforce.scenario.spec import InputProfile, ModelSpec, Scenario, VehicleSpec
+
+PROFILE = InputProfile(time=np.array([0.0, 1.0, 2.0, 2.2, 4.0]), right=np.array([0.0, 4.0, 4.0, 3.0, 3.0]),
+                       left=np.array([0.0, 4.0, 4.0, 5.0, 5.0]))
+
+
+def _empty_scene(dt=0.001, integrator=None):
+    spec = mujoco.MjSpec()
+    spec.option.timestep = dt
+    if integrator is not None:
+        spec.option.integrator = integrator
+    spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
+    return spec
+
+
+def _drive(model, data, tracks, prefix, steps, profile=PROFILE):
+    """Step with the profile written into the prefix's actuators; rows of outputs."""
+    ar = model.actuator(prefix + "track_right").id
+    al = model.actuator(prefix + "track_left").id
+    rows = []
+    for n in range(steps + 1):
+        data.ctrl[ar] = profile_value(profile.time, profile.right, data.time)
+        data.ctrl[al] = profile_value(profile.time, profile.left, data.time)
+        if not tracks.installed:
+            tracks.apply(data)
+        rows.append(tracks.outputs(data, prefix))
+        if n < steps:
+            mujoco.mj_step(model, data)
+    return {k: np.array([r[k] for r in rows]) for k in rows[0]}
+
+
+@pytest.fixture
+def uninstall_all():
+    yield
+    mujoco.set_mjcb_control(None)
+    import trackforce.mj.tracks as t
+    t._INSTALLED = None
+
+
+def test_added_vehicle_matches_trackforce_run():
+    ref = run_scenario(Scenario(duration=4.0, input=PROFILE)).columns
+    spec = _empty_scene()
+    add_vehicle(spec, "paper", prefix="a/", pos=(0.0, 0.0))
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    got = _drive(model, data, Tracks(model), "a/", 4000)
+    for k in ("x", "y", "yaw", "vx", "omega", "load_right_1", "force_left"):
+        np.testing.assert_allclose(got[k], ref[k], rtol=0, atol=1e-9 * max(1.0, np.abs(ref[k]).max()), err_msg=k)
+
+
+def test_placement_keeps_slides_on_world_axes():
+    spec = _empty_scene()
+    add_vehicle(spec, "paper", prefix="a/", pos=(3.0, -2.0), yaw_deg=90.0)
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    tracks = Tracks(model)
+    out = _drive(model, data, tracks, "a/", 1500)
+    assert abs(out["x"][0] - 3.0) < 1e-12 and abs(out["y"][0] + 2.0) < 1e-12
+    assert abs(out["yaw"][0] - np.pi / 2) < 1e-12
+    # Heading +Y: the vehicle moves along +Y, not along X.
+    assert out["y"][-1] - out["y"][0] > 2.0 and abs(out["x"][-1] - 3.0) < 0.05
+
+
+def test_two_vehicles_are_independent():
+    spec = _empty_scene()
+    add_vehicle(spec, "paper", prefix="a/", pos=(0.0, 0.0))
+    add_vehicle(spec, "paper", prefix="b/", pos=(0.0, 30.0))
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    tracks = Tracks(model)
+    assert tracks.prefixes == ["a/", "b/"] and tracks.in_userdata
+    ar, al, br, bl = (model.actuator(n).id for n in ("a/track_right", "a/track_left", "b/track_right", "b/track_left"))
+    for n in range(2000):
+        t = data.time
+        data.ctrl[ar] = profile_value(PROFILE.time, PROFILE.right, t)
+        data.ctrl[al] = profile_value(PROFILE.time, PROFILE.left, t)
+        data.ctrl[br] = data.ctrl[bl] = 2.0
+        tracks.apply(data)
+        mujoco.mj_step(model, data)
+    a = tracks.outputs(data, "a/")
+    # Vehicle a alone in a scene:
+    spec1 = _empty_scene()
+    add_vehicle(spec1, "paper", prefix="a/", pos=(0.0, 0.0))
+    m1 = spec1.compile()
+    d1 = mujoco.MjData(m1)
+    alone = _drive(m1, d1, Tracks(m1), "a/", 2000)
+    assert a["x"] == alone["x"][-1] and a["yaw"] == alone["yaw"][-1]
+    b = tracks.outputs(data, "b/")
+    assert abs(b["yaw"]) < 1e-12 and abs(b["y"] - 30.0) < 1e-9
+
+
+def test_vehicle_stops_at_a_wall():
+    spec = _empty_scene()
+    add_vehicle(spec, "paper", prefix="a/")
+    spec.worldbody.add_geom(name="wall", type=mujoco.mjtGeom.mjGEOM_BOX, pos=[8.0, 0.0, 1.0], size=[0.2, 5.0, 1.0])
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    tracks = Tracks(model)
+    data.ctrl[:] = 4.0
+    xs = []
+    for _ in range(6000):
+        tracks.apply(data)
+        mujoco.mj_step(model, data)
+        xs.append(tracks.outputs(data, "a/")["x"])
+        assert np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))
+    # Hull front at x + 2.6 m meets the wall face at 7.8 m.
+    assert 5.0 < xs[-1] < 5.3 and abs(xs[-1] - xs[-1000]) < 0.02
+
+
+def test_copied_data_continues_identically():
+    spec = _empty_scene()
+    add_vehicle(spec, "paper", prefix="a/")
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    tracks = Tracks(model)
+    _drive(model, data, tracks, "a/", 1500)
+    twin = copy.copy(data)   # mj_copyData: userdata, and so the history, comes along
+    other = mujoco.MjData(model)
+    mujoco.mj_copyData(other, model, data)
+    runs = [_drive(model, d, tracks, "a/", 1000, profile=PROFILE) for d in (data, twin, other)]
+    for r in runs[1:]:
+        for k in ("x", "yaw", "qx_right_5", "slip_left_3"):
+            np.testing.assert_array_equal(r[k], runs[0][k])
+
+
+def test_restored_state_continues_identically():
+    spec = _empty_scene()
+    add_vehicle(spec, "paper", prefix="a/")
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    tracks = Tracks(model)
+    _drive(model, data, tracks, "a/", 1200)
+    what = mujoco.mjtState.mjSTATE_INTEGRATION
+    saved = np.empty(mujoco.mj_stateSize(model, what))
+    mujoco.mj_getState(model, data, saved, what)
+    first = _drive(model, data, tracks, "a/", 800)
+    mujoco.mj_setState(model, data, saved, what)
+    second = _drive(model, data, tracks, "a/", 800)
+    for k in ("x", "yaw", "qy_left_1"):
+        np.testing.assert_array_equal(first[k], second[k])
+
+
+def test_reset_rebuilds_history():
+    spec = _empty_scene()
+    add_vehicle(spec, "paper", prefix="a/")
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    tracks = Tracks(model)
+    _drive(model, data, tracks, "a/", 300)
+    mujoco.mj_resetData(model, data)   # time back to 0, userdata zeroed
+    again = _drive(model, data, tracks, "a/", 300)
+    fresh_data = mujoco.MjData(model)
+    fresh = _drive(model, fresh_data, Tracks(model), "a/", 300)
+    np.testing.assert_array_equal(again["x"], fresh["x"])
+    tracks.reset(data)
+    assert tracks._bind(data)[0].st[history.S_VALID] == 0.0
+
+
+def test_rk4_advances_the_history_once_per_step(uninstall_all):
+    spec = _empty_scene(integrator=mujoco.mjtIntegrator.mjINT_RK4)
+    add_vehicle(spec, "paper", prefix="a/")
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    tracks = Tracks(model)
+    tracks.install()
+    data.ctrl[:] = 3.0
+    for _ in range(250):
+        mujoco.mj_step(model, data)
+    st = tracks._bind(data)[0].st
+    assert st[history.S_COUNT] == 250 and abs(st[history.S_TIME] - data.time) < 1e-12
+    out = tracks.outputs(data, "a/")
+    assert 0.0 < out["vx"] <= 3.0 and np.isfinite(out["x"])
+
+
+def test_install_applies_forces_like_apply(uninstall_all):
+    spec = _empty_scene()
+    add_vehicle(spec, "paper", prefix="a/")
+    model = spec.compile()
+    manual = _drive(model, mujoco.MjData(model), Tracks(model), "a/", 1000)
+    tracks = Tracks(model)
+    with tracks:
+        assert tracks.installed
+        tracks.install()  # a second install of the same Tracks is a no-op
+        with pytest.raises(RuntimeError, match="another trackforce.Tracks"):
+            Tracks(model).install()
+        viacb = _drive(model, mujoco.MjData(model), tracks, "a/", 1000)
+        # Documented MuJoCo limitation: a Python control callback makes compiles fail.
+        with pytest.raises(Exception):
+            mujoco.MjModel.from_xml_string("<mujoco/>")
+    assert not tracks.installed and mujoco.get_mjcb_control() is None
+    mujoco.MjModel.from_xml_string("<mujoco/>")
+    np.testing.assert_array_equal(manual["x"], viacb["x"])
+
+
+def test_stiff_servo_converges_to_kinematic():
+    scn = Scenario(duration=4.0, input=PROFILE)
+    kin = run_scenario(scn).columns
+    path = np.sum(np.hypot(np.diff(kin["x"]), np.diff(kin["y"])))
+    errors = []
+    for gain in (2.0e4, 2.0e5, 1.2e6):
+        # A heavy driveline allows a stiff servo at 1 ms (gain dt / I_s < 2) and keeps the
+        # default v_eps at 0.01 m/s, the kinematic run's.
+        servo = run_scenario(Scenario(duration=4.0, input=PROFILE, vehicle=VehicleSpec(
+            drivetrain="servo", servo_gain=gain, torque_limit=1e9, sprocket_inertia=800.0))).columns
+        errors.append((np.hypot(servo["x"][-1] - kin["x"][-1], servo["y"][-1] - kin["y"][-1]),
+                       abs(servo["yaw"][-1] - kin["yaw"][-1])))
+    assert errors[0] > errors[1] > errors[2]
+    assert errors[2][0] < 0.002 * path and errors[2][1] < np.radians(0.2)
+    # The outputs carry the drivetrain: sprocket torque r_s F_j and power F_j Vt_j.
+    np.testing.assert_allclose(servo["sprocket_torque_right"], 0.25 * servo["force_right"])
+    np.testing.assert_allclose(servo["power_left"], servo["force_left"] * servo["vt_left"])
+    assert np.abs(kin["vt_right"][-1] - servo["vt_right"][-1]) < 0.05
+
+
+def test_torque_limit_loses_track_speed_in_a_pivot():
+    pivot = InputProfile(time=np.array([0.0, 1.0, 5.0]), right=np.array([0.0, -1.5, -1.5]), left=np.array([0.0, 1.5, 1.5]))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        weak = run_scenario(Scenario(duration=5.0, input=pivot, vehicle=VehicleSpec(
+            drivetrain="servo", torque_limit=3000.0))).columns
+    assert abs(weak["vt_left"][-1]) < 0.5 * 1.5
+    assert abs(abs(weak["sprocket_torque_left"][-1]) - 3000.0) < 100.0
+
+
+def test_bad_input_is_named():
+    spec = _empty_scene()
+    with pytest.raises(ValueError, match="unknown vehicle 'tank'"):
+        add_vehicle(spec, "tank")
+    add_vehicle(spec, "paper", prefix="a/")
+    with pytest.raises(ValueError, match="prefix 'a/'"):
+        add_vehicle(spec, "paper", prefix="a/")
+    model = spec.compile()
+    tracks = Tracks(model)
+    with pytest.raises(KeyError, match="'b/'"):
+        tracks.outputs(mujoco.MjData(model), "b/")
+    with pytest.raises(ValueError, match="drivetrain"):
+        add_vehicle(_empty_scene(), "paper", drivetrain="diesel")
+    with pytest.warns(UserWarning, match="below the stability limit"):
+        Tracks(model, slip_speed_eps=0.001)
+    big = _empty_scene(dt=0.01)
+    add_vehicle(big, "paper")
+    with pytest.warns(UserWarning, match="default slip_speed_eps rises"):
+        Tracks(big.compile())
+
+
+def test_missing_actuator_is_named():
+    spec = mujoco.MjSpec.from_file(str(trackforce.mj.vehicles.scene_path("paper")))
+    spec.delete(spec.actuator("track_left"))
+    with pytest.raises(declare.DeclarationError, match="track_left"):
+        Tracks(spec.compile())
+
+
+def test_userdata_size_matches_history_layout():
+    spec = _empty_scene(dt=0.002)
+    add_vehicle(spec, "paper", prefix="a/", history=10.0)
+    model = spec.compile()
+    assert model.nuserdata == state_doubles(0.002, 10.0)
+    assert Tracks(model, history=10.0).userdata_size == model.nuserdata
+    assert history.S_RING == 26

@@ -12,6 +12,9 @@ import types
 from pathlib import Path
 
 import numpy as np
+
+from trackforce.scenario.expect import ColumnStats as ExpectStats
+from trackforce.scenario.spec import ScenarioError
 import pytest
 
 from trackforce import cli
@@ -48,14 +51,29 @@ class FakeRunner:
                 "beta": np.array([0.0, 0.02, 0.05, 0.03, 0.01]),
                 "load_right_1": np.array([100.0, 90.0, 80.0, 85.0, 95.0])}
 
-    def run_scenario(self, scn, progress=None):
+    def run_scenario(self, scn, progress=None, sink=None, keep=True):
         self.calls.append((scn, progress))
         if scn.name in self.fail:
             raise self.fail[scn.name]
         if progress is not None:
             for k in range(1, self.progress_steps + 1):
                 progress(k / self.progress_steps)
-        return types.SimpleNamespace(columns=self.columns(scn), wall_time=self.wall_time, scenario=scn)
+        cols = self.columns(scn)
+        if sink is not None:
+            names = list(cols)
+            sink(names, np.column_stack([cols[n] for n in names]))
+        return types.SimpleNamespace(columns=cols if keep else {}, wall_time=self.wall_time, scenario=scn,
+                                     stats=ExpectStats.of(cols))
+
+    def run_many(self, scenarios, threads=None, sinks=None, keeps=None):
+        out = []
+        for k, scn in enumerate(scenarios):
+            try:
+                out.append(self.run_scenario(scn, sink=None if sinks is None else sinks[k],
+                                             keep=True if keeps is None else keeps[k]))
+            except (NonFiniteError, ScenarioError) as err:
+                out.append(err)
+        return out
 
 
 @pytest.fixture
@@ -63,6 +81,7 @@ def runner(monkeypatch):
     fake = FakeRunner()
     mod = types.ModuleType("trackforce.scenario.runner")
     mod.run_scenario = fake.run_scenario
+    mod.run_many = fake.run_many
     mod.NonFiniteError = NonFiniteError
     monkeypatch.setitem(sys.modules, "trackforce.scenario.runner", mod)
     return fake

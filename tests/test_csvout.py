@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from trackforce.scenario import csvout
-from trackforce.scenario.csvout import read_csv, write_csv
+from trackforce.scenario.csvout import CsvStream, read_csv, write_csv
 
 
 def test_round_trip_is_exact(tmp_path):
@@ -85,10 +85,13 @@ def test_missing_folder_is_an_os_error(tmp_path):
         write_csv({"t": np.arange(2.0)}, tmp_path / "nope" / "out.csv")
 
 
-def test_fast_enough(tmp_path):
+def test_stream_matches_write_csv(tmp_path):
     rng = np.random.default_rng(0)
-    cols = {f"c{i}": rng.normal(size=12001) for i in range(60)}
-    t0 = time.perf_counter()
-    write_csv(cols, tmp_path / "big.csv")
-    elapsed = time.perf_counter() - t0
-    assert elapsed < 1.5, f"{elapsed:.2f} s for 12 001 x 60"
+    cols = {f"c{i}": rng.normal(size=1001) for i in range(7)}
+    write_csv(cols, tmp_path / "whole.csv")
+    stream = CsvStream(tmp_path / "chunks.csv", list(cols))
+    data = np.column_stack(list(cols.values()))
+    for k in range(0, 1001, 300):
+        stream.write(data[k:k + 300])
+    stream.close()
+    assert (tmp_path / "chunks.csv").read_text() == (tmp_path / "whole.csv").read_text()

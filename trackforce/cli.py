@@ -330,48 +330,93 @@ def _check_not_inputs(scenarios, targets) -> None:
 
 
 def _run_all(args, scenarios, targets) -> int:
-    """Run every scenario, writing its outputs to their temporary files. The exit status."""
-    from trackforce.scenario.csvout import write_csv
-    from trackforce.scenario.expect import evaluate
+    """Run every scenario, writing its outputs to their temporary files. The exit status.
+
+    CSV outputs stream to disk as the run produces rows, so a long run's memory stays flat; a
+    run that also writes a recording keeps its rows for it. Several scenarios run in parallel,
+    one thread each up to the number of cores (``runner.run_many``)."""
+    import numpy as np
+
+    import importlib
+
+    runner = importlib.import_module("trackforce.scenario.runner")  # via sys.modules (tests swap it)
+    from trackforce.scenario.csvout import CsvStream
+    from trackforce.scenario.expect import ColumnStats, evaluate
     from trackforce.scenario.load import check_expect_columns
-    from trackforce.scenario.runner import NonFiniteError, run_scenario
     from trackforce.scenario.spec import ScenarioError
 
+    streams = [[CsvStream(out.temp, []) if out.kind == "csv" else None for out in outs] for outs in targets]
+    keeps = [any(out.kind == "rrd" for out in outs) for outs in targets]
+
+    def sink_for(k):
+        started = []
+
+        def sink(names, rows):
+            for stream in streams[k]:
+                if stream is not None:
+                    if not started:
+                        stream.names = list(names)
+                        stream._fh.seek(0)
+                        stream._fh.truncate()
+                        stream._fh.write(",".join(names) + "\n")
+                    stream.write(rows)
+            started.append(True)
+        sink.started = started
+        return sink
+
+    sinks = [sink_for(k) for k in range(len(scenarios))]
     status = EXIT_OK
-    show_progress = not args.quiet and _is_tty(sys.stderr)
-    for scn, outs in zip(scenarios, targets):
-        bar = _ProgressBar(scn.name, sys.stderr) if show_progress else None
-        try:
+    show_progress = not args.quiet and _is_tty(sys.stderr) and len(scenarios) == 1
+    try:
+        if len(scenarios) == 1:
+            bar = _ProgressBar(scenarios[0].name, sys.stderr) if show_progress else None
             try:
-                result = run_scenario(scn, progress=bar)
+                try:
+                    results = [runner.run_scenario(scenarios[0], progress=bar, sink=sinks[0], keep=keeps[0])]
+                except (runner.NonFiniteError, ScenarioError) as err:
+                    results = [err]
             finally:
                 if bar is not None:
                     bar.close()
-        except NonFiniteError as err:
-            text = str(err)
-            _error(text if text.startswith(str(scn.path)) else f"{scn.path}: {text}")
-            return EXIT_NON_FINITE
-        except ScenarioError as err:
-            _error(str(err) if err.file else f"{scn.path}: {err}")
-            return EXIT_BAD_INPUT
-        check_expect_columns(scn, list(result.columns))
-        if not args.quiet:
-            print(_summary(scn, result), flush=True)
-        failures = evaluate(scn.expect, result.columns)
-        for message in failures:
-            print(f"{scn.path}: {message}", file=sys.stderr)
-        if failures:
-            status = EXIT_EXPECT_FAILED
-        for out in outs:
-            try:
-                if out.kind == "csv":
-                    write_csv(result.columns, out.temp)
-                else:
-                    from trackforce.record import write_rrd
-                    write_rrd(result, out.temp, log_rate=args.log_rate)
-            except OSError as err:
-                _error(f"cannot write {out.path}: {err.strerror or err}")
+        else:
+            results = runner.run_many(scenarios, sinks=sinks, keeps=keeps)
+        for k, (scn, outs, result) in enumerate(zip(scenarios, targets, results)):
+            if isinstance(result, runner.NonFiniteError):
+                text = str(result)
+                _error(text if text.startswith(str(scn.path)) else f"{scn.path}: {text}")
+                return EXIT_NON_FINITE
+            if isinstance(result, ScenarioError):
+                _error(str(result) if result.file else f"{scn.path}: {result}")
                 return EXIT_BAD_INPUT
+            stats = getattr(result, "stats", None)
+            if stats is None or not stats.last:
+                stats = ColumnStats.of(result.columns)
+            check_expect_columns(scn, list(stats.last))
+            if not sinks[k].started and result.columns:   # a runner that kept its rows only
+                names = list(result.columns)
+                sinks[k](names, np.column_stack([np.asarray(result.columns[n], float) for n in names]))
+            if not args.quiet:
+                print(_summary(scn, result, stats), flush=True)
+            failures = evaluate(scn.expect, stats)
+            for message in failures:
+                print(f"{scn.path}: {message}", file=sys.stderr)
+            if failures:
+                status = EXIT_EXPECT_FAILED
+            for out, stream in zip(outs, streams[k]):
+                try:
+                    if stream is not None:
+                        stream.close()
+                    else:
+                        from trackforce.record import write_rrd
+                        write_rrd(result, out.temp, log_rate=args.log_rate)
+                except OSError as err:
+                    _error(f"cannot write {out.path}: {err.strerror or err}")
+                    return EXIT_BAD_INPUT
+    finally:
+        for row in streams:
+            for stream in row:
+                if stream is not None:
+                    stream.close()
     return status
 
 
@@ -390,13 +435,12 @@ def _is_tty(stream) -> bool:
         return False
 
 
-def _summary(scn, result) -> str:
+def _summary(scn, result, stats) -> str:
     """``<name>: final x=.. m y=.. m yaw=..° | <sim> s simulated in <wall> s (<rtf>x real time)``."""
-    cols = result.columns
 
     def last(name: str) -> float:
-        col = cols.get(name)
-        return float(col[-1]) if col is not None and len(col) else math.nan
+        v = stats.last.get(name)
+        return math.nan if v is None else float(v)
 
     sim = last("t")
     if math.isnan(sim):

@@ -119,7 +119,7 @@ def _finite_state(io):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, prof, t, dt, n0, n1, n_last,
             stride, out, r0, r_s):
     """Steps n0 .. n1-1 of a run in one compiled loop, and the final row when n1 == n_last + 1.
@@ -382,6 +382,15 @@ class Tracks:
                                float(self.model.opt.timestep), n0, n1, n_last, stride, out, r0,
                                s.decl.vehicle.sprocket_radius)
         return rows, bad
+
+    def geometry(self, prefix: str = ""):
+        """The drawing geometry of a vehicle (``mj.geometry.Geometry``) for recordings."""
+        from .geometry import Geometry
+
+        decl = self.slots[list(self.slots)[self._slot_index(prefix)]].decl
+        gid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, prefix + "hull_collision")
+        size = None if gid < 0 else tuple(float(v) for v in 2.0 * self.model.geom_size[gid])
+        return Geometry.of(decl.vehicle, size)
 
     def diagnostics(self, data, prefix: str = "") -> np.ndarray:
         """The raw ``diag`` array of the last evaluation (slots: ``physics.step.G_*``)."""

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["read_csv", "write_csv"]
+__all__ = ["CsvStream", "read_csv", "write_csv"]
 
 
 def write_csv(columns: Mapping[str, np.ndarray], path: str | os.PathLike) -> None:
@@ -59,6 +59,32 @@ def write_csv(columns: Mapping[str, np.ndarray], path: str | os.PathLike) -> Non
         except OSError:
             pass
         raise
+
+
+class CsvStream:
+    """A CSV written chunk by chunk (same format as ``write_csv``), for runs too long to keep.
+
+    ``CsvStream(path, names)`` opens ``path`` (the caller's temporary name) and writes the header;
+    ``write(chunk)`` appends a 2-D float array of rows; ``close()`` flushes and closes.
+    """
+
+    def __init__(self, path, names):
+        self.path = Path(path)
+        self.names = list(names)
+        self._fh = open(self.path, "w", encoding="utf-8", newline="\n")
+        self._fh.write(",".join(self.names) + "\n")
+
+    def write(self, chunk: np.ndarray) -> None:
+        chunk = np.asarray(chunk, dtype=np.float64)
+        if chunk.ndim != 2 or chunk.shape[1] != len(self.names):
+            raise ValueError(f"CsvStream: chunk shape {chunk.shape} does not fit {len(self.names)} columns")
+        if len(chunk):
+            texts = [list(map(repr, chunk[:, j].tolist())) for j in range(chunk.shape[1])]
+            self._fh.write("\n".join(map(",".join, zip(*texts))) + "\n")
+
+    def close(self) -> None:
+        if not self._fh.closed:
+            self._fh.close()
 
 
 def read_csv(path: str | os.PathLike) -> dict[str, np.ndarray]:

@@ -7,52 +7,93 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from trackforce.scenario.spec import Expectations
 
-__all__ = ["evaluate"]
+__all__ = ["ColumnStats", "evaluate"]
 
 
-def evaluate(expectations: Expectations, columns: Mapping[str, np.ndarray]) -> list[str]:
+@dataclass
+class ColumnStats:
+    """What [expect] needs of a run, gathered chunk by chunk so a long run need not be kept:
+    per column the last value, and the maximum and minimum with the time of each (NaN counts as
+    both the worst maximum and the worst minimum)."""
+
+    last: dict = field(default_factory=dict)
+    max: dict = field(default_factory=dict)      # name -> (value, t)
+    min: dict = field(default_factory=dict)      # name -> (value, t)
+    rows: int = 0
+
+    def update(self, names, chunk: np.ndarray) -> None:
+        """Fold in a chunk of rows (2-D array, columns in ``names`` order, ``t`` among them)."""
+        if len(chunk) == 0:
+            return
+        t = chunk[:, names.index("t")] if "t" in names else None
+        for j, name in enumerate(names):
+            col = chunk[:, j]
+            nan = np.isnan(col)
+            for kind, pick, better in (("max", np.argmax, np.greater), ("min", np.argmin, np.less)):
+                i = int(np.argmax(nan)) if nan.any() else int(pick(col))
+                v = float(col[i])
+                old = getattr(self, kind).get(name)
+                if old is None or (not np.isnan(old[0]) and (np.isnan(v) or better(v, old[0]))):
+                    getattr(self, kind)[name] = (v, None if t is None else float(t[i]))
+            self.last[name] = float(col[-1])
+        self.rows += len(chunk)
+
+    @classmethod
+    def of(cls, columns: Mapping[str, np.ndarray]) -> "ColumnStats":
+        names = list(columns)
+        stats = cls()
+        if names:
+            stats.update(names, np.column_stack([np.asarray(columns[n], dtype=np.float64) for n in names]))
+        for n in names:  # columns the run has, even with no rows
+            stats.last.setdefault(n, None)
+        return stats
+
+
+def evaluate(expectations: Expectations, columns) -> list[str]:
     """Messages for every expectation that does not hold (an empty list: all hold).
 
+    ``columns``: the run's columns (name -> array) or their ``ColumnStats``.
     final: the last row's value must lie in [low, high]; max: the run's maximum must not exceed
     the bound; min: the run's minimum must not fall below it. A NaN never satisfies a bound.
     A column the run does not have is reported as a failure (``check_expect_columns`` catches
     those before a run).
     """
+    stats = columns if isinstance(columns, ColumnStats) else ColumnStats.of(columns)
     failures = []
-    t = columns.get("t")
+
+    def missing(key, col):
+        if col not in stats.last:
+            failures.append(f"{key}: the run has no column '{col}'")
+            return True
+        if stats.rows == 0:
+            failures.append(f"{key}: the run has no rows")
+            return True
+        return False
+
     for col, (low, high) in expectations.final.items():
         key = f"expect.final.{col}"
-        values = _column(columns, col)
-        if values is None or len(values) == 0:
-            failures.append(f"{key}: the run has no column '{col}'" if values is None
-                            else f"{key}: the run has no rows")
+        if missing(key, col):
             continue
-        v = float(values[-1])
+        v = stats.last[col]
         if not low <= v <= high:
             shown = _shown(v, lambda x: low <= x <= high)
             failures.append(f"{key}: {shown} not in [{low:.10g}, {high:.10g}]")
-    for kind, bound_ok, worst in (("max", lambda x, b: x <= b, np.argmax),
-                                  ("min", lambda x, b: x >= b, np.argmin)):
+    for kind, bound_ok in (("max", lambda x, b: x <= b), ("min", lambda x, b: x >= b)):
         for col, bound in getattr(expectations, kind).items():
             key = f"expect.{kind}.{col}"
-            values = _column(columns, col)
-            if values is None or len(values) == 0:
-                failures.append(f"{key}: the run has no column '{col}'" if values is None
-                                else f"{key}: the run has no rows")
+            if missing(key, col):
                 continue
-            values = np.asarray(values, dtype=np.float64)
-            nan = np.isnan(values)
-            i = int(np.argmax(nan)) if nan.any() else int(worst(values))
-            v = float(values[i])
+            v, when_t = getattr(stats, kind)[col]
             if bound_ok(v, bound):
                 continue
             shown = _shown(v, lambda x, b=bound, ok=bound_ok: ok(x, b))
-            when = f" at t = {float(t[i]):.6g} s" if t is not None and len(t) == len(values) else ""
+            when = f" at t = {when_t:.6g} s" if when_t is not None else ""
             relation = "exceeds" if kind == "max" else "is below"
             failures.append(f"{key}: {kind} {shown}{when} {relation} {bound:.10g}")
     return failures

@@ -18,10 +18,13 @@ import numpy as np
 
 from ..mj import declare
 from ..mj.declare import DeclarationError
+from ..mj.geometry import Geometry
 from ..mj.tracks import Tracks
 from ..mj.scene import set_drivetrain
 from ..mj.vehicles import builtin_names, scene_path
 from ..physics.params import Vehicle
+from ..physics.params import P_VEPS
+from .expect import ColumnStats
 from .spec import InputProfile, Scenario, ScenarioError
 
 CHUNK_ROWS = 4096
@@ -31,35 +34,10 @@ class NonFiniteError(RuntimeError):
     """The simulation went non-finite; the message says at which time and what."""
 
 
-@dataclass(frozen=True)
-class Geometry:
-    """What a recording needs to draw the vehicle (body frame, m)."""
-
-    wheel_x_right: tuple[float, ...]
-    wheel_x_left: tuple[float, ...]
-    y_right: float
-    y_left: float
-    shoe_length: float
-    shoe_width: float
-    cells: tuple[int, int]
-    cog_height: float
-    sensor: tuple[float, float]
-    hull_size: tuple[float, float, float]
-    mass: float
-    gravity: float
-
-    @classmethod
-    def of(cls, v: Vehicle, hull_size=None) -> "Geometry":
-        xs = v.right.wheel_x + v.left.wheel_x
-        if hull_size is None:
-            hull_size = (max(xs) - min(xs) + 1.5, v.tread + 0.5, 1.5)
-        return cls(v.right.wheel_x, v.left.wheel_x, v.right.y, v.left.y, v.shoe_length, v.shoe_width,
-                   v.cells, v.cog_height, v.sensor, tuple(hull_size), v.mass, v.gravity)
-
-
 @dataclass
 class RunResult:
-    """A finished run: ``columns`` maps SCENARIO.md column names to arrays, one entry per row."""
+    """A finished run: ``columns`` maps SCENARIO.md column names to arrays, one entry per row
+    (empty when the run was not kept); ``stats`` holds each column's last value, max and min."""
 
     scenario: Scenario
     columns: dict[str, np.ndarray]
@@ -68,6 +46,7 @@ class RunResult:
     geometry: Geometry
     timestep: float
     steps: int
+    stats: ColumnStats = field(default_factory=ColumnStats)
     info: dict = field(default_factory=dict)
 
 
@@ -195,10 +174,17 @@ def prepare(scn: Scenario):
     return model, data, tracks, prefix
 
 
-def run_scenario(scn: Scenario, progress=None) -> RunResult:
-    """Run a scenario headless. ``progress(fraction)`` is called about every 0.1 s of wall time.
+def run_scenario(scn: Scenario, progress=None, sink=None, keep: bool = True) -> RunResult:
+    """Run a scenario headless.
 
-    Raises ScenarioError (bad input found while building) or NonFiniteError.
+    Args:
+      progress: ``progress(fraction)``, called about every 0.1 s of wall time.
+      sink: ``sink(names, rows)``, called with each chunk of output rows (2-D array, columns in
+        ``names`` order) as the run produces it, e.g. a ``CsvStream``; memory then stays flat.
+      keep: keep every row in ``RunResult.columns`` (False: only ``RunResult.stats``).
+
+    Raises ScenarioError (bad input found while building) or NonFiniteError; no sink is called
+    with a non-finite row.
     """
     model, data, tracks, prefix = prepare(scn)
     slot = tracks.slots[prefix]
@@ -210,20 +196,27 @@ def run_scenario(scn: Scenario, progress=None) -> RunResult:
         stride = max(1, int(round(1.0 / (scn.output.rate * dt))))
     prof = _track_speeds(scn, scn.input, vehicle.sprocket_radius)
     names = slot.columns
-    n_rows = n_steps // stride + 1 + (1 if n_steps % stride else 0)
-    out = np.empty((n_rows, len(names)))
+    buf = np.empty((CHUNK_ROWS + 1, len(names)))
+    kept = []
+    stats = ColumnStats()
     wall0 = _time.perf_counter()
     last_report = wall0
-    n, r = 0, 0
-    # Chunks of steps, so progress can be reported and long runs stay responsive.
-    chunk = max(stride, (CHUNK_ROWS // 1) * stride)
+    n = 0
+    chunk = CHUNK_ROWS * stride
     while n <= n_steps:
         n1 = min(n + chunk, n_steps + 1)
-        rows, bad = tracks.rollout_chunk(data, prefix, prof, n, n1, n_steps, stride, out, r)
-        r += rows
-        if bad >= 0:
+        rows, bad = tracks.rollout_chunk(data, prefix, prof, n, n1, n_steps, stride, buf, 0)
+        block = buf[:rows]
+        if bad >= 0 or not np.all(np.isfinite(block)):
+            if bad < 0:
+                bad = n + stride * int(np.argmax(~np.all(np.isfinite(block), axis=1)))
             raise NonFiniteError(f"{scn.path or scn.name}: the simulation went non-finite at t = {bad * dt:.6g} s "
-                                 f"(step {bad}): hull state or track forces are NaN or infinite")
+                                 f"(step {bad}): the hull state or the track forces are NaN or infinite")
+        stats.update(names, block)
+        if sink is not None:
+            sink(names, block)
+        if keep:
+            kept.append(block.copy())
         n = n1
         now = _time.perf_counter()
         if progress is not None and now - last_report > 0.1:
@@ -232,16 +225,39 @@ def run_scenario(scn: Scenario, progress=None) -> RunResult:
     wall = _time.perf_counter() - wall0
     if progress is not None:
         progress(1.0)
-    out = out[:r]
-    if not np.all(np.isfinite(out)):
-        bad_row = int(np.argmax(~np.all(np.isfinite(out), axis=1)))
-        raise NonFiniteError(f"{scn.path or scn.name}: non-finite output at t = {out[bad_row, 0]:.6g} s")
-    columns = {name: out[:, k].copy() for k, name in enumerate(names)}
-    size = model.geom_size[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, prefix + "hull_collision")] \
-        if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, prefix + "hull_collision") >= 0 else None
-    geometry = Geometry.of(vehicle, None if size is None else tuple(2.0 * size))
-    return RunResult(scenario=scn, columns=columns, wall_time=wall, vehicle=vehicle, geometry=geometry,
-                     timestep=dt, steps=n_steps, info={"v_eps": float(slot.par[8])})
+    columns = {}
+    if keep:
+        out = np.concatenate(kept) if kept else np.empty((0, len(names)))
+        columns = {name: out[:, k].copy() for k, name in enumerate(names)}
+    return RunResult(scenario=scn, columns=columns, wall_time=wall, vehicle=vehicle,
+                     geometry=tracks.geometry(prefix), timestep=dt, steps=n_steps, stats=stats,
+                     info={"v_eps": float(slot.par[P_VEPS])})
+
+
+def run_many(scenarios, threads: int | None = None, sinks=None, keeps=None) -> list:
+    """Run independent scenarios in parallel, one MjData each, on ``threads`` threads (default:
+    the machine's cores). The compiled loop releases the GIL, so the runs use every core; each
+    result equals the one-by-one run exactly. Returns, in order, a RunResult or the exception
+    (ScenarioError, NonFiniteError) that scenario raised. ``sinks``/``keeps``: per scenario, as
+    ``run_scenario``'s ``sink``/``keep``."""
+    import os
+    from concurrent.futures import ThreadPoolExecutor
+
+    scenarios = list(scenarios)
+    threads = max(1, min(len(scenarios), threads or os.cpu_count() or 1))
+    sinks = [None] * len(scenarios) if sinks is None else list(sinks)
+    keeps = [True] * len(scenarios) if keeps is None else list(keeps)
+
+    def one(k):
+        try:
+            return run_scenario(scenarios[k], sink=sinks[k], keep=keeps[k])
+        except (ScenarioError, NonFiniteError) as e:
+            return e
+
+    if threads == 1:
+        return [one(k) for k in range(len(scenarios))]
+    with ThreadPoolExecutor(max_workers=threads) as pool:
+        return list(pool.map(one, range(len(scenarios))))
 
 
 def run(scenario, progress=None) -> dict[str, np.ndarray]:

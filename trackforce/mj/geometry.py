@@ -1,0 +1,33 @@
+"""What a recording needs to draw a vehicle: plain data, in the body frame [m]."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..physics.params import Vehicle
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """What a recording needs to draw the vehicle (body frame, m)."""
+
+    wheel_x_right: tuple[float, ...]
+    wheel_x_left: tuple[float, ...]
+    y_right: float
+    y_left: float
+    shoe_length: float
+    shoe_width: float
+    cells: tuple[int, int]
+    cog_height: float
+    sensor: tuple[float, float]
+    hull_size: tuple[float, float, float]
+    mass: float
+    gravity: float
+
+    @classmethod
+    def of(cls, v: Vehicle, hull_size=None) -> "Geometry":
+        xs = v.right.wheel_x + v.left.wheel_x
+        if hull_size is None:
+            hull_size = (max(xs) - min(xs) + 1.5, v.tread + 0.5, 1.5)
+        return cls(v.right.wheel_x, v.left.wheel_x, v.right.y, v.left.y, v.shoe_length, v.shoe_width,
+                   v.cells, v.cog_height, v.sensor, tuple(hull_size), v.mass, v.gravity)

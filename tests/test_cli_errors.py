@@ -92,7 +92,7 @@ def recorder(monkeypatch):
     calls = []
     mod = types.ModuleType("trackforce.record")
 
-    def write_rrd(result, path, log_rate=None):
+    def write_rrd(result, path, log_rate=None, plots_every_step=False):
         calls.append((result, Path(path), log_rate))
         Path(path).write_bytes(b"RRF2")
         return Path(path)
@@ -289,7 +289,7 @@ def test_non_finite_in_a_later_scenario_leaves_no_output(tmp_path, capsys, runne
 def test_write_error(tmp_path, capsys, runner, monkeypatch):
     mod = types.ModuleType("trackforce.record")
 
-    def write_rrd(result, path, log_rate=None):
+    def write_rrd(result, path, log_rate=None, plots_every_step=False):
         raise OSError(28, "No space left on device")
 
     mod.write_rrd = write_rrd

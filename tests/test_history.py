@@ -120,6 +120,14 @@ def check_against_naive(drv: Driver):
     return lens
 
 
+def deque_items(par, dq, d):
+    """Ring positions held by deque d (0: min S1, 1: max S1, 2: min S2, 3: max S2), front first."""
+    c = int(par[P_NH])
+    base = H.D_HINT + 2 * int(par[P_NCOL]) + d * c
+    lo, size = int(dq[H.D_LO + d]), int(dq[H.D_SIZE + d])
+    return [int(dq[base + (lo + i) % c]) for i in range(size)]
+
+
 def piecewise(segments, n):
     """Track-speed samples from (value, length) segments, linear ramps of 3 steps between them."""
     out = []
@@ -154,7 +162,8 @@ def run_profile(vehicle, terrain, slip, v1, v2, seed):
             lb, sb = drv.kernel_windows(st2, dq2)
             np.testing.assert_array_equal(la, lb)
             np.testing.assert_array_equal(sa, sb)
-            np.testing.assert_array_equal(dq2[H.D_LO:H.D_HINT], drv.dq[H.D_LO:H.D_HINT])
+            for d in range(4):       # same deques, element by element (their front slot may differ)
+                assert deque_items(drv.par, dq2, d) == deque_items(drv.par, drv.dq, d)
             # ensure_cache notices a foreign cache (epoch mismatch) and rebuilds it
             dq3 = np.zeros_like(drv.dq)
             dq3[H.D_EPOCH] = 123456
@@ -224,20 +233,18 @@ def test_horizon_cap_standstill_from_start(paper_vehicle, paper_terrain):
 
 
 def test_horizon_cap_after_stopping(paper_vehicle, paper_terrain):
-    """Drive, then stop for longer than T_h: the windows grow with the standstill, then cap at T_h."""
+    """Drive, then stop for longer than T_h: the material under a cell stays, so its window ages
+    one step per step, until the horizon caps it at T_h."""
     drv = Driver(paper_vehicle, paper_terrain)
     for _ in range(20):
         drv.step(1.0, -1.0)
-    before, _ = drv.kernel_windows()
-    assert np.all(before < drv.T_h)
-    for k in range(1, 2 * drv.c):
+    drv.step(0.0, 0.0)
+    first = check_against_naive(drv)
+    assert np.any(first < 0.5 * drv.T_h) and np.any(np.isclose(first, drv.T_h, rtol=0, atol=1e-12))
+    for k in range(2, 2 * drv.c):
         drv.step(0.0, 0.0)
         lens = check_against_naive(drv)
-        # while stopped the material under a cell stays, the window simply ages (once the
-        # one-step ramp into the standstill is past), until the horizon caps it
-        if k >= 2:
-            expect = np.minimum(before + k * drv.dt + 0.5 * 0.0, drv.T_h)
-            assert np.all(lens <= drv.T_h + 1e-12)
+        np.testing.assert_allclose(lens, np.minimum(first + (k - 1) * drv.dt, drv.T_h), rtol=0, atol=1e-9)
         if k * drv.dt > drv.T_h:
             np.testing.assert_allclose(lens, drv.T_h, atol=1e-12)
 

@@ -132,10 +132,24 @@ def _build_parser() -> argparse.ArgumentParser:
     run.add_argument("--log-rate", type=_rate, metavar="HZ",
                      help="rows per simulated second in the recording (needs --rrd; default: "
                           "the recorder's)")
+    run.add_argument("--plots-every-step", action="store_true",
+                     help="log every output row to the recording's plots/* series (default: at "
+                          "the log rate, like the 3-D data)")
     run.add_argument("-q", "--quiet", action="store_true",
                      help="print no summary line and no progress bar (errors and [expect] "
                           "failures are still printed)")
     run.set_defaults(command=_cmd_run)
+
+    bench = sub.add_parser(
+        "bench", help="time a trackforce step against bare mj_step, in one process",
+        description="Time, in one process and as medians of repeated runs, bare mj_step of the "
+                    "paper's hull in a Python and a compiled loop, a trackforce step in both "
+                    "loops (paper and material models), the usual wheel workaround, the batch "
+                    "throughput on two threads over one, and the history memory per vehicle.")
+    bench.add_argument("--json", action="store_true", help="end the output with one JSON object of the figures")
+    bench.add_argument("--steps", type=int, default=20000, help="steps per timed run (default 20000)")
+    bench.add_argument("--repeats", type=int, default=5, help="timed runs per figure; the median is kept (default 5)")
+    bench.set_defaults(command=_cmd_bench)
 
     check = sub.add_parser(
         "check", help="validate scenario files without running them",
@@ -146,6 +160,19 @@ def _build_parser() -> argparse.ArgumentParser:
     check.add_argument("scenarios", nargs="+", metavar="SCENARIO.toml", help="scenario files")
     check.set_defaults(command=_cmd_check)
     return parser
+
+
+# ------------------------------------------------------------------------------------------
+# bench
+# ------------------------------------------------------------------------------------------
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    if args.steps < 100 or args.repeats < 1:
+        _error("bench: --steps must be >= 100 and --repeats >= 1")
+        return EXIT_BAD_INPUT
+    from trackforce import bench
+
+    return bench.main(steps=args.steps, repeats=args.repeats, as_json=args.json)
 
 
 # ------------------------------------------------------------------------------------------
@@ -408,7 +435,8 @@ def _run_all(args, scenarios, targets) -> int:
                         stream.close()
                     else:
                         from trackforce.record import write_rrd
-                        write_rrd(result, out.temp, log_rate=args.log_rate)
+                        write_rrd(result, out.temp, log_rate=args.log_rate,
+                                  plots_every_step=args.plots_every_step)
                 except OSError as err:
                     _error(f"cannot write {out.path}: {err.strerror or err}")
                     return EXIT_BAD_INPUT

@@ -7,8 +7,9 @@ static share PS (Eq. 19), lateral transfer alpha (Eq. 23), longitudinal transfer
 the right track at y = -L1, track 2 the left at y = +L2; wheels are numbered front to rear.
 
 Decisions (MODEL.md section 8): a_x, a_y and the tractive forces F_j come from the previous
-step; a negative load is clamped to zero and counted as a lift-off (the paper does not
-redistribute it, so sum(P) < m g while a wheel is off). With n_j wheels on track j, n_j replaces
+step; a negative load is clamped to zero and counted as a lift-off. The paper does not
+redistribute it, so while a wheel is off sum(P) = m g - sum(negative loads) > m g (MODEL.md
+says "< m g": clamping a negative load to zero can only raise the sum). With n_j wheels on track j, n_j replaces
 n in Eqs. 19, 23 and the 3x3 system.
 """
 

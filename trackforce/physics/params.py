@@ -279,8 +279,9 @@ COL_STRIDE = 4
 
 
 def history_samples(history: float, dt: float) -> int:
-    """Samples kept per signal: the window is never longer than N·dt = round(T_h/dt)·dt."""
-    return max(2, int(round(history / dt)))
+    """Samples kept per signal, N = floor(T_h/dt): the window is never longer than N·dt <= T_h
+    (MODEL.md section 5, Decision 4; a T_h within 1e-9 of a multiple of dt counts as one)."""
+    return max(2, int(math.floor(history / dt + 1e-9)))
 
 
 def pack(vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, lever_origin: float = 0.0,

@@ -1,5 +1,11 @@
 """A rerun recording (``.rrd``) of a run: the vehicle in 3-D and every output column as a plot.
 
+One vehicle: ``write_rrd``, ``write_columns`` or ``Recording`` (described below). Several
+vehicles of one scene, and boxes (walls, crates): ``SceneRecording`` (see its docstring); each
+vehicle is laid out exactly as the single one below with ``world/vehicle`` replaced by
+``world/<segment>`` (``"a/"`` -> ``world/a``), ``world/path`` by ``world/path/<segment>`` and
+``plots`` by ``plots/<segment>``.
+
 Open one with ``rerun out.rrd`` (the viewer installed with rerun-sdk). It opens on the default
 blueprint declared in ``_blueprint``: the 3-D view of ``world`` on the left, time-series panels
 on the right (speeds; yaw rate and side-slip; loads of the right track; loads of the left
@@ -49,7 +55,8 @@ Scales and colours:
   shear arrow as long as μ times its load arrow); right track orange, left track cyan; a wheel
   that lifted off has a zero-length load arrow;
 - hull grey; track outlines and shoe cells dark grey; road wheels light grey; CoG path yellow;
-  sensor path magenta, sensor point magenta, CoG point yellow.
+  sensor path magenta, sensor point magenta, CoG point yellow.; boxes (``SceneRecording``) brown
+  unless given a colour.
 
 The geometry object needs: ``wheel_x_right``, ``wheel_x_left`` (shoe centres, front to rear,
 m), ``y_right``, ``y_left`` (m), ``shoe_length``, ``shoe_width`` (m), ``cells`` (kx, ky),
@@ -60,7 +67,9 @@ m), ``y_right``, ``y_left`` (m), ``shoe_length``, ``shoe_width`` (m), ``cells`` 
 Writing: the file is written to a temporary name in the target folder and renamed when complete
 (``os.replace``); on any exception the temporary file is removed and ``path`` is left as it was
 (absent, or the older file). The application id is ``trackforce`` and the recording is named
-after the scenario. rerun is imported only when a recording is written (``import rerun`` takes
+after the scenario. ``entity`` and ``plots_prefix`` (``write_rrd``, ``write_columns``,
+``Recording``) move ``world/vehicle`` to ``world/<entity>`` and ``plots`` to ``<plots_prefix>``
+(the ground paths stay ``world/path``). rerun is imported only when a recording is written (``import rerun`` takes
 about half a second); the writing itself takes about 0.1 s for 60 000 rows of 81 columns at the
 defaults (6 MB), about 1 s with ``plots_every_step`` (100 MB).
 """
@@ -69,13 +78,15 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import uuid
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["write_rrd", "write_columns", "Recording", "SHEAR_SCALE", "LOAD_SCALE",
-           "DEFAULT_LOG_RATE", "TIMELINE"]
+__all__ = ["write_rrd", "write_columns", "Recording", "SceneRecording", "geometries_of",
+           "vehicle_segment", "SHEAR_SCALE", "LOAD_SCALE", "DEFAULT_LOG_RATE", "TIMELINE"]
 
 APPLICATION_ID = "trackforce"
 TIMELINE = "sim_time"
@@ -96,6 +107,7 @@ _TRACK_COLOR = (80, 80, 80)
 _WHEEL_COLOR = (200, 200, 200)
 _COG_COLOR = (240, 220, 40)
 _SENSOR_COLOR = (220, 60, 220)
+_BOX_COLOR = (150, 110, 70)
 
 
 # --------------------------------------------------------------------------------------------
@@ -103,7 +115,8 @@ _SENSOR_COLOR = (220, 60, 220)
 
 
 def write_rrd(result, path, log_rate: float | None = None, plots_every_step: bool = False, *,
-              recording_id: str | None = None) -> Path:
+              recording_id: str | None = None, entity: str = "vehicle",
+              plots_prefix: str = "plots") -> Path:
     """Write the rerun recording of a run to ``path`` (see the module docstring for the content).
 
     Args:
@@ -115,12 +128,32 @@ def write_rrd(result, path, log_rate: float | None = None, plots_every_step: boo
         A rate at or above the row rate logs every row.
       plots_every_step: log every row to ``plots/*`` (the 3-D data stays at ``log_rate``).
       recording_id: rerun's recording id; a fresh UUID by default.
+      entity: the vehicle's entity under ``world`` (``world/<entity>``; default ``vehicle``).
+      plots_prefix: the entity under which the columns are plotted (default ``plots``).
 
     Returns the path written. Raises ``ValueError`` naming the bad argument or column.
     """
     return write_columns(result.columns, result.geometry, path, name=result.scenario.name,
                          log_rate=log_rate, plots_every_step=plots_every_step,
-                         recording_id=recording_id)
+                         recording_id=recording_id, entity=entity, plots_prefix=plots_prefix)
+
+
+def write_columns(columns, geometry, path, *, name: str = APPLICATION_ID,
+                  log_rate: float | None = None, plots_every_step: bool = False,
+                  recording_id: str | None = None, entity: str = "vehicle",
+                  plots_prefix: str = "plots") -> Path:
+    """``write_rrd`` from its parts: a columns mapping, a geometry and a recording name."""
+    _check_log_rate(log_rate)
+    _check_geometry(geometry)
+    entity = _check_entity(entity, "entity", reserved=_RESERVED_WORLD)
+    plots_prefix = _check_entity(plots_prefix, "plots_prefix", reserved=("world",))
+    cols = _check_columns(columns)
+    part = _Part(root=f"world/{entity}", path_root="world/path", plots_root=plots_prefix,
+                 label=None, cols=cols, geometry=geometry)
+    blueprint = _blueprint(_vehicle_panels(cols, plots_prefix), plots_prefix, "vehicle")
+    return _write(path, [part], [], name=name, log_rate=log_rate,
+                  plots_every_step=plots_every_step, recording_id=recording_id,
+                  blueprint=blueprint)
 
 
 class Recording:
@@ -138,75 +171,54 @@ class Recording:
     recorded up to a failure).
 
     Args: path, geometry (see the module docstring), log_rate [Hz] (None: ``DEFAULT_LOG_RATE``),
-    name (the recording's name), plots_every_step, recording_id (as for ``write_rrd``).
+    name (the recording's name), plots_every_step, recording_id, entity, plots_prefix (as for
+    ``write_rrd``). For several vehicles in one file use ``SceneRecording``.
     """
 
     def __init__(self, path, geometry, log_rate: float | None = DEFAULT_LOG_RATE, *,
                  name: str = APPLICATION_ID, plots_every_step: bool = False,
-                 recording_id: str | None = None):
+                 recording_id: str | None = None, entity: str = "vehicle",
+                 plots_prefix: str = "plots"):
         _check_log_rate(log_rate)
         _check_geometry(geometry)
+        self.entity = _check_entity(entity, "entity", reserved=_RESERVED_WORLD)
+        self.plots_prefix = _check_entity(plots_prefix, "plots_prefix", reserved=("world",))
         self.path = Path(path)
         self.geometry = geometry
         self.log_rate = log_rate
         self.name = str(name)
         self.plots_every_step = bool(plots_every_step)
         self.recording_id = recording_id
-        self._names: tuple[str, ...] | None = None
-        self._buf = np.empty((0, 0))
-        self._n = 0
+        self._rows = _Rows("Recording.append")
         self._closed = False
 
     def __len__(self) -> int:
-        return self._n
+        return len(self._rows)
 
     @property
     def columns(self) -> dict[str, np.ndarray]:
         """The rows buffered so far, as name -> 1-D float64 array (copies)."""
-        if self._names is None:
-            return {}
-        return {k: self._buf[: self._n, j].copy() for j, k in enumerate(self._names)}
+        return self._rows.columns()
 
     def append(self, row) -> None:
         """Buffer one output row: a mapping column name -> float (the same columns every row)."""
         if self._closed:
             raise RuntimeError(f"Recording({str(self.path)!r}) is closed")
-        if self._names is None:
-            names = tuple(row)
-            missing = [k for k in ("t", "x", "y", "yaw") if k not in names]
-            if missing:
-                raise ValueError(f"Recording.append: the first row lacks columns {missing}")
-            self._names = names
-            self._buf = np.empty((1024, len(names)))
-        names = self._names
-        try:
-            values = [row[k] for k in names]
-        except KeyError as err:
-            raise ValueError(f"Recording.append: row {self._n} has no column {err.args[0]!r}") from None
-        if len(row) != len(names):
-            extra = sorted(set(row) - set(names))
-            raise ValueError(f"Recording.append: row {self._n} has columns the first row did not: {extra}")
-        if self._n == self._buf.shape[0]:
-            self._buf = np.concatenate([self._buf, np.empty_like(self._buf)])
-        try:
-            self._buf[self._n] = values
-        except (TypeError, ValueError):
-            bad = [k for k, v in zip(names, values) if not isinstance(v, (int, float, np.number))]
-            raise ValueError(f"Recording.append: row {self._n}: columns {bad} are not numbers") from None
-        self._n += 1
+        self._rows.append(row)
 
     def close(self) -> Path:
         """Write the file (once) and return its path; later calls return the path again."""
         if self._closed:
             return self.path
-        if self._n == 0:
+        if len(self._rows) == 0:
             raise ValueError(f"Recording({str(self.path)!r}): no rows were appended")
         columns = self.columns
         self._closed = True
-        self._buf = np.empty((0, 0))
+        self._rows.clear()
         return write_columns(columns, self.geometry, self.path, name=self.name,
                              log_rate=self.log_rate, plots_every_step=self.plots_every_step,
-                             recording_id=self.recording_id)
+                             recording_id=self.recording_id, entity=self.entity,
+                             plots_prefix=self.plots_prefix)
 
     def __enter__(self) -> Recording:
         return self
@@ -216,25 +228,295 @@ class Recording:
             self.close()
         else:
             self._closed = True
-            self._buf = np.empty((0, 0))
+            self._rows.clear()
 
 
-def write_columns(columns, geometry, path, *, name: str = APPLICATION_ID,
-                  log_rate: float | None = None, plots_every_step: bool = False,
-                  recording_id: str | None = None) -> Path:
-    """``write_rrd`` from its parts: a columns mapping, a geometry and a recording name."""
-    import rerun as rr
+class SceneRecording:
+    """Record several vehicles (and optional boxes) of one scene into one ``.rrd`` file.
 
-    _check_log_rate(log_rate)
-    _check_geometry(geometry)
-    cols = _check_columns(columns)
-    t = cols["t"]
-    rows3d = _subsample(t, DEFAULT_LOG_RATE if log_rate is None else float(log_rate))
-    rows_plot = np.arange(t.size) if plots_every_step else rows3d
+    >>> tracks = trackforce.Tracks(model)                                # doctest: +SKIP
+    >>> with SceneRecording("scene.rrd", geometries_of(tracks)) as rec:
+    ...     rec.log_static_box("wall", center=[20, 0, 1], half_sizes=[0.2, 10, 1])
+    ...     for step in range(n):
+    ...         ...  # mj_step with the track forces
+    ...         rec.append_all(data.time, {p: tracks.outputs(data, p) for p in tracks.prefixes})
+
+    ``vehicles`` maps each vehicle's prefix (``"a/"``, ``"b/"``, ... as in ``Tracks.prefixes``) to
+    its geometry (see the module docstring; ``geometries_of(tracks)`` builds them). The vehicle
+    with prefix ``"a/"`` is drawn exactly as a single vehicle is, under ``world/a`` instead of
+    ``world/vehicle`` (its segment is the prefix without the trailing "/", the empty prefix is
+    ``vehicle``); its ground paths are ``world/path/a/cog`` and ``world/path/a/sensor`` (world
+    frame, so not under the moving ``world/a``), and its columns are ``plots/a/<column>``, each
+    series named "a <column>" in the legend. Boxes are ``world/obstacles/<name>``.
+
+    Each vehicle's rows are buffered and checked as for ``Recording`` (its own ``t``, the same
+    columns every row) and picked for logging on their own (``log_rate``, ``plots_every_step``).
+    ``close`` writes the file once, atomically; leaving the ``with`` block through an exception
+    writes nothing. The default blueprint shows ``world`` in one 3-D view and time-series
+    panels per quantity with every vehicle in each (forward speed, yaw rate, side-slip, track
+    speeds, track forces).
+
+    Segments must be made of letters, digits, ``_``, ``-``, ``.``; ``path`` and ``obstacles``
+    are reserved, and two prefixes may not map to the same segment.
+    """
+
+    def __init__(self, path, vehicles, log_rate: float | None = DEFAULT_LOG_RATE, *,
+                 name: str = APPLICATION_ID, plots_every_step: bool = False,
+                 recording_id: str | None = None):
+        _check_log_rate(log_rate)
+        if not hasattr(vehicles, "items") or len(vehicles) == 0:
+            raise ValueError("vehicles must be a non-empty mapping prefix -> geometry")
+        self.path = Path(path)
+        self.log_rate = log_rate
+        self.name = str(name)
+        self.plots_every_step = bool(plots_every_step)
+        self.recording_id = recording_id
+        self.geometries: dict[str, object] = {}
+        self.segments: dict[str, str] = {}
+        seen: dict[str, str] = {}
+        for prefix, geometry in vehicles.items():
+            prefix = str(prefix)
+            try:
+                _check_geometry(geometry)
+            except ValueError as err:
+                raise ValueError(f"vehicle {prefix!r}: {err}") from None
+            seg = vehicle_segment(prefix)
+            if seg in seen:
+                raise ValueError(f"vehicles {seen[seg]!r} and {prefix!r} both map to the entity "
+                                 f"world/{seg}")
+            seen[seg] = prefix
+            self.geometries[prefix] = geometry
+            self.segments[prefix] = seg
+        self._rows = {p: _Rows(f"SceneRecording.append({p!r})") for p in self.geometries}
+        self._boxes: dict[str, _Box] = {}
+        self._closed = False
+
+    @property
+    def prefixes(self) -> list[str]:
+        return list(self.geometries)
+
+    def __len__(self) -> int:
+        """The most rows buffered for any vehicle."""
+        return max(len(r) for r in self._rows.values())
+
+    def columns(self, prefix: str) -> dict[str, np.ndarray]:
+        """The rows buffered so far for one vehicle, as name -> 1-D float64 array (copies)."""
+        return self._buffer(prefix).columns()
+
+    def append(self, prefix: str, row) -> None:
+        """Buffer one output row of the vehicle ``prefix`` (``Tracks.outputs(data, prefix)``)."""
+        self._check_open()
+        self._buffer(prefix).append(row)
+
+    def append_all(self, t, rows) -> None:
+        """Buffer one row per vehicle: ``rows`` maps prefix -> row (any subset of the vehicles).
+
+        ``t`` [s] is written as the rows' ``t`` where they lack one; a row whose own ``t`` differs
+        from it is refused. ``t=None`` takes every row as it is.
+        """
+        self._check_open()
+        for prefix in rows:
+            self._buffer(prefix)  # every prefix known before anything is buffered
+        for prefix, row in rows.items():
+            if t is not None:
+                if "t" in row:
+                    if row["t"] != t:
+                        raise ValueError(f"SceneRecording.append_all: the row of {prefix!r} has "
+                                         f"t = {row['t']!r}, not {t!r}")
+                else:
+                    row = {"t": t, **row}
+            self._buffer(prefix).append(row)
+
+    def log_static_box(self, name: str, center, half_sizes, yaw: float = 0.0, color=None) -> None:
+        """A box that never moves (a wall, a crate at rest): ``world/obstacles/<name>``.
+
+        center (x, y, z) [m] in the world frame, half_sizes (hx, hy, hz) [m], yaw [rad] about
+        world z, color (r, g, b) or (r, g, b, a) in 0-255 (default brown).
+        """
+        self._check_open()
+        name = _check_entity(name, "box name", reserved=())
+        if name in self._boxes:
+            raise ValueError(f"box {name!r} is already logged")
+        c = _vector(center, 3, f"box {name!r}: center")
+        h = _vector(half_sizes, 3, f"box {name!r}: half_sizes")
+        if np.any(h < 0.0):
+            raise ValueError(f"box {name!r}: half_sizes must be >= 0, got {h.tolist()}")
+        yaw = float(yaw)
+        if not math.isfinite(yaw):
+            raise ValueError(f"box {name!r}: yaw must be finite, got {yaw!r}")
+        self._boxes[name] = _Box(name, h, _check_color(color, name), center=c,
+                                 quat=np.array([0.0, 0.0, math.sin(0.5 * yaw), math.cos(0.5 * yaw)]))
+
+    def log_box_poses(self, name: str, times, centers, quats=None, *, half_sizes=None,
+                      color=None, quat_order: str = "wxyz") -> None:
+        """Poses of a moving box (e.g. a free crate): ``world/obstacles/<name>`` at ``times``.
+
+        times (N,) [s]; centers (N, 3) [m], world frame; quats (N, 4), the box's orientation in
+        the world frame, **w first** by default as MuJoCo stores them (``data.xquat[body]``, a
+        free joint's ``qpos[3:7]``); ``quat_order="xyzw"`` for rerun's order; None: no rotation.
+        Quaternions are normalised. half_sizes and color as for ``log_static_box``; without
+        half_sizes, those of a box of the same name logged with ``log_static_box`` are taken,
+        and the poses replace its fixed placement. Calling again for the same name adds poses
+        (so it can be called once per step); they are logged sorted by time.
+        """
+        self._check_open()
+        name = _check_entity(name, "box name", reserved=())
+        if quat_order not in ("wxyz", "xyzw"):
+            raise ValueError(f"quat_order must be 'wxyz' or 'xyzw', got {quat_order!r}")
+        t = np.atleast_1d(np.asarray(times, dtype=np.float64))
+        if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)):
+            raise ValueError(f"box {name!r}: times must be a non-empty 1-D array of finite seconds")
+        n = t.size
+        c = _array(centers, (n, 3))
+        if c is None:
+            raise ValueError(f"box {name!r}: centers must be ({n}, 3) finite numbers, got {_shape(centers)}")
+        if quats is None:
+            q = np.tile([0.0, 0.0, 0.0, 1.0], (n, 1))
+        else:
+            q = _array(quats, (n, 4))
+            if q is None:
+                raise ValueError(f"box {name!r}: quats must be ({n}, 4) finite numbers, got {_shape(quats)}")
+            if quat_order == "wxyz":
+                q = q[:, [1, 2, 3, 0]]
+            norm = np.linalg.norm(q, axis=1)
+            if np.any(norm < 1e-12):
+                raise ValueError(f"box {name!r}: quats of zero length at rows {np.flatnonzero(norm < 1e-12)[:5].tolist()}")
+            q = q / norm[:, None]
+        box = self._boxes.get(name)
+        if box is None or box.times is None:
+            if half_sizes is None and box is None:
+                raise ValueError(f"box {name!r}: give half_sizes (or log_static_box it first)")
+            h = box.half_sizes if half_sizes is None else _vector(half_sizes, 3, f"box {name!r}: half_sizes")
+            if np.any(h < 0.0):
+                raise ValueError(f"box {name!r}: half_sizes must be >= 0, got {h.tolist()}")
+            col = box.color if (color is None and box is not None) else _check_color(color, name)
+            box = self._boxes[name] = _Box(name, h, col, times=[], centers=[], quats=[])
+        elif half_sizes is not None or color is not None:
+            h = _vector(half_sizes, 3, f"box {name!r}: half_sizes") if half_sizes is not None else box.half_sizes
+            if not np.array_equal(h, box.half_sizes) or (color is not None and _check_color(color, name) != box.color):
+                raise ValueError(f"box {name!r}: half_sizes and color cannot change between calls")
+        box.times.append(t)
+        box.centers.append(c)
+        box.quats.append(q)
+
+    def close(self) -> Path:
+        """Write the file (once) and return its path; later calls return the path again."""
+        if self._closed:
+            return self.path
+        empty = [p for p, r in self._rows.items() if len(r) == 0]
+        if empty:
+            raise ValueError(f"SceneRecording({str(self.path)!r}): no rows were appended for vehicles {empty}")
+        parts = []
+        for prefix, rows in self._rows.items():
+            seg = self.segments[prefix]
+            try:
+                cols = _check_columns(rows.columns())
+            except ValueError as err:
+                raise ValueError(f"vehicle {prefix!r}: {err}") from None
+            parts.append(_Part(root=f"world/{seg}", path_root=f"world/path/{seg}",
+                               plots_root=f"plots/{seg}", label=seg, cols=cols,
+                               geometry=self.geometries[prefix]))
+        boxes = list(self._boxes.values())
+        self._closed = True
+        for rows in self._rows.values():
+            rows.clear()
+        self._boxes = {}
+        return _write(self.path, parts, boxes, name=self.name, log_rate=self.log_rate,
+                      plots_every_step=self.plots_every_step, recording_id=self.recording_id,
+                      blueprint=_blueprint(_scene_panels(parts), "plots", "scene"))
+
+    def __enter__(self) -> SceneRecording:
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self._closed = True
+            for rows in self._rows.values():
+                rows.clear()
+            self._boxes = {}
+
+    def _check_open(self) -> None:
+        if self._closed:
+            raise RuntimeError(f"SceneRecording({str(self.path)!r}) is closed")
+
+    def _buffer(self, prefix) -> _Rows:
+        try:
+            return self._rows[prefix]
+        except (KeyError, TypeError):
+            raise ValueError(f"SceneRecording: no vehicle with prefix {prefix!r}; vehicles: "
+                             f"{', '.join(map(repr, self._rows))}") from None
+
+
+def vehicle_segment(prefix: str) -> str:
+    """The entity segment of a vehicle prefix: ``"a/"`` -> ``"a"``, ``""`` -> ``"vehicle"``."""
+    p = str(prefix)
+    seg = p[:-1] if p.endswith("/") else p
+    if seg == "":
+        return "vehicle"
+    if not _SEGMENT.fullmatch(seg) or seg in _RESERVED_WORLD:
+        raise ValueError(f"vehicle prefix {prefix!r}: the entity segment {seg!r} must be letters, "
+                         f"digits, '_', '-', '.' and not one of {list(_RESERVED_WORLD)}")
+    return seg
+
+
+def geometries_of(tracks) -> dict[str, object]:
+    """prefix -> recording geometry of every vehicle of a ``trackforce.Tracks``.
+
+    The hull box is the vehicle's ``<prefix>hull_collision`` geom when the model has one (as
+    ``trackforce.run`` draws it), else a box round the road wheels.
+    """
+    import mujoco
+
+    from trackforce.scenario.runner import Geometry
+
+    out = {}
+    for prefix, slot in tracks.slots.items():
+        gid = mujoco.mj_name2id(tracks.model, mujoco.mjtObj.mjOBJ_GEOM, prefix + "hull_collision")
+        size = None if gid < 0 else tuple(2.0 * float(v) for v in tracks.model.geom_size[gid])
+        out[prefix] = Geometry.of(slot.decl.vehicle, size)
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# the writer shared by the single- and multi-vehicle recordings
+
+
+@dataclass
+class _Part:
+    """One vehicle of a recording and where it goes."""
+
+    root: str          # entity of the moving body frame, "world/vehicle"
+    path_root: str     # parent of the ground paths (world frame), "world/path"
+    plots_root: str    # parent of the plotted columns, "plots"
+    label: str | None  # series names "<label> <column>", or None for the viewer's default
+    cols: dict
+    geometry: object
+
+
+@dataclass
+class _Box:
+    name: str
+    half_sizes: np.ndarray
+    color: tuple
+    center: np.ndarray | None = None  # static placement
+    quat: np.ndarray | None = None    # xyzw
+    times: list | None = None         # moving: lists of arrays, one per log_box_poses call
+    centers: list | None = None
+    quats: list | None = None
+
+
+def _nanoseconds(t: np.ndarray) -> np.ndarray:
     # exact nanoseconds: rerun 0.41 reads float durations as seconds truncated to ns, and plain
     # int64 durations as whole seconds; timedelta64[ns] is taken as it is
-    ns = np.round(t * 1e9).astype(np.int64).astype("timedelta64[ns]")
+    return np.round(t * 1e9).astype(np.int64).astype("timedelta64[ns]")
 
+
+def _write(path, parts, boxes, *, name, log_rate, plots_every_step, recording_id, blueprint) -> Path:
+    import rerun as rr
+
+    rate = DEFAULT_LOG_RATE if log_rate is None else float(log_rate)
     path = Path(path)
     tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex[:12]}.tmp")  # same folder: os.replace
     rec = None
@@ -242,12 +524,20 @@ def write_columns(columns, geometry, path, *, name: str = APPLICATION_ID,
         rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id or str(uuid.uuid4()))
         if not rec.is_enabled():
             raise RuntimeError("rerun logging is disabled (is the environment variable RERUN set to off?)")
-        rec.save(tmp, default_blueprint=_blueprint(cols))
+        rec.save(tmp, default_blueprint=blueprint)
         rec.send_recording_name(str(name))
-        _log_geometry(rec, geometry)
-        _log_paths(rec, cols, rows3d)
-        _log_vehicle(rec, cols, geometry, rows3d, ns[rows3d])
-        _log_plots(rec, cols, rows_plot, ns[rows_plot])
+        rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        for part in parts:
+            t = part.cols["t"]
+            rows3d = _subsample(t, rate)
+            rows_plot = np.arange(t.size) if plots_every_step else rows3d
+            ns = _nanoseconds(t)
+            _log_geometry(rec, part.geometry, part.root)
+            _log_paths(rec, part.cols, rows3d, part.path_root)
+            _log_vehicle(rec, part.cols, part.geometry, rows3d, ns[rows3d], part.root)
+            _log_plots(rec, part.cols, rows_plot, ns[rows_plot], part.plots_root, part.label)
+        for box in boxes:
+            _log_box(rec, box)
         rec.flush()
         rec.disconnect()
         os.replace(tmp, path)
@@ -259,6 +549,53 @@ def write_columns(columns, geometry, path, *, name: str = APPLICATION_ID,
             tmp.unlink(missing_ok=True)
         raise
     return path
+
+
+class _Rows:
+    """Rows of one vehicle: the same columns every row, growing float64 buffer."""
+
+    def __init__(self, label: str):
+        self.label = label
+        self._names: tuple[str, ...] | None = None
+        self._buf = np.empty((0, 0))
+        self._n = 0
+
+    def __len__(self) -> int:
+        return self._n
+
+    def clear(self) -> None:
+        self._buf = np.empty((0, 0))
+
+    def columns(self) -> dict[str, np.ndarray]:
+        if self._names is None or self._buf.size == 0:
+            return {}
+        return {k: self._buf[: self._n, j].copy() for j, k in enumerate(self._names)}
+
+    def append(self, row) -> None:
+        label = self.label
+        if self._names is None:
+            names = tuple(row)
+            missing = [k for k in ("t", "x", "y", "yaw") if k not in names]
+            if missing:
+                raise ValueError(f"{label}: the first row lacks columns {missing}")
+            self._names = names
+            self._buf = np.empty((1024, len(names)))
+        names = self._names
+        try:
+            values = [row[k] for k in names]
+        except KeyError as err:
+            raise ValueError(f"{label}: row {self._n} has no column {err.args[0]!r}") from None
+        if len(row) != len(names):
+            extra = sorted(set(row) - set(names))
+            raise ValueError(f"{label}: row {self._n} has columns the first row did not: {extra}")
+        if self._n == self._buf.shape[0]:
+            self._buf = np.concatenate([self._buf, np.empty_like(self._buf)])
+        try:
+            self._buf[self._n] = values
+        except (TypeError, ValueError):
+            bad = [k for k, v in zip(names, values) if not isinstance(v, (int, float, np.number))]
+            raise ValueError(f"{label}: row {self._n}: columns {bad} are not numbers") from None
+        self._n += 1
 
 
 # --------------------------------------------------------------------------------------------
@@ -291,6 +628,62 @@ def _check_geometry(geometry) -> None:
         raise ValueError(f"geometry.cells must be (kx, ky) >= 1, got {geometry.cells!r}")
     if len(geometry.hull_size) != 3 or len(geometry.sensor) != 2:
         raise ValueError("geometry.hull_size must be (length, width, height) and geometry.sensor (x, y)")
+
+
+_SEGMENT = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*")
+_RESERVED_WORLD = ("path", "obstacles")
+"""Entities directly under ``world`` that a vehicle cannot be: the ground paths, the boxes."""
+
+
+def _check_entity(value, what: str, reserved=()) -> str:
+    """An entity path of one or more '/'-separated segments (letters, digits, _ - .)."""
+    s = str(value).strip("/")
+    parts = s.split("/")
+    if not s or not all(_SEGMENT.fullmatch(p) for p in parts) or parts[0] in reserved:
+        extra = f", not starting with one of {list(reserved)}" if reserved else ""
+        raise ValueError(f"{what} must be an entity path of letters, digits, '_', '-', '.' "
+                         f"segments{extra}; got {value!r}")
+    return s
+
+
+def _vector(value, n: int, what: str) -> np.ndarray:
+    try:
+        a = np.asarray(value, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        a = np.empty(0)
+    if a.size != n or not np.all(np.isfinite(a)):
+        raise ValueError(f"{what} must be {n} finite numbers, got {value!r}")
+    return a
+
+
+def _array(value, shape) -> np.ndarray | None:
+    """value as finite float64 of ``shape`` (a flat (k,) for one row is accepted), else None."""
+    try:
+        a = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        return None
+    if a.size != shape[0] * shape[1] or a.ndim > 2 or not np.all(np.isfinite(a)):
+        return None
+    return a.reshape(shape)
+
+
+def _shape(value) -> str:
+    try:
+        return f"shape {np.shape(value)}"
+    except ValueError:
+        return "a ragged sequence"
+
+
+def _check_color(color, name: str) -> tuple:
+    if color is None:
+        return _BOX_COLOR
+    try:
+        c = tuple(int(v) for v in color)
+    except (TypeError, ValueError):
+        c = ()
+    if len(c) not in (3, 4) or not all(0 <= v <= 255 for v in c):
+        raise ValueError(f"box {name!r}: color must be (r, g, b) or (r, g, b, a) in 0-255, got {color!r}")
+    return c
 
 
 def _check_columns(columns) -> dict[str, np.ndarray]:
@@ -348,7 +741,7 @@ def _track_outline(xs, y: float, ground: float, r: float) -> np.ndarray:
     return np.vstack([front, rear, front[:1]])
 
 
-def _log_geometry(rec, geometry) -> None:
+def _log_geometry(rec, geometry, root: str) -> None:
     import rerun as rr
 
     H = float(geometry.cog_height)
@@ -359,19 +752,18 @@ def _log_geometry(rec, geometry) -> None:
     pl, pw = float(geometry.shoe_length), float(geometry.shoe_width)
     kx, ky = (int(c) for c in geometry.cells)
 
-    rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
-    rec.log("world/vehicle/hull", rr.Boxes3D(half_sizes=[[length / 2, width / 2, height / 2]],
-                                             centers=[[0.0, 0.0, zc]], colors=[_HULL_COLOR]),
+    rec.log(f"{root}/hull", rr.Boxes3D(half_sizes=[[length / 2, width / 2, height / 2]],
+                                       centers=[[0.0, 0.0, zc]], colors=[_HULL_COLOR]),
             static=True)
     xp = -pl / 2 + (np.arange(kx) + 0.5) * pl / kx
     yp = -pw / 2 + (np.arange(ky) + 0.5) * pw / ky
     for side in SIDES:
         xs = np.asarray(getattr(geometry, f"wheel_x_{side}"), dtype=np.float64)
         y = float(getattr(geometry, f"y_{side}"))
-        rec.log(f"world/vehicle/track_{side}",
+        rec.log(f"{root}/track_{side}",
                 rr.LineStrips3D([_track_outline(xs, y, ground, r)], colors=[_TRACK_COLOR]),
                 static=True)
-        rec.log(f"world/vehicle/wheels_{side}",
+        rec.log(f"{root}/wheels_{side}",
                 rr.Cylinders3D(lengths=np.full(xs.size, max(pw, 0.05)), radii=np.full(xs.size, r),
                                centers=np.column_stack([xs, np.full(xs.size, y), np.full(xs.size, ground + r)]),
                                rotation_axis_angles=[rr.RotationAxisAngle(axis=[1, 0, 0], degrees=90.0)] * xs.size,
@@ -380,25 +772,25 @@ def _log_geometry(rec, geometry) -> None:
         shape = (xs.size, kx, ky)  # shoe, then along x, then along y
         cx = np.broadcast_to(xs[:, None, None] + xp[None, :, None], shape).ravel()
         cy = np.broadcast_to(y + yp[None, None, :], shape).ravel()
-        rec.log(f"world/vehicle/shoes_{side}",
+        rec.log(f"{root}/shoes_{side}",
                 rr.Boxes3D(centers=np.column_stack([cx, cy, np.full(cx.size, ground + 0.005)]),
                            half_sizes=[[pl / kx / 2, pw / ky / 2, 0.005]], colors=[_TRACK_COLOR]),
                 static=True)
-    rec.log("world/vehicle/cog", rr.Points3D([[0.0, 0.0, 0.0]], colors=[_COG_COLOR], radii=[0.05]),
+    rec.log(f"{root}/cog", rr.Points3D([[0.0, 0.0, 0.0]], colors=[_COG_COLOR], radii=[0.05]),
             static=True)
     sx, sy = (float(v) for v in geometry.sensor)
-    rec.log("world/vehicle/sensor", rr.Points3D([[sx, sy, ground + PATH_Z]], colors=[_SENSOR_COLOR],
-                                                radii=[0.05]), static=True)
+    rec.log(f"{root}/sensor", rr.Points3D([[sx, sy, ground + PATH_Z]], colors=[_SENSOR_COLOR],
+                                          radii=[0.05]), static=True)
 
 
-def _log_paths(rec, cols, rows) -> None:
+def _log_paths(rec, cols, rows, path_root: str) -> None:
     import rerun as rr
 
     for what, xk, yk, color in (("cog", "x", "y", _COG_COLOR),
                                 ("sensor", "sensor_x", "sensor_y", _SENSOR_COLOR)):
         if xk in cols and yk in cols:
             strip = np.column_stack([cols[xk][rows], cols[yk][rows], np.full(rows.size, PATH_Z)])
-            rec.log(f"world/path/{what}", rr.LineStrips3D([strip], colors=[color], radii=[0.02]),
+            rec.log(f"{path_root}/{what}", rr.LineStrips3D([strip], colors=[color], radii=[0.02]),
                     static=True)
 
 
@@ -406,7 +798,7 @@ def _log_paths(rec, cols, rows) -> None:
 # temporal data
 
 
-def _log_vehicle(rec, cols, geometry, rows, times) -> None:
+def _log_vehicle(rec, cols, geometry, rows, times, root: str) -> None:
     import rerun as rr
 
     index = [rr.TimeColumn(TIMELINE, duration=times)]
@@ -417,7 +809,7 @@ def _log_vehicle(rec, cols, geometry, rows, times) -> None:
     quat[:, 2] = np.sin(0.5 * yaw)
     quat[:, 3] = np.cos(0.5 * yaw)
     translation = np.column_stack([cols["x"][rows], cols["y"][rows], np.full(N, H)])
-    rec.send_columns("world/vehicle", indexes=index,
+    rec.send_columns(root, indexes=index,
                      columns=rr.Transform3D.columns(translation=translation, quaternion=quat))
 
     for side in SIDES:
@@ -431,57 +823,97 @@ def _log_vehicle(rec, cols, geometry, rows, times) -> None:
             vec = np.zeros((N, n, 3))
             vec[:, :, 0] = np.column_stack([cols[k][rows] for k in qx_keys]) * SHEAR_SCALE
             vec[:, :, 1] = np.column_stack([cols[k][rows] for k in qy_keys]) * SHEAR_SCALE
-            rec.log(f"world/vehicle/shear/{side}", rr.Arrows3D.from_fields(
+            rec.log(f"{root}/shear/{side}", rr.Arrows3D.from_fields(
                 origins=origins, colors=[_SHEAR_COLOR[side]]), static=True)
-            rec.send_columns(f"world/vehicle/shear/{side}", indexes=index,
+            rec.send_columns(f"{root}/shear/{side}", indexes=index,
                              columns=rr.Arrows3D.columns(vectors=vec.reshape(N * n, 3)).partition([n] * N))
         load_keys = [f"load_{side}_{i}" for i in range(1, n + 1)]
         if all(k in cols for k in load_keys):
             vec = np.zeros((N, n, 3))
             vec[:, :, 2] = np.column_stack([cols[k][rows] for k in load_keys]) * LOAD_SCALE
-            rec.log(f"world/vehicle/load/{side}", rr.Arrows3D.from_fields(
+            rec.log(f"{root}/load/{side}", rr.Arrows3D.from_fields(
                 origins=origins, colors=[_LOAD_COLOR[side]]), static=True)
-            rec.send_columns(f"world/vehicle/load/{side}", indexes=index,
+            rec.send_columns(f"{root}/load/{side}", indexes=index,
                              columns=rr.Arrows3D.columns(vectors=vec.reshape(N * n, 3)).partition([n] * N))
 
 
-def _log_plots(rec, cols, rows, times) -> None:
+def _log_plots(rec, cols, rows, times, plots_root: str, label: str | None = None) -> None:
     import rerun as rr
 
     index = [rr.TimeColumn(TIMELINE, duration=times)]
     for k, a in cols.items():
         if k == "t":
             continue
-        rec.send_columns(f"plots/{k}", indexes=index, columns=rr.Scalars.columns(scalars=a[rows]))
+        if label is not None:
+            rec.log(f"{plots_root}/{k}", rr.SeriesLines(names=[f"{label} {k}"]), static=True)
+        rec.send_columns(f"{plots_root}/{k}", indexes=index, columns=rr.Scalars.columns(scalars=a[rows]))
+
+
+def _log_box(rec, box) -> None:
+    import rerun as rr
+
+    entity = f"world/obstacles/{box.name}"
+    if box.times is None:
+        rec.log(entity, rr.Boxes3D(centers=[box.center], half_sizes=[box.half_sizes],
+                                   quaternions=[rr.Quaternion(xyzw=box.quat)], colors=[box.color]),
+                static=True)
+        return
+    t = np.concatenate(box.times)
+    order = np.argsort(t, kind="stable")
+    rec.log(entity, rr.Boxes3D(half_sizes=[box.half_sizes], colors=[box.color]), static=True)
+    rec.send_columns(entity, indexes=[rr.TimeColumn(TIMELINE, duration=_nanoseconds(t[order]))],
+                     columns=rr.Transform3D.columns(translation=np.concatenate(box.centers)[order],
+                                                    quaternion=np.concatenate(box.quats)[order]))
 
 
 # --------------------------------------------------------------------------------------------
 # blueprint
 
 
-def _blueprint(cols):
-    """The default layout: the 3-D view beside time-series panels of the columns present."""
-    import rerun.blueprint as rrb
+def _numbered(cols, prefix):
+    return sorted((k for k in cols if k.startswith(prefix) and k[len(prefix):].isdigit()),
+                  key=lambda k: int(k[len(prefix):]))
+
+
+def _vehicle_panels(cols, plots_root: str):
+    """The panels of one vehicle: (title, entity paths)."""
 
     def present(names):
-        return [f"/plots/{k}" for k in names if k in cols]
+        return [f"/{plots_root}/{k}" for k in names if k in cols]
 
-    def numbered(prefix):
-        return sorted((k for k in cols if k.startswith(prefix) and k[len(prefix):].isdigit()),
-                      key=lambda k: int(k[len(prefix):]))
-
-    panels = [
+    return [
         ("speeds [m/s]", present(["vx", "vy", "speed", "vt_right", "vt_left"])),
         ("yaw rate [rad/s], side-slip [rad]", present(["omega", "beta"])),
-        ("loads, right track [N]", present(numbered("load_right_"))),
-        ("loads, left track [N]", present(numbered("load_left_"))),
+        ("loads, right track [N]", present(_numbered(cols, "load_right_"))),
+        ("loads, left track [N]", present(_numbered(cols, "load_left_"))),
         ("track tensions [N]", present(["tension_front_right", "tension_rear_right",
                                         "tension_front_left", "tension_rear_left"])),
         ("track forces [N]", present(["force_right", "force_left",
                                       "resistance_right", "resistance_left"])),
     ]
-    views = [rrb.TimeSeriesView(name=title, origin="/plots", contents=contents)
+
+
+_SCENE_PANELS = (
+    ("forward speed vx [m/s]", ("vx",)),
+    ("yaw rate omega [rad/s]", ("omega",)),
+    ("side-slip beta [rad]", ("beta",)),
+    ("track speeds [m/s]", ("vt_right", "vt_left")),
+    ("track forces [N]", ("force_right", "force_left")),
+)
+
+
+def _scene_panels(parts):
+    """One panel per quantity, every vehicle in it."""
+    return [(title, [f"/{p.plots_root}/{k}" for k in names for p in parts if k in p.cols])
+            for title, names in _SCENE_PANELS]
+
+
+def _blueprint(panels, plots_origin: str, spatial_name: str):
+    """The default layout: the 3-D view of ``world`` beside the non-empty time-series panels."""
+    import rerun.blueprint as rrb
+
+    views = [rrb.TimeSeriesView(name=title, origin=f"/{plots_origin}", contents=contents)
              for title, contents in panels if contents]
-    spatial = rrb.Spatial3DView(name="vehicle", origin="/world", line_grid=rrb.LineGrid3D(visible=True))
+    spatial = rrb.Spatial3DView(name=spatial_name, origin="/world", line_grid=rrb.LineGrid3D(visible=True))
     layout = rrb.Horizontal(spatial, rrb.Vertical(*views), column_shares=[3, 2]) if views else spatial
     return rrb.Blueprint(layout, rrb.TimePanel(timeline=TIMELINE), collapse_panels=False)

@@ -34,15 +34,7 @@ def call_mj(typingctx, fn, m, d):
     return sig, codegen
 
 
-@intrinsic
-def f64_ptr(typingctx, addr):
-    """The float64 pointer at integer address ``addr`` (for ``numba.carray``)."""
-    sig = types.CPointer(types.float64)(types.intp)
-
-    def codegen(context, builder, signature, args):
-        return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.float64)))
-
-    return sig, codegen
+from ..physics.ptr import f64_ptr  # noqa: E402,F401  (re-exported for the MuJoCo side)
 
 
 _LIB = None

@@ -43,7 +43,7 @@ IO_QFRC, IO_SPR1, IO_SPR2 = 18, 19, 20   # qfrc_applied address; sprocket dofs (
 IO_SIZE = 21
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _apply(par, st, dq, diag, io, t, epoch):
     """Evaluate one vehicle in one MjData (addresses in ``io``) and write its xfrc_applied."""
     qpos = numba.carray(f64_ptr(io[IO_QPOS]), io[IO_NQ])
@@ -75,7 +75,7 @@ def _apply(par, st, dq, diag, io, t, epoch):
     xfrc[b + 5] = diag[step.G_MZ]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _row(par, diag, io, row, t, r_s):
     qpos = numba.carray(f64_ptr(io[IO_QPOS]), io[IO_NQ])
     qvel = numba.carray(f64_ptr(io[IO_QVEL]), io[IO_NV])
@@ -86,7 +86,7 @@ def _row(par, diag, io, row, t, r_s):
                       c * vxw + s * vyw, -s * vxw + c * vyw, qvel[io[IO_DYAW]], r_s)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def profile_value(time, values, t):
     """Piecewise-linear input at t: a repeated time is a step (the later value applies from that
     instant); the first value holds before the first time, the last after the last."""
@@ -106,7 +106,7 @@ def profile_value(time, values, t):
     return values[lo] + (t - time[lo]) * (values[lo + 1] - values[lo]) / (time[lo + 1] - time[lo])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _finite_state(io):
     qpos = numba.carray(f64_ptr(io[IO_QPOS]), io[IO_NQ])
     qvel = numba.carray(f64_ptr(io[IO_QVEL]), io[IO_NV])
@@ -119,7 +119,7 @@ def _finite_state(io):
     return True
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, error_model="numpy", nogil=True)
 def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, prof, t, dt, n0, n1, n_last,
             stride, out, r0, r_s):
     """Steps n0 .. n1-1 of a run in one compiled loop, and the final row when n1 == n_last + 1.

@@ -71,17 +71,17 @@ def new_state(par):
     return np.zeros(state_size(par)), np.zeros(cache_size(par), np.int32)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _dbase(par, d):
     return D_HINT + 2 * int(par[P_NCOL]) + d * int(par[P_NH])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _ring(st, pos, sig):
     return st[S_RING + pos * NSIG + sig]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _push(par, st, dq, pos):
     """Add ring sample ``pos`` (just written, newest) to the four deques."""
     c = int(par[P_NH])
@@ -103,7 +103,7 @@ def _push(par, st, dq, pos):
         dq[D_SIZE + d] = size + 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rebuild_cache(par, st, dq):
     """Rebuild the deques from the ring (after a copy, restore or reset of the state)."""
     c = int(par[P_NH])
@@ -119,7 +119,7 @@ def rebuild_cache(par, st, dq):
     dq[D_COUNT] = int(st[S_COUNT])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def ensure_cache(par, st, dq, epoch):
     """Make the cache match the state; cheap when it already does.
 
@@ -131,7 +131,7 @@ def ensure_cache(par, st, dq, epoch):
         rebuild_cache(par, st, dq)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _steady_sample(par, out, tau, x, y, psi, vx, vy, om, vt1, vt2):
     """Signals of the steady pre-history (Decision 3) at tau [s] relative to the head (tau <= 0)."""
     if int(par[P_SLIP]) == 0:
@@ -150,7 +150,7 @@ def _steady_sample(par, out, tau, x, y, psi, vx, vy, om, vt1, vt2):
     out[SIG_S2] = vt2 * tau
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rebuild(par, st, dq, t, x, y, psi, vx, vy, om, vt1, vt2, epoch):
     """Start the history at time t from the current state, with the steady pre-history of
     MODEL.md section 5, Decision 3: body-frame Vx, Vy, om and the track speeds held for ever."""
@@ -177,7 +177,7 @@ def rebuild(par, st, dq, t, x, y, psi, vx, vy, om, vt1, vt2, epoch):
     rebuild_cache(par, st, dq)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def head_sample(par, st, head, x, y, psi, vx, vy, vt1, vt2):
     """Signals at the current instant, one step after the newest committed sample, into ``head``."""
     dt = par[P_DT]
@@ -194,7 +194,7 @@ def head_sample(par, st, head, x, y, psi, vx, vy, vt1, vt2):
     head[SIG_S2] = _ring(st, newest, SIG_S2) + 0.5 * dt * (st[pv + 3] + vt2)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def commit_head(par, st, dq):
     """Move the head into the ring as the newest committed sample."""
     c = int(par[P_NH])
@@ -215,7 +215,7 @@ def commit_head(par, st, dq):
 SYNC_SAME, SYNC_ADVANCED, SYNC_INTERMEDIATE, SYNC_REBUILT = 0, 1, 2, 3
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def sync(par, st, dq, head, t, x, y, psi, vx, vy, om, vt1, vt2, epoch):
     """Bring the history to time t and write the head sample to use into ``head``.
 
@@ -261,7 +261,7 @@ def sync(par, st, dq, head, t, x, y, psi, vx, vy, om, vt1, vt2, epoch):
     return code
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def _key(st, dq, base, lo, i, c, sig, sign):
     k = lo + i                              # 0 <= lo, i < c: a conditional subtraction wraps
     if k >= c:
@@ -269,7 +269,7 @@ def _key(st, dq, base, lo, i, c, sig, sign):
     return sign * st[S_RING + dq[base + k] * NSIG + sig]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
 def _last_below(st, dq, base, lo, size, c, sig, sign, thr, hint):
     """Last logical index i of a deque whose key sign*S is < sign*thr (keys increase with i), or -1.
 
@@ -322,9 +322,10 @@ def _last_below(st, dq, base, lo, size, c, sig, sign, thr, hint):
     return lo_i
 
 
-@njit(cache=True)
-def window_start(par, st, dq, head, col, out):
-    """Signals at tau0, the start of the contact window of column ``col``, into ``out`` (NSIG).
+@njit(cache=True, error_model="numpy", inline="always")
+def window_start(par, st, dq, head, col, out, o=0):
+    """Signals at tau0, the start of the contact window of column ``col``, into
+    ``out[o:o + NSIG]`` (an offset, not a slice: slices cost reference counting in the hot loop).
 
     Returns the window length t - tau0 [s]. ``head`` holds the signals at t.
     """
@@ -370,7 +371,7 @@ def window_start(par, st, dq, head, col, out):
         # No exit within the horizon: the window is the whole ring (Decision 4).
         pos = (newest + 1) % c
         for k in range(NSIG):
-            out[k] = _ring(st, pos, k)
+            out[o + k] = _ring(st, pos, k)
         return c * dt
     pos = newest - best_age
     if pos < 0:
@@ -380,5 +381,5 @@ def window_start(par, st, dq, head, col, out):
     for k in range(NSIG):
         v0 = _ring(st, pos, k)
         v1 = head[k] if best_age == 0 else _ring(st, nxt, k)
-        out[k] = v0 + f * (v1 - v0)
+        out[o + k] = v0 + f * (v1 - v0)
     return (best_age + 1 - f) * dt

@@ -22,7 +22,7 @@ from .params import (P_G, P_H, P_LG, P_MASS, P_N1, P_N2, P_OFF_WX, P_SINF1, P_SI
                      P_SINR2, P_TP, P_Y1, P_Y2, Vehicle, pack, Terrain, Options)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def track_tensions(tp, f):
     """Front and rear track tensions (T_1j, T_nj) [N] for tractive force f [N] (Eqs. 28-39).
 
@@ -36,7 +36,7 @@ def track_tensions(tp, f):
     return tp - 0.5 * f, tp + 0.5 * f
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def normal_loads(par, ax, ay, f1, f2, p_out, t_out):
     """Normal load of every loaded shoe [N] (Eqs. 18-54) and the track tensions it used.
 

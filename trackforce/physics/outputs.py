@@ -39,7 +39,7 @@ def column_count(n_right: int, n_left: int) -> int:
     return len(BASE_COLUMNS) + 5 * (n_right + n_left) + 10
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def write_row(par, diag, row, t, x, y, psi, vx, vy, om, r_s):
     """Fill ``row`` (``column_names`` order) from the state at t and the evaluation in ``diag``."""
     n1, n2 = int(par[P_N1]), int(par[P_N2])

@@ -22,7 +22,7 @@ import math
 from numba import njit
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def cell_force(p_cell, mu, k, disp, vsx, vsy, veps):
     """Shear force (fx, fy) [N] of a cell carrying p_cell [N] with slip displacement disp [m]
     and slip velocity (vsx, vsy) [m/s], on ground of friction mu and shear modulus k [m]."""
@@ -33,7 +33,7 @@ def cell_force(p_cell, mu, k, disp, vsx, vsy, veps):
     return -f * vsx, -f * vsy
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def motion_resistance(fr, load, vx, omega, y, veps):
     """R_j [N], along x, of a track at lateral position y [m] carrying ``load`` [N] (Eq. 65)."""
     u = vx - y * omega

@@ -32,13 +32,13 @@ from .history import SIG_A, SIG_B, SIG_PSI, SIG_S1
 SLIP_PAPER, SLIP_MATERIAL = 0, 1
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def slip_velocity(vx, vy, omega, vt, xc, yc):
     """(Vsx, Vsy) [m/s] of a cell at (xc, yc) [m] on a track moving at vt [m/s] (Eqs. 10-11)."""
     return vx - yc * omega - vt, vy + xc * omega
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, error_model="numpy", inline="always")
 def slip_displacement(model, head, ch, sh, start, o, c0, s0, j, xc, yc):
     """Slip displacement magnitude j [m] of a cell (Eqs. 13-14, MODEL.md section 5).
 

@@ -25,6 +25,7 @@ from .history import NSIG, S_FRESH, S_HEADA, S_HEADF, S_NEWEST, S_PREVF, S_PREVV
 from .loads import normal_loads
 from .params import (CELL_COL, CELL_SHOE, CELL_STRIDE, CELL_TRACK, CELL_X, CELL_Y, P_DT, P_FR, P_ITER, P_K, P_KX,
                      P_KY, P_MASS, P_MU, P_N1, P_N2, P_NCELL, P_NCOL, P_OFF_CELL, P_SLIP, P_VEPS, P_Y1, P_Y2)
+from .ptr import fptr, fptr_at, iptr
 from .shear import cell_force, motion_resistance
 from .slip import SLIP_MATERIAL, slip_displacement, slip_velocity
 
@@ -48,7 +49,7 @@ def diag_size(par) -> int:
     return G_SHOE + 5 * ntot + 3 * int(par[P_NCELL]) + COLBLK * int(par[P_NCOL]) + NSIG
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _shear_pass(par, diag, off_p, off_cell, vx, om, vt1, vt2):
     """Cell forces from the loads in diag (section 6), summed per shoe; resistance (section 7).
 
@@ -72,7 +73,17 @@ def _shear_pass(par, diag, off_p, off_cell, vx, om, vt1, vt2):
         diag[oqx + shoe] += fx
         diag[oqy + shoe] += fy
         diag[omz + shoe] += par[base + CELL_X] * fy - par[base + CELL_Y] * fx
-    fxb = 0.0
+    return _track_sums(par, diag, off_p, vx, om)
+
+
+@njit(cache=True, error_model="numpy")
+def _track_sums(par, diag, off_p, vx, om):
+    """Track forces F_j, resistances R_j (section 7) and the body-frame wrench (Eqs. 66-68)
+    from the shoe sums in diag."""
+    n1 = int(par[P_N1])
+    ntot = n1 + int(par[P_N2])
+    oqx, oqy, omz = off_p + ntot, off_p + 2 * ntot, off_p + 3 * ntot
+    veps = par[P_VEPS]
     fyb = 0.0
     mzb = 0.0
     f1 = 0.0
@@ -97,8 +108,14 @@ def _shear_pass(par, diag, off_p, off_cell, vx, om, vt1, vt2):
     return fxb, fyb, mzb
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def evaluate(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
+    """``evaluate_p`` on arrays: see there. par, st, diag float64 and dq int32, C-contiguous."""
+    evaluate_p(fptr(par), fptr(st), iptr(dq), fptr(diag), t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch)
+
+
+@njit(cache=True, error_model="numpy")
+def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
     """The model at time t [s] for a hull at (x, y, psi) [m, m, rad] moving at world-frame
     (vxw, vyw) [m/s] and om [rad/s], with tracks at vt1 (right), vt2 (left) [m/s].
 
@@ -121,7 +138,7 @@ def evaluate(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
     ocx, ocy = ocj + ncell, ocj + 2 * ncell
     ocol = ocj + 3 * ncell
     ohead = ocol + COLBLK * ncol
-    head = diag[ohead:ohead + NSIG]
+    head = fptr_at(diag, ohead)
     code = sync(par, st, dq, head, t, x, y, psi, vx, vy, om, vt1, vt2, epoch)
 
     # Loads' inputs: the previous step's acceleration and tractive forces (section 8, Decision 1).
@@ -153,44 +170,54 @@ def evaluate(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
     model = int(par[P_SLIP])
     for col in range(ncol):
         o = ocol + COLBLK * col
-        window_start(par, st, dq, head, col, diag[o:o + NSIG])
+        window_start(par, st, dq, head, col, diag, o)
         if model == SLIP_MATERIAL:
             diag[o + NSIG] = math.cos(diag[o + SIG_PSI])
             diag[o + NSIG + 1] = math.sin(diag[o + SIG_PSI])
     ch, sh = math.cos(head[SIG_PSI]), math.sin(head[SIG_PSI])
     off_cell = int(par[P_OFF_CELL])
     oslip = off_p + 4 * ntot
+    oqx, oqy, omz = off_p + ntot, off_p + 2 * ntot, off_p + 3 * ntot
     for i in range(ntot):
         diag[oslip + i] = 0.0
+        diag[oqx + i] = 0.0
+        diag[oqy + i] = 0.0
+        diag[omz + i] = 0.0
+
+    # Loads (section 8) from the previous step's acceleration and tractive forces.
+    m = par[P_MASS]
+    tens = fptr_at(diag, G_T)
+    loads_view = fptr_at(diag, off_p)
+    lift1, lift2 = normal_loads(par, ax, ay, f1, f2, loads_view, tens)
+
+    # Every cell: slip velocity and displacement (sections 4-5), shear force (section 6).
+    per = par[P_KX] * par[P_KY]
+    mu, kk, veps = par[P_MU], par[P_K], par[P_VEPS]
     for cc in range(ncell):
         base = off_cell + CELL_STRIDE * cc
         j = int(par[base + CELL_TRACK])
         o = ocol + COLBLK * int(par[base + CELL_COL])
+        shoe = int(par[base + CELL_SHOE])
         xc, yc = par[base + CELL_X], par[base + CELL_Y]
         vsx, vsy = slip_velocity(vx, vy, om, vt1 if j == 0 else vt2, xc, yc)
         disp = slip_displacement(model, head, ch, sh, diag, o, diag[o + NSIG], diag[o + NSIG + 1], j, xc, yc)
         diag[ocj + cc] = disp
         diag[ocx + cc] = vsx
         diag[ocy + cc] = vsy
-        diag[oslip + int(par[base + CELL_SHOE])] += disp
-    per = par[P_KX] * par[P_KY]
+        diag[oslip + shoe] += disp
+        fx, fy = cell_force(diag[off_p + shoe] / per, mu, kk, disp, vsx, vsy, veps)
+        diag[oqx + shoe] += fx
+        diag[oqy + shoe] += fy
+        diag[omz + shoe] += xc * fy - yc * fx
     for i in range(ntot):
         diag[oslip + i] /= per
+    fxb, fyb, mzb = _track_sums(par, diag, off_p, vx, om)
 
-    # Loads (section 8) -> shear (sections 6-7); optionally iterated to consistency.
-    m = par[P_MASS]
-    tens = diag[G_T:G_T + 4]
-    loads_view = diag[off_p:off_p + ntot]
-    fxb = 0.0
-    fyb = 0.0
-    mzb = 0.0
-    for it in range(int(par[P_ITER]) + 1):
-        if it > 0:
-            ax = fxb / m
-            ay = fyb / m
-            f1 = diag[G_F1]
-            f2 = diag[G_F2]
-        lift1, lift2 = normal_loads(par, ax, ay, f1, f2, loads_view, tens)
+    # Optionally iterate loads and shear to consistency within the step (Decision 1, option).
+    for it in range(int(par[P_ITER])):
+        ax = fxb / m
+        ay = fyb / m
+        lift1, lift2 = normal_loads(par, ax, ay, diag[G_F1], diag[G_F2], loads_view, tens)
         fxb, fyb, mzb = _shear_pass(par, diag, off_p, off_cell, vx, om, vt1, vt2)
 
     diag[G_LIFT1] = lift1

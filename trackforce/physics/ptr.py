@@ -1,0 +1,66 @@
+"""Raw pointers to array data, for the hot kernels.
+
+Numba reference-counts every array it passes to a function or slices, and in a loop of small
+calls (one per contact-window column, per cell) those atomic counter updates cost more than
+the arithmetic. The kernels therefore take their arrays once, turn them into raw pointers with
+``fptr``/``iptr`` (which index like arrays: ``p[i]``), and pass the pointers on. The public
+kernels keep array arguments; the arrays outlive the call, so the pointers stay valid.
+"""
+
+from __future__ import annotations
+
+from numba import njit, types
+from numba.extending import intrinsic
+
+
+@intrinsic
+def f64_ptr(typingctx, addr):
+    """The float64 pointer at integer address ``addr``."""
+    sig = types.CPointer(types.float64)(types.intp)
+
+    def codegen(context, builder, signature, args):
+        return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.float64)))
+
+    return sig, codegen
+
+
+@intrinsic
+def i32_ptr(typingctx, addr):
+    """The int32 pointer at integer address ``addr``."""
+    sig = types.CPointer(types.int32)(types.intp)
+
+    def codegen(context, builder, signature, args):
+        return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.int32)))
+
+    return sig, codegen
+
+
+@njit(cache=True, inline="always")
+def fptr(arr, offset=0):
+    """Pointer to ``arr[offset]`` of a contiguous float64 array."""
+    return f64_ptr(arr.ctypes.data + 8 * offset)
+
+
+@njit(cache=True, inline="always")
+def iptr(arr, offset=0):
+    """Pointer to ``arr[offset]`` of a contiguous int32 array."""
+    return i32_ptr(arr.ctypes.data + 4 * offset)
+
+
+@intrinsic
+def address(typingctx, p):
+    """The integer address held by pointer ``p``."""
+    if not isinstance(p, types.CPointer):
+        return None
+    sig = types.intp(p)
+
+    def codegen(context, builder, signature, args):
+        return builder.ptrtoint(args[0], context.get_value_type(types.intp))
+
+    return sig, codegen
+
+
+@njit(cache=True, inline="always")
+def fptr_at(p, offset):
+    """Pointer ``offset`` elements past the float64 pointer ``p``."""
+    return f64_ptr(address(p) + 8 * offset)

@@ -13,13 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
-from trackforce.scenario.expect import ColumnStats as ExpectStats
-from trackforce.scenario.spec import ScenarioError
 import pytest
 
 from trackforce import cli
 from trackforce.cli import main
 from trackforce.scenario.csvout import read_csv
+from trackforce.scenario.expect import ColumnStats as ExpectStats
 from trackforce.scenario.spec import ScenarioError
 
 GOOD = """

@@ -14,7 +14,7 @@ from trackforce.mj.scene import add_vehicle, state_doubles
 from trackforce.mj.tracks import Tracks, profile_value
 from trackforce.physics import history
 from trackforce.scenario.runner import run_scenario
-from trackforce.scenario.spec import InputProfile, ModelSpec, Scenario, VehicleSpec
+from trackforce.scenario.spec import InputProfile, Scenario, VehicleSpec
 
 PROFILE = InputProfile(time=np.array([0.0, 1.0, 2.0, 2.2, 4.0]), right=np.array([0.0, 4.0, 4.0, 3.0, 3.0]),
                        left=np.array([0.0, 4.0, 4.0, 5.0, 5.0]))

@@ -20,9 +20,7 @@ window deques) is kept per MjData and revalidated against the state each call. T
 
 from __future__ import annotations
 
-import itertools
 import math
-import random
 import warnings
 import weakref
 
@@ -34,13 +32,22 @@ from numba import njit
 from ..physics import history, outputs, step
 from ..physics.params import P_RS, P_X0, P_Y0, P_YAW0, Options, Terrain, pack, stability_speed
 from .declare import DeclarationError, Declared, find_prefixes, read_vehicle
-from .native import call_mj, f64_ptr, function_address
+from ..physics.ptr import f64_ptr, fptr, i32_ptr, iptr
+from .native import call_mj, function_address
 
 # Layout of the int64 ``io`` array of one vehicle in one MjData.
 IO_QPOS, IO_QVEL, IO_QACC, IO_XFRC, IO_CTRL = range(5)        # addresses of MjData arrays
 IO_QX, IO_QY, IO_QYAW, IO_DX, IO_DY, IO_DYAW, IO_HULL, IO_ACT1, IO_ACT2, IO_NQ, IO_NV, IO_NU, IO_NBODY = range(5, 18)
 IO_QFRC, IO_SPR1, IO_SPR2 = 18, 19, 20   # qfrc_applied address; sprocket dofs (-1: kinematic tracks)
-IO_SIZE = 21
+IO_PAR, IO_ST, IO_DQ, IO_DIAG = 21, 22, 23, 24   # addresses of the vehicle's own arrays
+IO_SIZE = 25
+
+
+@njit(cache=True, error_model="numpy")
+def apply_io(io, t):
+    """``_apply`` for one vehicle in one MjData, everything addressed through ``io`` (one array
+    to pass from Python: numba charges per array argument)."""
+    _apply(f64_ptr(io[IO_PAR]), f64_ptr(io[IO_ST]), i32_ptr(io[IO_DQ]), f64_ptr(io[IO_DIAG]), io, t, 0)
 
 
 @njit(cache=True, error_model="numpy")
@@ -59,7 +66,7 @@ def _apply(par, st, dq, diag, io, t, epoch):
     else:
         vt1 = ctrl[io[IO_ACT1]]
         vt2 = ctrl[io[IO_ACT2]]
-    step.evaluate(par, st, dq, diag, t, qpos[io[IO_QX]], qpos[io[IO_QY]], qpos[io[IO_QYAW]] + par[P_YAW0],
+    step.evaluate_p(par, st, dq, diag, t, qpos[io[IO_QX]], qpos[io[IO_QY]], qpos[io[IO_QYAW]] + par[P_YAW0],
                   qvel[dx], qvel[dy], qvel[dyaw], vt1, vt2, epoch)
     if io[IO_SPR1] >= 0:
         # The ground's tractive force reacts on each sprocket as the torque -r_s F_j.
@@ -131,6 +138,7 @@ def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, pro
     Returns (rows written, data.time after, index of the step that went non-finite or -1).
     """
     ctrl = numba.carray(f64_ptr(io[IO_CTRL]), max(io[IO_NU], 1))
+    pp, sp, qp, dp = fptr(par), fptr(st), iptr(dq), fptr(diag)   # no reference counting in the loop
     r = r0
     for n in range(n0, n1):
         v1 = profile_value(prof[0], prof[1], t)
@@ -139,11 +147,11 @@ def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, pro
             ctrl[io[IO_ACT1]] = v1
         if io[IO_ACT2] >= 0:
             ctrl[io[IO_ACT2]] = v2
-        _apply(par, st, dq, diag, io, t, epoch)
+        _apply(pp, sp, qp, dp, io, t, epoch)
         if not (math.isfinite(diag[step.G_FX]) and math.isfinite(diag[step.G_FY]) and math.isfinite(diag[step.G_MZ])):
             return r - r0, t, n
         if n % stride == 0 or n == n_last:
-            _row(par, diag, io, out[r], n * dt, r_s)
+            _row(pp, dp, io, out[r], n * dt, r_s)
             r += 1
         if n == n_last:
             call_mj(fn_forward, m_ptr, d_ptr)
@@ -194,6 +202,8 @@ class _Bound:
         io[IO_NQ], io[IO_NV], io[IO_NU], io[IO_NBODY] = model.nq, model.nv, model.nu, model.nbody
         io[IO_QFRC] = data.qfrc_applied.ctypes.data
         io[IO_SPR1], io[IO_SPR2] = d.sprockets
+        io[IO_PAR], io[IO_ST] = slot.par.ctypes.data, self.st.ctypes.data
+        io[IO_DQ], io[IO_DIAG] = self.dq.ctypes.data, self.diag.ctypes.data
         self.io = io
         # Keep the MjData arrays alive as long as their addresses are in use.
         self._keep = (data.qpos, data.qvel, data.qacc, data.xfrc_applied, data.ctrl, data.qfrc_applied)
@@ -205,14 +215,6 @@ def _weakrefable(obj) -> bool:
         return True
     except TypeError:
         return False
-
-
-_EPOCHS = itertools.count(random.randrange(1, 2**30))
-
-
-def _new_epoch() -> int:
-    """A history tag unique within the process (history.ensure_cache)."""
-    return 1 + next(_EPOCHS) % (2**31 - 2)
 
 
 class Tracks:
@@ -296,8 +298,8 @@ class Tracks:
     def apply(self, data: mujoco.MjData) -> None:
         """Compute the track forces of every vehicle and write them into ``data.xfrc_applied``."""
         t = data.time
-        for s, b in zip(self.slots.values(), self._bind(data)):
-            _apply(s.par, b.st, b.dq, b.diag, b.io, t, _new_epoch())
+        for b in self._bind(data):
+            apply_io(b.io, t)
 
     def reset(self, data: mujoco.MjData) -> None:
         """Forget the history: the next evaluation rebuilds the steady pre-history from the state."""
@@ -309,7 +311,7 @@ class Tracks:
         that are applied over the coming step). Evaluates the model if needed."""
         i = self._slot_index(prefix)
         s, b = list(self.slots.values())[i], self._bind(data)[i]
-        _apply(s.par, b.st, b.dq, b.diag, b.io, data.time, _new_epoch())
+        apply_io(b.io, data.time)
         row = np.empty(len(s.columns))
         _row(s.par, b.diag, b.io, row, data.time, s.decl.vehicle.sprocket_radius)
         return dict(zip(s.columns, row.tolist()))
@@ -376,7 +378,7 @@ class Tracks:
             raise RuntimeError("trackforce: the compiled rollout drives a model with exactly one vehicle")
         i = self._slot_index(prefix)
         s, b = list(self.slots.values())[i], self._bind(data)[i]
-        epoch = _new_epoch()
+        epoch = 0   # the kernel draws a fresh history tag when it rebuilds
         rows, t, bad = rollout(s.par, b.st, b.dq, b.diag, b.io, epoch, self._fn_step, self._fn_forward,
                                self.model._address, data._address, prof, data.time,
                                float(self.model.opt.timestep), n0, n1, n_last, stride, out, r0,

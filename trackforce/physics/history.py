@@ -120,6 +120,16 @@ def rebuild_cache(par, st, dq):
 
 
 @njit(cache=True, error_model="numpy")
+def fresh_epoch(epoch):
+    """``epoch`` if it is a valid tag (>= 1), else a random one: callers that cannot keep a
+    counter pass 0 (a collision of two random 31-bit tags only costs a needless cache reuse
+    check, and needs two copies of one state at the same step count)."""
+    if epoch >= 1:
+        return epoch
+    return np.random.randint(1, 2**31 - 1)
+
+
+@njit(cache=True, error_model="numpy")
 def ensure_cache(par, st, dq, epoch):
     """Make the cache match the state; cheap when it already does.
 
@@ -127,7 +137,7 @@ def ensure_cache(par, st, dq, epoch):
     and the state re-tagged with the fresh ``epoch``, so two copies that go on separately can
     never be mistaken for each other later."""
     if dq[D_EPOCH] != int(st[S_EPOCH]) or dq[D_COUNT] != int(st[S_COUNT]):
-        st[S_EPOCH] = float(epoch)
+        st[S_EPOCH] = float(fresh_epoch(epoch))
         rebuild_cache(par, st, dq)
 
 
@@ -169,7 +179,7 @@ def rebuild(par, st, dq, t, x, y, psi, vx, vy, om, vt1, vt2, epoch):
     st[S_PREVV], st[S_PREVV + 1], st[S_PREVV + 2], st[S_PREVV + 3] = vx, vy, vt1, vt2
     st[S_HEADF] = st[S_HEADF + 1] = st[S_PREVF] = st[S_PREVF + 1] = 0.0
     st[S_VALID] = 1.0
-    st[S_EPOCH] = float(epoch)
+    st[S_EPOCH] = float(fresh_epoch(epoch))
     st[S_COUNT] = 0.0
     st[S_TIME] = t
     st[S_NEWEST] = float(c - 1)

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from .history import NSIG, S_FRESH, S_HEADA, S_HEADF, S_NEWEST, S_PREVF, S_PREVV, S_RING, SIG_PSI, SYNC_INTERMEDIATE, sync, window_start

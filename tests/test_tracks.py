@@ -273,3 +273,19 @@ def test_userdata_size_matches_history_layout():
     assert model.nuserdata == state_doubles(0.002, 10.0)
     assert Tracks(model, history=10.0).userdata_size == model.nuserdata
     assert history.S_RING == 26
+
+
+def test_two_vehicle_example_scene(tmp_path, capsys):
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "scene_two_vehicles.py"
+    spec = importlib.util.spec_from_file_location("scene_two_vehicles", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    rrd = tmp_path / "two.rrd"
+    assert mod.main(["--duration", "9", "--rrd", str(rrd)]) == 0
+    out = capsys.readouterr().out
+    b = next(line for line in out.splitlines() if line.startswith("b/"))
+    assert "x=22.10 m" in b and "vx=0.00" in b          # stopped at the wall face (25 - 0.3 - 2.6)
+    assert rrd.stat().st_size > 0

@@ -467,16 +467,7 @@ def geometries_of(tracks) -> dict[str, object]:
     The hull box is the vehicle's ``<prefix>hull_collision`` geom when the model has one (as
     ``trackforce.run`` draws it), else a box round the road wheels.
     """
-    import mujoco
-
-    from trackforce.scenario.runner import Geometry
-
-    out = {}
-    for prefix, slot in tracks.slots.items():
-        gid = mujoco.mj_name2id(tracks.model, mujoco.mjtObj.mjOBJ_GEOM, prefix + "hull_collision")
-        size = None if gid < 0 else tuple(2.0 * float(v) for v in tracks.model.geom_size[gid])
-        out[prefix] = Geometry.of(slot.decl.vehicle, size)
-    return out
+    return {prefix: tracks.geometry(prefix) for prefix in tracks.prefixes}
 
 
 # --------------------------------------------------------------------------------------------

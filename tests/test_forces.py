@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import example, HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
@@ -125,6 +125,7 @@ SPEED = st.one_of(st.floats(-20.0, 20.0), st.just(0.0))
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(slip=st.sampled_from(["paper", "material"]),
        states=st.lists(st.tuples(SPEED, st.floats(-3, 3), st.floats(-1.5, 1.5), SPEED, SPEED), min_size=1, max_size=4))
+@example(slip="paper", states=[(0.0, 0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0, 1.5338248647146025e-159)])
 def test_coulomb_limit(slip, states):
     """K -> 1e-9, v_eps = 0: every loaded cell with non-zero slip makes exactly mu P_cell against
     its slip velocity (one cell per shoe, so the shoe force is the cell force)."""

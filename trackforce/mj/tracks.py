@@ -51,6 +51,14 @@ def apply_io(io, t):
 
 
 @njit(cache=True, error_model="numpy")
+def apply_all(ios, t):
+    """``apply_io`` for every vehicle of one MjData: rows of ``ios``, one numba call in all."""
+    for k in range(ios.shape[0]):
+        io = ios[k]
+        _apply(f64_ptr(io[IO_PAR]), f64_ptr(io[IO_ST]), i32_ptr(io[IO_DQ]), f64_ptr(io[IO_DIAG]), io, t, 0)
+
+
+@njit(cache=True, error_model="numpy")
 def _apply(par, st, dq, diag, io, t, epoch):
     """Evaluate one vehicle in one MjData (addresses in ``io``) and write its xfrc_applied."""
     qpos = numba.carray(f64_ptr(io[IO_QPOS]), io[IO_NQ])
@@ -265,6 +273,8 @@ class Tracks:
         self.in_userdata = model.nuserdata >= offset
         self._bound: dict[int, list[_Bound]] = {}
         self._callback_fn = None
+        self._last_data = None     # apply()'s shortcut for the MjData it saw last
+        self._last_ios = None
         self._fn_step = function_address("mj_step")
         self._fn_forward = function_address("mj_forward")
 
@@ -297,9 +307,10 @@ class Tracks:
     # -- the per-step API --------------------------------------------------------------------
     def apply(self, data: mujoco.MjData) -> None:
         """Compute the track forces of every vehicle and write them into ``data.xfrc_applied``."""
-        t = data.time
-        for b in self._bind(data):
-            apply_io(b.io, t)
+        if data is not self._last_data:
+            self._last_ios = np.ascontiguousarray(np.stack([b.io for b in self._bind(data)]))
+            self._last_data = data
+        apply_all(self._last_ios, data.time)
 
     def reset(self, data: mujoco.MjData) -> None:
         """Forget the history: the next evaluation rebuilds the steady pre-history from the state."""

@@ -22,12 +22,17 @@ import math
 from numba import njit
 
 
+V_ZERO = 1e-150
+"""m/s: a slip speed below this is zero. Its square would be subnormal, and the norm taken from
+it imprecise enough to break |f| <= mu P (hypothesis found |Vs| = 1.5e-159 m/s with v_eps = 0)."""
+
+
 @njit(cache=True, error_model="numpy", inline="always")
 def cell_force(p_cell, mu, k, disp, vsx, vsy, veps):
     """Shear force (fx, fy) [N] of a cell carrying p_cell [N] with slip displacement disp [m]
     and slip velocity (vsx, vsy) [m/s], on ground of friction mu and shear modulus k [m]."""
     denom = math.sqrt(vsx * vsx + vsy * vsy + veps * veps)
-    if p_cell <= 0.0 or denom == 0.0:
+    if p_cell <= 0.0 or denom < V_ZERO:
         return 0.0, 0.0
     f = mu * p_cell * (-math.expm1(-disp / k)) / denom
     return -f * vsx, -f * vsy
@@ -38,6 +43,6 @@ def motion_resistance(fr, load, vx, omega, y, veps):
     """R_j [N], along x, of a track at lateral position y [m] carrying ``load`` [N] (Eq. 65)."""
     u = vx - y * omega
     denom = math.sqrt(u * u + veps * veps)
-    if fr == 0.0 or denom == 0.0:
+    if fr == 0.0 or denom < V_ZERO:
         return 0.0
     return -fr * load * u / denom

@@ -8,6 +8,11 @@ shear    shear stress, cell forces, motion resistance (sections 6-7)
 step     one force evaluation: kinematics -> loads -> slip -> shear -> wrench
 """
 
-from .params import Options, Terrain, Track, Vehicle, default_slip_speed_eps, pack, stability_speed
+from .._jitcache import invalidate_if_stale
+
+invalidate_if_stale()   # before any kernel is compiled or loaded from the cache
+
+from .params import (Options, Terrain, Track, Vehicle, default_slip_speed_eps, pack,  # noqa: E402
+                     stability_speed)
 
 __all__ = ["Options", "Terrain", "Track", "Vehicle", "default_slip_speed_eps", "pack", "stability_speed"]

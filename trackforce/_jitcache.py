@@ -1,0 +1,31 @@
+"""Keep numba's on-disk cache honest.
+
+numba caches a compiled function by its own source file only: a kernel that inlines or calls a
+function from another file keeps its stale machine code when only that other file changes (an
+editable install after a pull, a local edit). Before any kernel is compiled, this drops every
+cached kernel of the package when the package's sources differ from those the cache was built
+from. A read-only installation is left alone (its sources never change).
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+
+def invalidate_if_stale() -> None:
+    root = Path(__file__).resolve().parent
+    try:
+        digest = hashlib.sha1()
+        for path in sorted(root.rglob("*.py")):
+            digest.update(path.relative_to(root).as_posix().encode())
+            digest.update(path.read_bytes())
+        stamp = root / "__pycache__" / "numba-sources.sha1"
+        if stamp.is_file() and stamp.read_text() == digest.hexdigest():
+            return
+        for cached in list(root.rglob("*.nbi")) + list(root.rglob("*.nbc")):
+            cached.unlink(missing_ok=True)
+        stamp.parent.mkdir(exist_ok=True)
+        stamp.write_text(digest.hexdigest())
+    except OSError:
+        pass

@@ -112,7 +112,8 @@ def test_compiled_loop_steps_like_mj_step(peer):
         peer.set_speeds(m, d, 2.0, 4.0)
     for _ in range(300):
         mujoco.mj_step(m1, d1)
-    peer._step_loop(fn, m2._address, d2._address, 300)
+    from trackforce.bench import _step_loop
+    _step_loop(fn, m2._address, d2._address, 300)
     assert d2.time == pytest.approx(d1.time)
     np.testing.assert_array_equal(d2.qpos, d1.qpos)
     np.testing.assert_array_equal(d2.qvel, d1.qvel)

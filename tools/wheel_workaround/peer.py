@@ -22,9 +22,8 @@ import time
 
 import mujoco
 import numpy as np
-from numba import njit
 
-from trackforce.mj.native import call_mj, function_address
+from trackforce.mj.native import function_address
 
 XML = os.path.join(os.path.dirname(os.path.abspath(__file__)), "wheels.xml")
 SIDES = ("right", "left")
@@ -97,14 +96,10 @@ def step_us(steps: int = 20000, right: float = 3.0, left: float = 3.0, quiet: bo
     return us
 
 
-@njit(cache=True)
-def _step_loop(fn, m_ptr, d_ptr, steps):
-    for _ in range(steps):
-        call_mj(fn, m_ptr, d_ptr)
-
-
 def compiled_step_us(steps: int = 20000, right: float = 3.0, left: float = 3.0, quiet: bool = False) -> float:
-    """µs per ``mj_step`` called from a numba ``@njit(cache=True)`` loop, in the same state as ``step_us``."""
+    """µs per ``mj_step`` called from a numba loop (trackforce.bench's), in the same state as ``step_us``."""
+    from trackforce.bench import _step_loop
+
     if mujoco.get_mjcb_control() is not None:
         raise RuntimeError("wheel peer: uninstall the mjcb_control callback before a compiled loop")
     fn = function_address("mj_step")

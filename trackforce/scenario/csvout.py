@@ -78,8 +78,9 @@ class CsvStream:
         chunk = np.asarray(chunk, dtype=np.float64)
         if chunk.ndim != 2 or chunk.shape[1] != len(self.names):
             raise ValueError(f"CsvStream: chunk shape {chunk.shape} does not fit {len(self.names)} columns")
-        if len(chunk):
-            texts = [list(map(repr, chunk[:, j].tolist())) for j in range(chunk.shape[1])]
+        for k in range(0, len(chunk), 512):   # a few hundred rows of text at a time: flat memory
+            part = chunk[k:k + 512]
+            texts = [list(map(repr, part[:, j].tolist())) for j in range(part.shape[1])]
             self._fh.write("\n".join(map(",".join, zip(*texts))) + "\n")
 
     def close(self) -> None:

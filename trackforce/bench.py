@@ -170,7 +170,7 @@ def run(steps=20000, repeats=5):
             samples[k].append(f())
     for k, v in samples.items():
         res[k] = None if v[0] is None else statistics.median(v)
-    res["batch_speedup_2_threads"] = statistics.median(batch_speedup(max(steps // 4, 2000)) for _ in range(repeats))
+    res["batch_speedup_2_threads"] = statistics.median(batch_speedup(steps) for _ in range(repeats))
     res["history_bytes_per_vehicle"] = history_bytes_per_vehicle()
     return res
 

@@ -34,9 +34,6 @@ def call_mj(typingctx, fn, m, d):
     return sig, codegen
 
 
-from ..physics.ptr import f64_ptr  # noqa: E402,F401  (re-exported for the MuJoCo side)
-
-
 _LIB = None
 
 

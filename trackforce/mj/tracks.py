@@ -54,8 +54,7 @@ def apply_io(io, t):
 def apply_all(ios, t):
     """``apply_io`` for every vehicle of one MjData: rows of ``ios``, one numba call in all."""
     for k in range(ios.shape[0]):
-        io = ios[k]
-        _apply(f64_ptr(io[IO_PAR]), f64_ptr(io[IO_ST]), i32_ptr(io[IO_DQ]), f64_ptr(io[IO_DIAG]), io, t, 0)
+        apply_io(ios[k], t)
 
 
 @njit(cache=True, error_model="numpy")

@@ -372,7 +372,7 @@ def _run_all(args, scenarios, targets) -> int:
     from trackforce.scenario.load import check_expect_columns
     from trackforce.scenario.spec import ScenarioError
 
-    streams = [[CsvStream(out.temp, []) if out.kind == "csv" else None for out in outs] for outs in targets]
+    streams = [[CsvStream(out.temp) if out.kind == "csv" else None for out in outs] for outs in targets]
     keeps = [any(out.kind == "rrd" for out in outs) for outs in targets]
 
     def sink_for(k):
@@ -381,12 +381,7 @@ def _run_all(args, scenarios, targets) -> int:
         def sink(names, rows):
             for stream in streams[k]:
                 if stream is not None:
-                    if not started:
-                        stream.names = list(names)
-                        stream._fh.seek(0)
-                        stream._fh.truncate()
-                        stream._fh.write(",".join(names) + "\n")
-                    stream.write(rows)
+                    stream.write(rows, names)
             started.append(True)
         sink.started = started
         return sink

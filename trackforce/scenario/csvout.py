@@ -64,17 +64,26 @@ def write_csv(columns: Mapping[str, np.ndarray], path: str | os.PathLike) -> Non
 class CsvStream:
     """A CSV written chunk by chunk (same format as ``write_csv``), for runs too long to keep.
 
-    ``CsvStream(path, names)`` opens ``path`` (the caller's temporary name) and writes the header;
-    ``write(chunk)`` appends a 2-D float array of rows; ``close()`` flushes and closes.
+    ``CsvStream(path, names)`` opens ``path`` (the caller's temporary name); ``write(chunk)``
+    appends a 2-D float array of rows; ``close()`` flushes and closes. The header is written
+    with the first chunk, so ``names`` may instead come with it (``write(chunk, names)``) when
+    the columns are known only once the run has started.
     """
 
-    def __init__(self, path, names):
+    def __init__(self, path, names=None):
         self.path = Path(path)
-        self.names = list(names)
+        self.names = None if names is None else list(names)
         self._fh = open(self.path, "w", encoding="utf-8", newline="\n")
-        self._fh.write(",".join(self.names) + "\n")
+        self._header_written = False
 
-    def write(self, chunk: np.ndarray) -> None:
+    def write(self, chunk: np.ndarray, names=None) -> None:
+        if not self._header_written:
+            if names is not None:
+                self.names = list(names)
+            if self.names is None:
+                raise ValueError("CsvStream: the column names are not known")
+            self._fh.write(",".join(self.names) + "\n")
+            self._header_written = True
         chunk = np.asarray(chunk, dtype=np.float64)
         if chunk.ndim != 2 or chunk.shape[1] != len(self.names):
             raise ValueError(f"CsvStream: chunk shape {chunk.shape} does not fit {len(self.names)} columns")
@@ -85,6 +94,9 @@ class CsvStream:
 
     def close(self) -> None:
         if not self._fh.closed:
+            if not self._header_written and self.names is not None:
+                self._fh.write(",".join(self.names) + "\n")
+                self._header_written = True
             self._fh.close()
 
 

@@ -417,3 +417,30 @@ def test_zero_slip_velocity_makes_no_force(paper_vehicle, slip):
     r = k.eval(10.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     assert np.all(np.isfinite(r["diag"]))
     assert r["FX"] == 0.0 and r["FY"] == 0.0 and r["MZ"] == 0.0
+
+
+def test_one_minus_exp_against_expm1():
+    """The kernel's inlined 1 - e^(-x) (Eq. 56) against numpy's expm1 over the whole range it
+    meets, both sides of its branch points (h = 1/16, 38) and tiny and subnormal x."""
+    from numba import njit
+    from trackforce.physics.shear import one_minus_exp
+
+    @njit
+    def many(xs, out):
+        for i in range(xs.size):
+            out[i] = one_minus_exp(xs[i])
+
+    rng = np.random.default_rng(7)
+    edges = np.array([0.0, 5e-324, 1e-300, 1e-17, 1 / 32, 1 / 16, np.nextafter(1 / 16, 0), 38.0,
+                      np.nextafter(38.0, 0), 1e3, 1e300])
+    xs = np.concatenate([rng.uniform(0, 40, 200_000), rng.uniform(0, 0.2, 100_000),
+                         10 ** rng.uniform(-320, 1, 100_000), edges])
+    out = np.empty_like(xs)
+    many(xs, out)
+    ref = -np.expm1(-xs)
+    assert np.all((out >= 0.0) & (out <= 1.0))
+    nz = ref > 0
+    assert np.max(np.abs(out[nz] - ref[nz]) / ref[nz]) < 1e-14
+    assert np.all(out[~nz] == 0.0)
+    order = np.argsort(xs)
+    assert np.all(np.diff(out[order]) >= 0.0)                  # monotone, as 1 - e^-x is

@@ -235,3 +235,18 @@ def test_liftoff_clamps_and_counts(paper_vehicle, ax):
     mg = v.mass * v.gravity
     assert pk.sum() == pytest.approx(mg - raw[raw < 0].sum(), rel=1e-12)
     assert pk.sum() > mg
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(ax=st.floats(-30, 30), ay=st.floats(-30, 30), v=st.lists(st.floats(0, 5e4), min_size=4, max_size=4),
+       lg=st.floats(-3, 3))
+def test_load_table_reproduces_the_load_equations(paper_vehicle, paper_terrain, ax, ay, v, lg):
+    """The kernel applies a table of the (affine) load equations: it must give what the
+    equations themselves give (``affine_loads``) for any accelerations, tension pulls and L_G."""
+    from trackforce.physics.loads import affine_loads, load_table
+    par = pack(paper_vehicle, paper_terrain, Options(), 1e-3, lever_origin=lg)
+    ref = np.empty(10)
+    affine_loads(par, ax, ay, *v, ref)
+    tab = load_table(par)
+    got = tab @ np.array([1.0, ax, ay, *v])
+    np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-9 * float(np.abs(ref).max()))

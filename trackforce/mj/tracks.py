@@ -147,6 +147,7 @@ def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, pro
     ctrl = numba.carray(f64_ptr(io[IO_CTRL]), max(io[IO_NU], 1))
     pp, sp, qp, dp = fptr(par), fptr(st), iptr(dq), fptr(diag)   # no reference counting in the loop
     r = r0
+    n_row = -(-n0 // stride) * stride          # the next step that writes a row (no modulo per step)
     for n in range(n0, n1):
         v1 = profile_value(prof[0], prof[1], t)
         v2 = profile_value(prof[0], prof[2], t)
@@ -157,9 +158,11 @@ def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, pro
         _apply(pp, sp, qp, dp, io, t, epoch)
         if not (math.isfinite(diag[step.G_FX]) and math.isfinite(diag[step.G_FY]) and math.isfinite(diag[step.G_MZ])):
             return r - r0, t, n
-        if n % stride == 0 or n == n_last:
+        if n == n_row or n == n_last:
             _row(pp, dp, io, out[r], n * dt, r_s)
             r += 1
+            if n == n_row:
+                n_row += stride
         if n == n_last:
             call_mj(fn_forward, m_ptr, d_ptr)
         else:

@@ -81,6 +81,12 @@ def _ring(st, pos, sig):
     return st[S_RING + pos * NSIG + sig]
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _wrap(k, c):
+    """k mod c for 0 <= k < 2c."""
+    return k - c if k >= c else k
+
+
 @njit(cache=True, error_model="numpy")
 def _push(par, st, dq, pos):
     """Add ring sample ``pos`` (just written, newest) to the four deques."""
@@ -91,14 +97,15 @@ def _push(par, st, dq, pos):
         base = _dbase(par, d)
         lo = dq[D_LO + d]
         size = dq[D_SIZE + d]
-        # The overwritten oldest sample can only sit at the front.
+        # The overwritten oldest sample can only sit at the front. (Indices wrap by a
+        # conditional subtraction: an integer modulo costs tens of cycles, four deques a step.)
         if size > 0 and dq[base + lo] == pos:
-            lo = (lo + 1) % c
+            lo = lo + 1 if lo + 1 < c else 0
             size -= 1
         v = sign * _ring(st, pos, sig)
-        while size > 0 and sign * _ring(st, dq[base + (lo + size - 1) % c], sig) >= v:
+        while size > 0 and sign * _ring(st, dq[base + _wrap(lo + size - 1, c)], sig) >= v:
             size -= 1
-        dq[base + (lo + size) % c] = pos
+        dq[base + _wrap(lo + size, c)] = pos
         dq[D_LO + d] = lo
         dq[D_SIZE + d] = size + 1
 
@@ -208,7 +215,7 @@ def head_sample(par, st, head, x, y, psi, vx, vy, vt1, vt2):
 def commit_head(par, st, dq):
     """Move the head into the ring as the newest committed sample."""
     c = int(par[P_NH])
-    pos = (int(st[S_NEWEST]) + 1) % c
+    pos = _wrap(int(st[S_NEWEST]) + 1, c)
     for k in range(NSIG):
         st[S_RING + pos * NSIG + k] = st[S_HEAD + k]
     for k in range(4):
@@ -216,7 +223,8 @@ def commit_head(par, st, dq):
     st[S_PREVF] = st[S_HEADF]
     st[S_PREVF + 1] = st[S_HEADF + 1]
     st[S_NEWEST] = float(pos)
-    st[S_COUNT] = float((int(st[S_COUNT]) + 1) % 2147483647)
+    count = int(st[S_COUNT]) + 1
+    st[S_COUNT] = float(count if count < 2147483647 else 0)
     st[S_FRESH] = 0.0
     _push(par, st, dq, pos)
     dq[D_COUNT] = int(st[S_COUNT])
@@ -379,7 +387,7 @@ def window_start(par, st, dq, head, col, out, o=0):
             best_f = (thr - s_k) / (s_n - s_k)
     if best_age == c:
         # No exit within the horizon: the window is the whole ring (Decision 4).
-        pos = (newest + 1) % c
+        pos = _wrap(newest + 1, c)
         for k in range(NSIG):
             out[o + k] = _ring(st, pos, k)
         return c * dt

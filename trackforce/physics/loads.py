@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .params import (P_G, P_H, P_LG, P_MASS, P_N1, P_N2, P_OFF_WX, P_SINF1, P_SINF2, P_SINR1,
+from .params import (LOAD_TERMS, P_G, P_H, P_LG, P_MASS, P_N1, P_N2, P_OFF_LOAD, P_OFF_WX, P_SINF1, P_SINF2, P_SINR1,
                      P_SINR2, P_TP, P_Y1, P_Y2, Vehicle, pack, Terrain, Options)
 
 
@@ -37,33 +37,20 @@ def track_tensions(tp, f):
 
 
 @njit(cache=True, error_model="numpy")
-def normal_loads(par, ax, ay, f1, f2, p_out, t_out):
-    """Normal load of every loaded shoe [N] (Eqs. 18-54) and the track tensions it used.
+def affine_loads(par, ax, ay, v11, vn1, v12, vn2, p_out):
+    """Unclamped shoe loads [N] (Eqs. 18-27, 40-54) for body-frame accelerations ax, ay [m/s^2]
+    and the vertical pulls of the track tensions on the first and last wheels [N]
+    (V_11 = T_11 sin theta_f1, V_n1 = T_n1 sin theta_r1, and the same for track 2, Eqs. 40-43).
 
-    Args:
-      par: flat parameters (``params.pack``).
-      ax, ay: body-frame acceleration of the CoG [m/s^2] (the previous step's).
-      f1, f2: tractive force of the right and left track [N] (the previous step's).
-      p_out: (n1 + n2,) out: loads, right track front to rear then left track, clamped >= 0.
-      t_out: (4,) out: T_11, T_n1, T_12, T_n2 [N].
-
-    Returns:
-      (liftoff_right, liftoff_left): how many shoes of each track were clamped at zero load.
+    This is the model's load equations as written; they are affine in (ax, ay, V), so ``pack``
+    tabulates them once (``load_table``) and the kernel (``normal_loads``) applies the table.
     """
-    m, g, h, tp, lg = par[P_MASS], par[P_G], par[P_H], par[P_TP], par[P_LG]
+    m, g, h, lg = par[P_MASS], par[P_G], par[P_H], par[P_LG]
     n1, n2 = int(par[P_N1]), int(par[P_N2])
     off = int(par[P_OFF_WX])
     l1, l2 = -par[P_Y1], par[P_Y2]
     b = l1 + l2
     mg = m * g
-
-    # Eqs. 28-43: tensions and their vertical pulls on the first and last wheels.
-    t11, tn1 = track_tensions(tp, f1)
-    t12, tn2 = track_tensions(tp, f2)
-    t_out[0], t_out[1], t_out[2], t_out[3] = t11, tn1, t12, tn2
-    v11, vn1 = t11 * par[P_SINF1], tn1 * par[P_SINR1]
-    v12, vn2 = t12 * par[P_SINF2], tn2 * par[P_SINR2]
-
     ntot = n1 + n2
     for j in range(2):
         n = n1 if j == 0 else n2
@@ -83,7 +70,6 @@ def normal_loads(par, ax, ay, f1, f2, p_out, t_out):
         bp = -m * ax * h / (2.0 * s2)
         for i in range(n):
             p_out[base + i] = ps + alpha + bp * (par[off + base + i] - xo)
-
     # Eqs. 44-54: suspension changes Delta_ij = gamma*L_ij + gamma_j, L_ij = L_G - xw_ij.
     # Rows 1-2: each track's Delta balances its tension pulls; row 3: the pitch moment about O1-O2.
     ps1, ps2 = mg * l2 / (b * n1), mg * l1 / (b * n2)
@@ -109,9 +95,6 @@ def normal_loads(par, ax, ay, f1, f2, p_out, t_out):
     gamma = (r3 - sl1 * r1 / n1 - sl2 * r2 / n2) / (sll - sl1 * sl1 / n1 - sl2 * sl2 / n2)
     gamma1 = (r1 - sl1 * gamma) / n1
     gamma2 = (r2 - sl2 * gamma) / n2
-
-    lift1 = 0
-    lift2 = 0
     for i in range(ntot):
         delta = gamma * (lg - par[off + i]) + (gamma1 if i < n1 else gamma2)
         if i == 0:
@@ -122,7 +105,59 @@ def normal_loads(par, ax, ay, f1, f2, p_out, t_out):
             delta -= v12
         elif i == ntot - 1:
             delta -= vn2
-        p = p_out[i] + delta
+        p_out[i] += delta
+
+
+def load_table(par: np.ndarray) -> np.ndarray:
+    """The affine map of ``affine_loads`` as a (n1 + n2, LOAD_TERMS) table: column 0 the loads
+    at rest, column k the load per unit of input k (a_x, a_y, V_11, V_n1, V_12, V_n2).
+
+    Each column is a difference at a large input (2^20), so its rounding error is ~1e-16 of
+    the column itself, not of the loads at rest."""
+    ntot = int(par[P_N1]) + int(par[P_N2])
+    table = np.empty((ntot, LOAD_TERMS))
+    p0 = np.empty(ntot)
+    affine_loads(par, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, p0)
+    table[:, 0] = p0
+    s = 2.0**20
+    p = np.empty(ntot)
+    for k in range(1, LOAD_TERMS):
+        u = [0.0] * (LOAD_TERMS - 1)
+        u[k - 1] = s
+        affine_loads(par, *u, p)
+        table[:, k] = (p - p0) / s
+    return table
+
+
+@njit(cache=True, error_model="numpy")
+def normal_loads(par, ax, ay, f1, f2, p_out, t_out):
+    """Normal load of every loaded shoe [N] (Eqs. 18-54) and the track tensions it used.
+
+    Args:
+      par: flat parameters (``params.pack``), with the load table of ``load_table``.
+      ax, ay: body-frame acceleration of the CoG [m/s^2] (the previous step's).
+      f1, f2: tractive force of the right and left track [N] (the previous step's).
+      p_out: (n1 + n2,) out: loads, right track front to rear then left track, clamped >= 0.
+      t_out: (4,) out: T_11, T_n1, T_12, T_n2 [N].
+    Returns:
+      (liftoff_right, liftoff_left): how many shoes of each track were clamped at zero load.
+    """
+    n1, n2 = int(par[P_N1]), int(par[P_N2])
+    tp = par[P_TP]
+    # Eqs. 28-43: tensions and their vertical pulls on the first and last wheels.
+    t11, tn1 = track_tensions(tp, f1)
+    t12, tn2 = track_tensions(tp, f2)
+    t_out[0], t_out[1], t_out[2], t_out[3] = t11, tn1, t12, tn2
+    v11, vn1 = t11 * par[P_SINF1], tn1 * par[P_SINR1]
+    v12, vn2 = t12 * par[P_SINF2], tn2 * par[P_SINR2]
+    # Eqs. 18-27, 44-54 through their table (``affine_loads``).
+    lift1 = 0
+    lift2 = 0
+    tab = int(par[P_OFF_LOAD])
+    for i in range(n1 + n2):
+        r = tab + LOAD_TERMS * i
+        p = (par[r] + par[r + 1] * ax + par[r + 2] * ay
+             + par[r + 3] * v11 + par[r + 4] * vn1 + par[r + 5] * v12 + par[r + 6] * vn2)
         if p < 0.0 or not p == p:
             p = 0.0
             if i < n1:

@@ -269,6 +269,9 @@ P_OFF_WX, P_OFF_CELL, P_NCOL, P_OFF_COL, P_SX, P_SY, P_LG = range(30, 37)
 P_X0, P_Y0 = 37, 38   # ground position of the CoG at qpos = 0 (set by the MuJoCo layer) [m]
 P_YAW0 = 39           # ground yaw of the hull at qpos = 0 (set by the MuJoCo layer) [rad]
 P_RS = 40             # sprocket radius r_s [m]
+P_OFF_LOAD = 41       # offset of the load table (loads.load_table: n1 + n2 rows of LOAD_TERMS)
+LOAD_TERMS = 7
+"""Columns of the load table: 1, a_x, a_y, and the vertical tension pulls V_11, V_n1, V_12, V_n2."""
 P_HEADER = 44
 """Per-cell block: track, shoe index (global over both tracks), xc, yc, column index."""
 CELL_TRACK, CELL_SHOE, CELL_X, CELL_Y, CELL_COL = range(5)
@@ -310,7 +313,8 @@ def pack(vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, lever_
     off_wx = P_HEADER
     off_cell = off_wx + n1 + n2
     off_col = off_cell + CELL_STRIDE * ncell
-    par = np.zeros(off_col + COL_STRIDE * len(cols))
+    off_load = off_col + COL_STRIDE * len(cols)
+    par = np.zeros(off_load + LOAD_TERMS * (n1 + n2))
     par[P_MASS], par[P_IZ], par[P_H], par[P_G] = vehicle.mass, vehicle.yaw_inertia, vehicle.cog_height, vehicle.gravity
     par[P_TP], par[P_MU], par[P_K], par[P_FR] = vehicle.pretension, terrain.friction, terrain.shear_modulus, terrain.motion_resistance
     par[P_VEPS], par[P_DT] = eps, dt
@@ -338,8 +342,11 @@ def pack(vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, lever_
     cell[:, CELL_X] = xc
     cell[:, CELL_Y] = yc
     cell[:, CELL_COL] = col_of_cell
-    col = par[off_col:].reshape(len(cols), COL_STRIDE)
+    col = par[off_col:off_load].reshape(len(cols), COL_STRIDE)
     for c, (j, x) in enumerate(cols):
         lead, trail = vehicle.contact_span(j)
         col[c] = (j, x, lead - x, x - trail)
+    from .loads import load_table  # local: loads imports this module
+    par[P_OFF_LOAD] = off_load
+    par[off_load:] = load_table(par).ravel()
     return par

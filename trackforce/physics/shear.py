@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 
@@ -27,15 +28,57 @@ V_ZERO = 1e-150
 it imprecise enough to break |f| <= mu P (hypothesis found |Vs| = 1.5e-159 m/s with v_eps = 0)."""
 
 
+_H = 1.0 / 16.0
+_EXP_TABLE = np.array([math.exp(-n * _H) for n in range(38 * 16 + 2)])
+"""e^(-n h), h = 1/16, n = 0..609: the coarse factor of ``one_minus_exp`` (4.9 kB)."""
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def one_minus_exp(x):
+    """1 - e^(-x) for x >= 0, the shear-stress factor of Eq. 56, to about 1e-14 relative.
+
+    Evaluated for every cell at every step, and libm's expm1 is a costly call (it was a third
+    of a trackforce step), so it is done here in a few multiplications, inlined: below h = 1/16
+    the Taylor series of -expm1(-x) to x^8 (truncation < 1e-15 relative); up to 38 the
+    table value e^(-n h) times the series of e^(-r) to r^7, |r| <= h/2 (truncation 2e-17),
+    evaluated in Estrin's scheme for a short dependency chain; beyond 38 it is 1.0 exactly
+    (e^-38 < 2^-54, so 1 - e^-x rounds to 1)."""
+    if x < _H:
+        x2 = x * x
+        p = (1.0 - x * 0.5) + x2 * (1.0 / 6.0 - x * (1.0 / 24.0)) \
+            + x2 * x2 * ((1.0 / 120.0 - x * (1.0 / 720.0)) + x2 * (1.0 / 5040.0 - x * (1.0 / 40320.0)))
+        return x * p
+    if x >= 38.0:
+        return 1.0
+    n = int(x * 16.0 + 0.5)
+    r = x - n * _H                          # |r| <= h/2
+    r2 = r * r
+    q = (1.0 - r) + r2 * (0.5 - r * (1.0 / 6.0)) \
+        + r2 * r2 * ((1.0 / 24.0 - r * (1.0 / 120.0)) + r2 * (1.0 / 720.0 - r * (1.0 / 5040.0)))
+    return 1.0 - _EXP_TABLE[n] * q
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def slip_speed(vsx, vsy, veps):
+    """The regularised slip speed sqrt(Vsx^2 + Vsy^2 + v_eps^2) [m/s] of Eqs. 57-61."""
+    return math.sqrt(vsx * vsx + vsy * vsy + veps * veps)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def shear_force(p_cell, mu, g, vsx, vsy, denom):
+    """Shear force (fx, fy) [N] of a cell carrying p_cell [N], with g = 1 - e^(-j/K) and
+    denom = slip_speed(vsx, vsy, v_eps): ``cell_force`` in the parts the kernel computes apart."""
+    if p_cell <= 0.0 or denom < V_ZERO:
+        return 0.0, 0.0
+    f = mu * p_cell * g / denom
+    return -f * vsx, -f * vsy
+
+
 @njit(cache=True, error_model="numpy", inline="always")
 def cell_force(p_cell, mu, k, disp, vsx, vsy, veps):
     """Shear force (fx, fy) [N] of a cell carrying p_cell [N] with slip displacement disp [m]
     and slip velocity (vsx, vsy) [m/s], on ground of friction mu and shear modulus k [m]."""
-    denom = math.sqrt(vsx * vsx + vsy * vsy + veps * veps)
-    if p_cell <= 0.0 or denom < V_ZERO:
-        return 0.0, 0.0
-    f = mu * p_cell * (-math.expm1(-disp / k)) / denom
-    return -f * vsx, -f * vsy
+    return shear_force(p_cell, mu, one_minus_exp(disp / k), vsx, vsy, slip_speed(vsx, vsy, veps))
 
 
 @njit(cache=True, error_model="numpy", inline="always")

@@ -25,7 +25,7 @@ from .loads import normal_loads
 from .params import (CELL_COL, CELL_SHOE, CELL_STRIDE, CELL_TRACK, CELL_X, CELL_Y, P_DT, P_FR, P_ITER, P_K, P_KX,
                      P_KY, P_MASS, P_MU, P_N1, P_N2, P_NCELL, P_NCOL, P_OFF_CELL, P_SLIP, P_VEPS, P_Y1, P_Y2)
 from .ptr import fptr, fptr_at, iptr
-from .shear import cell_force, motion_resistance
+from .shear import cell_force, motion_resistance, one_minus_exp, shear_force, slip_speed
 from .slip import SLIP_MATERIAL, slip_displacement, slip_velocity
 
 G_FX, G_FY, G_MZ = 0, 1, 2            # world-frame wrench at the CoG [N, N, N m]
@@ -45,7 +45,7 @@ COLBLK = NSIG + 2                     # per column scratch: signals at tau0, cos
 def diag_size(par) -> int:
     """Length of the ``diag`` array for parameters ``par``."""
     ntot = int(par[P_N1]) + int(par[P_N2])
-    return G_SHOE + 5 * ntot + 3 * int(par[P_NCELL]) + COLBLK * int(par[P_NCOL]) + NSIG
+    return G_SHOE + 5 * ntot + 5 * int(par[P_NCELL]) + COLBLK * int(par[P_NCOL]) + NSIG
 
 
 @njit(cache=True, error_model="numpy")
@@ -173,7 +173,9 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
         if model == SLIP_MATERIAL:
             diag[o + NSIG] = math.cos(diag[o + SIG_PSI])
             diag[o + NSIG + 1] = math.sin(diag[o + SIG_PSI])
-    ch, sh = math.cos(head[SIG_PSI]), math.sin(head[SIG_PSI])
+    ch, sh = 1.0, 0.0                                        # only the material model uses them
+    if model == SLIP_MATERIAL:
+        ch, sh = math.cos(head[SIG_PSI]), math.sin(head[SIG_PSI])
     off_cell = int(par[P_OFF_CELL])
     oslip = off_p + 4 * ntot
     oqx, oqy, omz = off_p + ntot, off_p + 2 * ntot, off_p + 3 * ntot
@@ -190,24 +192,60 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
     lift1, lift2 = normal_loads(par, ax, ay, f1, f2, loads_view, tens)
 
     # Every cell: slip velocity and displacement (sections 4-5), shear force (section 6).
+    # In three passes over the cells, so that each pass's iterations are independent and the
+    # processor overlaps them (one fused loop was bound by the latency of sqrt, division and
+    # the exponential of each cell in turn).
     per = par[P_KX] * par[P_KY]
-    mu, kk, veps = par[P_MU], par[P_K], par[P_VEPS]
+    inv_per = 1.0 / per
+    mu, veps = par[P_MU], par[P_VEPS]
+    inv_k = 1.0 / par[P_K]
+    ogx = ohead + NSIG                                        # scratch: j/K, then 1 - e^(-j/K)
+    oden = ogx + ncell                                        # scratch: |Vs| regularised
     for cc in range(ncell):
         base = off_cell + CELL_STRIDE * cc
         j = int(par[base + CELL_TRACK])
         o = ocol + COLBLK * int(par[base + CELL_COL])
-        shoe = int(par[base + CELL_SHOE])
         xc, yc = par[base + CELL_X], par[base + CELL_Y]
         vsx, vsy = slip_velocity(vx, vy, om, vt1 if j == 0 else vt2, xc, yc)
         disp = slip_displacement(model, head, ch, sh, diag, o, diag[o + NSIG], diag[o + NSIG + 1], j, xc, yc)
         diag[ocj + cc] = disp
         diag[ocx + cc] = vsx
         diag[ocy + cc] = vsy
-        diag[oslip + shoe] += disp
-        fx, fy = cell_force(diag[off_p + shoe] / per, mu, kk, disp, vsx, vsy, veps)
-        diag[oqx + shoe] += fx
-        diag[oqy + shoe] += fy
-        diag[omz + shoe] += xc * fy - yc * fx
+        diag[ogx + cc] = disp * inv_k
+        diag[oden + cc] = slip_speed(vsx, vsy, veps)
+    for cc in range(ncell):
+        diag[ogx + cc] = one_minus_exp(diag[ogx + cc])
+    # Shoe sums: cells come shoe by shoe, so they accumulate in registers and are stored once
+    # per shoe (a sum through memory chains every cell on the store's latency).
+    shoe = -1
+    sj = 0.0
+    sqx = 0.0
+    sqy = 0.0
+    smz = 0.0
+    p_cell = 0.0
+    for cc in range(ncell):
+        base = off_cell + CELL_STRIDE * cc
+        sh_c = int(par[base + CELL_SHOE])
+        if sh_c != shoe:
+            if shoe >= 0:
+                diag[oslip + shoe] += sj
+                diag[oqx + shoe] += sqx
+                diag[oqy + shoe] += sqy
+                diag[omz + shoe] += smz
+            shoe = sh_c
+            sj = sqx = sqy = smz = 0.0
+            p_cell = diag[off_p + shoe] * inv_per
+        vsx, vsy = diag[ocx + cc], diag[ocy + cc]
+        fx, fy = shear_force(p_cell, mu, diag[ogx + cc], vsx, vsy, diag[oden + cc])
+        sj += diag[ocj + cc]
+        sqx += fx
+        sqy += fy
+        smz += par[base + CELL_X] * fy - par[base + CELL_Y] * fx
+    if shoe >= 0:
+        diag[oslip + shoe] += sj
+        diag[oqx + shoe] += sqx
+        diag[oqy + shoe] += sqy
+        diag[omz + shoe] += smz
     for i in range(ntot):
         diag[oslip + i] /= per
     fxb, fyb, mzb = _track_sums(par, diag, off_p, vx, om)

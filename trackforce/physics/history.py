@@ -354,6 +354,43 @@ def window_start(par, st, dq, head, col, out, o=0):
     sig = SIG_S1 + j
     s_now = head[sig]
     newest = int(st[S_NEWEST])
+
+    # Fast path, the usual case of a track running one way: no exit on the far side (the max
+    # deque's front, the largest S in the ring, is not beyond s_now + b) and the near side's
+    # hint is the answer. It gives exactly what the general search below gives.
+    nbase = D_HINT + 2 * int(par[P_NCOL])
+    d1 = 2 * j + 1
+    size1 = dq[D_SIZE + d1]
+    lo1 = dq[D_LO + d1]
+    if size1 == 0 or _ring(st, dq[nbase + d1 * c + lo1], sig) <= s_now + par[off + COL_B]:
+        d0 = 2 * j
+        base0 = nbase + d0 * c
+        lo0 = dq[D_LO + d0]
+        size0 = dq[D_SIZE + d0]
+        hslot = D_HINT + 2 * col
+        slot = dq[hslot]
+        i = slot - lo0
+        if i < 0:
+            i += c
+        thr = s_now - par[off + COL_A]
+        if i < size0:
+            pos = dq[base0 + slot]
+            s_k = _ring(st, pos, sig)
+            nslot = slot + 1 if slot + 1 < c else 0
+            if s_k < thr and (i + 1 == size0 or _ring(st, dq[base0 + nslot], sig) >= thr):
+                dq[hslot] = nslot
+                age = newest - pos
+                if age < 0:
+                    age += c
+                nxt = pos + 1 if pos + 1 < c else 0
+                s_n = head[sig] if age == 0 else _ring(st, nxt, sig)
+                f = min(max((thr - s_k) / (s_n - s_k), 0.0), 1.0)
+                for k in range(NSIG):
+                    v0 = _ring(st, pos, k)
+                    v1 = head[k] if age == 0 else _ring(st, nxt, k)
+                    out[o + k] = v0 + f * (v1 - v0)
+                return (age + 1 - f) * dt
+
     best_age = c                            # sentinel: no exit found
     best_f = 0.0
     for side in range(2):

@@ -272,7 +272,7 @@ def test_userdata_size_matches_history_layout():
     model = spec.compile()
     assert model.nuserdata == state_doubles(0.002, 10.0)
     assert Tracks(model, history=10.0).userdata_size == model.nuserdata
-    assert history.S_RING == 26
+    assert history.S_RING == 30
 
 
 def test_two_vehicle_example_scene(tmp_path, capsys):

@@ -1,7 +1,10 @@
 """``trackforce bench``: what a trackforce step costs, as ratios measured in one process.
 
-Every figure is the median of ``repeats`` runs of ``steps`` steps, after a warm-up run (JIT
-compilation and caches are not counted), for the Table 1 vehicle with 2 x 2 cells at 1 ms:
+Every case runs in ``repeats`` rounds of a slice of ``steps`` steps, each round timing every
+case once (after a warm-up: JIT compilation is not counted), for the Table 1 vehicle with
+2 x 2 cells at 1 ms. A figure is the median over the rounds; the ratios the goals are about
+(``RATIOS``) are also given as medians of the per-round ratios, which a shared machine's
+changes of speed disturb far less than a ratio of two medians:
 
     bare_python_us             mj_step of the same hull, Python loop
     bare_compiled_us           mj_step of the same hull, from a numba loop (C library call)
@@ -33,10 +36,11 @@ from .mj.tracks import Tracks
 from .mj.vehicles import scene_path
 from .physics import history
 
-GOALS = {  # issue #6
-    "compiled_step_us / bare_compiled_us": 1.5,
-    "python_step_us / bare_python_us": 2.0,
-    "material_compiled_step_us / compiled_step_us": 1.5,
+RATIOS = {  # the goals of issue #6, as ratios of the timings
+    "compiled_over_bare": ("compiled_step_us", "bare_compiled_us"),           # <= 1.5
+    "python_over_bare": ("python_step_us", "bare_python_us"),                 # <= 2.0
+    "material_over_paper": ("material_compiled_step_us", "compiled_step_us"),  # <= 1.5
+    "wheels_over_compiled": ("wheel_workaround_us", "compiled_step_us"),      # >= 4
 }
 
 
@@ -62,68 +66,82 @@ def _step_loop(fn, m, d, n):
         call_mj(fn, m, d)
 
 
-def bare_python_us(steps):
+class _Case:
+    """One timed case: its model and data persist, so each slice continues the same run."""
+
+    def __init__(self, step_n):
+        self.step_n = step_n                 # step_n(n): advance n steps
+
+    def us(self, n):
+        t0 = time.perf_counter()
+        self.step_n(n)
+        return (time.perf_counter() - t0) / n * 1e6
+
+
+def bare_python():
     model, _ = _paper()
     data = mujoco.MjData(model)
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        mujoco.mj_step(model, data)
-    return (time.perf_counter() - t0) / steps * 1e6
+
+    def step_n(n):
+        for _ in range(n):
+            mujoco.mj_step(model, data)
+    return _Case(step_n)
 
 
-def _compiled_bare(model, data, steps):
+def _compiled_loop(model, data):
     fn = function_address("mj_step")
     _step_loop(fn, model._address, data._address, 2)
-    t0 = time.perf_counter()
-    _step_loop(fn, model._address, data._address, steps)
-    return (time.perf_counter() - t0) / steps * 1e6
+    return _Case(lambda n: _step_loop(fn, model._address, data._address, n))
 
 
-def bare_compiled_us(steps):
+def bare_compiled():
     model, _ = _paper()
-    return _compiled_bare(model, mujoco.MjData(model), steps)
+    return _compiled_loop(model, mujoco.MjData(model))
 
 
-def python_step_us(steps, slip="paper"):
+def python_step(slip="paper"):
     model, tracks = _paper(slip)
     data = mujoco.MjData(model)
     data.ctrl[:] = [5.0, 5.5]
-    tracks.apply(data)
     apply, step = tracks.apply, mujoco.mj_step
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        apply(data)
-        step(model, data)
-    return (time.perf_counter() - t0) / steps * 1e6
+
+    def step_n(n):
+        for _ in range(n):
+            apply(data)
+            step(model, data)
+    step_n(2)
+    return _Case(step_n)
 
 
 _PROFILE = np.array([[0.0, 1.0], [0.0, 5.0], [0.0, 5.5]])
+_BIG = 2**62
 
 
-def _rollout(tracks, data, steps, out):
-    big = 2**62
-    tracks.rollout_chunk(data, "", _PROFILE, 0, steps, big, big, out, 0)
+def _rollout(tracks, data, steps, out, n0=0):
+    tracks.rollout_chunk(data, "", _PROFILE, n0, n0 + steps, _BIG, _BIG, out, 0)
 
 
-def compiled_step_us(steps, slip="paper"):
+def compiled_step(slip="paper"):
     model, tracks = _paper(slip)
     data = mujoco.MjData(model)
     out = np.empty((1, len(tracks.columns())))
-    _rollout(tracks, data, 10, out)
-    mujoco.mj_resetData(model, data)
-    t0 = time.perf_counter()
-    _rollout(tracks, data, steps, out)
-    return (time.perf_counter() - t0) / steps * 1e6
+    done = [0]
+
+    def step_n(n):
+        _rollout(tracks, data, n, out, done[0])
+        done[0] += n
+    step_n(10)
+    return _Case(step_n)
 
 
-def wheel_workaround_us(steps):
+def wheel_workaround():
     path = peer_path()
     if path is None:
         return None
     model = mujoco.MjModel.from_xml_path(str(path))
     data = mujoco.MjData(model)
     data.ctrl[:] = 5.0
-    return _compiled_bare(model, data, steps)
+    return _compiled_loop(model, data)
 
 
 def batch_speedup(steps, vehicles=8):
@@ -150,28 +168,32 @@ def history_bytes_per_vehicle():
     return 8 * slot.size + 4 * history.cache_size(slot.par)
 
 
-def run(steps=20000, repeats=5):
+def run(steps=2000, repeats=25):
     """Every figure of the module docstring, as a dict."""
-    cases = {
-        "bare_python_us": lambda: bare_python_us(steps),
-        "bare_compiled_us": lambda: bare_compiled_us(steps),
-        "python_step_us": lambda: python_step_us(steps),
-        "compiled_step_us": lambda: compiled_step_us(steps),
-        "material_compiled_step_us": lambda: compiled_step_us(steps, "material"),
-        "wheel_workaround_us": lambda: wheel_workaround_us(steps),
+    # Rounds of short slices, each round timing every case once, each next to the case it is
+    # compared with: a shared machine changes speed (seen here: 2x within seconds), and in a
+    # ratio of neighbouring slices most of that cancels. Every case continues one run across
+    # its slices (the tracked vehicles drive on, turning).
+    makers = {
+        "bare_compiled_us": bare_compiled,
+        "compiled_step_us": compiled_step,
+        "material_compiled_step_us": lambda: compiled_step("material"),
+        "wheel_workaround_us": wheel_workaround,
+        "bare_python_us": bare_python,
+        "python_step_us": python_step,
     }
-    for f in cases.values():
-        f()
-    res = {}
-    # Interleave the cases so a slow phase of a shared machine spreads over all of them.
+    cases = {k: f() for k, f in makers.items()}
     samples = {k: [] for k in cases}
     for _ in range(repeats):
-        for k, f in cases.items():
-            samples[k].append(f())
-    for k, v in samples.items():
-        res[k] = None if v[0] is None else statistics.median(v)
-    res["batch_speedup_2_threads"] = statistics.median(batch_speedup(steps) for _ in range(repeats))
+        for k, case in cases.items():
+            samples[k].append(None if case is None else case.us(steps))
+    res = {k: None if v[0] is None else statistics.median(v) for k, v in samples.items()}
+    res["batch_speedup_2_threads"] = statistics.median(batch_speedup(5 * steps) for _ in range(max(3, repeats // 5)))
     res["history_bytes_per_vehicle"] = history_bytes_per_vehicle()
+    # The ratios of the goals, as medians of the per-round ratios.
+    for name, (a, b) in RATIOS.items():
+        if samples[a][0] is not None and samples[b][0] is not None:
+            res[name] = statistics.median(x / y for x, y in zip(samples[a], samples[b]))
     return res
 
 
@@ -185,21 +207,28 @@ def report(res) -> str:
             lines.append(f"{k:28s} {v:8.3f} µs/step")
         elif k == "history_bytes_per_vehicle":
             lines.append(f"{k:28s} {v / 1e6:8.3f} MB")
+        elif k in RATIOS:
+            continue
         else:
             lines.append(f"{k:28s} {v:8.3f}")
-    r = lambda a, b: res[a] / res[b] if res.get(a) and res.get(b) else float("nan")  # noqa: E731
+
+    def r(name):
+        v = res.get(name)
+        return float("nan") if v is None else v
+
     lines.append("")
-    lines.append(f"compiled_step / bare_compiled   {r('compiled_step_us', 'bare_compiled_us'):.2f}  (goal <= 1.5)")
-    lines.append(f"python_step / bare_python       {r('python_step_us', 'bare_python_us'):.2f}  (goal <= 2.0)")
-    lines.append(f"material / paper (compiled)     {r('material_compiled_step_us', 'compiled_step_us'):.2f}  (goal <= 1.5)")
-    if res.get("wheel_workaround_us"):
-        lines.append(f"wheel workaround / compiled     {r('wheel_workaround_us', 'compiled_step_us'):.2f}  (goal >= 4)")
+    lines.append("ratios (medians of the per-round ratios):")
+    lines.append(f"compiled_step / bare_compiled   {r('compiled_over_bare'):.2f}  (goal <= 1.5)")
+    lines.append(f"python_step / bare_python       {r('python_over_bare'):.2f}  (goal <= 2.0)")
+    lines.append(f"material / paper (compiled)     {r('material_over_paper'):.2f}  (goal <= 1.5)")
+    if res.get("wheels_over_compiled"):
+        lines.append(f"wheel workaround / compiled     {r('wheels_over_compiled'):.2f}  (goal >= 4)")
     lines.append(f"two threads over one            {res['batch_speedup_2_threads']:.2f}  (goal >= 1.8)")
     lines.append(f"history per vehicle             {res['history_bytes_per_vehicle'] / 1e6:.2f} MB  (goal <= 2 MB)")
     return "\n".join(lines)
 
 
-def main(steps=20000, repeats=5, as_json=False, stream=sys.stdout):
+def main(steps=2000, repeats=25, as_json=False, stream=sys.stdout):
     res = run(steps, repeats)
     print(report(res), file=stream)
     if as_json:

@@ -147,8 +147,8 @@ def _build_parser() -> argparse.ArgumentParser:
                     "loops (paper and material models), the usual wheel workaround, the batch "
                     "throughput on two threads over one, and the history memory per vehicle.")
     bench.add_argument("--json", action="store_true", help="end the output with one JSON object of the figures")
-    bench.add_argument("--steps", type=int, default=20000, help="steps per timed run (default 20000)")
-    bench.add_argument("--repeats", type=int, default=5, help="timed runs per figure; the median is kept (default 5)")
+    bench.add_argument("--steps", type=int, default=2000, help="steps per timed slice (default 2000)")
+    bench.add_argument("--repeats", type=int, default=25, help="rounds of slices; medians are kept (default 25)")
     bench.set_defaults(command=_cmd_bench)
 
     check = sub.add_parser(

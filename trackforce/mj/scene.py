@@ -24,7 +24,7 @@ from .vehicles import builtin_names, vehicle_path
 
 DRIVETRAINS = ("kinematic", "servo", "torque")
 _SPROCKET_MASS = 1e-3   # kg: a sprocket body needs a mass; it is taken off the hull's
-_HISTORY_HEADER = 26    # physics.history.S_RING (kept in step with it by a test)
+_HISTORY_HEADER = 30    # physics.history.S_RING (kept in step with it by a test)
 
 
 def _load_vehicle(vehicle) -> mujoco.MjSpec:

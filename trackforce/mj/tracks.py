@@ -148,9 +148,10 @@ def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, pro
     pp, sp, qp, dp = fptr(par), fptr(st), iptr(dq), fptr(diag)   # no reference counting in the loop
     r = r0
     n_row = -(-n0 // stride) * stride          # the next step that writes a row (no modulo per step)
+    p_t, p_1, p_2 = prof[0], prof[1], prof[2]  # views made once (each costs reference counting)
     for n in range(n0, n1):
-        v1 = profile_value(prof[0], prof[1], t)
-        v2 = profile_value(prof[0], prof[2], t)
+        v1 = profile_value(p_t, p_1, t)
+        v2 = profile_value(p_t, p_2, t)
         if io[IO_ACT1] >= 0:
             ctrl[io[IO_ACT1]] = v1
         if io[IO_ACT2] >= 0:

@@ -20,7 +20,8 @@ import math
 
 from numba import njit
 
-from .history import NSIG, S_FRESH, S_HEADA, S_HEADF, S_NEWEST, S_PREVF, S_PREVV, S_RING, SIG_PSI, SYNC_INTERMEDIATE, sync, window_start
+from .history import (NSIG, S_FRESH, S_HEADA, S_HEADCS, S_HEADF, S_PREVCS, S_PREVF, S_PREVV, SIG_PSI,
+                      SYNC_INTERMEDIATE, sync, window_start)
 from .loads import normal_loads
 from .params import (CELL_COL, CELL_SHOE, CELL_STRIDE, CELL_TRACK, CELL_X, CELL_Y, P_DT, P_FR, P_ITER, P_K, P_KX,
                      P_KY, P_MASS, P_MU, P_N1, P_N2, P_NCELL, P_NCOL, P_OFF_CELL, P_SLIP, P_VEPS, P_Y1, P_Y2)
@@ -156,14 +157,15 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
             ax = st[S_HEADA]
             ay = st[S_HEADA + 1]
         else:
-            psi_prev = st[S_RING + int(st[S_NEWEST]) * NSIG + SIG_PSI]
-            cp, sp = math.cos(psi_prev), math.sin(psi_prev)
+            cp, sp = st[S_PREVCS], st[S_PREVCS + 1]            # of the newest committed yaw
             dt = par[P_DT]
             ax = (cp * vxw + sp * vyw - st[S_PREVV]) / dt
             ay = (-sp * vxw + cp * vyw - st[S_PREVV + 1]) / dt
     if code != SYNC_INTERMEDIATE:
         st[S_HEADA] = ax
         st[S_HEADA + 1] = ay
+        st[S_HEADCS] = c                                      # the head's yaw is psi
+        st[S_HEADCS + 1] = s
 
     # Slip velocity and displacement of every cell (sections 4-5); independent of the loads.
     model = int(par[P_SLIP])
@@ -175,7 +177,7 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
             diag[o + NSIG + 1] = math.sin(diag[o + SIG_PSI])
     ch, sh = 1.0, 0.0                                        # only the material model uses them
     if model == SLIP_MATERIAL:
-        ch, sh = math.cos(head[SIG_PSI]), math.sin(head[SIG_PSI])
+        ch, sh = st[S_HEADCS], st[S_HEADCS + 1]
     off_cell = int(par[P_OFF_CELL])
     oslip = off_p + 4 * ntot
     oqx, oqy, omz = off_p + ntot, off_p + 2 * ntot, off_p + 3 * ntot

@@ -11,6 +11,10 @@ step; a negative load is clamped to zero and counted as a lift-off. The paper do
 redistribute it, so while a wheel is off sum(P) = m g - sum(negative loads) > m g (MODEL.md
 says "< m g": clamping a negative load to zero can only raise the sum). With n_j wheels on track j, n_j replaces
 n in Eqs. 19, 23 and the 3x3 system.
+
+The equations are affine in (a_x, a_y) and the tension pulls, so ``pack`` tabulates them once
+(``load_table`` over ``affine_loads``, which keeps them as written) and the kernel
+``normal_loads`` applies the table: 7 multiply-adds per shoe instead of the 3x3 elimination.
 """
 
 from __future__ import annotations

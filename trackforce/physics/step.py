@@ -11,7 +11,8 @@ Outputs go into ``diag``, a flat float64 array whose slots are the ``G_*`` const
 the world-frame wrench to write into ``xfrc_applied`` (G_FX, G_FY, G_MZ), the body-frame force,
 track forces F_j, resistances R_j, tensions, lift-off counts, the accelerations the loads used,
 then per shoe (right track front to rear, then left) P, Qx, Qy, Mz and the mean slip
-displacement, then per cell the slip displacement and slip velocity.
+displacement, then per cell the slip displacement and slip velocity; after the per-column
+blocks and the head, per-cell scratch.
 """
 
 from __future__ import annotations

@@ -382,20 +382,14 @@ def window_start(par, st, dq, head, col, out, o=0):
         if i < size0:
             pos = dq[base0 + slot]
             s_k = _ring(st, pos, sig)
-            nslot = slot + 1 if slot + 1 < c else 0
+            nslot = _wrap(slot + 1, c)
             if s_k < thr and (i + 1 == size0 or _ring(st, dq[base0 + nslot], sig) >= thr):
                 dq[hslot] = nslot
                 age = newest - pos
                 if age < 0:
                     age += c
-                nxt = pos + 1 if pos + 1 < c else 0
-                s_n = head[sig] if age == 0 else _ring(st, nxt, sig)
-                f = min(max((thr - s_k) / (s_n - s_k), 0.0), 1.0)
-                for k in range(NSIG):
-                    v0 = _ring(st, pos, k)
-                    v1 = head[k] if age == 0 else _ring(st, nxt, k)
-                    out[o + k] = v0 + f * (v1 - v0)
-                return (age + 1 - f) * dt
+                s_n = head[sig] if age == 0 else _ring(st, _wrap(pos + 1, c), sig)
+                return _interpolate(st, head, pos, age, (thr - s_k) / (s_n - s_k), c, dt, out, o)
 
     best_age = c                            # sentinel: no exit found
     best_f = 0.0
@@ -437,10 +431,18 @@ def window_start(par, st, dq, head, col, out, o=0):
     pos = newest - best_age
     if pos < 0:
         pos += c
-    nxt = pos + 1 if pos + 1 < c else 0
-    f = min(max(best_f, 0.0), 1.0)
+    return _interpolate(st, head, pos, best_age, best_f, c, dt, out, o)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _interpolate(st, head, pos, age, f, c, dt, out, o):
+    """Signals at tau0 = the fraction f (clamped to [0, 1]) of the way from ring sample ``pos``
+    (``age`` steps before the head) to the next sample (the head when age is 0), into
+    ``out[o:o + NSIG]``; returns the window length t - tau0 [s]."""
+    nxt = _wrap(pos + 1, c)
+    f = min(max(f, 0.0), 1.0)
     for k in range(NSIG):
         v0 = _ring(st, pos, k)
-        v1 = head[k] if best_age == 0 else _ring(st, nxt, k)
+        v1 = head[k] if age == 0 else _ring(st, nxt, k)
         out[o + k] = v0 + f * (v1 - v0)
-    return (best_age + 1 - f) * dt
+    return (age + 1 - f) * dt

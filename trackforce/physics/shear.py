@@ -66,19 +66,14 @@ def slip_speed(vsx, vsy, veps):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def shear_force(p_cell, mu, g, vsx, vsy, denom):
-    """Shear force (fx, fy) [N] of a cell carrying p_cell [N], with g = 1 - e^(-j/K) and
-    denom = slip_speed(vsx, vsy, v_eps): ``cell_force`` in the parts the kernel computes apart."""
+    """Shear force (fx, fy) [N] of a cell carrying p_cell [N] with slip velocity (vsx, vsy)
+    [m/s], g = one_minus_exp(j/K) for its slip displacement j [m] and ground shear modulus
+    K [m], and denom = slip_speed(vsx, vsy, v_eps), on ground of friction mu. The kernel
+    computes g and denom in passes of their own (``step.evaluate_p``)."""
     if p_cell <= 0.0 or denom < V_ZERO:
         return 0.0, 0.0
     f = mu * p_cell * g / denom
     return -f * vsx, -f * vsy
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def cell_force(p_cell, mu, k, disp, vsx, vsy, veps):
-    """Shear force (fx, fy) [N] of a cell carrying p_cell [N] with slip displacement disp [m]
-    and slip velocity (vsx, vsy) [m/s], on ground of friction mu and shear modulus k [m]."""
-    return shear_force(p_cell, mu, one_minus_exp(disp / k), vsx, vsy, slip_speed(vsx, vsy, veps))
 
 
 @njit(cache=True, error_model="numpy", inline="always")

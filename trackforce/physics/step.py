@@ -27,7 +27,7 @@ from .loads import normal_loads
 from .params import (CELL_COL, CELL_SHOE, CELL_STRIDE, CELL_TRACK, CELL_X, CELL_Y, P_DT, P_FR, P_ITER, P_K, P_KX,
                      P_KY, P_MASS, P_MU, P_N1, P_N2, P_NCELL, P_NCOL, P_OFF_CELL, P_SLIP, P_VEPS, P_Y1, P_Y2)
 from .ptr import fptr, fptr_at, iptr
-from .shear import cell_force, motion_resistance, one_minus_exp, shear_force, slip_speed
+from .shear import motion_resistance, one_minus_exp, shear_force, slip_speed
 from .slip import SLIP_MATERIAL, slip_displacement, slip_velocity
 
 G_FX, G_FY, G_MZ = 0, 1, 2            # world-frame wrench at the CoG [N, N, N m]
@@ -50,30 +50,41 @@ def diag_size(par) -> int:
     return G_SHOE + 5 * ntot + 5 * int(par[P_NCELL]) + COLBLK * int(par[P_NCOL]) + NSIG
 
 
-@njit(cache=True, error_model="numpy")
-def _shear_pass(par, diag, off_p, off_cell, vx, om, vt1, vt2):
-    """Cell forces from the loads in diag (section 6), summed per shoe; resistance (section 7).
+@njit(cache=True, error_model="numpy", inline="always")
+def _shear_pass(par, diag, off_p, off_cell, ogx, oden, vx, om):
+    """Cell shear forces from the loads in diag (section 6), summed per shoe with the mean slip
+    displacement; then the track sums and resistances (``_track_sums``).
 
-    Returns the body-frame (Fx, Fy, Mz) and writes shoe sums, F_j and R_j into diag."""
+    Reads per cell the slip displacement and velocity (diag's cell blocks), 1 - e^(-j/K) at
+    ``ogx`` and the regularised slip speed at ``oden``. Cells come shoe by shoe, so the sums
+    accumulate in registers and are stored once per shoe (a sum through memory chains every
+    cell on the store's latency). Returns the body-frame (Fx, Fy, Mz)."""
     ncell = int(par[P_NCELL])
-    n1 = int(par[P_N1])
-    ntot = n1 + int(par[P_N2])
-    per = par[P_KX] * par[P_KY]
-    mu, k, veps = par[P_MU], par[P_K], par[P_VEPS]
-    oqx, oqy, omz = off_p + ntot, off_p + 2 * ntot, off_p + 3 * ntot
+    ntot = int(par[P_N1]) + int(par[P_N2])
+    inv_per = 1.0 / (par[P_KX] * par[P_KY])
+    mu = par[P_MU]
+    oqx, oqy, omz, oslip = off_p + ntot, off_p + 2 * ntot, off_p + 3 * ntot, off_p + 4 * ntot
     ocj = off_p + 5 * ntot
     ocx, ocy = ocj + ncell, ocj + 2 * ncell
-    for i in range(ntot):
-        diag[oqx + i] = 0.0
-        diag[oqy + i] = 0.0
-        diag[omz + i] = 0.0
-    for c in range(ncell):
-        base = off_cell + CELL_STRIDE * c
-        shoe = int(par[base + CELL_SHOE])
-        fx, fy = cell_force(diag[off_p + shoe] / per, mu, k, diag[ocj + c], diag[ocx + c], diag[ocy + c], veps)
-        diag[oqx + shoe] += fx
-        diag[oqy + shoe] += fy
-        diag[omz + shoe] += par[base + CELL_X] * fy - par[base + CELL_Y] * fx
+    shoe = -1
+    sj = sqx = sqy = smz = p_cell = 0.0
+    for cc in range(ncell):
+        base = off_cell + CELL_STRIDE * cc
+        if int(par[base + CELL_SHOE]) != shoe:
+            shoe = int(par[base + CELL_SHOE])
+            sj = sqx = sqy = smz = 0.0
+            p_cell = diag[off_p + shoe] * inv_per
+        vsx, vsy = diag[ocx + cc], diag[ocy + cc]
+        fx, fy = shear_force(p_cell, mu, diag[ogx + cc], vsx, vsy, diag[oden + cc])
+        sj += diag[ocj + cc]
+        sqx += fx
+        sqy += fy
+        smz += par[base + CELL_X] * fy - par[base + CELL_Y] * fx
+        if cc + 1 == ncell or int(par[base + CELL_STRIDE + CELL_SHOE]) != shoe:
+            diag[oslip + shoe] = sj * inv_per
+            diag[oqx + shoe] = sqx
+            diag[oqy + shoe] = sqy
+            diag[omz + shoe] = smz
     return _track_sums(par, diag, off_p, vx, om)
 
 
@@ -180,13 +191,6 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
     if model == SLIP_MATERIAL:
         ch, sh = st[S_HEADCS], st[S_HEADCS + 1]
     off_cell = int(par[P_OFF_CELL])
-    oslip = off_p + 4 * ntot
-    oqx, oqy, omz = off_p + ntot, off_p + 2 * ntot, off_p + 3 * ntot
-    for i in range(ntot):
-        diag[oslip + i] = 0.0
-        diag[oqx + i] = 0.0
-        diag[oqy + i] = 0.0
-        diag[omz + i] = 0.0
 
     # Loads (section 8) from the previous step's acceleration and tractive forces.
     m = par[P_MASS]
@@ -198,9 +202,7 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
     # In three passes over the cells, so that each pass's iterations are independent and the
     # processor overlaps them (one fused loop was bound by the latency of sqrt, division and
     # the exponential of each cell in turn).
-    per = par[P_KX] * par[P_KY]
-    inv_per = 1.0 / per
-    mu, veps = par[P_MU], par[P_VEPS]
+    veps = par[P_VEPS]
     inv_k = 1.0 / par[P_K]
     ogx = ohead + NSIG                                        # scratch: j/K, then 1 - e^(-j/K)
     oden = ogx + ncell                                        # scratch: |Vs| regularised
@@ -218,47 +220,14 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
         diag[oden + cc] = slip_speed(vsx, vsy, veps)
     for cc in range(ncell):
         diag[ogx + cc] = one_minus_exp(diag[ogx + cc])
-    # Shoe sums: cells come shoe by shoe, so they accumulate in registers and are stored once
-    # per shoe (a sum through memory chains every cell on the store's latency).
-    shoe = -1
-    sj = 0.0
-    sqx = 0.0
-    sqy = 0.0
-    smz = 0.0
-    p_cell = 0.0
-    for cc in range(ncell):
-        base = off_cell + CELL_STRIDE * cc
-        sh_c = int(par[base + CELL_SHOE])
-        if sh_c != shoe:
-            if shoe >= 0:
-                diag[oslip + shoe] += sj
-                diag[oqx + shoe] += sqx
-                diag[oqy + shoe] += sqy
-                diag[omz + shoe] += smz
-            shoe = sh_c
-            sj = sqx = sqy = smz = 0.0
-            p_cell = diag[off_p + shoe] * inv_per
-        vsx, vsy = diag[ocx + cc], diag[ocy + cc]
-        fx, fy = shear_force(p_cell, mu, diag[ogx + cc], vsx, vsy, diag[oden + cc])
-        sj += diag[ocj + cc]
-        sqx += fx
-        sqy += fy
-        smz += par[base + CELL_X] * fy - par[base + CELL_Y] * fx
-    if shoe >= 0:
-        diag[oslip + shoe] += sj
-        diag[oqx + shoe] += sqx
-        diag[oqy + shoe] += sqy
-        diag[omz + shoe] += smz
-    for i in range(ntot):
-        diag[oslip + i] /= per
-    fxb, fyb, mzb = _track_sums(par, diag, off_p, vx, om)
+    fxb, fyb, mzb = _shear_pass(par, diag, off_p, off_cell, ogx, oden, vx, om)
 
     # Optionally iterate loads and shear to consistency within the step (Decision 1, option).
     for it in range(int(par[P_ITER])):
         ax = fxb / m
         ay = fyb / m
         lift1, lift2 = normal_loads(par, ax, ay, diag[G_F1], diag[G_F2], loads_view, tens)
-        fxb, fyb, mzb = _shear_pass(par, diag, off_p, off_cell, vx, om, vt1, vt2)
+        fxb, fyb, mzb = _shear_pass(par, diag, off_p, off_cell, ogx, oden, vx, om)
 
     diag[G_LIFT1] = lift1
     diag[G_LIFT2] = lift2

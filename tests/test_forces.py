@@ -13,10 +13,9 @@ from scipy.integrate import quad
 
 from conftest import make_paper_vehicle
 from naive import naive_cells, naive_loads, simulate
-from trackforce.physics.params import Track
 from trackforce.physics import step as S
 from trackforce.physics.history import new_state
-from trackforce.physics.params import Options, Terrain, cell_geometry, pack
+from trackforce.physics.params import P_NCOL, Options, Terrain, Track, cell_geometry, pack
 
 MU, K = 0.9, 0.075
 
@@ -329,6 +328,23 @@ def test_kernel_matches_naive_twin_on_random_manoeuvre(slip, fr, seed, odd):
     nr = simulate(v, terrain, options, 2e-3, T, vt_fn, initial, material_formula="telescoped")
     lifted = compare_runs(v, kr, nr, 1e-8)
     print(f"{slip}: {lifted} shoe-steps lifted")
+
+
+def test_overlapping_shoes_sharing_a_cell_column():
+    """Shoes closer than their length, so two shoes have cells at the same x (0.875 m, 0.625 m):
+    each shoe keeps its own column (the same window, looked up twice) and the kernel still
+    matches the naive twin."""
+    xs = (1.0, 0.75, 0.5, -0.5, -1.0)
+    v = make_paper_vehicle(shoe_length=0.5, right=Track(-1.12, xs, 21.5, 29.6, "right"),
+                           left=Track(1.12, xs, 21.5, 29.6, "left"))
+    terrain = Terrain(MU, K, 0.02)
+    options = Options(slip="paper", slip_speed_eps=0.02, history=1.0)
+    par = pack(v, terrain, options, 2e-3)
+    assert int(par[P_NCOL]) == 2 * len(xs) * v.cells[0]
+    vt_fn, initial = random_profile(6)
+    kr = kernel_simulate(v, terrain, options, 2e-3, 0.25, vt_fn, initial)
+    nr = simulate(v, terrain, options, 2e-3, 0.25, vt_fn, initial, material_formula="telescoped")
+    compare_runs(v, kr, nr, 1e-8)
 
 
 def test_material_literal_formula_converges_to_kernel():

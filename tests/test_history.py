@@ -33,9 +33,10 @@ def columns(vehicle, par):
         assert par[off + COL_A] == pytest.approx(a, abs=1e-15)
         assert par[off + COL_B] == pytest.approx(b, abs=1e-15)
         cols.append((j, xc, a, b))
-    # every cell centre x of MODEL.md section 3 is one column of its track
-    want = sorted({(c["j"], round(c["xc"], 12)) for c in naive_cells(vehicle)})
-    assert sorted((j, round(x, 12)) for j, x, _, _ in cols) == want
+    # a column per shoe and cell centre x of MODEL.md section 3, holding its ky cells
+    ky = vehicle.cells[1]
+    want = sorted((c["j"], round(c["xc"], 12)) for c in naive_cells(vehicle))
+    assert sorted((j, round(x, 12)) for j, x, _, _ in cols for _ in range(ky)) == want
     return cols
 
 
@@ -83,11 +84,16 @@ class Driver:
     def kernel_windows(self, st=None, dq=None):
         st = self.st if st is None else st
         dq = self.dq if dq is None else dq
+        # every column at once (what the kernel uses: track-level reads shared), on a copy of
+        # the cache since both update the columns' hints; it must agree exactly
+        every = np.empty(H.NSIG * len(self.cols))
+        H.window_starts(self.par, st, dq.copy(), self.head, every, 0)
         out = np.empty(H.NSIG)
         lens, starts = [], []
         for col in range(len(self.cols)):
             lens.append(H.window_start(self.par, st, dq, self.head, col, out))
             starts.append(out.copy())
+        np.testing.assert_array_equal(every.reshape(len(self.cols), H.NSIG), np.array(starts))
         return np.array(lens), np.array(starts)
 
 

@@ -347,12 +347,86 @@ def _last_below(st, dq, base, lo, size, c, sig, sign, thr, hint):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _track_view(par, st, dq, head, j):
+    """What every column of track j looks at: (S_j now, the largest S_j in the ring or -inf,
+    and the min deque's base, front slot and size)."""
+    c = int(par[P_NH])
+    sig = SIG_S1 + j
+    nbase = D_HINT + 2 * int(par[P_NCOL])
+    d1 = 2 * j + 1
+    s_max = -np.inf
+    if dq[D_SIZE + d1] > 0:
+        s_max = _ring(st, dq[nbase + d1 * c + dq[D_LO + d1]], sig)
+    return head[sig], s_max, nbase + 2 * j * c, dq[D_LO + 2 * j], dq[D_SIZE + 2 * j]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _hinted(par, st, dq, head, col, j, s_now, s_max, base0, lo0, size0, out, o):
+    """The usual case of a track running one way, or -1.0 when it does not apply: no exit on the
+    far side (``s_max``, the largest S_j in the ring, is not beyond s_now + b) and the near side's
+    hint is the answer. Where it applies it gives exactly what ``_search`` gives."""
+    off = int(par[P_OFF_COL]) + COL_STRIDE * col
+    if s_max > s_now + par[off + COL_B]:
+        return -1.0
+    c = int(par[P_NH])
+    hslot = D_HINT + 2 * col
+    slot = dq[hslot]
+    i = slot - lo0
+    if i < 0:
+        i += c
+    if i >= size0:
+        return -1.0
+    sig = SIG_S1 + j
+    thr = s_now - par[off + COL_A]
+    pos = dq[base0 + slot]
+    s_k = _ring(st, pos, sig)
+    nslot = _wrap(slot + 1, c)
+    if not (s_k < thr and (i + 1 == size0 or _ring(st, dq[base0 + nslot], sig) >= thr)):
+        return -1.0
+    dq[hslot] = nslot
+    age = int(st[S_NEWEST]) - pos
+    if age < 0:
+        age += c
+    s_n = head[sig] if age == 0 else _ring(st, _wrap(pos + 1, c), sig)
+    return _interpolate(st, head, pos, age, (thr - s_k) / (s_n - s_k), c, par[P_DT], out, o)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def window_start(par, st, dq, head, col, out, o=0):
     """Signals at tau0, the start of the contact window of column ``col``, into
     ``out[o:o + NSIG]`` (an offset, not a slice: slices cost reference counting in the hot loop).
 
     Returns the window length t - tau0 [s]. ``head`` holds the signals at t.
     """
+    j = int(par[int(par[P_OFF_COL]) + COL_STRIDE * col + COL_TRACK])
+    s_now, s_max, base0, lo0, size0 = _track_view(par, st, dq, head, j)
+    w = _hinted(par, st, dq, head, col, j, s_now, s_max, base0, lo0, size0, out, o)
+    if w >= 0.0:
+        return w
+    return _search(par, st, dq, head, col, out, o)
+
+
+@njit(cache=True, error_model="numpy")
+def window_starts(par, st, dq, head, out, o):
+    """``window_start`` of every column, column ``col`` into ``out[o + NSIG*col:][:NSIG]``.
+
+    The columns come track by track, so what all columns of a track look at is read once."""
+    jv = -1
+    s_now = s_max = 0.0
+    base0 = lo0 = size0 = 0
+    for col in range(int(par[P_NCOL])):
+        j = int(par[int(par[P_OFF_COL]) + COL_STRIDE * col + COL_TRACK])
+        if j != jv:
+            jv = j
+            s_now, s_max, base0, lo0, size0 = _track_view(par, st, dq, head, j)
+        oc = o + NSIG * col
+        if _hinted(par, st, dq, head, col, j, s_now, s_max, base0, lo0, size0, out, oc) < 0.0:
+            _search(par, st, dq, head, col, out, oc)
+
+
+@njit(cache=True, error_model="numpy")
+def _search(par, st, dq, head, col, out, o):
+    """``window_start`` by search of both deques: the general case."""
     c = int(par[P_NH])
     dt = par[P_DT]
     off = int(par[P_OFF_COL]) + COL_STRIDE * col
@@ -360,37 +434,6 @@ def window_start(par, st, dq, head, col, out, o=0):
     sig = SIG_S1 + j
     s_now = head[sig]
     newest = int(st[S_NEWEST])
-
-    # Fast path, the usual case of a track running one way: no exit on the far side (the max
-    # deque's front, the largest S in the ring, is not beyond s_now + b) and the near side's
-    # hint is the answer. It gives exactly what the general search below gives.
-    nbase = D_HINT + 2 * int(par[P_NCOL])
-    d1 = 2 * j + 1
-    size1 = dq[D_SIZE + d1]
-    lo1 = dq[D_LO + d1]
-    if size1 == 0 or _ring(st, dq[nbase + d1 * c + lo1], sig) <= s_now + par[off + COL_B]:
-        d0 = 2 * j
-        base0 = nbase + d0 * c
-        lo0 = dq[D_LO + d0]
-        size0 = dq[D_SIZE + d0]
-        hslot = D_HINT + 2 * col
-        slot = dq[hslot]
-        i = slot - lo0
-        if i < 0:
-            i += c
-        thr = s_now - par[off + COL_A]
-        if i < size0:
-            pos = dq[base0 + slot]
-            s_k = _ring(st, pos, sig)
-            nslot = _wrap(slot + 1, c)
-            if s_k < thr and (i + 1 == size0 or _ring(st, dq[base0 + nslot], sig) >= thr):
-                dq[hslot] = nslot
-                age = newest - pos
-                if age < 0:
-                    age += c
-                s_n = head[sig] if age == 0 else _ring(st, _wrap(pos + 1, c), sig)
-                return _interpolate(st, head, pos, age, (thr - s_k) / (s_n - s_k), c, dt, out, o)
-
     best_age = c                            # sentinel: no exit found
     best_f = 0.0
     for side in range(2):

@@ -273,12 +273,17 @@ P_OFF_LOAD = 41       # offset of the load table (loads.load_table: n1 + n2 rows
 LOAD_TERMS = 7
 """Columns of the load table: 1, a_x, a_y, and the vertical tension pulls V_11, V_n1, V_12, V_n2."""
 P_HEADER = 44
-"""Per-cell block: track, shoe index (global over both tracks), xc, yc, column index."""
-CELL_TRACK, CELL_SHOE, CELL_X, CELL_Y, CELL_COL = range(5)
-CELL_STRIDE = 5
-"""Per-column block (cells of one track sharing one xc): track, xc, a = x_lead - xc, b = xc - x_trail."""
+CELL_X, CELL_Y, CELL_TRACK = range(3)
+CELL_BLOCKS = 3
+"""Per-cell geometry, one block of ncell values each (structure of arrays, so that the kernel's
+per-cell passes read contiguous values and vectorise): xc, yc [m] and the track (0.0 right, 1.0
+left), in ``cell_geometry`` order: cell cc is cell m = cc % ky of column cc // ky, and of shoe
+cc // (kx ky) (shoes numbered over both tracks, right first)."""
 COL_TRACK, COL_X, COL_A, COL_B = range(4)
 COL_STRIDE = 4
+"""Per-column block: track, xc, a = x_lead - xc, b = xc - x_trail [m]. A column is the ky cells
+of one shoe that share xc (section 5: they share their contact window); cell columns of two
+overlapping shoes that happen to share xc are two columns with the same window."""
 
 
 def history_samples(history: float, dt: float) -> int:
@@ -296,23 +301,17 @@ def pack(vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, lever_
     dt = _positive("timestep", "dt", dt)
     kx, ky = vehicle.cells
     n1, n2 = vehicle.right.n, vehicle.left.n
-    track, shoe, xc, yc = cell_geometry(vehicle)
+    track, _, xc, yc = cell_geometry(vehicle)
     ncell = len(xc)
-    # Columns: cells of a track that share xc share their contact window (section 5).
-    cols: list[tuple[int, float]] = []
-    col_of_cell = np.empty(ncell, np.int64)
-    for c in range(ncell):
-        key = (int(track[c]), float(xc[c]))
-        if key not in cols:
-            cols.append(key)
-        col_of_cell[c] = cols.index(key)
+    # Columns: the ky cells of a shoe that share xc share their contact window (section 5).
+    cols = [(int(track[c]), float(xc[c])) for c in range(0, ncell, ky)]
     eps = options.slip_speed_eps
     if eps is None:
         eps = default_slip_speed_eps(vehicle, terrain, dt, sprocket_inertia)
 
     off_wx = P_HEADER
     off_cell = off_wx + n1 + n2
-    off_col = off_cell + CELL_STRIDE * ncell
+    off_col = off_cell + CELL_BLOCKS * ncell
     off_load = off_col + COL_STRIDE * len(cols)
     par = np.zeros(off_load + LOAD_TERMS * (n1 + n2))
     par[P_MASS], par[P_IZ], par[P_H], par[P_G] = vehicle.mass, vehicle.yaw_inertia, vehicle.cog_height, vehicle.gravity
@@ -336,12 +335,10 @@ def pack(vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, lever_
     par[P_RS] = vehicle.sprocket_radius
     par[off_wx:off_wx + n1] = vehicle.right.wheel_x
     par[off_wx + n1:off_cell] = vehicle.left.wheel_x
-    cell = par[off_cell:off_col].reshape(ncell, CELL_STRIDE)
-    cell[:, CELL_TRACK] = track
-    cell[:, CELL_SHOE] = shoe + np.where(track == 0, 0, n1)
-    cell[:, CELL_X] = xc
-    cell[:, CELL_Y] = yc
-    cell[:, CELL_COL] = col_of_cell
+    cell = par[off_cell:off_col].reshape(CELL_BLOCKS, ncell)
+    cell[CELL_X] = xc
+    cell[CELL_Y] = yc
+    cell[CELL_TRACK] = track
     col = par[off_col:off_load].reshape(len(cols), COL_STRIDE)
     for c, (j, x) in enumerate(cols):
         lead, trail = vehicle.contact_span(j)

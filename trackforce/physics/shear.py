@@ -65,15 +65,14 @@ def slip_speed(vsx, vsy, veps):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def shear_force(p_cell, mu, g, vsx, vsy, denom):
-    """Shear force (fx, fy) [N] of a cell carrying p_cell [N] with slip velocity (vsx, vsy)
-    [m/s], g = one_minus_exp(j/K) for its slip displacement j [m] and ground shear modulus
-    K [m], and denom = slip_speed(vsx, vsy, v_eps), on ground of friction mu. The kernel
-    computes g and denom in passes of their own (``step.evaluate_p``)."""
-    if p_cell <= 0.0 or denom < V_ZERO:
-        return 0.0, 0.0
-    f = mu * p_cell * g / denom
-    return -f * vsx, -f * vsy
+def shear_weight(jk, denom):
+    """w = (1 - e^(-j/K)) / sqrt(Vsx^2 + Vsy^2 + v_eps^2) [s/m] of a cell with slip displacement
+    over shear modulus jk = j/K and regularised slip speed ``denom`` (``slip_speed``): the cell
+    carrying p_cell [N] makes the force (fx, fy) = -mu p_cell w (Vsx, Vsy) (Eqs. 55-61), the
+    loads entering only there. Zero for a slip speed below V_ZERO (no direction, no force); a
+    NaN propagates. Written without a branch around the division, so a loop of it vectorises."""
+    w = one_minus_exp(jk) / denom
+    return 0.0 if denom < V_ZERO else w
 
 
 @njit(cache=True, error_model="numpy", inline="always")

@@ -39,24 +39,29 @@ def slip_velocity(vx, vy, omega, vt, xc, yc):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def slip_displacement(model, head, ch, sh, start, o, c0, s0, j, xc, yc):
-    """Slip displacement magnitude j [m] of a cell (Eqs. 13-14, MODEL.md section 5).
+def displacement_coefficients(model, head, ch, sh, start, o, j):
+    """(u, v, p, q) [m] of a column of cells on track j (Eqs. 13-14, MODEL.md section 5): the
+    slip displacement vector of its cell at (xc, yc) is
+
+        jx = u + xc*p - yc*q,   jy = v + xc*q + yc*p,
+
+    so a column's window is looked at once and each cell costs four multiply-adds.
+
+    * paper: u = dA - dS_j, v = dB, p = 0, q = dpsi (the differences now minus at tau0);
+    * material: u = dX - c0*dS_j, v = dY - s0*dS_j, p = ch - c0, q = sh - s0, the expansion of
+      J = (G + R(psi) (xc, yc)) now - (G + R(psi0) (xc + dS_j, yc)) at tau0, with G = (X, Y).
 
     Args:
       model: SLIP_PAPER or SLIP_MATERIAL.
-      head: history signals (A, B, psi, S1, S2) now; ch, sh: cos and sin of head psi.
-      start, o: the signals at the window start tau0 are start[o:o + 5]; c0, s0: cos, sin of
-        their psi (only the material model uses the trigonometric values).
-      j: track index (0 right, 1 left). xc, yc: cell centre in the vehicle frame [m].
+      head: history signals (A, B, psi, S1, S2) now; ch, sh: cos and sin of head psi (only the
+        material model uses them).
+      start, o: the signals at the window start tau0 are start[o:o + 5].
+      j: track index (0 right, 1 left).
     """
-    dpsi = head[SIG_PSI] - start[o + SIG_PSI]
     ds = head[SIG_S1 + j] - start[o + SIG_S1 + j]
+    da = head[SIG_A] - start[o + SIG_A]
+    db = head[SIG_B] - start[o + SIG_B]
     if model == SLIP_PAPER:
-        jx = head[SIG_A] - start[o + SIG_A] - yc * dpsi - ds
-        jy = head[SIG_B] - start[o + SIG_B] + xc * dpsi
-        return math.sqrt(jx * jx + jy * jy)
-    # material: J = P(t) - P(tau0); the material entered at x_entry = xc + dS in the hull frame.
-    xe = xc + ds
-    jx = (head[SIG_A] + ch * xc - sh * yc) - (start[o + SIG_A] + c0 * xe - s0 * yc)
-    jy = (head[SIG_B] + sh * xc + ch * yc) - (start[o + SIG_B] + s0 * xe + c0 * yc)
-    return math.sqrt(jx * jx + jy * jy)
+        return da - ds, db, 0.0, head[SIG_PSI] - start[o + SIG_PSI]
+    c0, s0 = math.cos(start[o + SIG_PSI]), math.sin(start[o + SIG_PSI])
+    return da - c0 * ds, db - s0 * ds, ch - c0, sh - s0

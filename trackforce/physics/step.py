@@ -21,14 +21,14 @@ import math
 
 from numba import njit
 
-from .history import (NSIG, S_FRESH, S_HEADA, S_HEADCS, S_HEADF, S_PREVCS, S_PREVF, S_PREVV, SIG_PSI,
-                      SYNC_INTERMEDIATE, sync, window_start)
+from .history import (NSIG, S_FRESH, S_HEADA, S_HEADCS, S_HEADF, S_PREVCS, S_PREVF, S_PREVV, SYNC_INTERMEDIATE,
+                      sync, window_starts)
 from .loads import normal_loads
-from .params import (CELL_COL, CELL_SHOE, CELL_STRIDE, CELL_TRACK, CELL_X, CELL_Y, P_DT, P_FR, P_ITER, P_K, P_KX,
-                     P_KY, P_MASS, P_MU, P_N1, P_N2, P_NCELL, P_NCOL, P_OFF_CELL, P_SLIP, P_VEPS, P_Y1, P_Y2)
+from .params import (CELL_TRACK, CELL_X, CELL_Y, COL_STRIDE, COL_TRACK, P_DT, P_FR, P_ITER, P_K, P_KX, P_KY,
+                     P_MASS, P_MU, P_N1, P_N2, P_NCELL, P_NCOL, P_OFF_CELL, P_OFF_COL, P_SLIP, P_VEPS, P_Y1, P_Y2)
 from .ptr import fptr, fptr_at, iptr
-from .shear import motion_resistance, one_minus_exp, shear_force, slip_speed
-from .slip import SLIP_MATERIAL, slip_displacement, slip_velocity
+from .shear import motion_resistance, shear_weight, slip_speed
+from .slip import SLIP_MATERIAL, displacement_coefficients, slip_velocity
 
 G_FX, G_FY, G_MZ = 0, 1, 2            # world-frame wrench at the CoG [N, N, N m]
 G_FXB, G_FYB = 3, 4                   # body-frame force [N]
@@ -41,7 +41,7 @@ G_VX, G_VY = 17, 18                   # body-frame velocity [m/s]
 G_SYNC = 19                           # what history.sync did (SYNC_*)
 G_VT1, G_VT2 = 20, 21                 # track speeds used [m/s]
 G_SHOE = 24                           # then 5 blocks of ntot: P, Qx, Qy, Mz, mean slip
-COLBLK = NSIG + 2                     # per column scratch: signals at tau0, cos and sin of their psi
+COLBLK = NSIG                         # per column scratch: the signals at tau0
 
 
 def diag_size(par) -> int:
@@ -51,40 +51,41 @@ def diag_size(par) -> int:
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _shear_pass(par, diag, off_p, off_cell, ogx, oden, vx, om):
-    """Cell shear forces from the loads in diag (section 6), summed per shoe with the mean slip
-    displacement; then the track sums and resistances (``_track_sums``).
+def _shear_pass(par, diag, off_p, ow, vx, om):
+    """Cell shear forces from the shoe loads in diag (section 6, Eqs. 55-64), summed per shoe
+    with the mean slip displacement; then the track sums and resistances (``_track_sums``).
 
-    Reads per cell the slip displacement and velocity (diag's cell blocks), 1 - e^(-j/K) at
-    ``ogx`` and the regularised slip speed at ``oden``. Cells come shoe by shoe, so the sums
-    accumulate in registers and are stored once per shoe (a sum through memory chains every
-    cell on the store's latency). Returns the body-frame (Fx, Fy, Mz)."""
+    Per cell it reads the slip displacement and velocity (diag's cell blocks) and, at ``ow``,
+    w = (1 - e^(-j/K)) / |Vs|_reg (0 where the slip speed is zero), so that a cell's force is
+    -mu P_cell w (Vsx, Vsy): no division here, and nothing that depends on the loads is
+    recomputed by the load iterations. The kx ky cells of a shoe are contiguous; the sums
+    accumulate in registers. Returns the body-frame (Fx, Fy, Mz)."""
     ncell = int(par[P_NCELL])
     ntot = int(par[P_N1]) + int(par[P_N2])
-    inv_per = 1.0 / (par[P_KX] * par[P_KY])
+    nper = int(par[P_KX]) * int(par[P_KY])
+    inv_per = 1.0 / nper
     mu = par[P_MU]
     oqx, oqy, omz, oslip = off_p + ntot, off_p + 2 * ntot, off_p + 3 * ntot, off_p + 4 * ntot
     ocj = off_p + 5 * ntot
     ocx, ocy = ocj + ncell, ocj + 2 * ncell
-    shoe = -1
-    sj = sqx = sqy = smz = p_cell = 0.0
-    for cc in range(ncell):
-        base = off_cell + CELL_STRIDE * cc
-        if int(par[base + CELL_SHOE]) != shoe:
-            shoe = int(par[base + CELL_SHOE])
-            sj = sqx = sqy = smz = 0.0
-            p_cell = diag[off_p + shoe] * inv_per
-        vsx, vsy = diag[ocx + cc], diag[ocy + cc]
-        fx, fy = shear_force(p_cell, mu, diag[ogx + cc], vsx, vsy, diag[oden + cc])
-        sj += diag[ocj + cc]
-        sqx += fx
-        sqy += fy
-        smz += par[base + CELL_X] * fy - par[base + CELL_Y] * fx
-        if cc + 1 == ncell or int(par[base + CELL_STRIDE + CELL_SHOE]) != shoe:
-            diag[oslip + shoe] = sj * inv_per
-            diag[oqx + shoe] = sqx
-            diag[oqy + shoe] = sqy
-            diag[omz + shoe] = smz
+    oxc = int(par[P_OFF_CELL]) + CELL_X * ncell
+    oyc = int(par[P_OFF_CELL]) + CELL_Y * ncell
+    for shoe in range(ntot):
+        p_cell = diag[off_p + shoe] * inv_per
+        k = -mu * p_cell if p_cell > 0.0 else 0.0             # a lifted shoe makes no force
+        sj = sqx = sqy = smz = 0.0
+        for cc in range(shoe * nper, shoe * nper + nper):
+            f = k * diag[ow + cc]
+            fx = f * diag[ocx + cc]
+            fy = f * diag[ocy + cc]
+            sj += diag[ocj + cc]
+            sqx += fx
+            sqy += fy
+            smz += par[oxc + cc] * fy - par[oyc + cc] * fx
+        diag[oslip + shoe] = sj * inv_per
+        diag[oqx + shoe] = sqx
+        diag[oqy + shoe] = sqy
+        diag[omz + shoe] = smz
     return _track_sums(par, diag, off_p, vx, om)
 
 
@@ -179,18 +180,26 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
         st[S_HEADCS] = c                                      # the head's yaw is psi
         st[S_HEADCS + 1] = s
 
-    # Slip velocity and displacement of every cell (sections 4-5); independent of the loads.
+    # Contact windows (section 5) and each cell's slip displacement vector from its column's
+    # coefficients; independent of the loads.
     model = int(par[P_SLIP])
-    for col in range(ncol):
-        o = ocol + COLBLK * col
-        window_start(par, st, dq, head, col, diag, o)
-        if model == SLIP_MATERIAL:
-            diag[o + NSIG] = math.cos(diag[o + SIG_PSI])
-            diag[o + NSIG + 1] = math.sin(diag[o + SIG_PSI])
+    window_starts(par, st, dq, head, diag, ocol)
     ch, sh = 1.0, 0.0                                        # only the material model uses them
     if model == SLIP_MATERIAL:
         ch, sh = st[S_HEADCS], st[S_HEADCS + 1]
     off_cell = int(par[P_OFF_CELL])
+    oxc, oyc, otr = off_cell + CELL_X * ncell, off_cell + CELL_Y * ncell, off_cell + CELL_TRACK * ncell
+    off_col = int(par[P_OFF_COL])
+    ky = int(par[P_KY])
+    ow = ohead + NSIG                                        # scratch: jx, then j/K, then w
+    oden = ow + ncell                                        # scratch: jy, then |Vs| regularised
+    for col in range(ncol):
+        j = int(par[off_col + COL_STRIDE * col + COL_TRACK])
+        u, v, p, q = displacement_coefficients(model, head, ch, sh, diag, ocol + COLBLK * col, j)
+        for cc in range(col * ky, col * ky + ky):           # the column's cells are contiguous
+            xc, yc = par[oxc + cc], par[oyc + cc]
+            diag[ow + cc] = u + xc * p - yc * q
+            diag[oden + cc] = v + xc * q + yc * p
 
     # Loads (section 8) from the previous step's acceleration and tractive forces.
     m = par[P_MASS]
@@ -198,36 +207,32 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
     loads_view = fptr_at(diag, off_p)
     lift1, lift2 = normal_loads(par, ax, ay, f1, f2, loads_view, tens)
 
-    # Every cell: slip velocity and displacement (sections 4-5), shear force (section 6).
-    # In three passes over the cells, so that each pass's iterations are independent and the
-    # processor overlaps them (one fused loop was bound by the latency of sqrt, division and
-    # the exponential of each cell in turn).
+    # Every cell: slip displacement and velocity (sections 4-5), then the shear factor over the
+    # slip speed, w = (1 - e^(-j/K)) / |Vs|_reg (section 6), in passes over contiguous arrays with
+    # independent iterations: they vectorise (the square roots, the exponential, the division),
+    # where one loop per cell was bound by the latency of each cell's sqrt, exp and division.
     veps = par[P_VEPS]
     inv_k = 1.0 / par[P_K]
-    ogx = ohead + NSIG                                        # scratch: j/K, then 1 - e^(-j/K)
-    oden = ogx + ncell                                        # scratch: |Vs| regularised
     for cc in range(ncell):
-        base = off_cell + CELL_STRIDE * cc
-        j = int(par[base + CELL_TRACK])
-        o = ocol + COLBLK * int(par[base + CELL_COL])
-        xc, yc = par[base + CELL_X], par[base + CELL_Y]
-        vsx, vsy = slip_velocity(vx, vy, om, vt1 if j == 0 else vt2, xc, yc)
-        disp = slip_displacement(model, head, ch, sh, diag, o, diag[o + NSIG], diag[o + NSIG + 1], j, xc, yc)
+        xc, yc = par[oxc + cc], par[oyc + cc]
+        jx, jy = diag[ow + cc], diag[oden + cc]
+        vsx, vsy = slip_velocity(vx, vy, om, vt2 if par[otr + cc] != 0.0 else vt1, xc, yc)
+        disp = math.sqrt(jx * jx + jy * jy)
         diag[ocj + cc] = disp
         diag[ocx + cc] = vsx
         diag[ocy + cc] = vsy
-        diag[ogx + cc] = disp * inv_k
+        diag[ow + cc] = disp * inv_k
         diag[oden + cc] = slip_speed(vsx, vsy, veps)
     for cc in range(ncell):
-        diag[ogx + cc] = one_minus_exp(diag[ogx + cc])
-    fxb, fyb, mzb = _shear_pass(par, diag, off_p, off_cell, ogx, oden, vx, om)
+        diag[ow + cc] = shear_weight(diag[ow + cc], diag[oden + cc])
+    fxb, fyb, mzb = _shear_pass(par, diag, off_p, ow, vx, om)
 
     # Optionally iterate loads and shear to consistency within the step (Decision 1, option).
     for it in range(int(par[P_ITER])):
         ax = fxb / m
         ay = fyb / m
         lift1, lift2 = normal_loads(par, ax, ay, diag[G_F1], diag[G_F2], loads_view, tens)
-        fxb, fyb, mzb = _shear_pass(par, diag, off_p, off_cell, ogx, oden, vx, om)
+        fxb, fyb, mzb = _shear_pass(par, diag, off_p, ow, vx, om)
 
     diag[G_LIFT1] = lift1
     diag[G_LIFT2] = lift2

@@ -361,34 +361,32 @@ def _track_view(par, st, dq, head, j):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _hinted(par, st, dq, head, col, j, s_now, s_max, base0, lo0, size0, out, o):
+def _hinted(st, dq, head, hslot, a, b, sig, s_now, s_max, base0, lo0, size0, newest, c, dt, out, o):
     """The usual case of a track running one way, or -1.0 when it does not apply: no exit on the
     far side (``s_max``, the largest S_j in the ring, is not beyond s_now + b) and the near side's
-    hint is the answer. Where it applies it gives exactly what ``_search`` gives."""
-    off = int(par[P_OFF_COL]) + COL_STRIDE * col
-    if s_max > s_now + par[off + COL_B]:
+    hint (at ``hslot``) is the answer. Where it applies it gives exactly what ``_search`` gives.
+    Everything the columns share comes in as arguments: read once per track, not reloaded
+    after each store (the compiler cannot tell the arrays apart)."""
+    if s_max > s_now + b:
         return -1.0
-    c = int(par[P_NH])
-    hslot = D_HINT + 2 * col
     slot = dq[hslot]
     i = slot - lo0
     if i < 0:
         i += c
     if i >= size0:
         return -1.0
-    sig = SIG_S1 + j
-    thr = s_now - par[off + COL_A]
+    thr = s_now - a
     pos = dq[base0 + slot]
     s_k = _ring(st, pos, sig)
     nslot = _wrap(slot + 1, c)
     if not (s_k < thr and (i + 1 == size0 or _ring(st, dq[base0 + nslot], sig) >= thr)):
         return -1.0
     dq[hslot] = nslot
-    age = int(st[S_NEWEST]) - pos
+    age = newest - pos
     if age < 0:
         age += c
     s_n = head[sig] if age == 0 else _ring(st, _wrap(pos + 1, c), sig)
-    return _interpolate(st, head, pos, age, (thr - s_k) / (s_n - s_k), c, par[P_DT], out, o)
+    return _interpolate(st, head, pos, age, (thr - s_k) / (s_n - s_k), c, dt, out, o)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -398,9 +396,11 @@ def window_start(par, st, dq, head, col, out, o=0):
 
     Returns the window length t - tau0 [s]. ``head`` holds the signals at t.
     """
-    j = int(par[int(par[P_OFF_COL]) + COL_STRIDE * col + COL_TRACK])
+    off = int(par[P_OFF_COL]) + COL_STRIDE * col
+    j = int(par[off + COL_TRACK])
     s_now, s_max, base0, lo0, size0 = _track_view(par, st, dq, head, j)
-    w = _hinted(par, st, dq, head, col, j, s_now, s_max, base0, lo0, size0, out, o)
+    w = _hinted(st, dq, head, D_HINT + 2 * col, par[off + COL_A], par[off + COL_B], SIG_S1 + j, s_now, s_max,
+                base0, lo0, size0, int(st[S_NEWEST]), int(par[P_NH]), par[P_DT], out, o)
     if w >= 0.0:
         return w
     return _search(par, st, dq, head, col, out, o)
@@ -411,16 +411,22 @@ def window_starts(par, st, dq, head, out, o):
     """``window_start`` of every column, column ``col`` into ``out[o + NSIG*col:][:NSIG]``.
 
     The columns come track by track, so what all columns of a track look at is read once."""
+    c = int(par[P_NH])
+    dt = par[P_DT]
+    newest = int(st[S_NEWEST])
+    off_col = int(par[P_OFF_COL])
     jv = -1
     s_now = s_max = 0.0
     base0 = lo0 = size0 = 0
     for col in range(int(par[P_NCOL])):
-        j = int(par[int(par[P_OFF_COL]) + COL_STRIDE * col + COL_TRACK])
+        off = off_col + COL_STRIDE * col
+        j = int(par[off + COL_TRACK])
         if j != jv:
             jv = j
             s_now, s_max, base0, lo0, size0 = _track_view(par, st, dq, head, j)
         oc = o + NSIG * col
-        if _hinted(par, st, dq, head, col, j, s_now, s_max, base0, lo0, size0, out, oc) < 0.0:
+        if _hinted(st, dq, head, D_HINT + 2 * col, par[off + COL_A], par[off + COL_B], SIG_S1 + j, s_now, s_max,
+                   base0, lo0, size0, newest, c, dt, out, oc) < 0.0:
             _search(par, st, dq, head, col, out, oc)
 
 

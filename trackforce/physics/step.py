@@ -47,45 +47,46 @@ COLBLK = NSIG                         # per column scratch: the signals at tau0
 def diag_size(par) -> int:
     """Length of the ``diag`` array for parameters ``par``."""
     ntot = int(par[P_N1]) + int(par[P_N2])
-    return G_SHOE + 5 * ntot + 5 * int(par[P_NCELL]) + COLBLK * int(par[P_NCOL]) + NSIG
+    return G_SHOE + 8 * ntot + 6 * int(par[P_NCELL]) + COLBLK * int(par[P_NCOL]) + NSIG
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _shear_pass(par, diag, off_p, ow, vx, om):
-    """Cell shear forces from the shoe loads in diag (section 6, Eqs. 55-64), summed per shoe
-    with the mean slip displacement; then the track sums and resistances (``_track_sums``).
-
-    Per cell it reads the slip displacement and velocity (diag's cell blocks) and, at ``ow``,
-    w = (1 - e^(-j/K)) / |Vs|_reg (0 where the slip speed is zero), so that a cell's force is
-    -mu P_cell w (Vsx, Vsy): no division here, and nothing that depends on the loads is
-    recomputed by the load iterations. The kx ky cells of a shoe are contiguous; the sums
-    accumulate in registers. Returns the body-frame (Fx, Fy, Mz)."""
+def _unit_shoe_sums(par, diag, off_p, ou, ous):
+    """Per shoe, the sums over its cells of the unit forces (ux, uy) = -w (Vsx, Vsy) and unit
+    moments xc uy - yc ux at ``ou`` (three blocks of ncell), into three blocks of ntot at
+    ``ous``, and the mean slip displacement into diag's shoe block. A cell's force is mu P_cell
+    times its unit force and P_cell is the same for the kx ky cells of a shoe (contiguous), so
+    these sums are all the loads need: they do not depend on the loads (section 6)."""
     ncell = int(par[P_NCELL])
     ntot = int(par[P_N1]) + int(par[P_N2])
     nper = int(par[P_KX]) * int(par[P_KY])
-    inv_per = 1.0 / nper
-    mu = par[P_MU]
-    oqx, oqy, omz, oslip = off_p + ntot, off_p + 2 * ntot, off_p + 3 * ntot, off_p + 4 * ntot
     ocj = off_p + 5 * ntot
-    ocx, ocy = ocj + ncell, ocj + 2 * ncell
-    oxc = int(par[P_OFF_CELL]) + CELL_X * ncell
-    oyc = int(par[P_OFF_CELL]) + CELL_Y * ncell
     for shoe in range(ntot):
-        p_cell = diag[off_p + shoe] * inv_per
-        k = -mu * p_cell if p_cell > 0.0 else 0.0             # a lifted shoe makes no force
-        sj = sqx = sqy = smz = 0.0
+        sj = sx = sy = sm = 0.0
         for cc in range(shoe * nper, shoe * nper + nper):
-            f = k * diag[ow + cc]
-            fx = f * diag[ocx + cc]
-            fy = f * diag[ocy + cc]
             sj += diag[ocj + cc]
-            sqx += fx
-            sqy += fy
-            smz += par[oxc + cc] * fy - par[oyc + cc] * fx
-        diag[oslip + shoe] = sj * inv_per
-        diag[oqx + shoe] = sqx
-        diag[oqy + shoe] = sqy
-        diag[omz + shoe] = smz
+            sx += diag[ou + cc]
+            sy += diag[ou + ncell + cc]
+            sm += diag[ou + 2 * ncell + cc]
+        diag[off_p + 4 * ntot + shoe] = sj / nper
+        diag[ous + shoe] = sx
+        diag[ous + ntot + shoe] = sy
+        diag[ous + 2 * ntot + shoe] = sm
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _shear_pass(par, diag, off_p, ous, vx, om):
+    """Shoe forces and moments from the shoe loads in diag and the unit sums at ``ous``
+    (``_unit_shoe_sums``): Q_ij = mu P_ij / (kx ky) times the shoe's sum (Eqs. 55-64); then
+    the track sums and resistances (``_track_sums``). Returns the body-frame (Fx, Fy, Mz)."""
+    ntot = int(par[P_N1]) + int(par[P_N2])
+    scale = par[P_MU] / (int(par[P_KX]) * int(par[P_KY]))
+    for shoe in range(ntot):
+        load = diag[off_p + shoe]
+        k = scale * load if load > 0.0 else 0.0             # a lifted shoe makes no force
+        diag[off_p + ntot + shoe] = k * diag[ous + shoe]
+        diag[off_p + 2 * ntot + shoe] = k * diag[ous + ntot + shoe]
+        diag[off_p + 3 * ntot + shoe] = k * diag[ous + 2 * ntot + shoe]
     return _track_sums(par, diag, off_p, vx, om)
 
 
@@ -191,15 +192,21 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
     oxc, oyc, otr = off_cell + CELL_X * ncell, off_cell + CELL_Y * ncell, off_cell + CELL_TRACK * ncell
     off_col = int(par[P_OFF_COL])
     ky = int(par[P_KY])
-    ow = ohead + NSIG                                        # scratch: jx, then j/K, then w
-    oden = ow + ncell                                        # scratch: jy, then |Vs| regularised
-    for col in range(ncol):
-        j = int(par[off_col + COL_STRIDE * col + COL_TRACK])
-        u, v, p, q = displacement_coefficients(model, head, ch, sh, diag, ocol + COLBLK * col, j)
-        for cc in range(col * ky, col * ky + ky):           # the column's cells are contiguous
-            xc, yc = par[oxc + cc], par[oyc + cc]
-            diag[ow + cc] = u + xc * p - yc * q
-            diag[oden + cc] = v + xc * q + yc * p
+    ow = ohead + NSIG                                        # scratch: jx, then j/K, then ux
+    oden = ow + ncell                                        # scratch: jy, then |Vs|_reg, then uy
+    col = -1
+    mc = ky - 1
+    u = v = p = q = 0.0
+    for cc in range(ncell):                                  # a column's ky cells are contiguous
+        mc += 1
+        if mc == ky:                                         # the next column (one loop over the
+            mc = 0                                           # cells: no short inner loops)
+            col += 1
+            j = int(par[off_col + COL_STRIDE * col + COL_TRACK])
+            u, v, p, q = displacement_coefficients(model, head, ch, sh, diag, ocol + COLBLK * col, j)
+        xc, yc = par[oxc + cc], par[oyc + cc]
+        diag[ow + cc] = u + xc * p - yc * q
+        diag[oden + cc] = v + xc * q + yc * p
 
     # Loads (section 8) from the previous step's acceleration and tractive forces.
     m = par[P_MASS]
@@ -207,10 +214,11 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
     loads_view = fptr_at(diag, off_p)
     lift1, lift2 = normal_loads(par, ax, ay, f1, f2, loads_view, tens)
 
-    # Every cell: slip displacement and velocity (sections 4-5), then the shear factor over the
-    # slip speed, w = (1 - e^(-j/K)) / |Vs|_reg (section 6), in passes over contiguous arrays with
-    # independent iterations: they vectorise (the square roots, the exponential, the division),
-    # where one loop per cell was bound by the latency of each cell's sqrt, exp and division.
+    # Every cell: slip displacement and velocity (sections 4-5), then its unit force -w Vs with
+    # w = (1 - e^(-j/K)) / |Vs|_reg (section 6; the force is mu P_cell times it), in passes over
+    # contiguous arrays with independent iterations: they vectorise (the square roots, the
+    # exponential, the division), where one loop per cell was bound by the latency of each
+    # cell's sqrt, exp and division. Only the per-shoe scaling by the loads is left after.
     veps = par[P_VEPS]
     inv_k = 1.0 / par[P_K]
     for cc in range(ncell):
@@ -223,16 +231,24 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
         diag[ocy + cc] = vsy
         diag[ow + cc] = disp * inv_k
         diag[oden + cc] = slip_speed(vsx, vsy, veps)
+    ouy, omu = oden, oden + ncell                             # scratch: unit forces and moment
     for cc in range(ncell):
-        diag[ow + cc] = shear_weight(diag[ow + cc], diag[oden + cc])
-    fxb, fyb, mzb = _shear_pass(par, diag, off_p, ow, vx, om)
+        w = shear_weight(diag[ow + cc], diag[oden + cc])
+        ux = -w * diag[ocx + cc]
+        uy = -w * diag[ocy + cc]
+        diag[ow + cc] = ux
+        diag[ouy + cc] = uy
+        diag[omu + cc] = par[oxc + cc] * uy - par[oyc + cc] * ux
+    ous = omu + ncell                                         # scratch: their sums per shoe
+    _unit_shoe_sums(par, diag, off_p, ow, ous)
+    fxb, fyb, mzb = _shear_pass(par, diag, off_p, ous, vx, om)
 
     # Optionally iterate loads and shear to consistency within the step (Decision 1, option).
     for it in range(int(par[P_ITER])):
         ax = fxb / m
         ay = fyb / m
         lift1, lift2 = normal_loads(par, ax, ay, diag[G_F1], diag[G_F2], loads_view, tens)
-        fxb, fyb, mzb = _shear_pass(par, diag, off_p, ow, vx, om)
+        fxb, fyb, mzb = _shear_pass(par, diag, off_p, ous, vx, om)
 
     diag[G_LIFT1] = lift1
     diag[G_LIFT2] = lift2

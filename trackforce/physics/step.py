@@ -12,7 +12,7 @@ the world-frame wrench to write into ``xfrc_applied`` (G_FX, G_FY, G_MZ), the bo
 track forces F_j, resistances R_j, tensions, lift-off counts, the accelerations the loads used,
 then per shoe (right track front to rear, then left) P, Qx, Qy, Mz and the mean slip
 displacement, then per cell the slip displacement and slip velocity; after the per-column
-blocks and the head, per-cell scratch.
+blocks (signals at each window start) and the head, per-cell and per-shoe scratch.
 """
 
 from __future__ import annotations

@@ -102,7 +102,7 @@ def _push(par, st, dq, pos):
         # The overwritten oldest sample can only sit at the front. (Indices wrap by a
         # conditional subtraction: an integer modulo costs tens of cycles, four deques a step.)
         if size > 0 and dq[base + lo] == pos:
-            lo = lo + 1 if lo + 1 < c else 0
+            lo = _wrap(lo + 1, c)
             size -= 1
         v = sign * _ring(st, pos, sig)
         while size > 0 and sign * _ring(st, dq[base + _wrap(lo + size - 1, c)], sig) >= v:
@@ -461,13 +461,13 @@ def _search(par, st, dq, head, col, out, o):
             slot -= c
         pos = dq[base + slot]
         # Next step the window of a steadily moving track ends one sample later: predict that.
-        dq[hslot] = slot + 1 if slot + 1 < c else 0
+        dq[hslot] = _wrap(slot + 1, c)
         age = newest - pos
         if age < 0:
             age += c
         if age < best_age:
             s_k = _ring(st, pos, sig)
-            nxt = pos + 1 if pos + 1 < c else 0
+            nxt = _wrap(pos + 1, c)
             s_n = head[sig] if age == 0 else _ring(st, nxt, sig)
             best_age = age
             best_f = (thr - s_k) / (s_n - s_k)

@@ -129,7 +129,7 @@ def check_against_naive(drv: Driver):
 def deque_items(par, dq, d):
     """Ring positions held by deque d (0: min S1, 1: max S1, 2: min S2, 3: max S2), front first."""
     c = int(par[P_NH])
-    base = H.D_HINT + 2 * int(par[P_NCOL]) + d * c
+    base = H.D_HINT + H.HINTS * int(par[P_NCOL]) + d * c
     lo, size = int(dq[H.D_LO + d]), int(dq[H.D_SIZE + d])
     return [int(dq[base + (lo + i) % c]) for i in range(size)]
 

@@ -17,7 +17,9 @@ at tau0, the latest time at which S_j(t) - S_j(tau) > a = x_lead - xc or < -b, b
 The latest sample with S_j below a threshold is always a *suffix minimum* of S_j (everything
 after it is larger), so a monotone deque of suffix minima (and one of suffix maxima) per track
 answers the query by bisection: O(1) amortised per step to maintain, O(log N) per query, and
-O(1) in practice because each column keeps a hint from its previous answer. Between the found
+O(1) in practice because each column keeps a hint from its previous answer. The usual case, a
+track running one way, needs no deque at all: if the hinted sample is below the threshold, the
+next is not and S_j has not fallen since (a per-track marker of its newest fall), it is the one. Between the found
 sample and the next one tau0 is placed where the linearly interpolated S_j crosses the
 threshold, and every signal is interpolated there. Without an exit inside the ring the window
 is the horizon T_h (Decision 4). The steady pre-history of Decision 3 fills the ring at a rebuild.
@@ -55,7 +57,9 @@ S_RING = 30
 D_EPOCH, D_COUNT = 0, 1
 D_LO = 2              # 4 front slots
 D_SIZE = 6            # 4 sizes
-D_HINT = 10           # 2 hints (min, max deque slot) per column
+D_DEC = 10            # per track: ring position of the newest sample where S_j fell, or -1
+D_HINT = 12           # 3 hints per column: min and max deque slot, ring position (fast path)
+HINTS = 3
 
 
 def state_size(par) -> int:
@@ -65,7 +69,7 @@ def state_size(par) -> int:
 
 def cache_size(par) -> int:
     """Length of the int32 deque cache for parameters ``par``."""
-    return D_HINT + 2 * int(par[P_NCOL]) + 4 * int(par[P_NH])
+    return D_HINT + HINTS * int(par[P_NCOL]) + 4 * int(par[P_NH])
 
 
 def new_state(par):
@@ -75,7 +79,7 @@ def new_state(par):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _dbase(par, d):
-    return D_HINT + 2 * int(par[P_NCOL]) + d * int(par[P_NH])
+    return D_HINT + HINTS * int(par[P_NCOL]) + d * int(par[P_NH])
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -112,6 +116,18 @@ def _push(par, st, dq, pos):
         dq[D_SIZE + d] = size + 1
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _mark_fall(par, st, dq, pos, prev):
+    """Keep D_DEC: ring sample ``pos`` (just written, newest) follows ``prev``. A marker on the
+    sample being overwritten (the oldest) leaves the ring: no fall is left in it then."""
+    for j in range(2):
+        sig = SIG_S1 + j
+        if dq[D_DEC + j] == pos:
+            dq[D_DEC + j] = -1
+        if _ring(st, pos, sig) < _ring(st, prev, sig):
+            dq[D_DEC + j] = pos
+
+
 @njit(cache=True, error_model="numpy")
 def rebuild_cache(par, st, dq):
     """Rebuild the deques from the ring (after a copy, restore or reset of the state)."""
@@ -119,11 +135,15 @@ def rebuild_cache(par, st, dq):
     for d in range(4):
         dq[D_LO + d] = 0
         dq[D_SIZE + d] = 0
-    for k in range(2 * int(par[P_NCOL])):
+    for k in range(HINTS * int(par[P_NCOL])):
         dq[D_HINT + k] = 0
+    dq[D_DEC] = dq[D_DEC + 1] = -1
     newest = int(st[S_NEWEST])
     for a in range(c - 1, -1, -1):
-        _push(par, st, dq, (newest - a) % c)
+        pos = (newest - a) % c
+        _push(par, st, dq, pos)
+        if a < c - 1:                      # the oldest sample has no predecessor in the ring
+            _mark_fall(par, st, dq, pos, (pos - 1) % c)
     dq[D_EPOCH] = int(st[S_EPOCH])
     dq[D_COUNT] = int(st[S_COUNT])
 
@@ -233,6 +253,8 @@ def commit_head(par, st, dq):
     st[S_COUNT] = float(count if count < 2147483647 else 0)
     st[S_FRESH] = 0.0
     _push(par, st, dq, pos)
+    if c > 1:
+        _mark_fall(par, st, dq, pos, pos - 1 if pos > 0 else c - 1)
     dq[D_COUNT] = int(st[S_COUNT])
 
 
@@ -347,45 +369,48 @@ def _last_below(st, dq, base, lo, size, c, sig, sign, thr, hint):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _track_view(par, st, dq, head, j):
+def _track_view(par, st, dq, head, j, newest):
     """What every column of track j looks at: (S_j now, the largest S_j in the ring or -inf,
-    and the min deque's base, front slot and size)."""
+    and the age of the newest sample where S_j fell, or the ring size c if it never falls)."""
     c = int(par[P_NH])
     sig = SIG_S1 + j
-    nbase = D_HINT + 2 * int(par[P_NCOL])
     d1 = 2 * j + 1
     s_max = -np.inf
     if dq[D_SIZE + d1] > 0:
-        s_max = _ring(st, dq[nbase + d1 * c + dq[D_LO + d1]], sig)
-    return head[sig], s_max, nbase + 2 * j * c, dq[D_LO + 2 * j], dq[D_SIZE + 2 * j]
+        s_max = _ring(st, dq[_dbase(par, d1) + dq[D_LO + d1]], sig)
+    fall = dq[D_DEC + j]
+    fall_age = c
+    if fall >= 0:
+        fall_age = newest - fall
+        if fall_age < 0:
+            fall_age += c
+    return head[sig], s_max, fall_age
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _hinted(st, dq, head, hslot, a, b, sig, s_now, s_max, base0, lo0, size0, newest, c, dt, out, o):
+def _hinted(st, dq, head, hpos, a, b, sig, s_now, s_max, fall_age, newest, c, dt, out, o):
     """The usual case of a track running one way, or -1.0 when it does not apply: no exit on the
-    far side (``s_max``, the largest S_j in the ring, is not beyond s_now + b) and the near side's
-    hint (at ``hslot``) is the answer. Where it applies it gives exactly what ``_search`` gives.
-    Everything the columns share comes in as arguments: read once per track, not reloaded
-    after each store (the compiler cannot tell the arrays apart)."""
+    far side (``s_max``, the largest S_j in the ring, is not beyond s_now + b), and the ring
+    sample at the column's position hint (at ``hpos``) is the last one below the near threshold:
+    it is below, the next one is not, and S_j does not fall anywhere after that (``fall_age``,
+    the age of the newest sample where it falls), so nothing later is below either. Where it
+    applies it gives exactly what ``_search`` gives, with two dependent loads (hint, ring) where
+    the deques need four. Everything the columns share comes in as arguments: read once per
+    track, not reloaded after each store (the compiler cannot tell the arrays apart)."""
     if s_max > s_now + b:
         return -1.0
-    slot = dq[hslot]
-    i = slot - lo0
-    if i < 0:
-        i += c
-    if i >= size0:
-        return -1.0
-    thr = s_now - a
-    pos = dq[base0 + slot]
-    s_k = _ring(st, pos, sig)
-    nslot = _wrap(slot + 1, c)
-    if not (s_k < thr and (i + 1 == size0 or _ring(st, dq[base0 + nslot], sig) >= thr)):
-        return -1.0
-    dq[hslot] = nslot
+    pos = dq[hpos]
     age = newest - pos
     if age < 0:
         age += c
+    if fall_age < age - 1:
+        return -1.0
+    thr = s_now - a
+    s_k = _ring(st, pos, sig)
     s_n = head[sig] if age == 0 else _ring(st, _wrap(pos + 1, c), sig)
+    if not (s_k < thr and s_n >= thr):
+        return -1.0
+    dq[hpos] = _wrap(pos + 1, c)     # next step a steadily moving track's window starts one later
     return _interpolate(st, head, pos, age, (thr - s_k) / (s_n - s_k), c, dt, out, o)
 
 
@@ -398,9 +423,10 @@ def window_start(par, st, dq, head, col, out, o=0):
     """
     off = int(par[P_OFF_COL]) + COL_STRIDE * col
     j = int(par[off + COL_TRACK])
-    s_now, s_max, base0, lo0, size0 = _track_view(par, st, dq, head, j)
-    w = _hinted(st, dq, head, D_HINT + 2 * col, par[off + COL_A], par[off + COL_B], SIG_S1 + j, s_now, s_max,
-                base0, lo0, size0, int(st[S_NEWEST]), int(par[P_NH]), par[P_DT], out, o)
+    newest = int(st[S_NEWEST])
+    s_now, s_max, fall_age = _track_view(par, st, dq, head, j, newest)
+    w = _hinted(st, dq, head, D_HINT + HINTS * col + 2, par[off + COL_A], par[off + COL_B], SIG_S1 + j, s_now,
+                s_max, fall_age, newest, int(par[P_NH]), par[P_DT], out, o)
     if w >= 0.0:
         return w
     return _search(par, st, dq, head, col, out, o)
@@ -417,16 +443,16 @@ def window_starts(par, st, dq, head, out, o):
     off_col = int(par[P_OFF_COL])
     jv = -1
     s_now = s_max = 0.0
-    base0 = lo0 = size0 = 0
+    fall_age = 0
     for col in range(int(par[P_NCOL])):
         off = off_col + COL_STRIDE * col
         j = int(par[off + COL_TRACK])
         if j != jv:
             jv = j
-            s_now, s_max, base0, lo0, size0 = _track_view(par, st, dq, head, j)
+            s_now, s_max, fall_age = _track_view(par, st, dq, head, j, newest)
         oc = o + NSIG * col
-        if _hinted(st, dq, head, D_HINT + 2 * col, par[off + COL_A], par[off + COL_B], SIG_S1 + j, s_now, s_max,
-                   base0, lo0, size0, newest, c, dt, out, oc) < 0.0:
+        if _hinted(st, dq, head, D_HINT + HINTS * col + 2, par[off + COL_A], par[off + COL_B], SIG_S1 + j, s_now,
+                   s_max, fall_age, newest, c, dt, out, oc) < 0.0:
             _search(par, st, dq, head, col, out, oc)
 
 
@@ -449,7 +475,7 @@ def _search(par, st, dq, head, col, out, o):
         base = _dbase(par, d)
         lo = dq[D_LO + d]
         size = dq[D_SIZE + d]
-        hslot = D_HINT + 2 * col + side
+        hslot = D_HINT + HINTS * col + side
         hint = dq[hslot] - lo
         if hint < 0:
             hint += c
@@ -462,6 +488,8 @@ def _search(par, st, dq, head, col, out, o):
         pos = dq[base + slot]
         # Next step the window of a steadily moving track ends one sample later: predict that.
         dq[hslot] = _wrap(slot + 1, c)
+        if side == 0:
+            dq[D_HINT + HINTS * col + 2] = _wrap(pos + 1, c)   # and the fast path's ring position
         age = newest - pos
         if age < 0:
             age += c

@@ -19,8 +19,9 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.extending import intrinsic
 
 
 V_ZERO = 1e-150
@@ -29,8 +30,22 @@ it imprecise enough to break |f| <= mu P (hypothesis found |Vs| = 1.5e-159 m/s w
 
 
 _H = 1.0 / 16.0
-_EXP_TABLE = np.array([math.exp(-n * _H) for n in range(38 * 16 + 2)])
-"""e^(-n h), h = 1/16, n = 0..609: the coarse factor of ``one_minus_exp`` (4.9 kB)."""
+_INV_LN2 = 1.4426950408889634
+_LN2_HI = 6.93147180369123816490e-01     # ln 2 in two parts (Cody-Waite): n * _LN2_HI is exact
+_LN2_LO = 1.90821492927058770002e-10
+_C = [(-1.0) ** k / math.factorial(k) for k in range(14)]
+_C0, _C1, _C2, _C3, _C4, _C5, _C6, _C7, _C8, _C9, _C10, _C11, _C12, _C13 = _C
+
+
+@intrinsic
+def _f64_bits(typingctx, bits):
+    """The float64 whose bit pattern is the int64 ``bits``."""
+    sig = types.float64(types.int64)
+
+    def codegen(context, builder, signature, args):
+        return builder.bitcast(args[0], ir.DoubleType())
+
+    return sig, codegen
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -39,10 +54,11 @@ def one_minus_exp(x):
 
     Evaluated for every cell at every step, and libm's expm1 is a costly call (it was a third
     of a trackforce step), so it is done here in a few multiplications, inlined: below h = 1/16
-    the Taylor series of -expm1(-x) to x^8 (truncation < 1e-15 relative); up to 38 the
-    table value e^(-n h) times the series of e^(-r) to r^7, |r| <= h/2 (truncation 2e-17),
-    evaluated in Estrin's scheme for a short dependency chain; beyond 38 it is 1.0 exactly
-    (e^-38 < 2^-54, so 1 - e^-x rounds to 1)."""
+    the Taylor series of -expm1(-x) to x^8 (truncation < 1e-15 relative); up to 38,
+    e^(-x) = 2^(-n) e^(-r) with n = round(x / ln 2), r = x - n ln 2 (|r| <= ln 2 / 2, ln 2 in
+    two parts), the series of e^(-r) to r^13 in Estrin's scheme (truncation 4e-17) and 2^(-n)
+    made from its exponent bits (no table: a table gather waits on memory after each mj_step);
+    beyond 38 it is 1.0 exactly (e^-38 < 2^-54, so 1 - e^-x rounds to 1)."""
     if x < _H:
         x2 = x * x
         p = (1.0 - x * 0.5) + x2 * (1.0 / 6.0 - x * (1.0 / 24.0)) \
@@ -50,12 +66,14 @@ def one_minus_exp(x):
         return x * p
     if x >= 38.0:
         return 1.0
-    n = int(x * 16.0 + 0.5)
-    r = x - n * _H                          # |r| <= h/2
+    n = int(x * _INV_LN2 + 0.5)
+    r = (x - n * _LN2_HI) - n * _LN2_LO
     r2 = r * r
-    q = (1.0 - r) + r2 * (0.5 - r * (1.0 / 6.0)) \
-        + r2 * r2 * ((1.0 / 24.0 - r * (1.0 / 120.0)) + r2 * (1.0 / 720.0 - r * (1.0 / 5040.0)))
-    return 1.0 - _EXP_TABLE[n] * q
+    r4 = r2 * r2
+    r8 = r4 * r4
+    q = ((_C0 + _C1 * r) + r2 * (_C2 + _C3 * r)) + r4 * ((_C4 + _C5 * r) + r2 * (_C6 + _C7 * r)) \
+        + r8 * (((_C8 + _C9 * r) + r2 * (_C10 + _C11 * r)) + r4 * (_C12 + _C13 * r))
+    return 1.0 - _f64_bits((1023 - n) << 52) * q
 
 
 @njit(cache=True, error_model="numpy", inline="always")

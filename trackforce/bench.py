@@ -13,7 +13,8 @@ changes of speed disturb far less than a ratio of two medians:
     material_compiled_step_us  the same, material model
     wheel_workaround_us        the usual MuJoCo workaround, a free hull on 2 x 5 driven wheels
                                with frictional contact (tools/wheel_workaround), compiled loop
-    batch_speedup_2_threads    throughput of a batch of vehicles on two threads over one
+    batch_speedup_2_threads    throughput of a batch of 8 vehicles on two threads over one (median
+                               of ``repeats`` adjacent pairs of runs of ``steps`` steps each)
     history_bytes_per_vehicle  track history of one vehicle (userdata state + int32 cache)
 """
 
@@ -144,22 +145,55 @@ def wheel_workaround():
     return _compiled_loop(model, data)
 
 
-def batch_speedup(steps, vehicles=8):
-    """Throughput of ``vehicles`` independent rollouts on two threads over one thread."""
-    model, tracks = _paper()
-    out = [np.empty((1, len(tracks.columns()))) for _ in range(vehicles)]
+class _Batch:
+    """``vehicles`` independent tracked vehicles, one MjData each, that every timed run advances
+    by ``steps`` steps on one or two threads (one vehicle per task, as ``run_many`` runs one
+    scenario per task); each run continues the same rollouts, so no run pays the build of a
+    history, and the thread pools are made once."""
 
-    def timed(threads):
-        datas = [mujoco.MjData(model) for _ in range(vehicles)]
-        for d in datas:
-            tracks._bind(d)
+    def __init__(self, vehicles, steps):
+        model, self.tracks = _paper()
+        self.datas = [mujoco.MjData(model) for _ in range(vehicles)]
+        self.out = [np.empty((1, len(self.tracks.columns()))) for _ in range(vehicles)]
+        self.done = [0] * vehicles
+        self.steps = steps
+        self.pools = {n: ThreadPoolExecutor(max_workers=n) for n in (1, 2)}
+
+    def _advance(self, k):
+        _rollout(self.tracks, self.datas[k], self.steps, self.out[k], self.done[k])
+        self.done[k] += self.steps
+
+    def seconds(self, threads):
         t0 = time.perf_counter()
-        with ThreadPoolExecutor(max_workers=threads) as pool:
-            list(pool.map(lambda k: _rollout(tracks, datas[k], steps, out[k]), range(vehicles)))
+        list(self.pools[threads].map(self._advance, range(len(self.datas))))
         return time.perf_counter() - t0
 
-    timed(2)
-    return timed(1) / timed(2)
+    def close(self):
+        for pool in self.pools.values():
+            pool.shutdown()
+
+
+def batch_speedup(steps=2000, pairs=25, vehicles=8):
+    """Throughput of ``vehicles`` independent rollouts on two threads over one thread: the median,
+    over ``pairs`` adjacent pairs of runs that each advance every vehicle by ``steps`` steps, of
+    the one-thread time over the two-thread time. The order within a pair alternates, so a
+    steady drift of the machine's speed cancels in the median."""
+    batch = _Batch(vehicles, steps)
+    try:
+        batch.seconds(2)                    # warm-up: histories built, both pools started
+        batch.seconds(1)
+        ratios = []
+        for k in range(pairs):
+            if k % 2 == 0:
+                one = batch.seconds(1)
+                two = batch.seconds(2)
+            else:
+                two = batch.seconds(2)
+                one = batch.seconds(1)
+            ratios.append(one / two)
+        return statistics.median(ratios)
+    finally:
+        batch.close()
 
 
 def history_bytes_per_vehicle():
@@ -188,7 +222,7 @@ def run(steps=2000, repeats=25):
         for k, case in cases.items():
             samples[k].append(None if case is None else case.us(steps))
     res = {k: None if v[0] is None else statistics.median(v) for k, v in samples.items()}
-    res["batch_speedup_2_threads"] = statistics.median(batch_speedup(5 * steps) for _ in range(max(3, repeats // 5)))
+    res["batch_speedup_2_threads"] = batch_speedup(steps, pairs=repeats)
     res["history_bytes_per_vehicle"] = history_bytes_per_vehicle()
     # The ratios of the goals, as medians of the per-round ratios.
     for name, (a, b) in RATIOS.items():

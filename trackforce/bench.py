@@ -2,9 +2,13 @@
 
 Every case runs in ``repeats`` rounds of a slice of ``steps`` steps, each round timing every
 case once (after a warm-up: JIT compilation is not counted), for the Table 1 vehicle with
-2 x 2 cells at 1 ms. A figure is the median over the rounds; the ratios the goals are about
-(``RATIOS``) are also given as medians of the per-round ratios, which a shared machine's
-changes of speed disturb far less than a ratio of two medians:
+2 x 2 cells at 1 ms. The two bare figures are medians over the rounds. Every other figure is
+paired with the bare loop of its kind (``PAIRED``): the bare median times the median over the
+rounds of the case's time over the bare time of the same round. A shared machine changes speed
+by 2x within seconds, and a ratio of two medians taken over different rounds moved by +-0.1
+between runs of one build where the per-round ratios moved by +-0.02; on a machine of steady
+speed the two agree. The plain medians are given too (``<figure>_median``), and the ratios the
+goals are about (``RATIOS``) as medians of the per-round ratios:
 
     bare_python_us             mj_step of the same hull, Python loop
     bare_compiled_us           mj_step of the same hull, from a numba loop (C library call)
@@ -36,6 +40,13 @@ from .mj.native import call_mj, function_address
 from .mj.tracks import Tracks
 from .mj.vehicles import scene_path
 from .physics import history
+
+PAIRED = {  # figure: the bare loop it is timed next to (same kind of loop)
+    "compiled_step_us": "bare_compiled_us",
+    "material_compiled_step_us": "bare_compiled_us",
+    "wheel_workaround_us": "bare_compiled_us",
+    "python_step_us": "bare_python_us",
+}
 
 RATIOS = {  # the goals of issue #6, as ratios of the timings
     "compiled_over_bare": ("compiled_step_us", "bare_compiled_us"),           # <= 1.5
@@ -221,13 +232,19 @@ def run(steps=2000, repeats=25):
     for _ in range(repeats):
         for k, case in cases.items():
             samples[k].append(None if case is None else case.us(steps))
-    res = {k: None if v[0] is None else statistics.median(v) for k, v in samples.items()}
+    medians = {k: None if v[0] is None else statistics.median(v) for k, v in samples.items()}
+    res = dict(medians)
+    for k, ref in PAIRED.items():
+        if medians[k] is not None:
+            res[k] = medians[ref] * statistics.median(x / y for x, y in zip(samples[k], samples[ref]))
     res["batch_speedup_2_threads"] = batch_speedup(steps, pairs=repeats)
     res["history_bytes_per_vehicle"] = history_bytes_per_vehicle()
     # The ratios of the goals, as medians of the per-round ratios.
     for name, (a, b) in RATIOS.items():
         if samples[a][0] is not None and samples[b][0] is not None:
             res[name] = statistics.median(x / y for x, y in zip(samples[a], samples[b]))
+    for k in PAIRED:
+        res[k + "_median"] = medians[k]
     return res
 
 
@@ -237,7 +254,7 @@ def report(res) -> str:
     for k, v in res.items():
         if v is None:
             lines.append(f"{k:28s} (not available)")
-        elif k.endswith("_us"):
+        elif k.endswith("_us") or k.endswith("_us_median"):
             lines.append(f"{k:28s} {v:8.3f} µs/step")
         elif k == "history_bytes_per_vehicle":
             lines.append(f"{k:28s} {v / 1e6:8.3f} MB")

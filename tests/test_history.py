@@ -126,6 +126,25 @@ def check_against_naive(drv: Driver):
     return lens
 
 
+def check_fall_markers(drv: Driver, dq=None):
+    """The fast path's per-track marker (D_DEC): no fall of S_j in the ring after the marked
+    sample, which itself fell (unless it is the oldest, whose predecessor is gone); -1 only if
+    the ring has no fall at all."""
+    dq = drv.dq if dq is None else dq
+    ring = drv.ring()[:-1]                          # committed samples, oldest first
+    newest = int(drv.st[H.S_NEWEST])
+    for j in range(2):
+        S = ring[:, H.SIG_S1 + j]
+        falls = np.nonzero(S[1:] < S[:-1])[0] + 1   # rows that fell relative to the row before
+        mark = int(dq[H.D_DEC + j])
+        if mark < 0:
+            assert falls.size == 0, (drv.n, j)
+            continue
+        row = drv.c - 1 - (newest - mark) % drv.c   # the marked sample's row (age order)
+        assert falls.size == 0 or falls[-1] <= row, (drv.n, j)
+        assert row == 0 or S[row] < S[row - 1], (drv.n, j)
+
+
 def deque_items(par, dq, d):
     """Ring positions held by deque d (0: min S1, 1: max S1, 2: min S2, 3: max S2), front first."""
     c = int(par[P_NH])
@@ -159,6 +178,7 @@ def run_profile(vehicle, terrain, slip, v1, v2, seed):
         y += drv.dt * (math.sin(psi) * vx + math.cos(psi) * vy)
         psi += drv.dt * om
         check_against_naive(drv)
+        check_fall_markers(drv)
         if n % 17 == 5:
             # The cache rebuilt from a copy of the state answers exactly as the live one.
             st2 = drv.st.copy()
@@ -170,6 +190,7 @@ def run_profile(vehicle, terrain, slip, v1, v2, seed):
             np.testing.assert_array_equal(sa, sb)
             for d in range(4):       # same deques, element by element (their front slot may differ)
                 assert deque_items(drv.par, dq2, d) == deque_items(drv.par, drv.dq, d)
+            check_fall_markers(drv, dq2)
             # ensure_cache notices a foreign cache (epoch mismatch) and rebuilds it
             dq3 = np.zeros_like(drv.dq)
             dq3[H.D_EPOCH] = 123456

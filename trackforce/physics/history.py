@@ -19,9 +19,9 @@ after it is larger), so a monotone deque of suffix minima (and one of suffix max
 answers the query by bisection: O(1) amortised per step to maintain, O(log N) per query, and
 O(1) in practice because each column keeps a hint from its previous answer. The usual case, a
 track running one way, needs no deque at all: if the hinted sample is below the threshold, the
-next is not and S_j has not fallen since (a per-track marker of its newest fall), it is the one. Between the found
-sample and the next one tau0 is placed where the linearly interpolated S_j crosses the
-threshold, and every signal is interpolated there. Without an exit inside the ring the window
+next is not and S_j has not fallen since (a per-track marker of its newest fall), it is the
+one. Between the found sample and the next one tau0 is placed where the linearly interpolated
+S_j crosses the threshold, and every signal is interpolated there. Without an exit inside the ring the window
 is the horizon T_h (Decision 4). The steady pre-history of Decision 3 fills the ring at a rebuild.
 
 The ring ``st`` (float64) is the canonical state (it can live in MjData.userdata); the deques

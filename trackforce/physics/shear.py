@@ -56,7 +56,7 @@ def one_minus_exp(x):
     of a trackforce step), so it is done here in a few multiplications, inlined: below h = 1/16
     the Taylor series of -expm1(-x) to x^8 (truncation < 1e-15 relative); up to 38,
     e^(-x) = 2^(-n) e^(-r) with n = round(x / ln 2), r = x - n ln 2 (|r| <= ln 2 / 2, ln 2 in
-    two parts), the series of e^(-r) to r^13 in Estrin's scheme (truncation 4e-17) and 2^(-n)
+    two parts), the series of e^(-r) to r^13 in Estrin's scheme (truncation 4e-18) and 2^(-n)
     made from its exponent bits (no table: a table gather waits on memory after each mj_step);
     beyond 38 it is 1.0 exactly (e^-38 < 2^-54, so 1 - e^-x rounds to 1)."""
     if x < _H:

@@ -21,8 +21,9 @@ O(1) in practice because each column keeps a hint from its previous answer. The 
 track running one way, needs no deque at all: if the hinted sample is below the threshold, the
 next is not and S_j has not fallen since (a per-track marker of its newest fall), it is the
 one. Between the found sample and the next one tau0 is placed where the linearly interpolated
-S_j crosses the threshold, and every signal is interpolated there. Without an exit inside the ring the window
-is the horizon T_h (Decision 4). The steady pre-history of Decision 3 fills the ring at a rebuild.
+S_j crosses the threshold, and every signal is interpolated there. Without an exit inside the
+ring the window is the horizon T_h (Decision 4). The steady pre-history of Decision 3 fills
+the ring at a rebuild.
 
 The ring ``st`` (float64) is the canonical state (it can live in MjData.userdata); the deques
 and hints ``dq`` (int32) are a cache derived from it, tagged with the ring's (epoch, count) so a
@@ -58,8 +59,9 @@ D_EPOCH, D_COUNT = 0, 1
 D_LO = 2              # 4 front slots
 D_SIZE = 6            # 4 sizes
 D_DEC = 10            # per track: ring position of the newest sample where S_j fell, or -1
-D_HINT = 12           # 3 hints per column: min and max deque slot, ring position (fast path)
+D_HINT = 12           # HINTS per column: min and max deque slot, then H_POS
 HINTS = 3
+H_POS = 2             # the fast path's hint: a ring position
 
 
 def state_size(par) -> int:
@@ -253,8 +255,7 @@ def commit_head(par, st, dq):
     st[S_COUNT] = float(count if count < 2147483647 else 0)
     st[S_FRESH] = 0.0
     _push(par, st, dq, pos)
-    if c > 1:
-        _mark_fall(par, st, dq, pos, pos - 1 if pos > 0 else c - 1)
+    _mark_fall(par, st, dq, pos, pos - 1 if pos > 0 else c - 1)   # c >= 2 (history_samples)
     dq[D_COUNT] = int(st[S_COUNT])
 
 
@@ -425,8 +426,8 @@ def window_start(par, st, dq, head, col, out, o=0):
     j = int(par[off + COL_TRACK])
     newest = int(st[S_NEWEST])
     s_now, s_max, fall_age = _track_view(par, st, dq, head, j, newest)
-    w = _hinted(st, dq, head, D_HINT + HINTS * col + 2, par[off + COL_A], par[off + COL_B], SIG_S1 + j, s_now,
-                s_max, fall_age, newest, int(par[P_NH]), par[P_DT], out, o)
+    w = _hinted(st, dq, head, D_HINT + HINTS * col + H_POS, par[off + COL_A], par[off + COL_B], SIG_S1 + j,
+                s_now, s_max, fall_age, newest, int(par[P_NH]), par[P_DT], out, o)
     if w >= 0.0:
         return w
     return _search(par, st, dq, head, col, out, o)
@@ -451,8 +452,8 @@ def window_starts(par, st, dq, head, out, o):
             jv = j
             s_now, s_max, fall_age = _track_view(par, st, dq, head, j, newest)
         oc = o + NSIG * col
-        if _hinted(st, dq, head, D_HINT + HINTS * col + 2, par[off + COL_A], par[off + COL_B], SIG_S1 + j, s_now,
-                   s_max, fall_age, newest, c, dt, out, oc) < 0.0:
+        if _hinted(st, dq, head, D_HINT + HINTS * col + H_POS, par[off + COL_A], par[off + COL_B], SIG_S1 + j,
+                   s_now, s_max, fall_age, newest, c, dt, out, oc) < 0.0:
             _search(par, st, dq, head, col, out, oc)
 
 
@@ -489,7 +490,7 @@ def _search(par, st, dq, head, col, out, o):
         # Next step the window of a steadily moving track ends one sample later: predict that.
         dq[hslot] = _wrap(slot + 1, c)
         if side == 0:
-            dq[D_HINT + HINTS * col + 2] = _wrap(pos + 1, c)   # and the fast path's ring position
+            dq[D_HINT + HINTS * col + H_POS] = _wrap(pos + 1, c)   # and the fast path's ring position
         age = newest - pos
         if age < 0:
             age += c

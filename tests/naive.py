@@ -51,7 +51,7 @@ def naive_tensions(tp, f):
 def naive_loads(vehicle, ax, ay, F1, F2, L_G=0.0):
     """Shoe loads of MODEL.md section 8, with the 3x3 system solved by np.linalg.solve.
 
-    Returns a namespace: P (list of two arrays, right then left, clamped >= 0), raw (unclamped),
+    Returns a namespace: P (list of two arrays, right then left, after lift-off), raw (Eq. 18),
     PS, alpha, beta, delta (lists of arrays), T = (T_11, T_n1, T_12, T_n2), pulls = (t_11, t_n1,
     t_12, t_n2), lifts = (count right, count left), gamma = (gamma, gamma_1, gamma_2).
     """
@@ -102,11 +102,60 @@ def naive_loads(vehicle, ax, ay, F1, F2, L_G=0.0):
     delta[1][0] -= t12
     delta[1][-1] -= tn2
     raw = [PS[j] + alpha[j] + beta[j] + delta[j] for j in range(2)]
-    P = [np.where(raw[j] < 0, 0.0, raw[j]) for j in range(2)]
-    lifts = (int(np.sum(raw[0] < 0)), int(np.sum(raw[1] < 0)))
+    P, lifts = naive_liftoff(raw, xw)
     return SimpleNamespace(P=P, raw=raw, PS=PS, alpha=alpha, beta=beta, delta=delta,
                            T=(T11, Tn1, T12, Tn2), pulls=(t11, tn1, t12, tn2), lifts=lifts,
                            gamma=(gamma, gamma1, gamma2))
+
+
+def naive_liftoff(raw, xw):
+    """MODEL.md section 8, Decision 2, as written: per track, an active set of wheels down,
+    changed one wheel at a time; the lifted wheels' load goes to the wheels down keeping the
+    track's total and pitch moment; a track whose total is <= 0 hands it to the other track.
+    Returns (P, lifts) with P a list of two arrays (right, left)."""
+    raw = [np.array(r, dtype=float) for r in raw]
+    totals = [r.sum() for r in raw]
+    rolled = [False, False]
+    for j, k in ((0, 1), (1, 0)):
+        if totals[j] <= 0:
+            raw[k] = raw[k] + totals[j] / len(raw[k])
+            raw[j] = np.zeros_like(raw[j])
+            rolled[j] = True
+    P, lifts = [], []
+    for j in range(2):
+        if rolled[j]:
+            P.append(np.zeros_like(raw[j]))
+            lifts.append(len(raw[j]))
+            continue
+        p, x = raw[j], xw[j]
+        n = len(p)
+
+        def fit(A):
+            out = ~A
+            D, Dx = p[out].sum(), (p[out] * x[out]).sum()
+            if A.sum() == 1:
+                return np.where(A, p.sum(), 0.0)
+            xbar = x[A].mean()
+            c0 = D / A.sum()
+            c1 = (Dx - D * xbar) / ((x[A] - xbar) ** 2).sum()
+            return p + c0 + c1 * (x - xbar)
+
+        A = np.ones(n, bool)
+        for _ in range(2 * n):
+            q = fit(A)
+            if A.sum() == 1:
+                break
+            neg = np.where(A & (q < 0))[0]
+            back = np.where(~A & (q > 0))[0]
+            if len(neg):
+                A[neg[np.argmin(q[neg])]] = False
+            elif len(back):
+                A[back[np.argmax(q[back])]] = True
+            else:
+                break
+        P.append(np.where(A, fit(A), 0.0))
+        lifts.append(int(n - A.sum()))
+    return P, tuple(lifts)
 
 
 # ----------------------------------------------------------------------------------------------

@@ -129,22 +129,22 @@ def test_branches_are_all_reached(paper_vehicle):
 # The checks of MODEL.md section 8
 # --------------------------------------------------------------------------------------------
 @settings(max_examples=200, deadline=None)
-@given(ax=st.floats(-4.0, 4.0), ay=st.floats(-4.0, 4.0), f1=st.floats(-12000, 12000), f2=st.floats(-12000, 12000))
-def test_total_load_is_weight_while_no_wheel_lifts(paper_vehicle, ax, ay, f1, f2):
+@given(ax=st.floats(-30.0, 30.0), ay=st.floats(-30.0, 30.0), f1=st.floats(-1e5, 1e5), f2=st.floats(-1e5, 1e5))
+def test_total_load_is_weight_wheels_lifted_or_not(paper_vehicle, ax, ay, f1, f2):
     v = paper_vehicle
     p, _, lifts = kernel(v, ax, ay, (f1, f2))
-    if lifts == (0, 0):
-        assert p.sum() == pytest.approx(v.mass * v.gravity, rel=1e-12)
+    assert np.all(p >= 0.0)
+    assert p.sum() == pytest.approx(v.mass * v.gravity, rel=1e-12)
 
 
 @settings(max_examples=200, deadline=None)
-@given(ax=st.floats(-4.0, 4.0), ay=st.floats(-4.0, 4.0), f1=st.floats(-12000, 12000), f2=st.floats(-12000, 12000))
+@given(ax=st.floats(-15.0, 15.0), ay=st.floats(-8.0, 8.0), f1=st.floats(-12000, 12000), f2=st.floats(-12000, 12000))
 def test_roll_moment_balances_m_ay_H(paper_vehicle, ax, ay, f1, f2):
     """sum P_ij y_j = -m a_y H: in a left turn (a_y > 0) the right track (y < 0) gains load."""
     v = paper_vehicle
     p, _, lifts = kernel(v, ax, ay, (f1, f2))
-    if lifts != (0, 0):
-        return
+    if max(lifts) == 5:
+        return                               # a track unloaded: rolling over, beyond the model
     _, y = shoe_xy(v)
     mg = v.mass * v.gravity
     assert np.sum(p * y) == pytest.approx(-v.mass * ay * v.cog_height, abs=1e-9 * mg)
@@ -158,12 +158,13 @@ def test_left_turn_loads_the_right_track(paper_vehicle):
 
 
 @settings(max_examples=200, deadline=None)
-@given(ax=st.floats(-4.0, 4.0), f1=st.floats(-12000, 12000), f2=st.floats(-12000, 12000))
+@given(ax=st.floats(-15.0, 15.0), f1=st.floats(-12000, 12000), f2=st.floats(-12000, 12000))
 def test_pitch_moment_balances_m_ax_H(paper_vehicle, ax, f1, f2):
-    """With a_y = 0: sum P_ij x_ij = -m a_x H (accelerating loads the rear wheels)."""
+    """With a_y = 0: sum P_ij x_ij = -m a_x H (accelerating loads the rear wheels), lifted
+    wheels or not while each track has two wheels down (Decision 2 keeps the moment)."""
     v = paper_vehicle
     p, _, lifts = kernel(v, ax, 0.0, (f1, f2))
-    if lifts != (0, 0):
+    if max(lifts) >= 4:
         return
     x, _ = shoe_xy(v)
     assert np.sum(p * x) == pytest.approx(-v.mass * ax * v.cog_height, abs=1e-9 * v.mass * v.gravity)
@@ -216,25 +217,63 @@ def test_unequal_wheel_counts(paper_vehicle):
             assert p.sum() == pytest.approx(v.mass * v.gravity, rel=1e-12)
 
 
-@pytest.mark.parametrize("ax", [12.0, 20.0, -20.0])
-def test_liftoff_clamps_and_counts(paper_vehicle, ax):
+@pytest.mark.parametrize("ax", [8.0, 12.0, 20.0, -8.0, -20.0])
+def test_liftoff_redistributes_keeping_total_and_pitch_moment(paper_vehicle, ax):
+    """MODEL.md section 8, Decision 2 (revised): a lifted wheel carries 0 and its load goes to the
+    wheels of its track that stay down, keeping each track's total and, with two or more
+    wheels down, its pitch moment; so sum(P) = m g with wheels lifted."""
     v = paper_vehicle
     pk, _, lk = kernel(v, ax, 0.0)
     pn, _, ln, r = naive(v, ax, 0.0)
     raw = np.concatenate(r.raw)
     assert np.all(pk >= 0.0)
     assert lk == ln and sum(lk) > 0
-    assert lk == (int(np.sum(raw[:5] < 0)), int(np.sum(raw[5:] < 0)))
-    np.testing.assert_array_equal(pk[raw < 0], 0.0)
+    assert lk == (int(np.sum(pk[:5] == 0.0)), int(np.sum(pk[5:] == 0.0)))
     np.testing.assert_allclose(pk, pn, rtol=1e-10, atol=1e-6)
+    mg = v.mass * v.gravity
+    assert pk.sum() == pytest.approx(mg, rel=1e-12)
+    xw = np.array(v.right.wheel_x + v.left.wheel_x)
+    for track in (slice(0, 5), slice(5, 10)):
+        assert pk[track].sum() == pytest.approx(raw[track].sum(), rel=1e-12)
+        if np.sum(pk[track] > 0) >= 2:
+            assert (pk[track] * xw[track]).sum() == pytest.approx((raw[track] * xw[track]).sum(), rel=1e-9, abs=1e-6)
     # accelerating lifts front wheels, braking lifts rear wheels
     first, last = (0, 5) if ax > 0 else (4, 9)
     assert pk[first] == 0.0 and pk[last] == 0.0
-    # No redistribution: the clamped loads sum to m g plus the discarded negative part, i.e.
-    # MORE than m g (MODEL.md's "sum P < m g while a wheel is off" has the inequality backwards).
+
+
+def test_liftoff_on_a_single_wheel_and_rollover(paper_vehicle):
+    """A track pitching over its last wheel puts its whole total on it; a track whose total is
+    <= 0 carries nothing and the other track carries m g (sum(P) = m g still)."""
+    v = paper_vehicle
     mg = v.mass * v.gravity
-    assert pk.sum() == pytest.approx(mg - raw[raw < 0].sum(), rel=1e-12)
-    assert pk.sum() > mg
+    pk, _, lk = kernel(v, 60.0, 0.0)          # 6 g: the rear wheel alone is down
+    assert lk == (4, 4)
+    assert pk[4] == pytest.approx(pk[:5].sum()) and pk[9] == pytest.approx(pk[5:].sum())
+    assert pk.sum() == pytest.approx(mg, rel=1e-12)
+    pk, _, lk = kernel(v, 0.0, 25.0)          # 2.5 g to the left: the left track is unloaded
+    pn, _, ln, _ = naive(v, 0.0, 25.0)
+    assert lk == ln and lk[1] == 5 and np.all(pk[5:] == 0.0)
+    assert pk.sum() == pytest.approx(mg, rel=1e-12)
+    np.testing.assert_allclose(pk, pn, rtol=1e-10, atol=1e-6)
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(ax=st.floats(-60, 60), ay=st.floats(-40, 40), f1=st.floats(-2e5, 2e5), f2=st.floats(-2e5, 2e5),
+       wheels=st.integers(2, 7), tp=st.floats(0, 5e4))
+def test_liftoff_kernel_vs_naive_random(paper_vehicle, ax, ay, f1, f2, wheels, tp):
+    """The kernel's active set against the naive twin written from MODEL.md, over accelerations
+    and tractive forces far past lift-off, wheel counts and pretensions; sum(P) = m g always."""
+    xs = tuple(np.linspace(1.4, -1.3, wheels))
+    v = paper_vehicle.replace(pretension=tp, right=Track(-1.12, xs, 21.5, 29.6, "right"),
+                              left=Track(1.12, tuple(x + 0.07 for x in xs), 21.5, 29.6, "left"))
+    pk, _, lk = kernel(v, ax, ay, (f1, f2))
+    pn, _, ln, _ = naive(v, ax, ay, (f1, f2))
+    assert lk == ln
+    assert np.all(pk >= 0.0)
+    scale = v.mass * v.gravity
+    np.testing.assert_allclose(pk, pn, rtol=1e-9, atol=1e-9 * scale)
+    assert pk.sum() == pytest.approx(scale, rel=1e-12)
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])

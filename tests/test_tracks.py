@@ -272,7 +272,6 @@ def test_userdata_size_matches_history_layout():
     model = spec.compile()
     assert model.nuserdata == state_doubles(0.002, 10.0)
     assert Tracks(model, history=10.0).userdata_size == model.nuserdata
-    assert history.S_RING == 30
 
 
 def test_two_vehicle_example_scene(tmp_path, capsys):
@@ -287,5 +286,6 @@ def test_two_vehicle_example_scene(tmp_path, capsys):
     assert mod.main(["--duration", "9", "--rrd", str(rrd)]) == 0
     out = capsys.readouterr().out
     b = next(line for line in out.splitlines() if line.startswith("b/"))
-    assert "x=22.10 m" in b and "vx=0.00" in b          # stopped at the wall face (25 - 0.3 - 2.6)
+    vx = float(b.split("vx=")[1].split()[0])
+    assert "x=22.10 m" in b and abs(vx) < 0.005          # stopped at the wall face (25 - 0.3 - 2.6)
     assert rrd.stat().st_size > 0

@@ -18,13 +18,13 @@ from pathlib import Path
 
 import mujoco
 
+from ..physics.history import NSIG, S_RING
 from ..physics.params import history_samples
 from . import declare
 from .vehicles import builtin_names, vehicle_path
 
 DRIVETRAINS = ("kinematic", "servo", "torque")
 _SPROCKET_MASS = 1e-3   # kg: a sprocket body needs a mass; it is taken off the hull's
-_HISTORY_HEADER = 30    # physics.history.S_RING (kept in step with it by a test)
 
 
 def _load_vehicle(vehicle) -> mujoco.MjSpec:
@@ -42,7 +42,7 @@ def _load_vehicle(vehicle) -> mujoco.MjSpec:
 
 def state_doubles(timestep: float, history: float = 30.0) -> int:
     """userdata doubles one vehicle's track history takes at this time step and horizon."""
-    return _HISTORY_HEADER + 5 * history_samples(history, timestep)
+    return S_RING + NSIG * history_samples(history, timestep)
 
 
 def set_drivetrain(spec: mujoco.MjSpec, prefix: str, mode: str, sprocket_inertia: float = 40.0,

@@ -40,7 +40,13 @@ IO_QPOS, IO_QVEL, IO_QACC, IO_XFRC, IO_CTRL = range(5)        # addresses of MjD
 IO_QX, IO_QY, IO_QYAW, IO_DX, IO_DY, IO_DYAW, IO_HULL, IO_ACT1, IO_ACT2, IO_NQ, IO_NV, IO_NU, IO_NBODY = range(5, 18)
 IO_QFRC, IO_SPR1, IO_SPR2 = 18, 19, 20   # qfrc_applied address; sprocket dofs (-1: kinematic tracks)
 IO_PAR, IO_ST, IO_DQ, IO_DIAG = 21, 22, 23, 24   # addresses of the vehicle's own arrays
-IO_SIZE = 25
+IO_WARN, IO_NWARN = 25, 26   # address of data.warning[0].number (int32, stride 2) and mjNWARNING
+IO_SIZE = 27
+
+STOP_NONE, STOP_DIVERGED, STOP_ROLLOVER, STOP_MUJOCO_WARNING = range(4)
+"""Why ``rollout`` stopped early: the state or forces diverged (``step.STATUS_DIVERGED``), the
+vehicle rolled over (``step.STATUS_ROLLOVER``), or MuJoCo raised a warning (a bad qpos, qvel or
+qacc makes it reset the data; a full contact or constraint buffer drops forces)."""
 
 
 @njit(cache=True, error_model="numpy")
@@ -133,6 +139,16 @@ def _finite_state(io):
     return True
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def mujoco_warnings(io):
+    """How many warnings MuJoCo has raised on this MjData so far (all kinds)."""
+    w = i32_ptr(io[IO_WARN])
+    total = 0
+    for k in range(io[IO_NWARN]):
+        total += w[2 * k]
+    return total
+
+
 @njit(cache=True, error_model="numpy", nogil=True)
 def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, prof, t, dt, n0, n1, n_last,
             stride, out, r0, r_s):
@@ -142,13 +158,15 @@ def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, pro
     track actuators' ctrl, the forces are applied (``_apply``) and ``mj_step`` runs. Rows whose
     step index is a multiple of ``stride`` (and the last, n_last) go to ``out[r0:]``.
     ``t`` is data.time at step n0; it is advanced the way MuJoCo advances it.
-    Returns (rows written, data.time after, index of the step that went non-finite or -1).
+    Returns (rows written, data.time after, the step at which the run stopped early or -1, why:
+    STOP_*). A stopped step's row is not written.
     """
     ctrl = numba.carray(f64_ptr(io[IO_CTRL]), max(io[IO_NU], 1))
     pp, sp, qp, dp = fptr(par), fptr(st), iptr(dq), fptr(diag)   # no reference counting in the loop
     r = r0
     n_row = -(-n0 // stride) * stride          # the next step that writes a row (no modulo per step)
     p_t, p_1, p_2 = prof[0], prof[1], prof[2]  # views made once (each costs reference counting)
+    warned = mujoco_warnings(io)
     for n in range(n0, n1):
         v1 = profile_value(p_t, p_1, t)
         v2 = profile_value(p_t, p_2, t)
@@ -157,8 +175,11 @@ def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, pro
         if io[IO_ACT2] >= 0:
             ctrl[io[IO_ACT2]] = v2
         _apply(pp, sp, qp, dp, io, t, epoch)
-        if not (math.isfinite(diag[step.G_FX]) and math.isfinite(diag[step.G_FY]) and math.isfinite(diag[step.G_MZ])):
-            return r - r0, t, n
+        status = diag[step.G_STATUS]
+        if status == step.STATUS_DIVERGED:
+            return r - r0, t, n, STOP_DIVERGED
+        if status == step.STATUS_ROLLOVER:
+            return r - r0, t, n, STOP_ROLLOVER
         if n == n_row or n == n_last:
             _row(pp, dp, io, out[r], n * dt, r_s)
             r += 1
@@ -169,9 +190,11 @@ def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, pro
         else:
             call_mj(fn_step, m_ptr, d_ptr)
             t = t + dt
+            if mujoco_warnings(io) != warned:
+                return r - r0, t, n + 1, STOP_MUJOCO_WARNING
             if not _finite_state(io):
-                return r - r0, t, n + 1
-    return r - r0, t, -1
+                return r - r0, t, n + 1, STOP_DIVERGED
+    return r - r0, t, -1, STOP_NONE
 
 
 _INSTALLED = None   # the Tracks whose callback is installed (MuJoCo's callback is process-global)
@@ -215,9 +238,11 @@ class _Bound:
         io[IO_SPR1], io[IO_SPR2] = d.sprockets
         io[IO_PAR], io[IO_ST] = slot.par.ctypes.data, self.st.ctypes.data
         io[IO_DQ], io[IO_DIAG] = self.dq.ctypes.data, self.diag.ctypes.data
+        warn = data.warning.number             # a strided view into mjData's mjWarningStat array
+        io[IO_WARN], io[IO_NWARN] = warn.ctypes.data, warn.shape[0]
         self.io = io
         # Keep the MjData arrays alive as long as their addresses are in use.
-        self._keep = (data.qpos, data.qvel, data.qacc, data.xfrc_applied, data.ctrl, data.qfrc_applied)
+        self._keep = (data.qpos, data.qvel, data.qacc, data.xfrc_applied, data.ctrl, data.qfrc_applied, warn)
 
 
 def _weakrefable(obj) -> bool:
@@ -384,7 +409,8 @@ class Tracks:
 
     # -- the compiled loop -------------------------------------------------------------------
     def rollout_chunk(self, data, prefix, prof, n0, n1, n_last, stride, out, r0):
-        """Run steps n0..n1-1 of a single-vehicle run compiled (see ``rollout``)."""
+        """Run steps n0..n1-1 of a single-vehicle run compiled (see ``rollout``). Returns (rows
+        written, the step at which the run stopped early or -1, why: STOP_*)."""
         if mujoco.get_mjcb_control() is not None:
             raise RuntimeError("trackforce: a compiled rollout cannot run while a control callback is "
                                "installed (mj_step would call it); uninstall it first")
@@ -393,11 +419,11 @@ class Tracks:
         i = self._slot_index(prefix)
         s, b = list(self.slots.values())[i], self._bind(data)[i]
         epoch = 0   # the kernel draws a fresh history tag when it rebuilds
-        rows, t, bad = rollout(s.par, b.st, b.dq, b.diag, b.io, epoch, self._fn_step, self._fn_forward,
-                               self.model._address, data._address, prof, data.time,
-                               float(self.model.opt.timestep), n0, n1, n_last, stride, out, r0,
-                               s.decl.vehicle.sprocket_radius)
-        return rows, bad
+        rows, t, bad, why = rollout(s.par, b.st, b.dq, b.diag, b.io, epoch, self._fn_step, self._fn_forward,
+                                    self.model._address, data._address, prof, data.time,
+                                    float(self.model.opt.timestep), n0, n1, n_last, stride, out, r0,
+                                    s.decl.vehicle.sprocket_radius)
+        return rows, bad, why
 
     def geometry(self, prefix: str = ""):
         """The drawing geometry of a vehicle (``mj.geometry.Geometry``) for recordings."""

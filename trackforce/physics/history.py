@@ -50,9 +50,11 @@ S_HEADF = 15          # F1, F2 computed at the head
 S_PREVV = 17          # vx, vy, vt1, vt2 at the newest committed sample
 S_PREVF = 21          # F1, F2 computed at the newest committed sample
 S_HEADA = 23          # ax, ay (body frame) the loads used at the head
-S_HEADCS = 26         # cos, sin of the head's yaw
-S_PREVCS = 28         # cos, sin of the newest committed sample's yaw (the loads' previous frame)
-S_RING = 30
+S_HEADCS = 25         # cos, sin of the head's yaw
+S_PREVCS = 27         # cos, sin of the newest committed sample's yaw (the loads' previous frame)
+S_HEADU = 29          # how long a track has carried no load, up to and including the head's step [s]
+S_PREVU = 30          # the same at the newest committed sample [s]
+S_RING = 31
 
 # Layout of the int32 cache ``dq``: 4 deques (min S1, max S1, min S2, max S2).
 D_EPOCH, D_COUNT = 0, 1
@@ -209,6 +211,7 @@ def rebuild(par, st, dq, t, x, y, psi, vx, vy, om, vt1, vt2, epoch):
     st[S_HEADV], st[S_HEADV + 1], st[S_HEADV + 2], st[S_HEADV + 3] = vx, vy, vt1, vt2
     st[S_PREVV], st[S_PREVV + 1], st[S_PREVV + 2], st[S_PREVV + 3] = vx, vy, vt1, vt2
     st[S_HEADF] = st[S_HEADF + 1] = st[S_PREVF] = st[S_PREVF + 1] = 0.0
+    st[S_HEADU] = st[S_PREVU] = 0.0
     st[S_HEADCS], st[S_HEADCS + 1] = math.cos(psi), math.sin(psi)
     st[S_PREVCS], st[S_PREVCS + 1] = math.cos(psi - om * dt), math.sin(psi - om * dt)
     st[S_VALID] = 1.0
@@ -250,6 +253,7 @@ def commit_head(par, st, dq):
     st[S_PREVF + 1] = st[S_HEADF + 1]
     st[S_PREVCS] = st[S_HEADCS]
     st[S_PREVCS + 1] = st[S_HEADCS + 1]
+    st[S_PREVU] = st[S_HEADU]
     st[S_NEWEST] = float(pos)
     count = int(st[S_COUNT]) + 1
     st[S_COUNT] = float(count if count < 2147483647 else 0)

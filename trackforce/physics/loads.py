@@ -7,10 +7,13 @@ static share PS (Eq. 19), lateral transfer alpha (Eq. 23), longitudinal transfer
 the right track at y = -L1, track 2 the left at y = +L2; wheels are numbered front to rear.
 
 Decisions (MODEL.md section 8): a_x, a_y and the tractive forces F_j come from the previous
-step; a negative load is clamped to zero and counted as a lift-off. The paper does not
-redistribute it, so while a wheel is off sum(P) = m g - sum(negative loads) > m g (MODEL.md
-says "< m g": clamping a negative load to zero can only raise the sum). With n_j wheels on track j, n_j replaces
-n in Eqs. 19, 23 and the 3x3 system.
+step (Decision 1). A negative load means that wheel has lifted off (Decision 2, revised
+2026-12-16): its load is 0 and what it would carry goes to the wheels of the same track that
+stay down, keeping the track's total and, while two or more wheels are down, its pitch moment
+(``liftoff``); a track whose total is <= 0 carries nothing and hands its total to the other
+track. So sum(P) = m g always. (The clamp alone, which the paper implies, made sum(P) exceed
+m g and let a locked-track stop decelerate at 1.19 mu g.) With n_j wheels on track j, n_j
+replaces n in Eqs. 19, 23 and the 3x3 system.
 
 The equations are affine in (a_x, a_y) and the tension pulls, so ``pack`` tabulates them once
 (``load_table`` over ``affine_loads``, which keeps them as written) and the kernel
@@ -133,18 +136,101 @@ def load_table(par: np.ndarray) -> np.ndarray:
     return table
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _fit(p_out, par, ow, base, n, down):
+    """The active-set fit of MODEL.md section 8, Decision 2, for the wheels in the bit set
+    ``down`` (at least two) of the track whose loads P_ij of Eq. 18 are p_out[base:base + n]
+    and whose wheel positions are par[ow + base:ow + base + n] [m]: the lifted wheels' load D and moment
+    Dx go to the wheels down as c0 + c1 (xw - xbar), keeping the track's total and pitch moment.
+    Returns (c0, c1, xbar): the fitted load of wheel i is P_i + c0 + c1 (xw_i - xbar)."""
+    d = dx = xbar = 0.0
+    na = 0
+    for i in range(n):
+        if down >> i & 1:
+            xbar += par[ow + base + i]
+            na += 1
+        else:
+            d += p_out[base + i]
+            dx += p_out[base + i] * par[ow + base + i]
+    xbar /= na
+    s2 = 0.0
+    for i in range(n):
+        if down >> i & 1:
+            s2 += (par[ow + base + i] - xbar) ** 2
+    return d / na, (dx - d * xbar) / s2, xbar
+
+
+@njit(cache=True, error_model="numpy")
+def liftoff(p_out, par, ow, base, n):
+    """Redistribute the loads of one track for lift-off (MODEL.md section 8, Decision 2).
+
+    p_out[base:base + n] holds the loads P_ij of Eq. 18 [N] of a track whose total is > 0, front
+    to rear, at wheel positions par[ow + base:ow + base + n] [m]; on return it holds the loads with every
+    lifted wheel at 0 and its load carried by the wheels down, the track's total (and, while
+    two or more wheels are down, its pitch moment) unchanged. The set of wheels down changes
+    one wheel at a time: remove the most negative fitted load, else put back the lifted wheel
+    with the largest positive virtual load, else stop (at most 2 n changes). Returns the number
+    of wheels lifted. The usual case, every load >= 0, returns at once.
+    """
+    lowest = 0.0
+    for i in range(n):
+        if p_out[base + i] < lowest:
+            lowest = p_out[base + i]
+    if lowest == 0.0:
+        return 0
+    down = (1 << n) - 1
+    na = n
+    c0 = c1 = xbar = 0.0
+    for _ in range(2 * n):
+        if na == 1:
+            break                                  # pitching over its last wheel: nothing to put back
+        c0, c1, xbar = _fit(p_out, par, ow, base, n, down)
+        worst, worst_p = -1, 0.0                   # the wheel down with the most negative fit
+        best, best_p = -1, 0.0                     # the lifted wheel with the largest virtual load
+        for i in range(n):
+            q = p_out[base + i] + c0 + c1 * (par[ow + base + i] - xbar)
+            if down >> i & 1:
+                if q < worst_p:
+                    worst, worst_p = i, q
+            elif q > best_p:
+                best, best_p = i, q
+        if worst >= 0:
+            down &= ~(1 << worst)
+            na -= 1
+        elif best >= 0:
+            down |= 1 << best
+            na += 1
+        else:
+            break
+    if na == 1:
+        total = 0.0
+        for i in range(n):
+            total += p_out[base + i]
+        for i in range(n):
+            p_out[base + i] = total if down >> i & 1 else 0.0
+    else:
+        c0, c1, xbar = _fit(p_out, par, ow, base, n, down)
+        for i in range(n):
+            q = p_out[base + i] + c0 + c1 * (par[ow + base + i] - xbar)
+            p_out[base + i] = q if down >> i & 1 else 0.0
+    return n - na
+
+
 @njit(cache=True, error_model="numpy")
 def normal_loads(par, ax, ay, f1, f2, p_out, t_out):
-    """Normal load of every loaded shoe [N] (Eqs. 18-54) and the track tensions it used.
+    """Normal load of every loaded shoe [N] (Eqs. 18-54, lift-off by MODEL.md section 8,
+    Decision 2) and the track tensions it used.
 
     Args:
       par: flat parameters (``params.pack``), with the load table of ``load_table``.
       ax, ay: body-frame acceleration of the CoG [m/s^2] (the previous step's).
       f1, f2: tractive force of the right and left track [N] (the previous step's).
-      p_out: (n1 + n2,) out: loads, right track front to rear then left track, clamped >= 0.
+      p_out: (n1 + n2,) out: loads, right track front to rear then left track, all >= 0,
+        summing to m g.
       t_out: (4,) out: T_11, T_n1, T_12, T_n2 [N].
     Returns:
-      (liftoff_right, liftoff_left): how many shoes of each track were clamped at zero load.
+      (liftoff_right, liftoff_left): how many wheels of each track are lifted; n_j when track j
+      carries nothing (its total was <= 0: the vehicle is rolling over onto the other track).
     """
     n1, n2 = int(par[P_N1]), int(par[P_N2])
     tp = par[P_TP]
@@ -155,21 +241,36 @@ def normal_loads(par, ax, ay, f1, f2, p_out, t_out):
     v11, vn1 = t11 * par[P_SINF1], tn1 * par[P_SINR1]
     v12, vn2 = t12 * par[P_SINF2], tn2 * par[P_SINR2]
     # Eqs. 18-27, 44-54 through their table (``affine_loads``).
-    lift1 = 0
-    lift2 = 0
     tab = int(par[P_OFF_LOAD])
+    total1 = total2 = 0.0
     for i in range(n1 + n2):
         r = tab + LOAD_TERMS * i
         p = (par[r] + par[r + 1] * ax + par[r + 2] * ay
              + par[r + 3] * v11 + par[r + 4] * vn1 + par[r + 5] * v12 + par[r + 6] * vn2)
-        if p < 0.0 or not p == p:
-            p = 0.0
-            if i < n1:
-                lift1 += 1
-            else:
-                lift2 += 1
         p_out[i] = p
-    return lift1, lift2
+        if i < n1:
+            total1 += p
+        else:
+            total2 += p
+    if not (total1 == total1 and total2 == total2):
+        for i in range(n1 + n2):                   # non-finite inputs: no load, no force
+            p_out[i] = 0.0
+        return n1, n2
+    # Decision 2: a track whose total is <= 0 hands it to the other track (rolling over).
+    ow = int(par[P_OFF_WX])
+    if total1 <= 0.0:
+        for i in range(n1):
+            p_out[i] = 0.0
+        for i in range(n1, n1 + n2):
+            p_out[i] += total1 / n2
+        return n1, liftoff(p_out, par, ow, n1, n2)
+    if total2 <= 0.0:
+        for i in range(n1, n1 + n2):
+            p_out[i] = 0.0
+        for i in range(n1):
+            p_out[i] += total2 / n1
+        return liftoff(p_out, par, ow, 0, n1), n2
+    return liftoff(p_out, par, ow, 0, n1), liftoff(p_out, par, ow, n1, n2)
 
 
 def loads(vehicle: Vehicle, ax: float = 0.0, ay: float = 0.0, forces=(0.0, 0.0), lever_origin: float = 0.0):

@@ -4,7 +4,8 @@ Row n holds the state at t_n and the forces and loads applied over the step from
 ``ax``, ``ay`` and ``omega_dot`` are the body-frame accelerations those track forces give the
 hull, (sum Qx + R)/m, sum Qy/m and sum Mz/Iz (in a free run, exactly MuJoCo's); forces from
 MuJoCo's own contacts (walls, crates) are not in them. ``beta`` and ``kappa`` are 0 below
-V = 1 mm/s (MODEL.md section 2).
+V = 1 mm/s (MODEL.md section 2). ``status`` is the evaluation's ``step.STATUS_*``: 0 ok, 1 rolling
+over (a track unloaded for 0.1 s), 2 diverged.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ import math
 from numba import njit
 
 from .params import P_IZ, P_MASS, P_N1, P_N2, P_SX, P_SY, P_X0, P_Y0
-from .step import G_F1, G_F2, G_FXB, G_FYB, G_LIFT1, G_LIFT2, G_MZ, G_R1, G_R2, G_SHOE, G_T, G_VT1, G_VT2
+from .step import G_F1, G_F2, G_FXB, G_FYB, G_LIFT1, G_LIFT2, G_MZ, G_R1, G_R2, G_SHOE, G_STATUS, G_T, G_VT1, G_VT2
 
 BASE_COLUMNS = ("t", "x", "y", "yaw", "vx", "vy", "omega", "ax", "ay", "omega_dot", "speed", "beta", "kappa",
                 "vt_right", "vt_left", "force_right", "force_left",
@@ -31,12 +32,12 @@ def column_names(n_right: int, n_left: int) -> list[str]:
     for q in ("qx", "qy", "mz", "slip"):
         names += [f"{q}_right_{i}" for i in range(1, n_right + 1)]
         names += [f"{q}_left_{i}" for i in range(1, n_left + 1)]
-    names += ["sprocket_torque_right", "sprocket_torque_left", "power_right", "power_left"]
+    names += ["sprocket_torque_right", "sprocket_torque_left", "power_right", "power_left", "status"]
     return names
 
 
 def column_count(n_right: int, n_left: int) -> int:
-    return len(BASE_COLUMNS) + 5 * (n_right + n_left) + 10
+    return len(BASE_COLUMNS) + 5 * (n_right + n_left) + 11
 
 
 @njit(cache=True, error_model="numpy")
@@ -84,3 +85,4 @@ def write_row(par, diag, row, t, x, y, psi, vx, vy, om, r_s):
     row[k + 1] = r_s * diag[G_F2]
     row[k + 2] = diag[G_F1] * diag[G_VT1]
     row[k + 3] = diag[G_F2] * diag[G_VT2]
+    row[k + 4] = diag[G_STATUS]

@@ -21,8 +21,8 @@ import math
 
 from numba import njit
 
-from .history import (NSIG, S_FRESH, S_HEADA, S_HEADCS, S_HEADF, S_PREVCS, S_PREVF, S_PREVV, SYNC_INTERMEDIATE,
-                      sync, window_starts)
+from .history import (NSIG, S_FRESH, S_HEADA, S_HEADCS, S_HEADF, S_HEADU, S_PREVCS, S_PREVF, S_PREVU, S_PREVV,
+                      SYNC_INTERMEDIATE, sync, window_starts)
 from .loads import normal_loads
 from .params import (CELL_TRACK, CELL_X, CELL_Y, COL_STRIDE, COL_TRACK, P_DT, P_FR, P_ITER, P_K, P_KX, P_KY,
                      P_MASS, P_MU, P_N1, P_N2, P_NCELL, P_NCOL, P_OFF_CELL, P_OFF_COL, P_SLIP, P_VEPS, P_Y1, P_Y2)
@@ -40,8 +40,27 @@ G_AX, G_AY = 15, 16                   # body-frame acceleration the loads used [
 G_VX, G_VY = 17, 18                   # body-frame velocity [m/s]
 G_SYNC = 19                           # what history.sync did (SYNC_*)
 G_VT1, G_VT2 = 20, 21                 # track speeds used [m/s]
+G_STATUS = 22                         # STATUS_* of this evaluation
+G_UNLOADED = 23                       # how long a track has carried no load [s] (Decision 2)
 G_SHOE = 24                           # then 5 blocks of ntot: P, Qx, Qy, Mz, mean slip
 COLBLK = NSIG                         # per column scratch: the signals at tau0
+
+STATUS_OK, STATUS_ROLLOVER, STATUS_DIVERGED = 0, 1, 2
+"""What an evaluation reports in G_STATUS: 0 ok; 1 a track has carried no load for
+ROLLOVER_TIME or longer (the vehicle is rolling over, beyond this planar model: MODEL.md section
+8, Decision 2); 2 the state or the forces left finite, physically meaningful ranges (the
+simulation diverged: see DIVERGED_*)."""
+ROLLOVER_TIME = 0.1
+"""[s] how long a track may carry no load before the vehicle counts as rolling over (MODEL.md
+section 8, Decision 2: shorter episodes, e.g. an impact against a wall, only show in the
+lift-off counts)."""
+DIVERGED_SPEED = 1.0e3
+"""[m/s] a hull speed no tracked vehicle reaches: beyond it the simulation has diverged."""
+DIVERGED_YAW_RATE = 1.0e3
+"""[rad/s] likewise for the yaw rate."""
+DIVERGED_POSITION = 1.0e9
+"""[m] and [rad]: positions and yaw beyond which float64 keeps too few digits for the model
+(its slip displacements are differences of positions)."""
 
 
 def diag_size(par) -> int:
@@ -252,6 +271,17 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
 
     diag[G_LIFT1] = lift1
     diag[G_LIFT2] = lift2
+    # Decision 2: a track that carries nothing for ROLLOVER_TIME means the vehicle rolls over.
+    if code != SYNC_INTERMEDIATE:
+        unloaded = lift1 == n1 or lift2 == ntot - n1
+        st[S_HEADU] = st[S_PREVU] + par[P_DT] if unloaded else 0.0
+    diag[G_UNLOADED] = st[S_HEADU]
+    status = STATUS_ROLLOVER if st[S_HEADU] >= ROLLOVER_TIME - 1e-9 else STATUS_OK
+    if not (abs(fxb) + abs(fyb) + abs(mzb) < math.inf and math.sqrt(vx * vx + vy * vy) <= DIVERGED_SPEED
+            and abs(om) <= DIVERGED_YAW_RATE and abs(x) <= DIVERGED_POSITION and abs(y) <= DIVERGED_POSITION
+            and abs(psi) <= DIVERGED_POSITION):
+        status = STATUS_DIVERGED
+    diag[G_STATUS] = status
     diag[G_AX], diag[G_AY] = ax, ay
     diag[G_VX], diag[G_VY] = vx, vy
     diag[G_VT1], diag[G_VT2] = vt1, vt2

@@ -30,8 +30,14 @@ from .spec import InputProfile, Scenario, ScenarioError
 CHUNK_ROWS = 4096
 
 
-class NonFiniteError(RuntimeError):
-    """The simulation went non-finite; the message says at which time and what."""
+class DivergedError(RuntimeError):
+    """The run stopped early (exit status 3): the state or the forces went non-finite or left
+    physically meaningful ranges, MuJoCo raised a warning, or the vehicle rolled over (a track
+    unloaded for 0.1 s, MODEL.md section 8). The message says when, what and the likely cause."""
+
+
+NonFiniteError = DivergedError
+"""The former name of ``DivergedError``."""
 
 
 @dataclass
@@ -183,8 +189,9 @@ def run_scenario(scn: Scenario, progress=None, sink=None, keep: bool = True) -> 
         ``names`` order) as the run produces it, e.g. a ``CsvStream``; memory then stays flat.
       keep: keep every row in ``RunResult.columns`` (False: only ``RunResult.stats``).
 
-    Raises ScenarioError (bad input found while building) or NonFiniteError; no sink is called
-    with a non-finite row.
+    Raises ScenarioError (bad input found while building) or DivergedError (exit status 3: the
+    run diverged, MuJoCo warned, or the vehicle rolled over); no sink is called with the rows of
+    a stopped chunk.
     """
     model, data, tracks, prefix = prepare(scn)
     slot = tracks.slots[prefix]
@@ -205,13 +212,11 @@ def run_scenario(scn: Scenario, progress=None, sink=None, keep: bool = True) -> 
     chunk = CHUNK_ROWS * stride
     while n <= n_steps:
         n1 = min(n + chunk, n_steps + 1)
-        rows, bad = tracks.rollout_chunk(data, prefix, prof, n, n1, n_steps, stride, buf, 0)
+        rows, bad, why = tracks.rollout_chunk(data, prefix, prof, n, n1, n_steps, stride, buf, 0)
         block = buf[:rows]
-        if bad >= 0 or not np.all(np.isfinite(block)):
-            if bad < 0:
-                bad = n + stride * int(np.argmax(~np.all(np.isfinite(block), axis=1)))
-            raise NonFiniteError(f"{scn.path or scn.name}: the simulation went non-finite at t = {bad * dt:.6g} s "
-                                 f"(step {bad}): the hull state or the track forces are NaN or infinite")
+        if bad >= 0:
+            raise DivergedError(f"{scn.path or scn.name}: stopped at t = {bad * dt:.6g} s (step {bad}): "
+                                + _stop_reason(why, model, data, tracks, prefix))
         stats.update(names, block)
         if sink is not None:
             sink(names, block)
@@ -234,11 +239,55 @@ def run_scenario(scn: Scenario, progress=None, sink=None, keep: bool = True) -> 
                      info={"v_eps": float(slot.par[P_VEPS])})
 
 
+def _stop_reason(why: int, model, data, tracks, prefix: str) -> str:
+    """What stopped a run (``tracks.STOP_*``), the quantity and the likely cause, in a line or two."""
+    from ..mj import tracks as mj_tracks
+    from ..physics import step
+
+    slot = tracks.slots[prefix]
+    diag = tracks.diagnostics(data, prefix)
+    if why == mj_tracks.STOP_ROLLOVER:
+        side = "right" if diag[step.G_LIFT1] == slot.decl.vehicle.right.n else "left"
+        return (f"the vehicle is rolling over: the {side} track has carried no load for "
+                f"{step.ROLLOVER_TIME:g} s (MODEL.md section 8), which this planar model does not cover;\n"
+                f"likely cause: a turn too sharp or too fast for the track width and CoG height")
+    if why == mj_tracks.STOP_MUJOCO_WARNING:
+        kinds = [k for k in range(len(data.warning)) if data.warning[k].number > 0]
+        text = "; ".join(mujoco.mju_warningText(k, data.warning[k].lastinfo) for k in kinds) or "a warning"
+        w = mujoco.mjtWarning
+        if set(kinds) <= {int(w.mjWARN_CONTACTFULL), int(w.mjWARN_CNSTRFULL)}:
+            cause = "more contacts than MuJoCo's buffers hold: give the scene more memory (<size memory=...>)"
+        elif int(w.mjWARN_BADCTRL) in kinds:
+            cause = "an input (ctrl) that is NaN, infinite or huge"
+        else:
+            cause = ("the simulation diverged (a time step too large for this vehicle, or an initial "
+                     "state or input beyond physical ranges)")
+        return f"MuJoCo warned: {text}\nlikely cause: {cause}"
+    d = slot.decl
+    vx, vy, om = (float(data.qvel[k]) for k in d.dof)
+    qx, qy, qyaw = (float(data.qpos[k]) for k in d.qpos)
+    if not all(math.isfinite(float(diag[k])) for k in (step.G_VT1, step.G_VT2)):
+        return ("the track speeds are NaN or infinite;\nlikely cause: an input (ctrl of the track "
+                "actuators) that is NaN or infinite")
+    if not all(math.isfinite(float(diag[k])) for k in (step.G_FX, step.G_FY, step.G_MZ)):
+        what = "the track forces are NaN or infinite"
+    elif not all(math.isfinite(v) for v in (vx, vy, om, qx, qy, qyaw)):
+        what = "the hull state is NaN or infinite"
+    elif math.hypot(vx, vy) > step.DIVERGED_SPEED:
+        what = f"the hull speed is {math.hypot(vx, vy):.3g} m/s (> {step.DIVERGED_SPEED:g} m/s)"
+    elif abs(om) > step.DIVERGED_YAW_RATE:
+        what = f"the yaw rate is {om:.3g} rad/s (> {step.DIVERGED_YAW_RATE:g} rad/s)"
+    else:
+        what = f"the hull pose (x, y, yaw) = ({qx:.3g}, {qy:.3g}, {qyaw:.3g}) is beyond {step.DIVERGED_POSITION:g}"
+    return (f"the simulation diverged: {what};\nlikely cause: a time step too large for this vehicle, "
+            f"or an initial state or input beyond physical ranges")
+
+
 def run_many(scenarios, threads: int | None = None, sinks=None, keeps=None) -> list:
     """Run independent scenarios in parallel, one MjData each, on ``threads`` threads (default:
     the machine's cores). The compiled loop releases the GIL, so the runs use every core; each
     result equals the one-by-one run exactly. Returns, in order, a RunResult or the exception
-    (ScenarioError, NonFiniteError) that scenario raised. ``sinks``/``keeps``: per scenario, as
+    (ScenarioError, DivergedError) that scenario raised. ``sinks``/``keeps``: per scenario, as
     ``run_scenario``'s ``sink``/``keep``."""
     import os
     from concurrent.futures import ThreadPoolExecutor
@@ -251,7 +300,7 @@ def run_many(scenarios, threads: int | None = None, sinks=None, keeps=None) -> l
     def one(k):
         try:
             return run_scenario(scenarios[k], sink=sinks[k], keep=keeps[k])
-        except (ScenarioError, NonFiniteError) as e:
+        except (ScenarioError, DivergedError) as e:
             return e
 
     if threads == 1:

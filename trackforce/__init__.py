@@ -5,32 +5,46 @@ shear-displacement theory, applied each step to a planar MuJoCo hull.
 
     trackforce.run("examples/step_steer.toml")       # -> dict of output columns
     tracks = trackforce.Tracks(model); tracks.apply(data)   # in your own loop
+
+The public names are ``__all__``:
+
+- in a MuJoCo scene: ``add_vehicle``, ``set_drivetrain``, ``Tracks`` (and ``Terrain``, which
+  ``Tracks(terrain=...)`` takes);
+- scenario files (SCENARIO.md): ``load_scenario``, ``run`` (the output columns),
+  ``run_scenario`` (a ``RunResult`` with columns, statistics and the ``geometry`` a recording
+  needs);
+- recordings (the optional extra ``trackforce[rerun]``): ``write_rrd``, ``Recording``; more in
+  ``trackforce.record``.
+
+The physics parameter types ``Vehicle``, ``Track`` and ``Options`` are in ``trackforce.physics``.
+Everything but ``Terrain`` loads on first use, so ``import trackforce`` (and ``trackforce check``)
+loads neither MuJoCo, numba nor rerun.
 """
 
 __version__ = "0.1.0"
 
-from .physics import Options, Terrain, Track, Vehicle  # noqa: E402
+from .physics import Terrain  # noqa: E402
+
+_LAZY = {
+    "Tracks": "mj.tracks",
+    "add_vehicle": "mj.scene",
+    "set_drivetrain": "mj.scene",
+    "load_scenario": "scenario.load",
+    "run": "scenario.runner",
+    "run_scenario": "scenario.runner",
+    "write_rrd": "record",
+    "Recording": "record",
+}
+
+__all__ = ["Terrain", *_LAZY]
 
 
 def __getattr__(name):
-    # Heavy parts (mujoco, numba kernels) load on first use, so `trackforce check` stays fast.
-    if name == "Tracks":
-        from .mj.tracks import Tracks
-        return Tracks
-    if name in ("add_vehicle", "set_drivetrain"):
-        from .mj import scene
-        return getattr(scene, name)
-    if name in ("run", "run_scenario"):
-        from .scenario import runner
-        return getattr(runner, name)
-    if name == "load_scenario":
-        from .scenario.load import load_scenario
-        return load_scenario
-    if name in ("write_rrd", "Recording"):
-        from . import record
-        return getattr(record, name)
-    raise AttributeError(f"module 'trackforce' has no attribute {name!r}")
+    if name not in _LAZY:
+        raise AttributeError(f"module 'trackforce' has no attribute {name!r}")
+    from importlib import import_module
+    return getattr(import_module(f".{_LAZY[name]}", __name__), name)
 
 
-__all__ = ["Options", "Terrain", "Track", "Tracks", "add_vehicle", "Vehicle", "load_scenario", "run", "run_scenario",
-           "write_rrd", "Recording", "__version__"]
+def __dir__():
+    return sorted([*globals(), *_LAZY])

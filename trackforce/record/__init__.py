@@ -2,11 +2,62 @@
 ``SceneRecording`` for several vehicles (and boxes) of one scene.
 
 See ``trackforce.record.rerun_log`` for what is logged where, the arrow scales and colours.
-Open a recording with ``rerun out.rrd``. Importing this package does not import rerun.
+Open a recording with ``rerun out.rrd``.
+
+Recording is an optional extra (``pip install 'trackforce[rerun]'``: rerun-sdk and pyarrow, about
+660 MB). Importing this package imports neither rerun nor ``rerun_log``; the names load on first
+use. Without rerun-sdk, ``write_rrd``, ``write_columns``, ``Recording`` and ``SceneRecording``
+are still there, and calling one raises ``RecordingUnavailable`` (an ``ImportError``) with the
+one-line message ``MESSAGE``; ``require()`` raises it up front (the CLI calls it before any run
+when ``--rrd`` is given).
 """
 
-from .rerun_log import (DEFAULT_LOG_RATE, LOAD_SCALE, SHEAR_SCALE, TIMELINE, Recording,
-                        SceneRecording, geometries_of, vehicle_segment, write_columns, write_rrd)
+MESSAGE = "recording needs rerun-sdk: pip install 'trackforce[rerun]'"
 
-__all__ = ["write_rrd", "write_columns", "Recording", "SceneRecording", "geometries_of",
-           "vehicle_segment", "DEFAULT_LOG_RATE", "SHEAR_SCALE", "LOAD_SCALE", "TIMELINE"]
+_WRITERS = ("write_rrd", "write_columns", "Recording", "SceneRecording")
+_HELPERS = ("geometries_of", "vehicle_segment", "DEFAULT_LOG_RATE", "SHEAR_SCALE", "LOAD_SCALE",
+            "TIMELINE")
+
+__all__ = [*_WRITERS, *_HELPERS, "RecordingUnavailable", "require", "MESSAGE"]
+
+
+class RecordingUnavailable(ImportError):
+    """rerun-sdk is not installed (or does not import): no recording can be written."""
+
+
+def require() -> None:
+    """Import rerun, or raise ``RecordingUnavailable`` with ``MESSAGE`` (the cause chained).
+
+    When rerun is installed but fails to import (a missing dependency such as pyarrow), the
+    message also names what failed, since reinstalling the extra is then not the whole answer.
+    """
+    try:
+        import rerun  # noqa: F401
+    except ImportError as err:
+        detail = "" if err.name == "rerun" else f" (importing rerun failed: {err})"
+        raise RecordingUnavailable(MESSAGE + detail) from err
+
+
+def _unavailable(name: str, err: RecordingUnavailable):
+    """A stand-in for the writer ``name`` that raises ``err``'s message when called."""
+    def unavailable(*args, **kwargs):
+        raise RecordingUnavailable(str(err)) from err.__cause__
+    unavailable.__name__ = unavailable.__qualname__ = name
+    unavailable.__doc__ = f"Unavailable: {err}."
+    return unavailable
+
+
+def __getattr__(name):
+    if name in _WRITERS:
+        try:
+            require()
+        except RecordingUnavailable as err:
+            return _unavailable(name, err)
+    elif name not in _HELPERS:
+        raise AttributeError(f"module 'trackforce.record' has no attribute {name!r}")
+    from . import rerun_log
+    return getattr(rerun_log, name)
+
+
+def __dir__():
+    return sorted([*globals(), *_WRITERS, *_HELPERS])

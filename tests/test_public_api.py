@@ -1,0 +1,133 @@
+"""The public surface: ``__all__``, ``dir()``, ``python -m trackforce``, and the drop-in API
+without the optional recording extra (rerun-sdk and pyarrow made unimportable)."""
+
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+import trackforce
+
+ROOT = Path(__file__).resolve().parents[1]
+ENV = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+
+USER_NAMES = {"Tracks", "add_vehicle", "set_drivetrain", "Terrain", "load_scenario", "run",
+              "run_scenario", "write_rrd", "Recording"}
+
+
+def python(code: str, tmp_path, *args) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-c", textwrap.dedent(code), *map(str, args)],
+                          capture_output=True, text=True, cwd=tmp_path, env=ENV, timeout=300)
+
+
+def test_all_is_what_users_need_and_every_name_resolves():
+    assert set(trackforce.__all__) == USER_NAMES
+    for name in trackforce.__all__:
+        obj = getattr(trackforce, name)
+        assert callable(obj) and obj.__doc__, name
+
+
+def test_dir_lists_the_lazy_names():
+    assert USER_NAMES <= set(dir(trackforce))
+
+
+def test_physics_types_stay_in_physics():
+    assert not hasattr(trackforce, "Vehicle") and not hasattr(trackforce, "Options")
+    from trackforce.physics import Options, Track, Vehicle  # noqa: F401
+
+
+def test_unknown_attribute_is_an_attribute_error():
+    with pytest.raises(AttributeError, match="no attribute 'nope'"):
+        trackforce.nope
+
+
+def test_python_dash_m_runs_the_cli(tmp_path):
+    res = subprocess.run([sys.executable, "-m", "trackforce", "--version"], capture_output=True,
+                         text=True, cwd=tmp_path, env=ENV, timeout=60)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.strip() == f"trackforce {trackforce.__version__}"
+
+
+def test_import_loads_neither_mujoco_numba_rerun_nor_pyarrow(tmp_path):
+    res = python("import sys, trackforce, trackforce.record; "
+                 "print(sorted({m.split('.')[0] for m in sys.modules} & {'mujoco', 'numba', 'rerun', 'pyarrow'}))",
+                 tmp_path)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.strip() == "[]"
+
+
+BLOCK_RERUN = """
+    import sys
+    sys.modules["rerun"] = None     # as if rerun-sdk (and pyarrow) were not installed
+    sys.modules["pyarrow"] = None
+"""
+
+DROP_IN = """
+    import mujoco
+    import trackforce
+    from trackforce import *        # every public name resolves without rerun
+    spec = mujoco.MjSpec()
+    spec.option.timestep = 0.001
+    spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
+    trackforce.add_vehicle(spec, "paper", prefix="a/")
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    tracks = trackforce.Tracks(model)
+    data.ctrl[model.actuator("a/track_right").id] = 1.0
+    data.ctrl[model.actuator("a/track_left").id] = 1.0
+    for _ in range(20):
+        tracks.apply(data)
+        mujoco.mj_step(model, data)
+    vx = tracks.outputs(data, "a/")["vx"]
+    assert vx > 0.0, vx
+    for make in (lambda: trackforce.write_rrd({"t": [0.0]}, sys.argv[1] + "/x.rrd"),
+                 lambda: trackforce.Recording(sys.argv[1] + "/y.rrd", tracks.geometry("a/"))):
+        try:
+            make()
+        except ImportError as err:
+            assert type(err).__name__ == "RecordingUnavailable", repr(err)
+            print(err)
+        else:
+            raise AssertionError("no error without rerun")
+    import trackforce.record
+    try:
+        trackforce.record.require()
+    except trackforce.record.RecordingUnavailable as err:
+        print(err)
+    assert sys.modules["rerun"] is None and sys.modules["pyarrow"] is None
+"""
+
+
+def test_drop_in_api_runs_without_rerun_and_writers_say_what_to_install(tmp_path):
+    res = python(BLOCK_RERUN + DROP_IN, tmp_path, tmp_path)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.splitlines() == ["recording needs rerun-sdk: pip install 'trackforce[rerun]'"] * 3
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_broken_rerun_install_is_named(tmp_path):
+    """rerun present but failing on its own import (say, pyarrow missing): the message says so."""
+    fake = tmp_path / "fake" / "rerun"
+    fake.mkdir(parents=True)
+    (fake / "__init__.py").write_text("import pyarrow_is_not_here\n")
+    res = python(f"""
+        import sys
+        sys.path.insert(0, {str(fake.parent)!r})
+        import trackforce
+        try:
+            trackforce.write_rrd({{}}, "x.rrd")
+        except ImportError as err:
+            print(err)
+        """, tmp_path)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.strip() == ("recording needs rerun-sdk: pip install 'trackforce[rerun]' "
+                                  "(importing rerun failed: No module named 'pyarrow_is_not_here')")
+
+
+def test_writers_are_the_real_ones_with_rerun():
+    pytest.importorskip("rerun")
+    from trackforce.record import rerun_log
+    assert trackforce.write_rrd is rerun_log.write_rrd and trackforce.Recording is rerun_log.Recording

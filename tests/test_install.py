@@ -1,4 +1,5 @@
-"""A plain (non-editable) install works: the built-in vehicles ship inside the wheel."""
+"""A plain (non-editable) install works: the built-in vehicles ship inside the wheel, recording
+is the optional extra `rerun` (the test extra pulls it in), and a run needs no rerun."""
 
 import os
 import subprocess
@@ -21,6 +22,12 @@ def test_wheel_runs_a_builtin_vehicle(tmp_path):
     import zipfile
     names = zipfile.ZipFile(wheels[0]).namelist()
     assert "trackforce/mjcf/paper/paper.xml" in names and "trackforce/mjcf/paper/scene.xml" in names
+    meta = zipfile.ZipFile(wheels[0]).read(next(n for n in names if n.endswith(".dist-info/METADATA"))).decode()
+    requires = [line.split(":", 1)[1].strip() for line in meta.splitlines() if line.startswith("Requires-Dist:")]
+    rerun = [r for r in requires if r.startswith("rerun-sdk")]
+    # recording only with an extra: `rerun`, and `test` (hatchling expands its trackforce[rerun])
+    assert sorted(rerun) == ["rerun-sdk<0.42,>=0.41; extra == 'rerun'",
+                             "rerun-sdk<0.42,>=0.41; extra == 'test'"], requires
 
     # A fresh environment that sees the already installed dependencies but not this checkout.
     env_dir = tmp_path / "env"
@@ -30,9 +37,11 @@ def test_wheel_runs_a_builtin_vehicle(tmp_path):
     subprocess.run([sys.executable, "-m", "pip", "--python", str(py), "install", "--no-deps", "-q",
                     "--force-reinstall", str(wheels[0])], check=True, capture_output=True, env=env, timeout=600)
     scn = tmp_path / "s.toml"
-    scn.write_text('[run]\nduration = 0.2\n[input]\ntime = [0.0]\nright = [1.0]\nleft = [1.0]\n')
+    scn.write_text('[run]\nduration = 0.2\n[input]\ntime = [0.0]\nright = [1.0]\nleft = [1.0]\n'
+                   '[output]\nrate = 1000.0\n')
     out = tmp_path / "out.csv"
-    code = ("import sys, trackforce, pathlib; "
+    code = ("import sys; sys.modules['rerun'] = None; "   # a run without the recording extra
+            "import trackforce, pathlib; "
             "assert 'site-packages' in trackforce.__file__, trackforce.__file__; "
             "from trackforce.cli import main; sys.exit(main(['run', sys.argv[1], '--csv', sys.argv[2]]))")
     res = subprocess.run([str(py), "-c", code, str(scn), str(out)], cwd=tmp_path, capture_output=True,

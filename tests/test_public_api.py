@@ -131,3 +131,24 @@ def test_writers_are_the_real_ones_with_rerun():
     pytest.importorskip("rerun")
     from trackforce.record import rerun_log
     assert trackforce.write_rrd is rerun_log.write_rrd and trackforce.Recording is rerun_log.Recording
+
+
+def readme_blocks(lang: str) -> list[str]:
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    return [b.split("```", 1)[0] for b in text.split(f"```{lang}\n")[1:]]
+
+
+def test_readme_python_snippets_run_as_printed(tmp_path):
+    """In order, in one interpreter (the recording snippet continues the drop-in one), from a
+    folder that has the examples: every file they write lands in that folder."""
+    pytest.importorskip("rerun")
+    (tmp_path / "examples").symlink_to(ROOT / "examples")
+    res = python("\n".join(readme_blocks("python")), tmp_path)
+    assert res.returncode == 0, res.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["drive.rrd", "examples", "step_steer.rrd"]
+
+
+def test_readme_test_command_is_what_ci_runs():
+    top = readme_blocks("bash")[0].splitlines()
+    ci = (ROOT / ".ci" / "run").read_text().strip().splitlines()[-1]
+    assert top[1] == ci

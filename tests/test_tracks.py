@@ -254,9 +254,13 @@ def test_bad_input_is_named():
     with pytest.warns(UserWarning, match="below the stability limit"):
         Tracks(model, slip_speed_eps=0.001)
     big = _empty_scene(dt=0.01)
-    add_vehicle(big, "paper")
-    with pytest.warns(UserWarning, match="default slip_speed_eps rises"):
-        Tracks(big.compile())
+    add_vehicle(big, "paper", prefix="a/")
+    big_model = big.compile()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")       # a default that rises is information, not a warning
+        coarse = Tracks(big_model)
+    info = coarse.info["a/"]
+    assert info["v_eps_default"] and info["v_eps"] == pytest.approx(1.5 * info["v_min"]) and info["v_eps"] > 0.01
 
 
 def test_missing_actuator_is_named():

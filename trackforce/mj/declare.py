@@ -21,6 +21,9 @@ import numpy as np
 from ..physics.params import Terrain, Track, Vehicle
 
 MARKER = "tf_vehicle"
+AXIS_TOLERANCE = 1e-5
+"""How far [-] a slide or yaw axis may point from its world axis: MJCF written with 6 significant
+digits (``mj_saveLastXML``, ``MjSpec.to_xml``) turns a hull axis by up to about 1e-6."""
 NUMERICS = {
     # name: (size, meaning [unit])
     "tf_vehicle": (1, "declaration format version (marks the hull as a trackforce vehicle)"),
@@ -103,6 +106,49 @@ def yaw_inertia(model: mujoco.MjModel, data: mujoco.MjData, body: int) -> float:
     return float(total)
 
 
+def signature(model: mujoco.MjModel, prefix: str = "") -> tuple:
+    """Where the vehicle under ``prefix`` lives in a compiled model: hull body id, qpos and dof
+    addresses of slide_x, slide_y, yaw, actuator ids of track_right, track_left and the sprocket
+    dofs (-1 for anything missing). Two models with the same signature, sizes and time step
+    run the same kernel on the same slots (``Tracks`` checks an MjData's model with it)."""
+    def jid(name):
+        return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, prefix + name)
+
+    joints = [jid(n) for n in ("slide_x", "slide_y", "yaw")]
+    sprockets = [jid(f"sprocket_{n}") for n in ("right", "left")]
+    return (mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, prefix + "hull"),
+            tuple(int(model.jnt_qposadr[j]) if j >= 0 else -1 for j in joints),
+            tuple(int(model.jnt_dofadr[j]) if j >= 0 else -1 for j in joints),
+            tuple(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{prefix}track_{n}") for n in ("right", "left")),
+            tuple(int(model.jnt_dofadr[j]) if j >= 0 else -1 for j in sprockets))
+
+
+@dataclass(frozen=True)
+class Drivetrain:
+    """What the MuJoCo model makes of the sprockets (MODEL.md section 9a; ``scene.set_drivetrain``)."""
+
+    mode: str                 # "kinematic", "servo" or "torque"
+    sprocket_inertia: float | None = None  # I_s [kg m^2]: the sprocket dof's armature
+    servo_gain: float = 0.0   # d(joint torque)/d(omega_s) of the actuator [N m s/rad] (the larger side)
+
+
+def drivetrain(model: mujoco.MjModel, decl: "Declared") -> Drivetrain:
+    """The drivetrain of a declared vehicle, read from the compiled model: a track actuator on a
+    sprocket joint with transmission gear g and velocity bias b (biasprm[2]) damps the sprocket
+    with -g^2 b (a velocity servo: servo_gain)."""
+    if decl.sprockets[0] < 0:
+        return Drivetrain("kinematic")
+    i_s = float(model.dof_armature[decl.sprockets[0]])
+    gain = 0.0
+    for a, dof in zip(decl.actuators, decl.sprockets):
+        if (model.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT
+                and model.actuator_biastype[a] == mujoco.mjtBias.mjBIAS_AFFINE):
+            j = model.actuator_trnid[a, 0]
+            if model.jnt_dofadr[j] == dof:
+                gain = max(gain, -float(model.actuator_gear[a, 0]) ** 2 * float(model.actuator_biasprm[a, 2]))
+    return Drivetrain("servo" if gain > 0.0 else "torque", i_s, gain)
+
+
 def read_vehicle(model: mujoco.MjModel, prefix: str = "") -> Declared:
     """The vehicle declared under ``prefix`` in a compiled model; raises DeclarationError."""
     data = mujoco.MjData(model)
@@ -116,8 +162,11 @@ def read_vehicle(model: mujoco.MjModel, prefix: str = "") -> Declared:
         jid = _id(model, mujoco.mjtObj.mjOBJ_JOINT, prefix + jn, "joint")
         if model.jnt_type[jid] != jt or model.jnt_bodyid[jid] != hull:
             raise DeclarationError(f"joint {prefix + jn} must be a {'slide' if jn != 'yaw' else 'hinge'} of {prefix}hull")
-        if not np.allclose(data.xaxis[jid], axis, atol=1e-9):
-            raise DeclarationError(f"joint {prefix + jn} must point along world {axis} (do not rotate the attachment frame)")
+        if not np.allclose(data.xaxis[jid], axis, atol=AXIS_TOLERANCE):
+            got = ", ".join(f"{v:.7g}" for v in data.xaxis[jid])
+            raise DeclarationError(f"joint {prefix + jn} must point along world {axis}, points along ({got}): turn the "
+                                   f"vehicle with add_vehicle(..., yaw_deg=...), which turns the hull and its slide "
+                                   f"axes back, not by rotating the attachment frame or the hull alone")
         joints.append(jid)
     # The vehicle frame: origin at the hull's CoM, axes the hull body's (z up by the joints).
     ipos = model.body_ipos[hull]
@@ -227,12 +276,16 @@ def set_mass(spec, prefix, mass):
 
 
 def set_yaw_inertia(spec, prefix, iz):
+    """Set the hull's Iz [kg m^2]. Ixx, Iyy take no part in the planar model; they are scaled with
+    Iz, so a valid inertia (A + B >= C for every ordering) stays valid, or set to Iz when the hull
+    has none that is valid."""
     body = _hull(spec, prefix)
-    ixx, iyy, _ = body.inertia
-    # Ixx, Iyy take no part in planar motion; keep the triangle inequality satisfied.
-    ixx = max(ixx, 0.5 * iz)
-    iyy = max(iyy, 0.5 * iz)
-    body.inertia = [ixx, iyy, float(iz)]
+    iz = float(iz)
+    a, b, c = (float(v) for v in body.inertia)
+    if min(a, b, c) > 0.0 and a + b >= c and a + c >= b and b + c >= a:
+        body.inertia = [a * iz / c, b * iz / c, iz]
+    else:
+        body.inertia = [iz, iz, iz]
 
 
 def set_cog_height(spec, prefix, h):

@@ -20,6 +20,7 @@ window deques) is kept per MjData and revalidated against the state each call. T
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 import weakref
@@ -30,8 +31,9 @@ import numpy as np
 from numba import njit
 
 from ..physics import history, outputs, step
-from ..physics.params import P_RS, P_X0, P_Y0, P_YAW0, Options, Terrain, pack, stability_speed
-from .declare import DeclarationError, Declared, find_prefixes, read_vehicle
+from ..physics.params import (P_NH, P_RS, P_VEPS, P_X0, P_Y0, P_YAW0, Options, Terrain, check_stability,
+                              default_slip_speed_eps, pack)
+from .declare import DeclarationError, Declared, drivetrain, find_prefixes, read_vehicle, signature
 from ..physics.ptr import f64_ptr, fptr, i32_ptr, iptr
 from .native import call_mj, function_address
 
@@ -180,12 +182,14 @@ _INSTALLED = None   # the Tracks whose callback is installed (MuJoCo's callback 
 class _Slot:
     """One vehicle of the model: its declaration, flat parameters and place in userdata."""
 
-    def __init__(self, decl: Declared, par: np.ndarray, offset: int):
+    def __init__(self, decl: Declared, par: np.ndarray, offset: int, info: dict):
         self.decl = decl
         self.par = par
         self.offset = offset
         self.size = history.state_size(par)
         self.columns = outputs.column_names(decl.vehicle.right.n, decl.vehicle.left.n)
+        self.info = info
+        self.signature = (decl.hull, decl.qpos, decl.dof, decl.actuators, decl.sprockets)
 
 
 class _Bound:
@@ -195,6 +199,9 @@ class _Bound:
         self.data_ref = weakref.ref(data) if _weakrefable(data) else (lambda d=data: d)
         if in_userdata:
             self.st = data.userdata[slot.offset:slot.offset + slot.size]
+            newest = self.st[history.S_NEWEST]
+            if not (0.0 <= newest < slot.par[P_NH] and newest == int(newest)):
+                self.st[history.S_VALID] = 0.0     # not a history of this layout (another time step)
         else:
             self.st = np.zeros(slot.size)
         self.dq = np.zeros(history.cache_size(slot.par), np.int32)
@@ -234,11 +241,18 @@ class Tracks:
     Args:
       model: the compiled MjModel; every vehicle declared in it (``declare`` module) is found.
       slip: slip-displacement model, "paper" or "material" (MODEL.md section 5).
-      slip_speed_eps: v_eps [m/s]; None: max(0.01, 1.5 v_min) for the model's time step. A value
-        below v_min (the explicit-step stability limit, MODEL.md section 6) warns.
+      slip_speed_eps: v_eps [m/s]; None: max(0.01, 1.5 v_min) for the model's time step and
+        drivetrain (``physics.params.stability_speed``; ``info`` tells the value). A value below
+        v_min warns; settings that no v_eps makes stable raise ValueError.
       history: T_h [s], the longest contact window.
       load_iterations: extra load passes within a step (MODEL.md section 8, Decision 1).
       terrain: a ``Terrain`` for every vehicle; None: each vehicle's ``tf_terrain`` numeric.
+
+    Every method that takes an MjData checks, when it first sees that MjData, that it belongs to
+    ``model`` or a copy of it (sizes, structure, time step and where each vehicle lives), since
+    the kernels write through raw pointers; another model's data raises ValueError. If
+    ``model.opt.timestep`` is changed afterwards, the parameters are packed again for the new
+    step at the next call (the histories restart), or ValueError says what to do.
     """
 
     def __init__(self, model: mujoco.MjModel, *, slip: str = "paper", slip_speed_eps: float | None = None,
@@ -249,52 +263,135 @@ class Tracks:
             raise DeclarationError("the model has no trackforce vehicle (no <numeric name=\"...tf_vehicle\">)")
         self.options = Options(slip=slip, slip_speed_eps=slip_speed_eps, history=history,
                                load_iterations=load_iterations)
-        dt = float(model.opt.timestep)
-        self.slots: dict[str, _Slot] = {}
-        offset = 0
-        for p in prefixes:
-            decl = read_vehicle(model, p)
-            terr = terrain if terrain is not None else decl.terrain
-            i_s = float(model.dof_armature[decl.sprockets[0]]) if decl.sprockets[0] >= 0 else None
-            vmin = stability_speed(decl.vehicle, terr, dt, i_s)
-            name = p or "(no prefix)"
-            if slip_speed_eps is not None and slip_speed_eps < vmin:
-                warnings.warn(f"trackforce: vehicle {name}: slip_speed_eps = {slip_speed_eps:g} m/s is below the "
-                              f"stability limit v_min = {vmin:.4g} m/s at time step {dt:g} s; expect chatter or "
-                              f"divergence near zero slip", stacklevel=2)
-            elif slip_speed_eps is None and 1.5 * vmin > 0.01:
-                warnings.warn(f"trackforce: vehicle {name}: at time step {dt:g} s the default slip_speed_eps rises to "
-                              f"{1.5 * vmin:.3g} m/s for stability (v_min = {vmin:.3g} m/s); a smaller time step "
-                              f"keeps the slip model sharper", stacklevel=2)
-            par = pack(decl.vehicle, terr, self.options, dt, sprocket_inertia=i_s)
-            par[P_X0], par[P_Y0] = decl.origin
-            par[P_YAW0] = decl.yaw0
-            slot = _Slot(decl, par, offset)
-            self.slots[p] = slot
-            offset += slot.size
-        self.userdata_size = offset
-        self.in_userdata = model.nuserdata >= offset
+        self._terrain = terrain
+        self._decls = [read_vehicle(model, p) for p in prefixes]
         self._bound: dict[int, list[_Bound]] = {}
         self._callback_fn = None
         self._last_data = None     # apply()'s shortcut for the MjData it saw last
         self._last_ios = None
+        self._warned_status: set[str] = set()
         self._fn_step = function_address("mj_step")
         self._fn_forward = function_address("mj_forward")
+        self.in_userdata = None
+        self._pack(float(model.opt.timestep))
 
-    # -- binding ---------------------------------------------------------------------------
+    def _pack(self, dt: float) -> None:
+        """Pack every vehicle's parameters for time step dt and lay out their histories."""
+        slots: dict[str, _Slot] = {}
+        offset = 0
+        implicit = self.model.opt.integrator in (mujoco.mjtIntegrator.mjINT_IMPLICIT,
+                                                 mujoco.mjtIntegrator.mjINT_IMPLICITFAST)
+        for decl in self._decls:
+            terr = self._terrain if self._terrain is not None else decl.terrain
+            par, info = self._vehicle_parameters(decl, terr, dt, implicit)
+            slot = _Slot(decl, par, offset, info)
+            slots[decl.prefix] = slot
+            offset += slot.size
+        if self.in_userdata and offset > self.model.nuserdata:
+            raise ValueError(f"trackforce: model.opt.timestep changed from {self._dt:g} s to {dt:g} s after Tracks(model): "
+                             f"the track history then needs {offset} doubles of userdata and the model has "
+                             f"{self.model.nuserdata}; set the time step before add_vehicle and compile again "
+                             f"(or go back to {self._dt:g} s)")
+        for bound in self._bound.values():
+            for b in bound:
+                b.st[history.S_VALID] = 0.0      # the histories restart in the new layout
+        self._bound.clear()
+        self._last_data = self._last_ios = None
+        self.slots = slots
+        self.userdata_size = offset
+        if self.in_userdata is None:
+            self.in_userdata = self.model.nuserdata >= offset
+        self._dt = dt
+
+    def _vehicle_parameters(self, decl: Declared, terr: Terrain, dt: float, implicit: bool):
+        """Flat parameters of one vehicle at time step dt, with v_eps checked against the
+        stability limit of its drivetrain (``physics.params.check_stability``)."""
+        name = decl.prefix or "(no prefix)"
+        drive = drivetrain(self.model, decl)
+        eps = self.options.slip_speed_eps
+        try:
+            vmin = check_stability(decl.vehicle, terr, dt, drive.sprocket_inertia, drive.servo_gain, implicit,
+                                   user_eps=eps is not None)
+        except ValueError as e:
+            raise ValueError(f"trackforce: vehicle {name}: {e}") from None
+        if eps is None:
+            eps = default_slip_speed_eps(decl.vehicle, terr, dt, drive.sprocket_inertia, drive.servo_gain, implicit)
+        elif eps < vmin:
+            warnings.warn(f"trackforce: vehicle {name}: slip_speed_eps = {eps:g} m/s is below the stability limit "
+                          f"v_min = {vmin:.4g} m/s at time step {dt:g} s (drivetrain {drive.mode}): expect chatter "
+                          f"or divergence near zero slip; set slip_speed_eps >= {1.5 * vmin:.3g} m/s, leave it unset "
+                          f"for the default, or use a smaller time step", stacklevel=4)
+        par = pack(decl.vehicle, terr, dataclasses.replace(self.options, slip_speed_eps=eps), dt,
+                   sprocket_inertia=drive.sprocket_inertia)
+        par[P_X0], par[P_Y0] = decl.origin
+        par[P_YAW0] = decl.yaw0
+        info = {"dt": dt, "v_eps": float(par[P_VEPS]), "v_min": vmin,
+                "v_eps_default": self.options.slip_speed_eps is None, "drivetrain": drive.mode,
+                "sprocket_inertia": drive.sprocket_inertia, "servo_gain": drive.servo_gain}
+        return par, info
+
+    def _follow_timestep(self) -> None:
+        """O(1) per call: re-pack when model.opt.timestep is no longer the packed one."""
+        if self.model.opt.timestep != self._dt:
+            self._pack(float(self.model.opt.timestep))
+
+    # -- what was built ----------------------------------------------------------------------
     @property
     def prefixes(self) -> list[str]:
         return list(self.slots)
 
+    @property
+    def info(self) -> dict[str, dict]:
+        """Per vehicle: dt [s], v_eps and v_min [m/s], whether v_eps is the default, the
+        drivetrain ("kinematic", "servo", "torque"), its sprocket_inertia [kg m^2] and
+        servo_gain [N m s/rad]."""
+        return {p: dict(s.info) for p, s in self.slots.items()}
+
+    def __repr__(self) -> str:
+        vehicles = ", ".join(f"{p or '(no prefix)'}: {s.info['drivetrain']}, v_eps={s.info['v_eps']:.4g} m/s"
+                             f"{' (default)' if s.info['v_eps_default'] else ''}" for p, s in self.slots.items())
+        return (f"Tracks({len(self.slots)} vehicle{'s' if len(self.slots) != 1 else ''} [{vehicles}], "
+                f"slip={self.options.slip!r}, dt={self._dt:g} s, history={self.options.history:g} s"
+                f"{', installed' if self.installed else ''})")
+
+    # -- binding ---------------------------------------------------------------------------
+    def _check_data(self, data) -> None:
+        """Refuse an MjData the kernels cannot write through safely: not of ``model`` or a copy
+        (sizes, structure, time step, vehicle slots). Runs once per MjData (``_bind``)."""
+        if not isinstance(data, mujoco.MjData):
+            raise TypeError(f"trackforce: expected a mujoco.MjData, got {type(data).__name__}")
+        m = self.model
+        for what, arr, shape in (("nq", data.qpos, (m.nq,)), ("nv", data.qvel, (m.nv,)), ("nv", data.qacc, (m.nv,)),
+                                 ("nu", data.ctrl, (m.nu,)), ("nbody", data.xfrc_applied, (m.nbody, 6)),
+                                 ("nv", data.qfrc_applied, (m.nv,)), ("nuserdata", data.userdata, (m.nuserdata,))):
+            if arr.shape != shape or arr.dtype != np.float64 or not arr.flags.c_contiguous:
+                raise ValueError(f"trackforce: this MjData belongs to another model ({what} {arr.shape[0]}, expected "
+                                 f"{shape[0]}): build Tracks(model) for that model")
+        if data.signature != m.signature:
+            raise ValueError("trackforce: this MjData belongs to another model (another structure: its signature "
+                             "differs): build Tracks(model) for that model")
+        dm = data.model
+        if dm is m:
+            return
+        if dm.opt.timestep != m.opt.timestep:
+            raise ValueError(f"trackforce: this MjData belongs to another model (time step {dm.opt.timestep:g} s, "
+                             f"expected {m.opt.timestep:g} s): build Tracks(model) for that model")
+        for p, slot in self.slots.items():
+            if signature(dm, p) != slot.signature:
+                raise ValueError(f"trackforce: this MjData belongs to another model (vehicle {p or '(no prefix)'} "
+                                 f"has other bodies, joints or actuators): build Tracks(model) for that model")
+
     def _bind(self, data: mujoco.MjData) -> list[_Bound]:
+        self._follow_timestep()
         key = id(data)
         bound = self._bound.get(key)
         if bound is not None and bound[0].data_ref() is data:
             return bound
+        self._check_data(data)
         if not self.in_userdata and not getattr(self, "_warned_userdata", False):
             warnings.warn(f"trackforce: the model has nuserdata = {self.model.nuserdata} < {self.userdata_size}; the "
-                          f"track history is kept outside MjData (copies and restored states will not carry it)",
-                          stacklevel=3)
+                          f"track history is kept outside MjData (copies and restored states will not carry it): "
+                          f"make room with add_vehicle or declare.ensure_userdata", stacklevel=3)
             self._warned_userdata = True
         bound = [_Bound(s, self.model, data, self.in_userdata) for s in self.slots.values()]
         self._bound[key] = bound
@@ -310,9 +407,9 @@ class Tracks:
     # -- the per-step API --------------------------------------------------------------------
     def apply(self, data: mujoco.MjData) -> None:
         """Compute the track forces of every vehicle and write them into ``data.xfrc_applied``."""
-        if data is not self._last_data:
-            self._last_ios = np.ascontiguousarray(np.stack([b.io for b in self._bind(data)]))
-            self._last_data = data
+        if data is not self._last_data or self.model.opt.timestep != self._dt:
+            ios = np.ascontiguousarray(np.stack([b.io for b in self._bind(data)]))
+            self._last_ios, self._last_data = ios, data
         apply_all(self._last_ios, data.time)
 
     def reset(self, data: mujoco.MjData) -> None:
@@ -322,13 +419,19 @@ class Tracks:
 
     def outputs(self, data: mujoco.MjData, prefix: str = "") -> dict[str, float]:
         """The SCENARIO.md columns of one vehicle at the current state (row semantics: the forces
-        that are applied over the coming step). Evaluates the model if needed."""
+        that are applied over the coming step). Evaluates the model if needed. Warns once per
+        vehicle when its ``status`` column reports a rollover or a non-finite state."""
         i = self._slot_index(prefix)
-        s, b = list(self.slots.values())[i], self._bind(data)[i]
+        b = self._bind(data)[i]
+        s = list(self.slots.values())[i]
         apply_io(b.io, data.time)
         row = np.empty(len(s.columns))
         _row(s.par, b.diag, b.io, row, data.time, s.decl.vehicle.sprocket_radius)
-        return dict(zip(s.columns, row.tolist()))
+        out = dict(zip(s.columns, row.tolist()))
+        if "status" in out and out["status"] != 0 and prefix not in self._warned_status:
+            self._warned_status.add(prefix)
+            warnings.warn(_status_message(prefix, out), stacklevel=2)
+        return out
 
     def columns(self, prefix: str = "") -> list[str]:
         return list(self.slots[list(self.slots)[self._slot_index(prefix)]].columns)
@@ -340,9 +443,10 @@ class Tracks:
         second ``install()`` of the same one does nothing; another one is refused).
 
         Limitation (MuJoCo, see NOTES): while a Python control callback is installed MuJoCo
-        calls it during every model compile too, and the compile fails. Compile first, or
-        ``uninstall()`` around a compile. The callback applies the forces only to data of this
-        Tracks' model and ignores every other model.
+        calls it during every model compile too, and the compile fails ("Python exception
+        raised": the binding cannot wrap the compiler's temporary model, before the callback
+        runs). Compile first, or ``uninstall()`` (or leave the ``with`` block) around a compile.
+        The callback applies the forces only to data of this Tracks' model.
         """
         global _INSTALLED
         current = mujoco.get_mjcb_control()
@@ -384,14 +488,21 @@ class Tracks:
 
     # -- the compiled loop -------------------------------------------------------------------
     def rollout_chunk(self, data, prefix, prof, n0, n1, n_last, stride, out, r0):
-        """Run steps n0..n1-1 of a single-vehicle run compiled (see ``rollout``)."""
+        """Run steps n0..n1-1 of a single-vehicle run compiled (see ``rollout``).
+
+        prof: (3, k) float64, k >= 1, rows time [s] (non-decreasing), right, left (ctrl units).
+        Rows go to ``out[r0:]``: 2-D C-contiguous float64 with ``len(columns(prefix))`` columns and
+        a row for each step n0 <= n < n1 that is a multiple of ``stride`` or is ``n_last``.
+        Returns (rows written, index of the step that went non-finite or -1)."""
         if mujoco.get_mjcb_control() is not None:
             raise RuntimeError("trackforce: a compiled rollout cannot run while a control callback is "
                                "installed (mj_step would call it); uninstall it first")
         if len(self.slots) != 1:
             raise RuntimeError("trackforce: the compiled rollout drives a model with exactly one vehicle")
         i = self._slot_index(prefix)
-        s, b = list(self.slots.values())[i], self._bind(data)[i]
+        b = self._bind(data)[i]
+        s = list(self.slots.values())[i]
+        _check_rollout_arguments(prof, n0, n1, n_last, stride, out, r0, len(s.columns))
         epoch = 0   # the kernel draws a fresh history tag when it rebuilds
         rows, t, bad = rollout(s.par, b.st, b.dq, b.diag, b.io, epoch, self._fn_step, self._fn_forward,
                                self.model._address, data._address, prof, data.time,
@@ -412,3 +523,50 @@ class Tracks:
         """The raw ``diag`` array of the last evaluation (slots: ``physics.step.G_*``)."""
         i = self._slot_index(prefix)
         return self._bind(data)[i].diag
+
+
+def _is_int(v) -> bool:
+    return isinstance(v, (int, np.integer)) and not isinstance(v, bool)
+
+
+def _check_rollout_arguments(prof, n0, n1, n_last, stride, out, r0, ncol) -> None:
+    """``rollout`` writes through raw pointers: refuse what would take it out of its arrays."""
+    for name, v in (("n0", n0), ("n1", n1), ("n_last", n_last), ("stride", stride), ("r0", r0)):
+        if not _is_int(v):
+            raise ValueError(f"rollout_chunk: {name} must be an integer, got {v!r}")
+    if not (0 <= n0 <= n1 <= n_last + 1) or stride < 1 or r0 < 0:
+        raise ValueError(f"rollout_chunk: needs 0 <= n0 <= n1 <= n_last + 1, stride >= 1, r0 >= 0; got n0={n0}, "
+                         f"n1={n1}, n_last={n_last}, stride={stride}, r0={r0}")
+    if not (isinstance(prof, np.ndarray) and prof.dtype == np.float64 and prof.ndim == 2 and prof.shape[0] == 3
+            and prof.shape[1] >= 1 and prof.flags.c_contiguous):
+        shape = getattr(prof, "shape", None)
+        raise ValueError(f"rollout_chunk: prof must be a C-contiguous float64 array of shape (3, k), k >= 1 "
+                         f"(rows: time, right, left), got {type(prof).__name__} of shape {shape}")
+    times = prof[0]
+    if not np.all(np.isfinite(times)) or np.any(np.diff(times) < 0.0):
+        raise ValueError("rollout_chunk: prof[0] (times) must be finite and non-decreasing")
+    if not (isinstance(out, np.ndarray) and out.dtype == np.float64 and out.ndim == 2 and out.flags.c_contiguous
+            and out.shape[1] == ncol):
+        shape = getattr(out, "shape", None)
+        raise ValueError(f"rollout_chunk: out must be a C-contiguous float64 array with {ncol} columns, got "
+                         f"{type(out).__name__} of shape {shape}")
+    rows = (n1 - 1) // stride - (n0 - 1) // stride if n1 > n0 else 0     # multiples of stride in [n0, n1)
+    if n0 <= n_last < n1 and n_last % stride != 0:
+        rows += 1
+    if r0 + rows > out.shape[0]:
+        raise ValueError(f"rollout_chunk: out has {out.shape[0]} rows; steps {n0}..{n1 - 1} write {rows} from row {r0}")
+
+
+_STATUS_TEXT = {
+    1: ("a track has carried no load for 0.1 s: the vehicle is rolling over",
+        "check the manoeuvre (speed, turn rate), the CoG height and the track spacing"),
+    2: ("the state or the track forces are not finite: the simulation diverged",
+        "check the time step, slip_speed_eps and the inputs for huge or NaN values"),
+}
+
+
+def _status_message(prefix: str, row: dict) -> str:
+    code = int(row["status"])
+    what, check = _STATUS_TEXT.get(code, (f"status {code}", "see the status column's meaning in SCENARIO.md"))
+    return (f"trackforce: vehicle {prefix or '(no prefix)'} at t = {row['t']:.6g} s: {what}; {check} "
+            f"(warned once per vehicle)")

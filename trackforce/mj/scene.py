@@ -14,6 +14,7 @@ the same.
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 from pathlib import Path
 
 import mujoco
@@ -38,6 +39,17 @@ def _load_vehicle(vehicle) -> mujoco.MjSpec:
         raise ValueError(f"add_vehicle: unknown vehicle {name!r}: not a built-in vehicle "
                          f"({', '.join(builtin_names())}) and no such MJCF file")
     return mujoco.MjSpec.from_file(str(path))
+
+
+def _saved_exactly(c: float, s: float) -> tuple[float, float]:
+    """A direction (c, s) as two integers of at most 6 digits with the same direction to about
+    1e-12 rad. MuJoCo normalises quaternions and axes, and writes MJCF with 6 significant digits,
+    so a model saved after ``add_vehicle`` reloads bit for bit the same (issue 15, item 5)."""
+    big, small = (c, s) if abs(c) >= abs(s) else (s, c)
+    ratio = Fraction(small / big).limit_denominator(999_999)
+    q = math.copysign(ratio.denominator, big)
+    p = ratio.numerator * (1 if big > 0 else -1)
+    return (float(q), float(p)) if abs(c) >= abs(s) else (float(p), float(q))
 
 
 def state_doubles(timestep: float, history: float = 30.0) -> int:
@@ -79,6 +91,8 @@ def set_drivetrain(spec: mujoco.MjSpec, prefix: str, mode: str, sprocket_inertia
         x = float(first.pos[0]) + 0.45
         body = hull.add_body(name=f"{prefix}sprocket_{side}_body", pos=[x, y, -h + 0.55])
         body.mass = _SPROCKET_MASS
+        body.ipos = [0.0, 0.0, 0.0]         # on the axle: no gravity torque on a parked sprocket
+        body.iquat = [1.0, 0.0, 0.0, 0.0]
         body.inertia = [1e-4, 1e-4, 1e-4]
         body.explicitinertial = True
         body.add_joint(name=f"{prefix}sprocket_{side}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 1, 0],
@@ -131,8 +145,10 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
     yaw = math.radians(float(yaw_deg))
     if yaw != 0.0:
         # Turn the hull, and its slide axes back, so they still run along world X and Y.
-        c, s = math.cos(yaw), math.sin(yaw)
-        child.body("hull").quat = [math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)]
+        qw, qz = _saved_exactly(math.cos(yaw / 2), math.sin(yaw / 2))
+        child.body("hull").quat = [qw, 0, 0, qz]
+        turned = 2.0 * math.atan2(qz, qw)          # the yaw MuJoCo makes of that quaternion
+        c, s = _saved_exactly(math.cos(turned), math.sin(turned))
         child.joint("slide_x").axis = [c, -s, 0]
         child.joint("slide_y").axis = [s, c, 0]
     frame = spec.worldbody.add_frame(pos=[float(pos[0]), float(pos[1]), 0.0])

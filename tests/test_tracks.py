@@ -293,3 +293,110 @@ def test_two_vehicle_example_scene(tmp_path, capsys):
     b = next(line for line in out.splitlines() if line.startswith("b/"))
     assert "x=22.10 m" in b and "vx=0.00" in b          # stopped at the wall face (25 - 0.3 - 2.6)
     assert rrd.stat().st_size > 0
+
+
+def test_timestep_changed_after_tracks_follows_the_new_step():
+    # Issue 14 item 6: the history was packed for the old step and rebuilt at every new one.
+    spec = _empty_scene(dt=0.001)
+    add_vehicle(spec, "paper", prefix="a/")
+    model = spec.compile()
+    tracks = Tracks(model)
+    model.opt.timestep = 0.002
+    changed = _drive(model, mujoco.MjData(model), tracks, "a/", 1000)
+    assert tracks.info["a/"]["dt"] == 0.002
+    fresh_spec = _empty_scene(dt=0.002)
+    add_vehicle(fresh_spec, "paper", prefix="a/")
+    fresh_model = fresh_spec.compile()
+    fresh = _drive(fresh_model, mujoco.MjData(fresh_model), Tracks(fresh_model), "a/", 1000)
+    for k in ("x", "y", "yaw", "load_right_1", "slip_left_3"):
+        np.testing.assert_array_equal(changed[k], fresh[k], err_msg=k)
+    # Back to a finer step than the userdata was sized for: a clear error, every call.
+    tracks_2ms = Tracks(fresh_model)
+    fresh_model.opt.timestep = 0.001
+    with pytest.raises(ValueError, match=r"timestep changed from 0.002 s to 0.001 s after Tracks\(model\).*"
+                                         r"set the time step before add_vehicle"):
+        tracks_2ms.apply(mujoco.MjData(fresh_model))
+
+
+def test_light_vehicles_compile_and_run():
+    # Issue 14 item 7: Ixx, Iyy of the paper hull were kept, and Iz < 11 000 kg m^2 was invalid.
+    r = run_scenario(Scenario(duration=1.0, input=PROFILE, vehicle=VehicleSpec(mass=3000.0, yaw_inertia=5000.0)))
+    assert r.vehicle.yaw_inertia == pytest.approx(5000.0, rel=1e-6) and r.columns["vx"][-1] > 1.0
+    path = trackforce.mj.vehicles.scene_path("paper")
+    for mass in (200.0, 3000.0, 13200.0, 80000.0):
+        for iz in (10.0, 1000.0, 5000.0, 10999.0, 22325.0, 3e5):
+            spec = mujoco.MjSpec.from_file(str(path))
+            declare.set_mass(spec, "", mass)
+            declare.set_yaw_inertia(spec, "", iz)
+            v = declare.read_vehicle(spec.compile()).vehicle
+            assert v.mass == mass and v.yaw_inertia == pytest.approx(iz, rel=1e-9)
+
+
+@pytest.mark.parametrize("yaw_deg", [15.0, 30.0, 45.0, 137.5, -60.0])
+def test_saved_model_at_any_yaw_steps_like_the_original(yaw_deg, tmp_path):
+    spec = _empty_scene()
+    add_vehicle(spec, "paper", prefix="a/", pos=(1.5, -2.0), yaw_deg=yaw_deg)
+    model = spec.compile()
+    reloaded = mujoco.MjModel.from_xml_string(spec.to_xml())
+    mujoco.mj_saveLastXML(str(tmp_path / "saved.xml"), reloaded)      # and saved again by MuJoCo
+    loaded = [reloaded, mujoco.MjModel.from_xml_path(str(tmp_path / "saved.xml"))]
+    ref = _drive(model, mujoco.MjData(model), Tracks(model), "a/", 600)
+    assert ref["yaw"][0] == pytest.approx(np.radians(yaw_deg), abs=3e-6)   # the 6-digit fixed point
+    for m in loaded:
+        got = _drive(m, mujoco.MjData(m), Tracks(m), "a/", 600)
+        for k in ("x", "y", "yaw", "vx", "force_left"):
+            np.testing.assert_allclose(got[k], ref[k], rtol=0, atol=1e-9, err_msg=k)
+
+
+def test_turned_attachment_frame_gets_a_hint():
+    spec = _empty_scene()
+    add_vehicle(spec, "paper", prefix="a/")
+    spec.body("a/hull").quat = [np.cos(0.2), 0, 0, np.sin(0.2)]     # the hull turned, its slides with it
+    with pytest.raises(declare.DeclarationError, match=r"a/slide_x must point along world \(1, 0, 0\), points "
+                                                       r"along .*add_vehicle\(\.\.\., yaw_deg=\.\.\.\)"):
+        Tracks(spec.compile())
+
+
+def test_repr_and_info_tell_what_was_built():
+    spec = _empty_scene()
+    add_vehicle(spec, "paper", prefix="a/")
+    add_vehicle(spec, "paper", prefix="b/", pos=(0.0, 20.0), drivetrain="servo")
+    tracks = Tracks(spec.compile())
+    text = repr(tracks)
+    assert text.startswith("Tracks(2 vehicles [a/: kinematic, v_eps=0.01 m/s (default), b/: servo, v_eps=0.09")
+    assert "slip='paper', dt=0.001 s" in text
+    info = tracks.info
+    assert info["a/"]["v_eps"] == 0.01 and info["b/"]["servo_gain"] == pytest.approx(2e4)
+    assert info["b/"]["v_eps"] == pytest.approx(1.5 * info["b/"]["v_min"])
+
+
+def test_bad_status_warns_once_per_vehicle(monkeypatch):
+    import trackforce.mj.tracks as tm
+
+    spec = _empty_scene()
+    add_vehicle(spec, "paper", prefix="a/")
+    add_vehicle(spec, "paper", prefix="b/", pos=(0.0, 20.0))
+    model = spec.compile()
+    tracks = Tracks(model)
+    data = mujoco.MjData(model)
+    if "status" not in tracks.columns("a/"):
+        # Before the kernel reports a status column: stand one in, set to 1 (rolling over).
+        for s in tracks.slots.values():
+            s.columns = s.columns + ["status"]
+        row = tm._row
+
+        def with_status(par, diag, io, out, t, r_s):
+            row(par, diag, io, out[:-1], t, r_s)
+            out[-1] = 1.0
+
+        monkeypatch.setattr(tm, "_row", with_status)
+    else:
+        pytest.skip("status is computed by the kernel: covered by the rollover tests")
+    with pytest.warns(UserWarning, match=r"vehicle a/ at t = 0 s: a track has carried no load for 0.1 s: the "
+                                         r"vehicle is rolling over; check"):
+        tracks.outputs(data, "a/")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        tracks.outputs(data, "a/")                       # once per vehicle
+    with pytest.warns(UserWarning, match="vehicle b/"):
+        tracks.outputs(data, "b/")

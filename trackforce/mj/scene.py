@@ -14,7 +14,6 @@ the same.
 from __future__ import annotations
 
 import math
-from fractions import Fraction
 from pathlib import Path
 
 import mujoco
@@ -41,15 +40,38 @@ def _load_vehicle(vehicle) -> mujoco.MjSpec:
     return mujoco.MjSpec.from_file(str(path))
 
 
+def _six_digits(v: float) -> float:
+    return float(f"{v:.6g}")
+
+
 def _saved_exactly(c: float, s: float) -> tuple[float, float]:
-    """A direction (c, s) as two integers of at most 6 digits with the same direction to about
-    1e-12 rad. MuJoCo normalises quaternions and axes, and writes MJCF with 6 significant digits,
-    so a model saved after ``add_vehicle`` reloads bit for bit the same (issue 15, item 5)."""
-    big, small = (c, s) if abs(c) >= abs(s) else (s, c)
-    ratio = Fraction(small / big).limit_denominator(999_999)
-    q = math.copysign(ratio.denominator, big)
-    p = ratio.numerator * (1 if big > 0 else -1)
-    return (float(q), float(p)) if abs(c) >= abs(s) else (float(p), float(q))
+    """A direction (c, s) that MJCF saves and reloads bit for bit, within a few 1e-6 rad of it.
+
+    MuJoCo normalises quaternions and axes when it compiles and writes them normalised with 6
+    significant digits (``MjSpec.to_xml``, ``mj_saveLastXML``), so an arbitrary direction comes
+    back turned by up to 1e-6 rad (issue 15, item 5). A pair of 6-digit decimals whose normalised
+    value prints as the pair itself is a fixed point of save and reload: the nearest such pair
+    is used, so a saved model steps exactly like the original.
+    """
+    def steps(v):
+        if v == 0.0:
+            return [0.0]
+        base = _six_digits(v)
+        ulp = 10.0 ** (math.floor(math.log10(abs(base))) - 5)
+        return [_six_digits(base + k * ulp) for k in range(-4, 5)]
+
+    best = None
+    for a in steps(c):
+        for b in steps(s):
+            norm = math.sqrt(a * a + b * b)
+            if norm == 0.0 or (_six_digits(a / norm), _six_digits(b / norm)) != (a, b):
+                continue
+            err = abs(math.atan2(b, a) - math.atan2(s, c))
+            if best is None or err < best[0]:
+                best = (err, a, b)
+    if best is None:       # no fixed point nearby (not met for unit directions): the direction itself
+        return c, s
+    return best[1], best[2]
 
 
 def state_doubles(timestep: float, history: float = 30.0) -> int:

@@ -273,6 +273,7 @@ class Tracks:
         self._fn_step = function_address("mj_step")
         self._fn_forward = function_address("mj_forward")
         self.in_userdata = None
+        self._opt = model.opt      # held: each model.opt makes a new wrapper (about 1 us)
         self._pack(float(model.opt.timestep))
 
     def _pack(self, dt: float) -> None:
@@ -332,8 +333,8 @@ class Tracks:
 
     def _follow_timestep(self) -> None:
         """O(1) per call: re-pack when model.opt.timestep is no longer the packed one."""
-        if self.model.opt.timestep != self._dt:
-            self._pack(float(self.model.opt.timestep))
+        if self._opt.timestep != self._dt:
+            self._pack(float(self._opt.timestep))
 
     # -- what was built ----------------------------------------------------------------------
     @property
@@ -407,7 +408,7 @@ class Tracks:
     # -- the per-step API --------------------------------------------------------------------
     def apply(self, data: mujoco.MjData) -> None:
         """Compute the track forces of every vehicle and write them into ``data.xfrc_applied``."""
-        if data is not self._last_data or self.model.opt.timestep != self._dt:
+        if data is not self._last_data or self._opt.timestep != self._dt:
             ios = np.ascontiguousarray(np.stack([b.io for b in self._bind(data)]))
             self._last_ios, self._last_data = ios, data
         apply_all(self._last_ios, data.time)

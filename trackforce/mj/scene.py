@@ -40,6 +40,40 @@ def _load_vehicle(vehicle) -> mujoco.MjSpec:
     return mujoco.MjSpec.from_file(str(path))
 
 
+def _six_digits(v: float) -> float:
+    return float(f"{v:.6g}")
+
+
+def _saved_exactly(c: float, s: float) -> tuple[float, float]:
+    """A direction (c, s) that MJCF saves and reloads bit for bit, within a few 1e-6 rad of it.
+
+    MuJoCo normalises quaternions and axes when it compiles and writes them normalised with 6
+    significant digits (``MjSpec.to_xml``, ``mj_saveLastXML``), so an arbitrary direction comes
+    back turned by up to 1e-6 rad (issue 15, item 5). A pair of 6-digit decimals whose normalised
+    value prints as the pair itself is a fixed point of save and reload: the nearest such pair
+    is used, so a saved model steps exactly like the original.
+    """
+    def steps(v):
+        if v == 0.0:
+            return [0.0]
+        base = _six_digits(v)
+        ulp = 10.0 ** (math.floor(math.log10(abs(base))) - 5)
+        return [_six_digits(base + k * ulp) for k in range(-4, 5)]
+
+    best = None
+    for a in steps(c):
+        for b in steps(s):
+            norm = math.sqrt(a * a + b * b)
+            if norm == 0.0 or (_six_digits(a / norm), _six_digits(b / norm)) != (a, b):
+                continue
+            err = abs(math.atan2(b, a) - math.atan2(s, c))
+            if best is None or err < best[0]:
+                best = (err, a, b)
+    if best is None:       # no fixed point nearby (not met for unit directions): the direction itself
+        return c, s
+    return best[1], best[2]
+
+
 def state_doubles(timestep: float, history: float = 30.0) -> int:
     """userdata doubles one vehicle's track history takes at this time step and horizon."""
     return S_RING + NSIG * history_samples(history, timestep)
@@ -79,6 +113,8 @@ def set_drivetrain(spec: mujoco.MjSpec, prefix: str, mode: str, sprocket_inertia
         x = float(first.pos[0]) + 0.45
         body = hull.add_body(name=f"{prefix}sprocket_{side}_body", pos=[x, y, -h + 0.55])
         body.mass = _SPROCKET_MASS
+        body.ipos = [0.0, 0.0, 0.0]         # on the axle: no gravity torque on a parked sprocket
+        body.iquat = [1.0, 0.0, 0.0, 0.0]
         body.inertia = [1e-4, 1e-4, 1e-4]
         body.explicitinertial = True
         body.add_joint(name=f"{prefix}sprocket_{side}", type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0, 1, 0],
@@ -131,8 +167,10 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
     yaw = math.radians(float(yaw_deg))
     if yaw != 0.0:
         # Turn the hull, and its slide axes back, so they still run along world X and Y.
-        c, s = math.cos(yaw), math.sin(yaw)
-        child.body("hull").quat = [math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)]
+        qw, qz = _saved_exactly(math.cos(yaw / 2), math.sin(yaw / 2))
+        child.body("hull").quat = [qw, 0, 0, qz]
+        turned = 2.0 * math.atan2(qz, qw)          # the yaw MuJoCo makes of that quaternion
+        c, s = _saved_exactly(math.cos(turned), math.sin(turned))
         child.joint("slide_x").axis = [c, -s, 0]
         child.joint("slide_y").axis = [s, c, 0]
     frame = spec.worldbody.add_frame(pos=[float(pos[0]), float(pos[1]), 0.0])

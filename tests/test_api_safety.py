@@ -83,8 +83,10 @@ def _run(script, arg):
 def test_entry_points_refuse_data_of_another_model(entry):
     got = _run(SCRIPT, entry)
     assert got["own"] == "OK" and got["copy"] == "OK" and got["model_copy"] == "OK", got
-    assert got["dt2ms"] == ("ValueError: trackforce: this MjData belongs to another model (nuserdata 75030, "
-                            "expected 150030): build Tracks(model) for that model"), got
+    from trackforce.mj.scene import state_doubles
+    assert got["dt2ms"] == (f"ValueError: trackforce: this MjData belongs to another model (nuserdata "
+                            f"{state_doubles(0.002)}, expected {state_doubles(0.001)}): build Tracks(model) "
+                            f"for that model"), got
     for which in ("other", "free") if entry != "callback" else ():
         assert got[which].startswith("ValueError: trackforce: this MjData belongs to another model"), got
     if entry == "callback":
@@ -129,8 +131,8 @@ ROLLOUT = textwrap.dedent('''
         mujoco.mj_resetData(m, d)
         a = dict(args, **bad)
         try:
-            rows, stop = tracks.rollout_chunk(d, "a/", a["prof"], a["n0"], a["n1"], a["n_last"], a["stride"],
-                                              a["out"], a["r0"])
+            rows, stop, _ = tracks.rollout_chunk(d, "a/", a["prof"], a["n0"], a["n1"], a["n_last"], a["stride"],
+                                                 a["out"], a["r0"])
             print(case, "=", f"OK {rows} {stop}", flush=True)
         except ValueError as e:
             print(case, "=", "ValueError: " + str(e), flush=True)

@@ -370,33 +370,20 @@ def test_repr_and_info_tell_what_was_built():
     assert info["b/"]["v_eps"] == pytest.approx(1.5 * info["b/"]["v_min"])
 
 
-def test_bad_status_warns_once_per_vehicle(monkeypatch):
-    import trackforce.mj.tracks as tm
-
+def test_bad_status_warns_once_per_vehicle():
+    """A hull at 2 km/s (beyond DIVERGED_SPEED): the kernel's status is 2 (diverged), and
+    ``outputs`` warns once per vehicle, saying what to check."""
     spec = _empty_scene()
     add_vehicle(spec, "paper", prefix="a/")
     add_vehicle(spec, "paper", prefix="b/", pos=(0.0, 20.0))
     model = spec.compile()
     tracks = Tracks(model)
     data = mujoco.MjData(model)
-    if "status" not in tracks.columns("a/"):
-        # Before the kernel reports a status column: stand one in, set to 1 (rolling over).
-        for s in tracks.slots.values():
-            s.columns = s.columns + ["status"]
-        row = tm._row
-
-        def with_status(par, diag, io, out, t, r_s):
-            row(par, diag, io, out[:-1], t, r_s)
-            out[-1] = 1.0
-
-        monkeypatch.setattr(tm, "_row", with_status)
-    else:
-        pytest.skip("status is computed by the kernel: covered by the rollover tests")
-    with pytest.warns(UserWarning, match=r"vehicle a/ at t = 0 s: a track has carried no load for 0.1 s: the "
-                                         r"vehicle is rolling over; check"):
-        tracks.outputs(data, "a/")
+    data.qvel[model.joint("a/slide_x").dofadr[0]] = 2000.0
+    with pytest.warns(UserWarning, match=r"vehicle a/ at t = 0 s: the state or the track forces are not finite or "
+                                         r"beyond physical ranges: the simulation diverged; check"):
+        assert tracks.outputs(data, "a/")["status"] == 2
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         tracks.outputs(data, "a/")                       # once per vehicle
-    with pytest.warns(UserWarning, match="vehicle b/"):
-        tracks.outputs(data, "b/")
+        assert tracks.outputs(data, "b/")["status"] == 0

@@ -586,7 +586,7 @@ def _check_rollout_arguments(prof, n0, n1, n_last, stride, out, r0, ncol) -> Non
 _STATUS_TEXT = {
     1: ("a track has carried no load for 0.1 s: the vehicle is rolling over",
         "check the manoeuvre (speed, turn rate), the CoG height and the track spacing"),
-    2: ("the state or the track forces are not finite: the simulation diverged",
+    2: ("the state or the track forces are not finite or beyond physical ranges: the simulation diverged",
         "check the time step, slip_speed_eps and the inputs for huge or NaN values"),
 }
 

@@ -269,7 +269,7 @@ BAD = {
     "duration negative": ("[run]\nduration = -5\n" + INPUT, "run.duration", "must be > 0, got -5"),
     "duration zero": ("[run]\nduration = 0.0\n" + INPUT, "run.duration", "must be > 0, got 0.0"),
     "timestep zero": ("[run]\nduration = 2.0\ntimestep = 0\n" + INPUT, "run.timestep", "must be > 0"),
-    "timestep > duration": ("[run]\nduration = 2.0\ntimestep = 3.0\n" + INPUT, "run.timestep",
+    "timestep > duration": ("[run]\nduration = 0.01\ntimestep = 0.015\n" + INPUT, "run.timestep",
                             "must not exceed [run] duration"),
     # [vehicle]
     "missing input": (RUN, "input", "[input] table is required"),

@@ -9,6 +9,11 @@ standard library, numpy and ``spec`` (never mujoco, numba or rerun). The list of
 names is asked of ``trackforce.mj.vehicles`` only when a ``[vehicle] model`` value is not
 obviously a file path.
 
+Every number is held to the limits of the model in one table, ``BOUNDS`` (key, low, high, unit,
+reason); the message names the key, the limit and why. Bounds that tie two keys together (run
+length in steps, history memory, the output rate against the step) need the time step, which
+may come from the vehicle model: :func:`check_timestep` checks them once it is known.
+
 Column names in ``[expect]`` are known only once the vehicle is set up (one ``load_*`` column per
 road wheel), so they are checked separately by :func:`check_expect_columns`.
 """
@@ -18,9 +23,12 @@ from __future__ import annotations
 import csv
 import datetime
 import difflib
+import io
 import math
 import os
+import stat
 import tomllib
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -40,13 +48,17 @@ from trackforce.scenario.spec import (
 )
 
 __all__ = [
+    "BOUNDS",
     "DRIVETRAINS",
+    "INPUT_BOUNDS",
+    "Bound",
     "INPUT_UNITS",
     "SLIP_MODELS",
     "SPEED_UNITS",
     "TORQUE_UNIT",
     "builtin_vehicle_names",
     "check_expect_columns",
+    "check_timestep",
     "load_scenario",
     "parse_scenario",
 ]
@@ -64,6 +76,91 @@ INPUT_UNITS = SPEED_UNITS + (TORQUE_UNIT,)
 _FALLBACK_BUILTINS = ("paper",)
 _INPUT_COLUMNS = ("time", "right", "left")
 _TRACK_KEYS = ("y", "wheel_x", "approach_angle_deg", "departure_angle_deg")
+
+
+@dataclass(frozen=True)
+class Bound:
+    """A limit of the model on one key: low <= value <= high [unit] (None: no limit on that
+    side), with the physical reason the message gives (``low_reason`` when only the floor has
+    its own reason)."""
+
+    low: float | None
+    high: float | None
+    unit: str
+    reason: str
+    low_reason: str | None = None
+
+
+STEP_LIMIT = 10**8
+"""Most steps in one run: about 15 min of computing at 10 us per step (a typed 1e20 s duration
+would never end)."""
+HISTORY_BYTES_PER_STEP = 40
+"""History ring bytes per step of horizon: five float64 signals per sample (physics.history)."""
+HISTORY_MEMORY_LIMIT = 256 * 2**20
+"""Most bytes of history ring per vehicle: floor(T_h/dt) * HISTORY_BYTES_PER_STEP."""
+CELLS_PER_SHOE_LIMIT = 1024
+"""Most cells kx*ky per shoe: the forces converge by 4 x 4 (0.3 mm over a 5 s turn against
+32 x 32), and 32 x 32 already costs about 9 times the 2 x 2 step."""
+
+_FAR = "beyond any tracked vehicle"
+_TRACK_SPEED = "360 km/h, faster than any tracked vehicle"
+
+BOUNDS: dict[str, Bound] = {
+    "run.duration": Bound(None, STEP_LIMIT * 0.02, "s", "1e8 steps of the longest timestep, 0.02 s"),
+    "run.timestep": Bound(1e-5, 0.02, "s",
+                          "above it the explicit shear damper (MODEL.md section 6) needs v_eps > "
+                          "0.1 m/s, blurring slip at walking pace",
+                          low_reason="below it a run takes over 1e5 steps per simulated second "
+                                     "and 120 MB of history per vehicle at the default 30 s"),
+    "vehicle.mass": Bound(None, 1e8, "kg", "above the heaviest tracked machine, 1.4e7 kg"),
+    "vehicle.yaw_inertia": Bound(None, 1e11, "kg m^2", _FAR),
+    "vehicle.cog_height": Bound(None, 100.0, "m", _FAR),
+    "vehicle.pretension": Bound(None, 1e9, "N", _FAR),
+    "vehicle.shoe_length": Bound(None, 10.0, "m", _FAR),
+    "vehicle.shoe_width": Bound(None, 10.0, "m", _FAR),
+    "vehicle.cells": Bound(None, 64, "cells", "the forces converge by 4 x 4 cells per shoe, and "
+                                              "each cell costs step time"),
+    "vehicle.sprocket_radius": Bound(None, 10.0, "m", _FAR),
+    "vehicle.sprocket_inertia": Bound(None, 1e9, "kg m^2", _FAR),
+    "vehicle.servo_gain": Bound(None, 1e10, "N m s/rad", _FAR),
+    "vehicle.torque_limit": Bound(None, 1e9, "N m", _FAR),
+    **{f"vehicle.{side}.{key}": Bound(-100.0, 100.0, "m", _FAR)
+       for side in ("right", "left") for key in ("y", "wheel_x")},
+    "terrain.friction": Bound(None, 5.0, "", "no ground grips like that: rubber on dry "
+                                             "concrete is about 1"),
+    "terrain.shear_modulus": Bound(None, 10.0, "m", "K is centimetres: 0.075 m on paved ground"),
+    "terrain.motion_resistance": Bound(None, 1.0, "", "f_r is a fraction of the load: 0 to 0.3 "
+                                                      "on soils"),
+    "model.slip_speed_eps": Bound(None, 10.0, "m/s", "a regularisation speed near the vehicle's "
+                                                     "own speed makes every contact force viscous"),
+    "model.history": Bound(1.0, 3600.0, "s",
+                           "an hour is a 3 m contact span crawling at 1 mm/s, and the ring holds "
+                           "40 bytes per step of horizon",
+                           low_reason="a shorter horizon cuts the contact windows (MODEL.md "
+                                      "section 5) of a 3 m track at every speed below 3 m/s"),
+    "model.load_iterations": Bound(None, 100, "", "the iteration has converged or diverged long "
+                                                  "before"),
+    "initial.x": Bound(-1e6, 1e6, "m", "1000 km from the origin is a long drive"),
+    "initial.y": Bound(-1e6, 1e6, "m", "1000 km from the origin is a long drive"),
+    "initial.yaw_deg": Bound(-1e6, 1e6, "deg", "2778 turns"),
+    "initial.vx": Bound(-100.0, 100.0, "m/s", _TRACK_SPEED),
+    "initial.vy": Bound(-100.0, 100.0, "m/s", _TRACK_SPEED),
+    "initial.omega": Bound(-100.0, 100.0, "rad/s", "16 turns per second"),
+    "input.time": Bound(-1e9, 1e9, "s", "31 years; a run lasts at most 2e6 s"),
+    "output.sensor": Bound(-100.0, 100.0, "m", "a point on the hull"),
+}
+"""The limits of the model on each key (array keys: on every value). Signs and open bounds
+(> 0, y < 0 on the right) are checked where the key is read."""
+
+INPUT_BOUNDS: dict[str, Bound] = {
+    "m/s": Bound(-100.0, 100.0, "m/s", _TRACK_SPEED),
+    "km/h": Bound(-360.0, 360.0, "km/h", "faster than any tracked vehicle"),
+    "rad/s": Bound(-1e4, 1e4, "rad/s", "a loose bound on sprocket speeds"),
+    "rpm": Bound(-1e5, 1e5, "rpm", "a loose bound on sprocket speeds"),
+    TORQUE_UNIT: Bound(-1e7, 1e7, "N m", "700 times the paper vehicle's servo torque limit"),
+}
+"""[input] right and left, per unit. Sprocket speeds are bounded loosely on the value: the
+sprocket radius that turns them into track speeds is known only with the vehicle."""
 
 # Every table and the keys it may hold; "" is the top level. [expect.final|max|min] hold column
 # names, which are not known here.
@@ -93,21 +190,31 @@ def load_scenario(path: str | os.PathLike) -> Scenario:
 
     Relative paths inside the file ([vehicle] model, [input] csv) are taken from the file's
     folder. Raises ScenarioError (file and key named) for any problem, including a missing or
-    unreadable file and text that is not TOML.
+    unreadable file, one that is not a regular file (a FIFO or device is never read), and text
+    that is not TOML. A UTF-8 byte-order mark at the start is accepted.
     """
     shown = os.fspath(path)
     try:
-        raw = Path(path).read_bytes()
+        with _open_regular(path) as fh:
+            raw = fh.read()
     except OSError as err:
         raise ScenarioError(f"cannot read the scenario: {_os_reason(err)}", file=shown) from None
     try:
-        text = raw.decode("utf-8")
+        text = raw.decode("utf-8-sig")
     except UnicodeDecodeError as err:
-        raise ScenarioError(f"not UTF-8 text (byte {err.start})", file=shown) from None
+        line = raw.count(b"\n", 0, err.start) + 1
+        column = err.start - (raw.rfind(b"\n", 0, err.start) + 1) + 1
+        raise ScenarioError(f"not UTF-8 text: byte 0x{raw[err.start]:02x} at line {line}, column "
+                            f"{column} (save the file as UTF-8)", file=shown) from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise ScenarioError(f"not valid TOML: {err}", file=shown) from None
+    except RecursionError:
+        raise ScenarioError("not valid TOML here: arrays or inline tables nested too deep",
+                            file=shown) from None
+    except ValueError as err:  # e.g. an integer of more than 4300 digits
+        raise ScenarioError(f"not valid TOML: {_shorten(str(err), 100)}", file=shown) from None
     return parse_scenario(data, path)
 
 
@@ -138,11 +245,52 @@ def parse_scenario(data: dict, path: str | os.PathLike | None = None) -> Scenari
         raise r.error("input", 'the [input] table is required: time, right and left arrays, '
                                'or csv = "file.csv"')
     inp = _input(r, r.table(data, "input"), vehicle.drivetrain)
-    output = _output(r, r.table(data, "output"), timestep)
+    output = _output(r, r.table(data, "output"), duration)
     expect = _expect(r, r.table(data, "expect"))
-    return Scenario(duration=duration, input=inp, timestep=timestep, vehicle=vehicle,
-                    terrain=terrain, model=model, initial=initial, output=output, expect=expect,
-                    path=None if path is None else Path(path))
+    scn = Scenario(duration=duration, input=inp, timestep=timestep, vehicle=vehicle,
+                   terrain=terrain, model=model, initial=initial, output=output, expect=expect,
+                   path=None if path is None else Path(path))
+    if timestep is not None:
+        check_timestep(scn, timestep)
+    return scn
+
+
+def check_timestep(scn: Scenario, dt: float) -> None:
+    """Raise ScenarioError if the scenario cannot run at time step ``dt`` [s].
+
+    The bounds that tie keys to the step: dt itself (BOUNDS["run.timestep"]), the run's
+    round(duration/dt) steps (at most STEP_LIMIT), the history ring of floor(T_h/dt) samples
+    (HISTORY_BYTES_PER_STEP each, at most HISTORY_MEMORY_LIMIT per vehicle) and [output] rate
+    (at most the step rate). ``load_scenario`` calls it when the file sets [run] timestep;
+    otherwise the step is the vehicle model's, and the caller passes it once the model is read
+    and before anything is allocated for it (``runner.build_spec(scn).option.timestep``).
+    """
+    r = _Reader(scn.path)
+    from_model = "" if scn.timestep is not None else "the vehicle model's timestep: "
+    if not (math.isfinite(dt) and dt > 0.0):
+        raise r.error("run.timestep", f"{from_model}must be a finite time > 0, got {_show(dt)}")
+    bound = BOUNDS["run.timestep"]
+    if not _within(bound, dt):
+        hint = "; set [run] timestep" if from_model else ""
+        raise r.error("run.timestep", from_model + _violation(bound, dt, dt) + hint)
+    at = f"[run] timestep = {_show(dt)} s" if not from_model else f"the model's timestep, {_show(dt)} s"
+    steps = round(scn.duration / dt)
+    if steps > STEP_LIMIT:
+        raise r.error("run.duration", f"{_show(scn.duration)} s is {steps:.3g} steps at {at}: at "
+                                      f"most {STEP_LIMIT:.0e} steps (about 15 min of computing); "
+                                      "shorten the run or lengthen the step")
+    samples = math.floor(scn.model.history / dt + 1e-9)
+    ring = samples * HISTORY_BYTES_PER_STEP
+    if ring > HISTORY_MEMORY_LIMIT:
+        most = HISTORY_MEMORY_LIMIT / HISTORY_BYTES_PER_STEP * dt
+        raise r.error("model.history", f"{_show(scn.model.history)} s at {at} is a "
+                                       f"{_bytes(ring)} history ring per vehicle ({samples:.3g} "
+                                       f"steps of 40 bytes): at most {_bytes(HISTORY_MEMORY_LIMIT)}, "
+                                       f"i.e. history <= {most:.4g} s at this step")
+    rate = scn.output.rate
+    if rate is not None and rate * dt > 1.0 + 1e-9:
+        raise r.error("output.rate", f"must not exceed the step rate, one row per step "
+                                     f"({_show(1.0 / dt)} Hz at {at}), got {_show(rate)}")
 
 
 def check_expect_columns(scn: Scenario, columns: list[str]) -> None:
@@ -187,6 +335,9 @@ def _vehicle(r: _Reader, tbl: dict) -> VehicleSpec:
         cells = r.int_array(tbl, "vehicle.cells", ge=1)
         if len(cells) != 2:
             raise r.error("vehicle.cells", f"must be two integers [kx, ky], got {_show(tbl['cells'])}")
+        if cells[0] * cells[1] > CELLS_PER_SHOE_LIMIT:
+            raise r.error("vehicle.cells", f"kx*ky must be <= {CELLS_PER_SHOE_LIMIT} cells per shoe "
+                                           f"(the forces converge by 4 x 4), got {cells[0] * cells[1]}")
         values["cells"] = (cells[0], cells[1])
     values["drivetrain"] = r.choice(tbl, "vehicle.drivetrain", DRIVETRAINS) or "kinematic"
     right = _track(r, r.table(tbl, "right", "vehicle.right"), "vehicle.right")
@@ -209,10 +360,16 @@ def _model_ref(r: _Reader, tbl: dict) -> str:
         if value in names:
             return value
     target = r.resolve(value)
-    if target.is_file():
-        return str(target)
-    if target.is_dir():
-        raise r.error(key, f"is a folder, not an MJCF file: {target}")
+    try:
+        mode = os.stat(target).st_mode
+    except FileNotFoundError:
+        mode = None
+    except OSError as err:  # a symbolic link loop, a file used as a folder, no permission
+        raise r.error(key, f"cannot read {target}: {_os_reason(err)}") from None
+    if mode is not None:
+        if stat.S_ISREG(mode):
+            return str(target)
+        raise r.error(key, f"is {_file_kind(mode)}, not an MJCF file: {target}")
     if looks_like_path:
         raise r.error(key, f"no such file: {target}")
     close = difflib.get_close_matches(value, names, n=1)
@@ -286,7 +443,7 @@ def _input(r: _Reader, tbl: dict, drivetrain: str) -> InputProfile:
         if arrays:
             raise r.error("input.csv", f"give either csv or time/right/left arrays, not both "
                                        f"(found [input] {arrays[0]})")
-        time, right, left, source = _read_input_csv(r, r.string(tbl, "input.csv"))
+        time, right, left, source = _read_input_csv(r, r.string(tbl, "input.csv"), unit)
         return InputProfile(time=time, right=right, left=left, unit=unit, source=source)
 
     if not arrays:
@@ -302,6 +459,12 @@ def _input(r: _Reader, tbl: dict, drivetrain: str) -> InputProfile:
         if len(values[k]) != n:
             raise r.error(f"input.{k}", f"has {_count(len(values[k]), 'value')} but time has {n}; "
                                         "they must have the same length")
+    bound = INPUT_BOUNDS[unit]
+    for k in ("right", "left"):
+        for i, v in enumerate(values[k]):
+            if not _within(bound, v):
+                raise r.error(f"input.{k}", f"value {i + 1} of {n}: "
+                                            + _violation(bound, v, tbl[k][i]))
     time = values["time"]
     for i in range(n - 1):
         if time[i + 1] < time[i]:
@@ -313,16 +476,18 @@ def _input(r: _Reader, tbl: dict, drivetrain: str) -> InputProfile:
                         left=np.array(values["left"], dtype=np.float64), unit=unit)
 
 
-def _read_input_csv(r: _Reader, value: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, str]:
-    """[input] csv: the time, right and left columns of a CSV file (other columns ignored)."""
+def _read_input_csv(r: _Reader, value: str, unit: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, str]:
+    """[input] csv: the time, right and left columns of a CSV file (other columns ignored), each
+    value held to BOUNDS["input.time"] or INPUT_BOUNDS[unit]."""
     key = "input.csv"
     if not value.strip():
         raise r.error(key, "must name a CSV file, got ''")
     target = r.resolve(value)
     shown = r.shown(value)
     rows: dict[str, list[float]] = {k: [] for k in _INPUT_COLUMNS}
+    bounds = {"time": BOUNDS["input.time"], "right": INPUT_BOUNDS[unit], "left": INPUT_BOUNDS[unit]}
     try:
-        with open(target, newline="", encoding="utf-8-sig") as fh:
+        with io.TextIOWrapper(_open_regular(target), encoding="utf-8-sig", newline="") as fh:
             reader = csv.reader(fh)
             header = next(reader, None)
             while header is not None and not any(c.strip() for c in header):
@@ -359,6 +524,9 @@ def _read_input_csv(r: _Reader, value: str) -> tuple[np.ndarray, np.ndarray, np.
                     if not math.isfinite(v):
                         raise r.error(key, f"{shown} line {line}, column {k}: must be finite, "
                                            f"got '{text}'")
+                    if not _within(bounds[k], v):
+                        raise r.error(key, f"{shown} line {line}, column {k}: "
+                                           + _violation(bounds[k], v, v))
                     rows[k].append(v)
                 t = rows["time"][-1]
                 if prev_t is not None and t < prev_t:
@@ -377,7 +545,7 @@ def _read_input_csv(r: _Reader, value: str) -> tuple[np.ndarray, np.ndarray, np.
     return arrays[0], arrays[1], arrays[2], shown
 
 
-def _output(r: _Reader, tbl: dict, timestep: float | None) -> OutputSpec:
+def _output(r: _Reader, tbl: dict, duration: float) -> OutputSpec:
     sensor = None
     if "sensor" in tbl:
         xs = r.array(tbl, "output.sensor")
@@ -385,9 +553,10 @@ def _output(r: _Reader, tbl: dict, timestep: float | None) -> OutputSpec:
             raise r.error("output.sensor", f"must be [x, y], got {_show(tbl['sensor'])}")
         sensor = (xs[0], xs[1])
     rate = r.number(tbl, "output.rate", gt=0.0)
-    if rate is not None and timestep is not None and rate * timestep > 1.0 + 1e-9:
-        raise r.error("output.rate", f"must not exceed one row per step ({_show(1.0 / timestep)} "
-                                     f"Hz at [run] timestep = {_show(timestep)}), got {_show(rate)}")
+    if rate is not None and rate * duration < 1.0 - 1e-9:
+        raise r.error("output.rate", f"must be >= 1/duration = {1.0 / duration:.4g} Hz (the first "
+                                     f"and last rows are always written; a lower rate adds none), "
+                                     f"got {_show(rate)}")
     return OutputSpec(sensor=sensor, rate=rate)
 
 
@@ -427,7 +596,7 @@ class _Reader:
 
     def resolve(self, value: str) -> Path:
         """An absolute path for a path written in the file (relative to the file's folder)."""
-        return (self.base / Path(value).expanduser()).resolve()
+        return Path(os.path.realpath(self.base / Path(value).expanduser()))
 
     def shown(self, value: str) -> str:
         """The path as the user would type it from the current folder (for messages)."""
@@ -471,6 +640,7 @@ class _Reader:
         if not math.isfinite(f):
             raise self.error(key, f"{where}must be finite, got {_show(value)}")
         _check_range(self, key, value, f, where, gt=gt, ge=ge, lt=lt)
+        self.check_bound(key, f, value, where)
         return f
 
     def integer(self, tbl: dict, key: str, *, ge: int | None = None) -> int | None:
@@ -483,7 +653,14 @@ class _Reader:
         if isinstance(value, bool) or not isinstance(value, int):
             raise self.error(key, f"{where}must be an integer, got {_describe(value)}")
         _check_range(self, key, value, value, where, ge=ge)
+        self.check_bound(key, value, value, where)
         return value
+
+    def check_bound(self, key: str, value: float, raw: Any = None, where: str = "") -> None:
+        """Raise if ``value`` lies outside BOUNDS[key] (no entry: no limit)."""
+        bound = BOUNDS.get(key)
+        if bound is not None and not _within(bound, value):
+            raise self.error(key, where + _violation(bound, value, value if raw is None else raw))
 
     def _list(self, tbl: dict, key: str) -> list:
         value = tbl[key.rsplit(".", 1)[-1]]
@@ -577,8 +754,8 @@ def _describe(value: Any) -> str:
     return type(value).__name__
 
 
-def _show(value: Any) -> str:
-    """A value as written in TOML, short."""
+def _show(value: Any, depth: int = 0) -> str:
+    """A value as written in TOML, short (arrays: the first few values, nested a few deep)."""
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
@@ -586,8 +763,34 @@ def _show(value: Any) -> str:
     if isinstance(value, str):
         return f"'{_shorten(value)}'"
     if isinstance(value, list):
-        return _shorten("[" + ", ".join(_show(v) for v in value) + "]")
+        if depth >= 3:
+            return "[...]"
+        items = [_show(v, depth + 1) for v in value[:8]] + (["..."] if len(value) > 8 else [])
+        return _shorten("[" + ", ".join(items) + "]")
+    if isinstance(value, dict):
+        return "{...}"
     return _shorten(str(value))
+
+
+def _within(bound: Bound, value: float) -> bool:
+    return (bound.low is None or value >= bound.low) and (bound.high is None or value <= bound.high)
+
+
+def _violation(bound: Bound, value: float, raw: Any) -> str:
+    """``must be <= 0.02 s (why), got 0.05`` for a value outside ``bound``."""
+    unit = f" {bound.unit}" if bound.unit else ""
+    if bound.low is not None and bound.high is not None and bound.low == -bound.high:
+        limit, reason = f"between {_num(bound.low)} and {_num(bound.high)}{unit}", bound.reason
+    elif bound.low is not None and value < bound.low:
+        limit, reason = f">= {_num(bound.low)}{unit}", bound.low_reason or bound.reason
+    else:
+        limit, reason = f"<= {_num(bound.high)}{unit}", bound.reason
+    return f"must be {limit} ({reason}), got {_show(raw)}"
+
+
+def _num(x: float) -> str:
+    """A limit as a person writes it: 0.02, 3600, 1e-5, 2e6."""
+    return f"{x:g}".replace("e+0", "e").replace("e+", "e").replace("e-0", "e-")
 
 
 def _count(n: int, noun: str) -> str:
@@ -598,5 +801,40 @@ def _shorten(text: str, limit: int = 60) -> str:
     return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
+def _bytes(n: float) -> str:
+    return f"{n / 2**30:.3g} GB" if n >= 2**30 else f"{n / 2**20:.3g} MB"
+
+
 def _os_reason(err: OSError) -> str:
     return err.strerror or str(err)
+
+
+class _NotRegular(OSError):
+    """The path names a folder, FIFO, device or socket: never read (a FIFO would block)."""
+
+
+def _file_kind(mode: int) -> str:
+    for test, kind in ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO"),
+                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                       (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return kind
+    return "a special file"
+
+
+def _open_regular(path: str | os.PathLike) -> io.BufferedReader:
+    """A regular file opened for reading in binary. Anything else raises _NotRegular before a
+    byte is read: the path is checked with stat, then opened non-blocking (a FIFO swapped in
+    meanwhile cannot block) and checked again on the open descriptor."""
+    mode = os.stat(path).st_mode
+    if not stat.S_ISREG(mode):
+        raise _NotRegular(f"{_file_kind(mode)}, not a regular file")
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
+    try:
+        mode = os.fstat(fd).st_mode
+        if not stat.S_ISREG(mode):
+            raise _NotRegular(f"{_file_kind(mode)}, not a regular file")
+        return os.fdopen(fd, "rb")
+    except BaseException:
+        os.close(fd)
+        raise

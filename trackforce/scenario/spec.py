@@ -7,10 +7,15 @@ radians and speeds to the input's own unit only where the field name says so.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+DEFAULT_OUTPUT_RATE = 100.0
+"""CSV rows per simulated second [Hz] when [output] rate is absent (SCENARIO.md). The output
+rate thins the written rows only: [expect] and the summary statistics use every step."""
 
 
 class ScenarioError(ValueError):
@@ -23,13 +28,20 @@ class ScenarioError(ValueError):
         self.file = None if file is None else str(file)
         self.key = key
         where = ""
-        if self.file and key:
-            where = f"{self.file}: [{key.rsplit('.', 1)[0]}] {key.rsplit('.', 1)[-1]}: " if "." in key else f"{self.file}: {key}: "
+        shown = None if key is None else _shown_key(key)
+        if self.file and shown:
+            where = f"{self.file}: [{shown.rsplit('.', 1)[0]}] {shown.rsplit('.', 1)[-1]}: " if "." in shown else f"{self.file}: {shown}: "
         elif self.file:
             where = f"{self.file}: "
-        elif key:
-            where = f"{key}: "
+        elif shown:
+            where = f"{shown}: "
         super().__init__(where + message)
+
+
+def _shown_key(key: str) -> str:
+    """A dotted key fit for a one-line message: quoted keys may hold newlines or run long."""
+    text = key if key.isprintable() else repr(key)[1:-1]
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 @dataclass(frozen=True)
@@ -113,7 +125,8 @@ class InputProfile:
 
 @dataclass(frozen=True)
 class OutputSpec:
-    """[output]: sensor point (None: the model's) and CSV row rate in Hz (None: every step)."""
+    """[output]: sensor point (None: the model's) and CSV row rate in Hz (None: the runner's
+    DEFAULT_OUTPUT_RATE). Rows are written every ``output_stride(rate, dt)`` steps."""
 
     sensor: tuple[float, float] | None = None
     rate: float | None = None
@@ -146,3 +159,49 @@ class Scenario:
     @property
     def name(self) -> str:
         return self.path.stem if self.path is not None else "scenario"
+
+
+def output_stride(rate: float, dt: float) -> int:
+    """Steps between CSV rows for a row rate [Hz] at time step dt [s]: the whole number of steps
+    nearest 1/(rate·dt), at least 1 (a rate above the step rate gives a row every step).
+
+    The loader bounds [output] rate so that the stride is at most the run's step count; a
+    stride beyond 2**53 steps is refused here (ValueError) rather than rounded to garbage.
+    """
+    if not (rate > 0.0 and dt > 0.0):
+        raise ValueError(f"output_stride: rate and dt must be > 0, got rate={rate!r}, dt={dt!r}")
+    steps = 1.0 / (rate * dt)
+    if not steps < 2.0**53:
+        raise ValueError(f"output_stride: a rate of {rate!r} Hz at dt = {dt!r} s is a row every "
+                         f"{steps:.3g} steps")
+    return max(1, round(steps))
+
+
+def effective_rate(rate: float, dt: float) -> float:
+    """The row rate [Hz] a run really writes for ``rate`` at step dt: 1/(output_stride·dt).
+
+    Equal to ``rate`` (within rounding) when 1/(rate·dt) is a whole number; the CLI prints
+    :func:`rate_note` when it is not, e.g. 300 Hz at 1 ms is a row every 3 steps, 333.3 Hz.
+    """
+    return 1.0 / (output_stride(rate, dt) * dt)
+
+
+def rate_note(rate: float, dt: float) -> str | None:
+    """A one-line note when the row rate is rounded to a whole number of steps, else None:
+    ``rate = 300 Hz at 1 ms gives a row every 3 steps: 333.3 Hz`` (no file or key prefix: the
+    caller adds ``<file>: [output] rate``, or says that the rate is the default)."""
+    stride = output_stride(rate, dt)
+    real = 1.0 / (stride * dt)
+    if math.isclose(real, rate, rel_tol=1e-9):
+        return None
+    every = "every step" if stride == 1 else f"every {stride} steps"
+    return (f"rate = {rate:.6g} Hz at {_duration(dt)} gives a row {every}: {real:.4g} Hz")
+
+
+def _duration(dt: float) -> str:
+    """A time step as people write it: 1 ms, 2.5 ms, 20 us, 0.02 s."""
+    if dt >= 1.0:
+        return f"{dt:g} s"
+    if dt >= 1e-3:
+        return f"{dt * 1e3:.6g} ms"
+    return f"{dt * 1e6:.6g} us"

@@ -457,13 +457,52 @@ def test_module_level_imports_are_light(module):
         assert not name.startswith(("trackforce.mj", "trackforce.record", "trackforce.scenario.runner")), name
 
 
-def test_check_command_imports_no_heavy_module(tmp_path):
+def test_loading_imports_no_heavy_module(tmp_path):
+    """The loader stays light for API users; `check` itself goes on to build the vehicle
+    (MuJoCo, tests/test_check.py)."""
     path = write(tmp_path, FULL)
-    code = ("import sys; from trackforce.cli import main; rc = main(['check', sys.argv[1]]); "
+    code = ("import sys; from trackforce.scenario.load import load_scenario; load_scenario(sys.argv[1]); "
             "heavy = sorted(m for m in sys.modules if m.split('.')[0] in ('mujoco', 'numba', 'rerun')); "
-            "print(rc, heavy)")
+            "print(heavy)")
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     out = subprocess.run([sys.executable, "-c", code, str(path)], capture_output=True, text=True,
                          cwd=tmp_path, env=env, timeout=60)
     assert out.returncode == 0, out.stderr
-    assert out.stdout.strip().endswith("0 []"), out.stdout
+    assert out.stdout.strip() == "[]", out.stdout
+
+
+# ------------------------------------------------------------------------------------------
+# The bounds table: every entry applies to its key, at its limit inclusive
+# ------------------------------------------------------------------------------------------
+
+def _with(key: str, value: float) -> dict:
+    """A valid scenario table with ``key`` set to ``value`` (array keys: as one of their values)."""
+    data = {"run": {"duration": 2.0}, "input": {"time": [0.0, 1.0], "right": [0.0, 1.0], "left": [0.0, 1.5]}}
+    wheels = lambda v: [v, v - 1.0] if v > 0 else [v + 1.0, v]  # noqa: E731 (front to rear)
+    arrays = {"vehicle.cells": lambda v: [v, 1], "vehicle.right.wheel_x": wheels,
+              "vehicle.left.wheel_x": wheels, "output.sensor": lambda v: [v, 0.0],
+              "input.time": lambda v: sorted([0.0, v])}
+    *tables, name = key.split(".")
+    tbl = data
+    for t in tables:
+        tbl = tbl.setdefault(t, {})
+    tbl[name] = arrays[key](value) if key in arrays else value
+    return data
+
+
+@pytest.mark.parametrize("key", list(load_mod.BOUNDS))
+def test_every_bound_applies_to_its_key(key):
+    bound = load_mod.BOUNDS[key]
+    for limit, beyond in ((bound.high, None if bound.high is None else bound.high * 2 + 1),
+                          (bound.low, None if bound.low is None else
+                           (bound.low * 2 - 1 if bound.low < 0 else bound.low / 2))):
+        if limit is None or (key == "vehicle.right.y" and limit > 0) or (key == "vehicle.left.y" and limit < 0):
+            continue
+        if isinstance(limit, int) and not isinstance(beyond, int):
+            beyond = int(beyond)
+        parse_scenario(_with(key, limit))           # the limit itself is accepted
+        with pytest.raises(ScenarioError) as info:
+            parse_scenario(_with(key, beyond))
+        assert info.value.key == key, str(info.value)
+        assert load_mod._num(limit) in str(info.value), str(info.value)
+        assert (bound.low_reason if limit == bound.low and bound.low_reason else bound.reason) in str(info.value)

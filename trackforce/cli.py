@@ -153,10 +153,12 @@ def _build_parser() -> argparse.ArgumentParser:
 
     check = sub.add_parser(
         "check", help="validate scenario files without running them",
-        description="Load and validate scenario files without running a simulation: prints "
-                    "'<file>: ok' for each good file and a short message for each bad one. "
-                    "Column names in [expect] are checked only by 'run' (they depend on the "
-                    "vehicle). Exit status 0 if every file is good, 2 otherwise.")
+        description="Load and validate scenario files and build each vehicle model as 'run' "
+                    "would (compiled, [expect] columns checked against the vehicle's), without "
+                    "simulating: prints '<file>: ok' for each good file and a short message for "
+                    "each bad one, and a note on stderr when [output] rate is rounded to a whole "
+                    "number of steps or a CSV of the run would exceed 1 GB. Exit status 0 if "
+                    "every file is good, 2 otherwise.")
     check.add_argument("scenarios", nargs="+", metavar="SCENARIO.toml", help="scenario files")
     check.set_defaults(command=_cmd_check)
     return parser
@@ -180,18 +182,35 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 # ------------------------------------------------------------------------------------------
 
 def _cmd_check(args: argparse.Namespace) -> int:
-    from trackforce.scenario.load import load_scenario
+    """Load each scenario and build its vehicle as ``run`` would (compiled, Tracks set up, the
+    [expect] columns checked), without stepping; print ``<file>: ok`` or the error, and a note
+    for what the run would write (a rounded [output] rate, a CSV over 1 GB) or warn about."""
+    import importlib
+    import warnings
+
+    from trackforce.scenario.load import check_timestep, load_scenario, output_notes
     from trackforce.scenario.spec import ScenarioError
 
+    runner = importlib.import_module("trackforce.scenario.runner")  # via sys.modules (tests swap it)
     status = EXIT_OK
     for file in args.scenarios:
         try:
-            load_scenario(file)
+            scn = load_scenario(file)
+            # The step may be the vehicle model's: bound the history and the run length at it
+            # before prepare allocates the history.
+            check_timestep(scn, runner.build_spec(scn).option.timestep)
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                model, _, tracks, prefix = runner.prepare(scn)
         except ScenarioError as err:
-            _error(str(err))
+            _error(str(err) if err.file else f"{file}: {err}")
             status = EXIT_BAD_INPUT
-        else:
-            print(f"{file}: ok")
+            continue
+        print(f"{file}: ok", flush=True)
+        notes = [f"{file}: {str(w.message).removeprefix('trackforce: ')}" for w in caught]
+        notes += output_notes(scn, float(model.opt.timestep), len(tracks.columns(prefix)))
+        for note in notes:
+            print(f"trackforce: note: {note}", file=sys.stderr, flush=True)
     return status
 
 

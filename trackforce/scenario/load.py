@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from trackforce.scenario.spec import (
+    DEFAULT_OUTPUT_RATE,
     Expectations,
     InitialState,
     InputProfile,
@@ -45,6 +46,8 @@ from trackforce.scenario.spec import (
     TerrainSpec,
     TrackOverrides,
     VehicleSpec,
+    output_stride,
+    rate_note,
 )
 
 __all__ = [
@@ -59,6 +62,7 @@ __all__ = [
     "builtin_vehicle_names",
     "check_expect_columns",
     "check_timestep",
+    "output_notes",
     "load_scenario",
     "parse_scenario",
 ]
@@ -98,6 +102,10 @@ HISTORY_BYTES_PER_STEP = 40
 """History ring bytes per step of horizon: five float64 signals per sample (physics.history)."""
 HISTORY_MEMORY_LIMIT = 256 * 2**20
 """Most bytes of history ring per vehicle: floor(T_h/dt) * HISTORY_BYTES_PER_STEP."""
+CSV_NOTE_BYTES = 1e9
+"""A scenario whose CSV would exceed this many bytes gets a note from ``trackforce check``."""
+CSV_BYTES_PER_VALUE = 20
+"""About what one number takes in the CSV (shortest round-trip form and a comma)."""
 CELLS_PER_SHOE_LIMIT = 1024
 """Most cells kx*ky per shoe: the forces converge by 4 x 4 (0.3 mm over a 5 s turn against
 32 x 32), and 32 x 32 already costs about 9 times the 2 x 2 step."""
@@ -291,6 +299,30 @@ def check_timestep(scn: Scenario, dt: float) -> None:
     if rate is not None and rate * dt > 1.0 + 1e-9:
         raise r.error("output.rate", f"must not exceed the step rate, one row per step "
                                      f"({_show(1.0 / dt)} Hz at {at}), got {_show(rate)}")
+
+
+def output_notes(scn: Scenario, dt: float, columns: int) -> list[str]:
+    """One-line notes (not errors) on what a run of ``scn`` at step ``dt`` [s] would write to a
+    CSV of ``columns`` columns: that [output] rate is rounded to a whole number of steps
+    (``spec.rate_note``), and that the CSV would exceed CSV_NOTE_BYTES at its row rate (about
+    CSV_BYTES_PER_VALUE per value). Each note starts with the file and the key.
+    """
+    rate = scn.output.rate
+    where = f"{scn.path}: [output]" if scn.path is not None else "[output]"
+    notes = []
+    if rate is not None:
+        note = rate_note(rate, dt)
+        if note is not None:
+            notes.append(f"{where} {note}")
+    shown = f"{rate:.6g} Hz" if rate is not None else f"the default {DEFAULT_OUTPUT_RATE:g} Hz"
+    steps = max(1, round(scn.duration / dt))
+    stride = output_stride(DEFAULT_OUTPUT_RATE if rate is None else rate, dt)
+    rows = steps // stride + 1 + (steps % stride != 0)
+    size = rows * columns * CSV_BYTES_PER_VALUE
+    if size > CSV_NOTE_BYTES:
+        notes.append(f"{where} rate: a CSV of this run would take about {_bytes(size)} ({rows:,} "
+                     f"rows x {columns} columns at {shown}): lower [output] rate to write less")
+    return notes
 
 
 def check_expect_columns(scn: Scenario, columns: list[str]) -> None:
@@ -789,8 +821,11 @@ def _violation(bound: Bound, value: float, raw: Any) -> str:
 
 
 def _num(x: float) -> str:
-    """A limit as a person writes it: 0.02, 3600, 1e-5, 2e6."""
-    return f"{x:g}".replace("e+0", "e").replace("e+", "e").replace("e-0", "e-")
+    """A limit as a person writes it: 0.02, 3600, 1e-5, 1e5, 2e6."""
+    if x != 0 and not 1e-4 <= abs(x) < 1e4:
+        mantissa, exponent = f"{x:e}".split("e")
+        return f"{mantissa.rstrip('0').rstrip('.')}e{int(exponent)}"
+    return f"{x:g}"
 
 
 def _count(n: int, noun: str) -> str:

@@ -111,7 +111,7 @@ CASES = {
     "history memory at 1e-5": (toml(RUN + "timestep = 1e-5\n" + INPUT + "[model]\nhistory = 3000\n"),
                                "[model] history", "[run] timestep = 1e-05 s is a 11.2 GB history ring"),
     "1e9 steps": (toml("[run]\nduration = 1e5\ntimestep = 1e-4\n" + INPUT), "[run] duration",
-                  "1e+09 steps"),
+                  "1e9 steps at [run] timestep = 0.0001 s: at most 1e8 steps"),
     "rate above the step rate": (toml(RUN + "timestep = 0.001\n" + INPUT + "[output]\nrate = 2000\n"),
                                  "[output] rate", "must not exceed the step rate"),
     "cells per shoe": (toml(RUN + INPUT + "[vehicle]\ncells = [64, 64]\n"), "[vehicle] cells",
@@ -132,6 +132,8 @@ CASES = {
     "FIFO as input csv": (with_input_csv(os.mkfifo), "[input] csv", "a FIFO, not a regular file"),
     "FIFO as vehicle model": (with_model(os.mkfifo), "[vehicle] model", "is a FIFO, not an MJCF file"),
     "folder as input csv": (with_input_csv(os.mkdir), "[input] csv", "a folder, not a regular file"),
+    "input csv not UTF-8": (with_input_csv(lambda p: p.write_bytes(b"time,right,left\n0,0,0\n1,\xff,1\n")),
+                            "[input] csv", "speeds.csv: not UTF-8 text: byte 0xff at line 3, column 3"),
     "key with newlines": (toml(RUN + INPUT + '[expect.final]\n"a\\nb\\nc\\nd" = [0, 1]\n[expect.max]\n'
                                '"e\\nf\\ng" = "x"\n'), "[expect.max] e\\nf\\ng", "must be a number"),
 }
@@ -168,13 +170,13 @@ def test_bad_scenario_gives_exit_2_and_a_short_message(tmp_path, capsys, case, c
 
 def test_every_message_is_one_line(tmp_path, capsys):
     """The bounds' reasons keep each message on one line (a terminal wraps it, we do not)."""
-    for case, (build, key, fragment) in CASES.items():
-        folder = tmp_path / str(abs(hash(case)))
+    for k, (build, key, fragment) in enumerate(CASES.values()):
+        folder = tmp_path / str(k)
         folder.mkdir()
         path = build(folder)
         main(["check", str(path)])
         err = capsys.readouterr().err
-        assert len(err.strip().splitlines()) == 1, (case, err)
+        assert len(err.strip().splitlines()) == 1, (key, fragment, err)
 
 
 def test_the_bounds_table_names_a_reason_for_every_limit():

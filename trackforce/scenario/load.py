@@ -163,8 +163,8 @@ BOUNDS: dict[str, Bound] = {
 INPUT_BOUNDS: dict[str, Bound] = {
     "m/s": Bound(-100.0, 100.0, "m/s", _TRACK_SPEED),
     "km/h": Bound(-360.0, 360.0, "km/h", "faster than any tracked vehicle"),
-    "rad/s": Bound(-1e4, 1e4, "rad/s", "a loose bound on sprocket speeds"),
-    "rpm": Bound(-1e5, 1e5, "rpm", "a loose bound on sprocket speeds"),
+    "rad/s": Bound(-1e4, 1e4, "rad/s", "2500 m/s of track on the paper vehicle's 0.25 m sprocket"),
+    "rpm": Bound(-1e5, 1e5, "rpm", "2600 m/s of track on the paper vehicle's 0.25 m sprocket"),
     TORQUE_UNIT: Bound(-1e7, 1e7, "N m", "700 times the paper vehicle's servo torque limit"),
 }
 """[input] right and left, per unit. Sprocket speeds are bounded loosely on the value: the
@@ -208,12 +208,9 @@ def load_scenario(path: str | os.PathLike) -> Scenario:
     except OSError as err:
         raise ScenarioError(f"cannot read the scenario: {_os_reason(err)}", file=shown) from None
     try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as err:
-        line = raw.count(b"\n", 0, err.start) + 1
-        column = err.start - (raw.rfind(b"\n", 0, err.start) + 1) + 1
-        raise ScenarioError(f"not UTF-8 text: byte 0x{raw[err.start]:02x} at line {line}, column "
-                            f"{column} (save the file as UTF-8)", file=shown) from None
+        text = _utf8(raw)
+    except ValueError as err:
+        raise ScenarioError(str(err), file=shown) from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
@@ -284,15 +281,15 @@ def check_timestep(scn: Scenario, dt: float) -> None:
     at = f"[run] timestep = {_show(dt)} s" if not from_model else f"the model's timestep, {_show(dt)} s"
     steps = round(scn.duration / dt)
     if steps > STEP_LIMIT:
-        raise r.error("run.duration", f"{_show(scn.duration)} s is {steps:.3g} steps at {at}: at "
-                                      f"most {STEP_LIMIT:.0e} steps (about 15 min of computing); "
+        raise r.error("run.duration", f"{_show(scn.duration)} s is {_num(steps)} steps at {at}: at "
+                                      f"most {_num(STEP_LIMIT)} steps (about 15 min of computing); "
                                       "shorten the run or lengthen the step")
     samples = math.floor(scn.model.history / dt + 1e-9)
     ring = samples * HISTORY_BYTES_PER_STEP
     if ring > HISTORY_MEMORY_LIMIT:
         most = HISTORY_MEMORY_LIMIT / HISTORY_BYTES_PER_STEP * dt
         raise r.error("model.history", f"{_show(scn.model.history)} s at {at} is a "
-                                       f"{_bytes(ring)} history ring per vehicle ({samples:.3g} "
+                                       f"{_bytes(ring)} history ring per vehicle ({_num(samples)} "
                                        f"steps of 40 bytes): at most {_bytes(HISTORY_MEMORY_LIMIT)}, "
                                        f"i.e. history <= {most:.4g} s at this step")
     rate = scn.output.rate
@@ -519,56 +516,58 @@ def _read_input_csv(r: _Reader, value: str, unit: str) -> tuple[np.ndarray, np.n
     rows: dict[str, list[float]] = {k: [] for k in _INPUT_COLUMNS}
     bounds = {"time": BOUNDS["input.time"], "right": INPUT_BOUNDS[unit], "left": INPUT_BOUNDS[unit]}
     try:
-        with io.TextIOWrapper(_open_regular(target), encoding="utf-8-sig", newline="") as fh:
-            reader = csv.reader(fh)
-            header = next(reader, None)
-            while header is not None and not any(c.strip() for c in header):
-                header = next(reader, None)
-            if header is None:
-                raise r.error(key, f"{shown} is empty (expected the header time,right,left)")
-            names = [c.strip() for c in header]
-            index = {}
-            for k in _INPUT_COLUMNS:
-                if k not in names:
-                    close = difflib.get_close_matches(k, names, n=1)
-                    hint = f"; did you mean '{close[0]}'?" if close else \
-                        f" (header: {_shorten(','.join(names))})"
-                    raise r.error(key, f"{shown} has no column '{k}'{hint}")
-                if names.count(k) > 1:
-                    raise r.error(key, f"{shown} has more than one column '{k}'")
-                index[k] = names.index(k)
-            width = max(index.values()) + 1
-            prev_t = prev_line = None
-            for row in reader:
-                if not any(c.strip() for c in row):
-                    continue
-                line = reader.line_num
-                if len(row) < width:
-                    raise r.error(key, f"{shown} line {line}: {len(row)} fields, the header has "
-                                       f"{len(names)}")
-                for k, j in index.items():
-                    text = row[j].strip()
-                    try:
-                        v = float(text)
-                    except ValueError:
-                        raise r.error(key, f"{shown} line {line}, column {k}: not a number: "
-                                           f"'{_shorten(text)}'") from None
-                    if not math.isfinite(v):
-                        raise r.error(key, f"{shown} line {line}, column {k}: must be finite, "
-                                           f"got '{text}'")
-                    if not _within(bounds[k], v):
-                        raise r.error(key, f"{shown} line {line}, column {k}: "
-                                           + _violation(bounds[k], v, v))
-                    rows[k].append(v)
-                t = rows["time"][-1]
-                if prev_t is not None and t < prev_t:
-                    raise r.error(key, f"{shown} line {line}: time must be non-decreasing, got "
-                                       f"{_show(t)} after {_show(prev_t)} (line {prev_line})")
-                prev_t, prev_line = t, line
+        with _open_regular(target) as fh:
+            text = _utf8(fh.read())
     except OSError as err:
         raise r.error(key, f"cannot read {shown}: {_os_reason(err)}") from None
-    except UnicodeDecodeError:
-        raise r.error(key, f"{shown} is not UTF-8 text") from None
+    except ValueError as err:
+        raise r.error(key, f"{shown}: {err}") from None
+    try:
+        reader = csv.reader(io.StringIO(text, newline=""))
+        header = next(reader, None)
+        while header is not None and not any(c.strip() for c in header):
+            header = next(reader, None)
+        if header is None:
+            raise r.error(key, f"{shown} is empty (expected the header time,right,left)")
+        names = [c.strip() for c in header]
+        index = {}
+        for k in _INPUT_COLUMNS:
+            if k not in names:
+                close = difflib.get_close_matches(k, names, n=1)
+                hint = f"; did you mean '{close[0]}'?" if close else \
+                    f" (header: {_shorten(','.join(names))})"
+                raise r.error(key, f"{shown} has no column '{k}'{hint}")
+            if names.count(k) > 1:
+                raise r.error(key, f"{shown} has more than one column '{k}'")
+            index[k] = names.index(k)
+        width = max(index.values()) + 1
+        prev_t = prev_line = None
+        for row in reader:
+            if not any(c.strip() for c in row):
+                continue
+            line = reader.line_num
+            if len(row) < width:
+                raise r.error(key, f"{shown} line {line}: {len(row)} fields, the header has "
+                                   f"{len(names)}")
+            for k, j in index.items():
+                field = row[j].strip()
+                try:
+                    v = float(field)
+                except ValueError:
+                    raise r.error(key, f"{shown} line {line}, column {k}: not a number: "
+                                       f"'{_shorten(field)}'") from None
+                if not math.isfinite(v):
+                    raise r.error(key, f"{shown} line {line}, column {k}: must be finite, "
+                                       f"got '{field}'")
+                if not _within(bounds[k], v):
+                    raise r.error(key, f"{shown} line {line}, column {k}: "
+                                       + _violation(bounds[k], v, v))
+                rows[k].append(v)
+            t = rows["time"][-1]
+            if prev_t is not None and t < prev_t:
+                raise r.error(key, f"{shown} line {line}: time must be non-decreasing, got "
+                                   f"{_show(t)} after {_show(prev_t)} (line {prev_line})")
+            prev_t, prev_line = t, line
     except csv.Error as err:
         raise r.error(key, f"{shown}: not valid CSV: {err}") from None
     if not rows["time"]:
@@ -834,6 +833,18 @@ def _count(n: int, noun: str) -> str:
 
 def _shorten(text: str, limit: int = 60) -> str:
     return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def _utf8(raw: bytes) -> str:
+    """The text of a file's bytes (a UTF-8 byte-order mark dropped); ValueError naming the line
+    and column of the first byte that is not UTF-8."""
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as err:
+        line = raw.count(b"\n", 0, err.start) + 1
+        column = err.start - (raw.rfind(b"\n", 0, err.start) + 1) + 1
+        raise ValueError(f"not UTF-8 text: byte 0x{raw[err.start]:02x} at line {line}, column "
+                         f"{column} (save the file as UTF-8)") from None
 
 
 def _bytes(n: float) -> str:

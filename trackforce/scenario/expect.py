@@ -99,10 +99,6 @@ def evaluate(expectations: Expectations, columns) -> list[str]:
     return failures
 
 
-def _column(columns: Mapping[str, np.ndarray], name: str):
-    return columns[name] if name in columns else None
-
-
 def _shown(value: float, holds: Callable[[float], bool]) -> str:
     """``value`` in few digits, but enough that the shown number also fails the check."""
     for digits in range(6, 18):

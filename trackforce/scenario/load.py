@@ -95,6 +95,8 @@ class Bound:
     low_reason: str | None = None
 
 
+TIMESTEP_RANGE = (1e-5, 0.02)
+"""Time steps [s] the model is run at: see BOUNDS["run.timestep"] for why."""
 STEP_LIMIT = 10**8
 """Most steps in one run: about 15 min of computing at 10 us per step (a typed 1e20 s duration
 would never end)."""
@@ -114,8 +116,9 @@ _FAR = "beyond any tracked vehicle"
 _TRACK_SPEED = "360 km/h, faster than any tracked vehicle"
 
 BOUNDS: dict[str, Bound] = {
-    "run.duration": Bound(None, STEP_LIMIT * 0.02, "s", "1e8 steps of the longest timestep, 0.02 s"),
-    "run.timestep": Bound(1e-5, 0.02, "s",
+    "run.duration": Bound(None, STEP_LIMIT * TIMESTEP_RANGE[1], "s",
+                          "1e8 steps of the longest timestep, 0.02 s"),
+    "run.timestep": Bound(*TIMESTEP_RANGE, "s",
                           "above it the explicit shear damper (MODEL.md section 6) needs v_eps > "
                           "0.1 m/s, blurring slip at walking pace",
                           low_reason="below it a run takes over 1e5 steps per simulated second "
@@ -216,8 +219,8 @@ def load_scenario(path: str | os.PathLike) -> Scenario:
     except tomllib.TOMLDecodeError as err:
         raise ScenarioError(f"not valid TOML: {err}", file=shown) from None
     except RecursionError:
-        raise ScenarioError("not valid TOML here: arrays or inline tables nested too deep",
-                            file=shown) from None
+        raise ScenarioError("not valid TOML: arrays or inline tables nested too deep (hundreds "
+                            "of levels)", file=shown) from None
     except ValueError as err:  # e.g. an integer of more than 4300 digits
         raise ScenarioError(f"not valid TOML: {_shorten(str(err), 100)}", file=shown) from None
     return parse_scenario(data, path)
@@ -290,7 +293,8 @@ def check_timestep(scn: Scenario, dt: float) -> None:
         most = HISTORY_MEMORY_LIMIT / HISTORY_BYTES_PER_STEP * dt
         raise r.error("model.history", f"{_show(scn.model.history)} s at {at} is a "
                                        f"{_bytes(ring)} history ring per vehicle ({_num(samples)} "
-                                       f"steps of 40 bytes): at most {_bytes(HISTORY_MEMORY_LIMIT)}, "
+                                       f"steps of {HISTORY_BYTES_PER_STEP} bytes): at most "
+                                       f"{_bytes(HISTORY_MEMORY_LIMIT)}, "
                                        f"i.e. history <= {most:.4g} s at this step")
     rate = scn.output.rate
     if rate is not None and rate * dt > 1.0 + 1e-9:

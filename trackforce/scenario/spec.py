@@ -30,7 +30,8 @@ class ScenarioError(ValueError):
         where = ""
         shown = None if key is None else _shown_key(key)
         if self.file and shown:
-            where = f"{self.file}: [{shown.rsplit('.', 1)[0]}] {shown.rsplit('.', 1)[-1]}: " if "." in shown else f"{self.file}: {shown}: "
+            table, _, name = shown.rpartition(".")
+            where = f"{self.file}: [{table}] {name}: " if table else f"{self.file}: {shown}: "
         elif self.file:
             where = f"{self.file}: "
         elif shown:

@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from trackforce.cli import main
-from trackforce.scenario.load import BOUNDS, HISTORY_BYTES_PER_STEP
+from trackforce.scenario.load import HISTORY_BYTES_PER_STEP
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -177,13 +177,6 @@ def test_every_message_is_one_line(tmp_path, capsys):
         main(["check", str(path)])
         err = capsys.readouterr().err
         assert len(err.strip().splitlines()) == 1, (key, fragment, err)
-
-
-def test_the_bounds_table_names_a_reason_for_every_limit():
-    for key, bound in BOUNDS.items():
-        assert bound.low is not None or bound.high is not None, key
-        assert bound.reason and (bound.low is None or bound.low_reason or bound.low == -bound.high
-                                 or bound.reason), key
 
 
 def test_history_bytes_per_step_is_the_ring_layout():

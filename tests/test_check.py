@@ -56,8 +56,11 @@ def test_check_builds_without_stepping(tmp_path, capsys):
     rc, out, err = check(capsys, path)
     assert time.perf_counter() - t0 < 30.0
     assert rc == 0 and out == f"{path}: ok\n"
+    from trackforce.physics.outputs import column_count
+    cols = column_count(5, 5)
     assert err.startswith(f"trackforce: note: {path}: [output] rate: a CSV of this run would take "
-                          "about 15.1 GB (10,000,001 rows x 81 columns at the default 100 Hz)"), err
+                          f"about {10_000_001 * cols * 20 / 2**30:.1f} GB (10,000,001 rows x {cols} columns at the "
+                          f"default 100 Hz)"), err
     assert len(err.splitlines()) == 1
 
 

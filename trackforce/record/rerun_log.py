@@ -64,9 +64,12 @@ m), ``y_right``, ``y_left`` (m), ``shoe_length``, ``shoe_width`` (m), ``cells`` 
 ``gravity`` are not used. The road-wheel radius is not part of it: wheels are drawn with radius
 0.4 × the closest wheel spacing, at most 0.3 m and at most half the CoG height.
 
-Writing: the file is written to a temporary name in the target folder and renamed when complete
-(``os.replace``); on any exception the temporary file is removed and ``path`` is left as it was
-(absent, or the older file). The application id is ``trackforce`` and the recording is named
+Writing: a regular file (or a new path) is written to a temporary name in the target folder and
+renamed when complete; on any exception the temporary file is removed and ``path`` is left as it
+was (absent, or the older file). A symlink is followed to its target (written the same way); a
+FIFO, a character device or ``-`` (standard output) is written directly (``trackforce.outfile``).
+Rows are sent to the file as they come (``ColumnStream``), so a long run is never held in memory.
+The application id is ``trackforce`` and the recording is named
 after the scenario. ``entity`` and ``plots_prefix`` (``write_rrd``, ``write_columns``,
 ``Recording``) move ``world/vehicle`` to ``world/<entity>`` and ``plots`` to ``<plots_prefix>``
 (the ground paths stay ``world/path``). rerun is imported only when a recording is written (``import rerun`` takes
@@ -77,15 +80,18 @@ defaults (6 MB), about 1 s with ``plots_every_step`` (100 MB).
 from __future__ import annotations
 
 import math
-import os
 import re
 import uuid
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["write_rrd", "write_columns", "Recording", "SceneRecording", "geometries_of",
+from ..outfile import OutputFile
+
+__all__ = ["write_rrd", "write_columns", "ColumnStream", "columns_geometry", "Recording",
+           "SceneRecording", "geometries_of",
            "vehicle_segment", "SHEAR_SCALE", "LOAD_SCALE", "DEFAULT_LOG_RATE", "TIMELINE"]
 
 APPLICATION_ID = "trackforce"
@@ -116,24 +122,34 @@ _BOX_COLOR = (150, 110, 70)
 
 def write_rrd(result, path, log_rate: float | None = None, plots_every_step: bool = False, *,
               recording_id: str | None = None, entity: str = "vehicle",
-              plots_prefix: str = "plots") -> Path:
+              plots_prefix: str = "plots", geometry=None) -> Path:
     """Write the rerun recording of a run to ``path`` (see the module docstring for the content).
 
     Args:
       result: a run result with ``columns`` (name -> 1-D float64 array of the output rows, t
         first; SCENARIO.md names), ``geometry`` (see the module docstring) and ``scenario.name``
-        (the recording's name).
-      path: the ``.rrd`` file to write; replaced atomically when complete.
+        (the recording's name); or the columns mapping itself, as ``trackforce.run`` returns
+        it: the geometry is then ``geometry`` if given, else ``columns_geometry(columns)`` (the
+        paper vehicle's, with the wheel count and sensor point the columns show).
+      path: the ``.rrd`` file to write (``trackforce.outfile``: a regular file is replaced
+        atomically when complete, a FIFO, device or ``-`` written directly).
       log_rate: Hz, rate of the 3-D data and of the plots; None means ``DEFAULT_LOG_RATE``.
         A rate at or above the row rate logs every row.
       plots_every_step: log every row to ``plots/*`` (the 3-D data stays at ``log_rate``).
       recording_id: rerun's recording id; a fresh UUID by default.
       entity: the vehicle's entity under ``world`` (``world/<entity>``; default ``vehicle``).
       plots_prefix: the entity under which the columns are plotted (default ``plots``).
+      geometry: overrides the result's geometry.
 
     Returns the path written. Raises ``ValueError`` naming the bad argument or column.
     """
-    return write_columns(result.columns, result.geometry, path, name=result.scenario.name,
+    if isinstance(result, Mapping):
+        columns, name = result, APPLICATION_ID
+        geometry = columns_geometry(columns) if geometry is None else geometry
+    else:
+        columns, name = result.columns, result.scenario.name
+        geometry = result.geometry if geometry is None else geometry
+    return write_columns(columns, geometry, path, name=name,
                          log_rate=log_rate, plots_every_step=plots_every_step,
                          recording_id=recording_id, entity=entity, plots_prefix=plots_prefix)
 
@@ -143,17 +159,107 @@ def write_columns(columns, geometry, path, *, name: str = APPLICATION_ID,
                   recording_id: str | None = None, entity: str = "vehicle",
                   plots_prefix: str = "plots") -> Path:
     """``write_rrd`` from its parts: a columns mapping, a geometry and a recording name."""
-    _check_log_rate(log_rate)
-    _check_geometry(geometry)
-    entity = _check_entity(entity, "entity", reserved=_RESERVED_WORLD)
-    plots_prefix = _check_entity(plots_prefix, "plots_prefix", reserved=("world",))
     cols = _check_columns(columns)
-    part = _Part(root=f"world/{entity}", path_root="world/path", plots_root=plots_prefix,
-                 label=None, cols=cols, geometry=geometry)
-    blueprint = _blueprint(_vehicle_panels(cols, plots_prefix), plots_prefix, "vehicle")
-    return _write(path, [part], [], name=name, log_rate=log_rate,
-                  plots_every_step=plots_every_step, recording_id=recording_id,
-                  blueprint=blueprint)
+    if cols["t"].size == 0:
+        raise ValueError("columns have no rows")
+    stream = ColumnStream(path, geometry, name=name, log_rate=log_rate,
+                          plots_every_step=plots_every_step, recording_id=recording_id,
+                          entity=entity, plots_prefix=plots_prefix)
+    try:
+        stream.write_columns(cols)
+    except BaseException:
+        stream.discard()
+        raise
+    return stream.close()
+
+
+def columns_geometry(columns):
+    """A drawing geometry for output columns that came without one (``trackforce.run``): the
+    paper vehicle's (``mjcf/paper``), with as many wheels per track as the columns have
+    ``load_<side>_i`` (spread evenly over the paper's wheel span when that differs) and the
+    sensor point where ``sensor_x, sensor_y`` put it in the first row."""
+    from dataclasses import replace
+
+    import mujoco
+
+    from ..mj.tracks import Tracks
+    from ..mj.vehicles import scene_path
+
+    paper = Tracks(mujoco.MjModel.from_xml_path(str(scene_path("paper")))).geometry("")
+    changes = {}
+    for side in SIDES:
+        n = len(_numbered(columns, f"load_{side}_"))
+        xs = getattr(paper, f"wheel_x_{side}")
+        if n and n != len(xs):
+            changes[f"wheel_x_{side}"] = tuple(np.linspace(max(xs), min(xs), n).tolist())
+    if all(k in columns for k in ("x", "y", "yaw", "sensor_x", "sensor_y")):
+        x, y, yaw, sx, sy = (float(np.asarray(columns[k])[0]) for k in ("x", "y", "yaw", "sensor_x", "sensor_y"))
+        c, s = math.cos(yaw), math.sin(yaw)
+        changes["sensor"] = (c * (sx - x) + s * (sy - y), -s * (sx - x) + c * (sy - y))
+    return replace(paper, **changes)
+
+
+class ColumnStream:
+    """One vehicle's recording written as a run produces its rows (``trackforce run --rrd``):
+    only the rows picked for logging wait in memory, a few thousand at most, so a long run
+    records in flat memory.
+
+    >>> stream = ColumnStream("out.rrd", geometry)          # doctest: +SKIP
+    >>> stream.write(names, rows)   # per chunk: 2-D array of rows, columns in ``names`` order
+    >>> stream.close()              # complete the file (and put it in place)
+
+    The file is the one ``write_columns`` writes from the same rows. ``path`` is a file name
+    (put in place by ``close``) or a ``trackforce.outfile.OutputFile`` (then ``close`` leaves
+    its ``commit`` to the caller); ``discard()`` stops and leaves no file. Other arguments as
+    for ``write_columns``.
+    """
+
+    def __init__(self, path, geometry, *, name: str = APPLICATION_ID,
+                 log_rate: float | None = None, plots_every_step: bool = False,
+                 recording_id: str | None = None, entity: str = "vehicle",
+                 plots_prefix: str = "plots"):
+        _check_log_rate(log_rate)
+        _check_geometry(geometry)
+        self.entity = _check_entity(entity, "entity", reserved=_RESERVED_WORLD)
+        self.plots_prefix = _check_entity(plots_prefix, "plots_prefix", reserved=("world",))
+        self.path, self.geometry, self.name = path, geometry, str(name)
+        self.log_rate, self.plots_every_step = log_rate, bool(plots_every_step)
+        self.recording_id = recording_id
+        self._session = self._part = None
+
+    def write(self, names, rows) -> None:
+        """Log a chunk: ``rows`` a 2-D array (rows x len(names)), ``t`` among ``names``."""
+        rows = np.asarray(rows, dtype=np.float64)
+        if rows.ndim != 2 or rows.shape[1] != len(names):
+            raise ValueError(f"ColumnStream.write: rows of shape {rows.shape} do not fit {len(names)} columns")
+        self.write_columns({str(k): rows[:, j] for j, k in enumerate(names)})
+
+    def write_columns(self, cols) -> None:
+        """Log a chunk given as a mapping column -> 1-D array."""
+        if self._part is None:
+            cols = _check_columns(cols)
+            blueprint = _blueprint(_vehicle_panels(cols, self.plots_prefix), self.plots_prefix, "vehicle")
+            self._session = _Session(self.path, name=self.name, recording_id=self.recording_id,
+                                     blueprint=blueprint)
+            part = _Part(root=f"world/{self.entity}", path_root="world/path",
+                         plots_root=self.plots_prefix, label=None, cols={}, geometry=self.geometry)
+            self._part = _PartStream(self._session.rec, part, self.log_rate, self.plots_every_step)
+        self._part.write(cols)
+
+    def close(self) -> Path:
+        """Complete the file; returns its path. Raises ValueError if no rows were written."""
+        if self._part is None:
+            raise ValueError("columns have no rows")
+        try:
+            self._part.finish()
+        except BaseException:
+            self.discard()
+            raise
+        return self._session.close()
+
+    def discard(self) -> None:
+        if self._session is not None:
+            self._session.discard()
 
 
 class Recording:
@@ -505,41 +611,156 @@ def _nanoseconds(t: np.ndarray) -> np.ndarray:
 
 
 def _write(path, parts, boxes, *, name, log_rate, plots_every_step, recording_id, blueprint) -> Path:
-    import rerun as rr
-
-    rate = DEFAULT_LOG_RATE if log_rate is None else float(log_rate)
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex[:12]}.tmp")  # same folder: os.replace
-    rec = None
+    """A whole recording at once: each part's columns streamed in one piece, then the boxes."""
+    session = _Session(path, name=name, recording_id=recording_id, blueprint=blueprint)
     try:
-        rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id or str(uuid.uuid4()))
-        if not rec.is_enabled():
-            raise RuntimeError("rerun logging is disabled (is the environment variable RERUN set to off?)")
-        rec.save(tmp, default_blueprint=blueprint)
-        rec.send_recording_name(str(name))
-        rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         for part in parts:
-            t = part.cols["t"]
-            rows3d = _subsample(t, rate)
-            rows_plot = np.arange(t.size) if plots_every_step else rows3d
-            ns = _nanoseconds(t)
-            _log_geometry(rec, part.geometry, part.root)
-            _log_paths(rec, part.cols, rows3d, part.path_root)
-            _log_vehicle(rec, part.cols, part.geometry, rows3d, ns[rows3d], part.root)
-            _log_plots(rec, part.cols, rows_plot, ns[rows_plot], part.plots_root, part.label)
+            stream = _PartStream(session.rec, part, log_rate, plots_every_step)
+            stream.write(part.cols)
+            stream.finish()
         for box in boxes:
-            _log_box(rec, box)
-        rec.flush()
-        rec.disconnect()
-        os.replace(tmp, path)
+            _log_box(session.rec, box)
     except BaseException:
-        try:
-            if rec is not None:
-                rec.disconnect()
-        finally:
-            tmp.unlink(missing_ok=True)
+        session.discard()
         raise
-    return path
+    return session.close()
+
+
+class _Session:
+    """A rerun recording stream saving into one output file (``trackforce.outfile``): a temporary
+    file renamed into place by ``close`` (or a special file / standard output written directly);
+    ``discard`` leaves no file. ``path`` may be an ``OutputFile`` whose commit the caller keeps."""
+
+    def __init__(self, path, *, name, recording_id, blueprint):
+        import rerun as rr
+
+        self.owned = not isinstance(path, OutputFile)
+        self.output = OutputFile(path) if self.owned else path
+        self.rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id or str(uuid.uuid4()))
+        if not self.rec.is_enabled():
+            raise RuntimeError("rerun logging is disabled (is the environment variable RERUN set to off?)")
+        try:
+            target = self.output.stage()
+            if target is None:
+                self.rec.stdout(default_blueprint=blueprint)
+            else:
+                self.rec.save(target, default_blueprint=blueprint)
+            self.rec.send_recording_name(str(name))
+            self.rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        except BaseException:
+            self.discard()
+            raise
+
+    def close(self) -> Path:
+        try:
+            self.rec.flush()
+            self.rec.disconnect()
+        except BaseException:
+            self.discard()
+            raise
+        if self.owned:
+            self.output.commit()
+        return Path(self.output.name)
+
+    def discard(self) -> None:
+        try:
+            self.rec.disconnect()
+        finally:
+            self.output.discard()
+
+
+_PATH_COLUMNS = ("x", "y", "sensor_x", "sensor_y")
+
+
+class _PartStream:
+    """One vehicle's rows logged as they arrive, chunk by chunk, so a long run is never kept.
+
+    Rows are picked by their index in the whole run: every ``round(row_rate / log_rate)``-th row
+    from the first (the row rate from the first two rows' times), and the last row, which is known only at ``finish``. Picked rows wait in a buffer of
+    at most ``FLUSH_ROWS`` rows before they are sent (``send_columns``); the ground paths keep
+    (x, y) of the 3-D rows until ``finish`` logs them.
+    """
+
+    FLUSH_ROWS = 4096
+
+    def __init__(self, rec, part: _Part, log_rate, plots_every_step: bool):
+        self.rec, self.part = rec, part
+        self.rate = DEFAULT_LOG_RATE if log_rate is None else float(log_rate)
+        self.plots_every_step = plots_every_step
+        self.n = 0                  # rows seen
+        self.t_first = None         # t of row 0 [s]
+        self.t_prev = None          # t of the last row seen [s]
+        self.every = None           # log every `every`-th row
+        self.tail = None            # the last row seen, if it was not picked: {column: (1,)}
+        self.buf3d, self.bufplot = [], []
+        self.path = {k: [] for k in _PATH_COLUMNS}   # the ground-path columns at the 3-D rows
+        self.names = None
+        _log_geometry(rec, part.geometry, part.root)
+
+    def write(self, cols: dict) -> None:
+        """Log a chunk of rows: ``cols`` maps column -> 1-D float64 array (same length, t first
+        among ``t, x, y, yaw``), the same columns every chunk, times going on increasing."""
+        cols = _check_columns(cols)
+        if self.names is None:
+            self.names = tuple(cols)
+        elif tuple(cols) != self.names:
+            raise ValueError("columns changed between chunks of the recording")
+        t = cols["t"]
+        if t.size == 0:
+            return
+        if self.t_prev is not None and not t[0] > self.t_prev:
+            raise ValueError("column 't' must be finite and strictly increasing")
+        index = np.arange(self.n, self.n + t.size)
+        if self.t_first is None:
+            self.t_first = float(t[0])
+        if self.every is None and self.n + t.size >= 2:
+            t1 = t[1] if self.n == 0 else t[0]
+            self.every = max(1, int(round(1.0 / ((t1 - self.t_first) * self.rate))))
+        every = self.every or 1
+        picked = index % every == 0
+        self._keep(self.buf3d, cols, picked)
+        self._keep(self.bufplot, cols, np.ones(t.size, bool) if self.plots_every_step else picked)
+        self.tail = None if picked[-1] else {k: a[-1:] for k, a in cols.items()}
+        self.n += t.size
+        self.t_prev = float(t[-1])
+        if sum(len(c["t"]) for c in self.bufplot) >= self.FLUSH_ROWS:
+            self._flush()
+
+    def finish(self) -> None:
+        """Log the last row (if not picked yet), what is buffered, and the ground paths."""
+        if self.n == 0:
+            raise ValueError("columns have no rows")
+        if self.tail is not None:
+            self._keep(self.buf3d, self.tail)
+            if not self.plots_every_step:      # with it, the tail is among the plot rows already
+                self._keep(self.bufplot, self.tail)
+            self.tail = None
+        self._flush()
+        _log_paths(self.rec, {k: np.concatenate(v) for k, v in self.path.items() if v},
+                   self.part.path_root)
+
+    def _keep(self, buffer: list, cols: dict, rows=None) -> None:
+        picked = cols if rows is None else {k: a[rows] for k, a in cols.items()}
+        if picked["t"].size == 0:
+            return
+        buffer.append(picked)
+        if buffer is self.buf3d:
+            for k, v in self.path.items():
+                if k in picked:
+                    v.append(picked[k])
+
+    def _flush(self) -> None:
+        for buffer, log in ((self.buf3d, self._log_3d), (self.bufplot, self._log_plot)):
+            if buffer:
+                cols = {k: np.concatenate([c[k] for c in buffer]) for k in buffer[0]}
+                log(cols, _nanoseconds(cols["t"]))
+                buffer.clear()
+
+    def _log_3d(self, cols, ns) -> None:
+        _log_vehicle(self.rec, cols, self.part.geometry, np.arange(ns.size), ns, self.part.root)
+
+    def _log_plot(self, cols, ns) -> None:
+        _log_plots(self.rec, cols, np.arange(ns.size), ns, self.part.plots_root, self.part.label)
 
 
 class _Rows:
@@ -688,8 +909,6 @@ def _check_columns(columns) -> dict[str, np.ndarray]:
     if missing:
         raise ValueError(f"columns lack {missing}")
     n = cols["t"].size
-    if n == 0:
-        raise ValueError("columns have no rows")
     bad = [k for k, a in cols.items() if a.size != n]
     if bad:
         raise ValueError(f"columns {bad} do not have the {n} rows of column 't'")
@@ -697,18 +916,6 @@ def _check_columns(columns) -> dict[str, np.ndarray]:
     if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0.0):
         raise ValueError("column 't' must be finite and strictly increasing")
     return cols
-
-
-def _subsample(t: np.ndarray, log_rate: float) -> np.ndarray:
-    """Row indices logged at log_rate: multiples of round(row_rate / log_rate), plus the last."""
-    if t.size == 1:
-        return np.zeros(1, np.int64)
-    row_rate = 1.0 / (t[1] - t[0])
-    every = max(1, int(round(row_rate / log_rate)))
-    rows = np.arange(0, t.size, every, dtype=np.int64)
-    if rows[-1] != t.size - 1:
-        rows = np.append(rows, t.size - 1)
-    return rows
 
 
 # --------------------------------------------------------------------------------------------
@@ -774,13 +981,15 @@ def _log_geometry(rec, geometry, root: str) -> None:
                                           radii=[0.05]), static=True)
 
 
-def _log_paths(rec, cols, rows, path_root: str) -> None:
+def _log_paths(rec, cols, path_root: str) -> None:
+    """The ground paths of the CoG and the sensor: ``cols`` holds x, y (and sensor_x, sensor_y)
+    at the 3-D rows."""
     import rerun as rr
 
     for what, xk, yk, color in (("cog", "x", "y", _COG_COLOR),
                                 ("sensor", "sensor_x", "sensor_y", _SENSOR_COLOR)):
         if xk in cols and yk in cols:
-            strip = np.column_stack([cols[xk][rows], cols[yk][rows], np.full(rows.size, PATH_Z)])
+            strip = np.column_stack([cols[xk], cols[yk], np.full(cols[xk].size, PATH_Z)])
             rec.log(f"{path_root}/{what}", rr.LineStrips3D([strip], colors=[color], radii=[0.02]),
                     static=True)
 

@@ -1,24 +1,26 @@
 """The run's CSV output (SCENARIO.md, Outputs): one header line, one row per output step.
 
 Numbers are written in their shortest round-trip form (``repr`` of a Python float), so they read
-back exactly. The file is written to a temporary name in the target folder and renamed into
-place when complete, so a reader never sees a partial file and an error leaves none behind.
+back exactly. A regular file is written to a temporary name in the target folder and renamed
+into place when complete, so a reader never sees a partial file and an error leaves none behind;
+a FIFO, a device or ``-`` (standard output) is written directly (``trackforce.outfile``).
 """
 
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Mapping
-from pathlib import Path
 
 import numpy as np
+
+from ..outfile import OutputFile
 
 __all__ = ["CsvStream", "read_csv", "write_csv"]
 
 
 def write_csv(columns: Mapping[str, np.ndarray], path: str | os.PathLike) -> None:
-    """Write ``columns`` (name -> 1-D array, all the same length) to ``path``, atomically.
+    """Write ``columns`` (name -> 1-D array, all the same length) to ``path``: atomically for a
+    regular file, directly for a special file or ``-`` (``trackforce.outfile.OutputFile``).
 
     Float columns are written as ``repr(float)`` (``nan`` and ``inf`` as such), integer columns
     as integers and booleans as 0/1. Raises ValueError for unequal lengths, a non-1-D column or
@@ -46,34 +48,26 @@ def write_csv(columns: Mapping[str, np.ndarray], path: str | os.PathLike) -> Non
     body = "\n".join(map(",".join, zip(*texts)))
     text = ",".join(names) + "\n" + (body + "\n" if nrow else "")
 
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-            fh.write(text)
-        os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    with OutputFile(path) as out, out.open("w") as fh:
+        fh.write(text)
 
 
 class CsvStream:
     """A CSV written chunk by chunk (same format as ``write_csv``), for runs too long to keep.
 
-    ``CsvStream(path, names)`` opens ``path`` (the caller's temporary name); ``write(chunk)``
-    appends a 2-D float array of rows; ``close()`` flushes and closes. The header is written
-    with the first chunk, so ``names`` may instead come with it (``write(chunk, names)``) when
-    the columns are known only once the run has started.
+    ``CsvStream(path, names)`` starts the file (``path``: a file name, written as ``write_csv``
+    writes it and put in place by ``close``; or an ``OutputFile`` whose ``commit`` is left to
+    the caller); ``write(chunk)`` appends a 2-D float array of rows; ``close()`` completes the
+    file; ``discard()`` drops it (an atomic file leaves nothing). The header is written with the
+    first chunk, so ``names`` may instead come with it (``write(chunk, names)``) when the
+    columns are known only once the run has started.
     """
 
     def __init__(self, path, names=None):
-        self.path = Path(path)
+        self._owned = not isinstance(path, OutputFile)
+        self.output = OutputFile(path) if self._owned else path
         self.names = None if names is None else list(names)
-        self._fh = open(self.path, "w", encoding="utf-8", newline="\n")
+        self._fh = self.output.open("w")
         self._header_written = False
 
     def write(self, chunk: np.ndarray, names=None) -> None:
@@ -93,11 +87,27 @@ class CsvStream:
             self._fh.write("\n".join(map(",".join, zip(*texts))) + "\n")
 
     def close(self) -> None:
-        if not self._fh.closed:
+        """Complete the file (and, for a file named by path, put it in place)."""
+        if self._fh.closed:
+            return
+        try:
             if not self._header_written and self.names is not None:
                 self._fh.write(",".join(self.names) + "\n")
                 self._header_written = True
             self._fh.close()
+        except BaseException:
+            self.discard()
+            raise
+        if self._owned:
+            self.output.commit()
+
+    def discard(self) -> None:
+        """Stop writing and drop the file (its temporary file; a special file keeps what it got)."""
+        try:
+            self._fh.close()
+        except OSError:
+            pass
+        self.output.discard()
 
 
 def read_csv(path: str | os.PathLike) -> dict[str, np.ndarray]:
@@ -117,8 +127,3 @@ def _column_text(col: np.ndarray) -> list[str]:
         return list(map(str, col.tolist()))
     return list(map(repr, col.astype(np.float64, copy=False).tolist()))
 
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask

@@ -10,8 +10,9 @@ KEYS = {"bare_python_us", "bare_compiled_us", "python_step_us", "compiled_step_u
 
 def test_bench_json_has_every_figure(capsys):
     assert main(["bench", "--json", "--steps", "500", "--repeats", "1"]) == 0
-    last = capsys.readouterr().out.strip().splitlines()[-1]
-    res = json.loads(last)
+    captured = capsys.readouterr()
+    res = json.loads(captured.out)   # stdout is the JSON object alone; the table went to stderr
+    assert "history per vehicle" in captured.err
     assert KEYS <= set(res)
     assert all(v is not None and v > 0 for k, v in res.items() if k in KEYS)
     assert res["history_bytes_per_vehicle"] < 2_000_000

@@ -50,10 +50,13 @@ class FakeRunner:
                 "beta": np.array([0.0, 0.02, 0.05, 0.03, 0.01]),
                 "load_right_1": np.array([100.0, 90.0, 80.0, 85.0, 95.0])}
 
-    def run_scenario(self, scn, progress=None, sink=None, keep=True):
+    def run_scenario(self, scn, progress=None, sink=None, keep=True, *, stop=None, start=None,
+                     notice=None):
         self.calls.append((scn, progress))
         if scn.name in self.fail:
             raise self.fail[scn.name]
+        if start is not None:
+            start(GEOMETRY)
         if progress is not None:
             for k in range(1, self.progress_steps + 1):
                 progress(k / self.progress_steps)
@@ -62,14 +65,15 @@ class FakeRunner:
             names = list(cols)
             sink(names, np.column_stack([cols[n] for n in names]))
         return types.SimpleNamespace(columns=cols if keep else {}, wall_time=self.wall_time, scenario=scn,
-                                     stats=ExpectStats.of(cols))
+                                     stats=ExpectStats.of(cols), row_rate=2.0, timestep=0.5)
 
-    def run_many(self, scenarios, threads=None, sinks=None, keeps=None):
+    def run_many(self, scenarios, threads=None, sinks=None, keeps=None, *, starts=None, notice=None):
         out = []
         for k, scn in enumerate(scenarios):
             try:
                 out.append(self.run_scenario(scn, sink=None if sinks is None else sinks[k],
-                                             keep=True if keeps is None else keeps[k]))
+                                             keep=True if keeps is None else keeps[k],
+                                             start=None if starts is None else starts[k]))
             except (NonFiniteError, ScenarioError) as err:
                 out.append(err)
         return out
@@ -86,19 +90,39 @@ def runner(monkeypatch):
     return fake
 
 
+GEOMETRY = types.SimpleNamespace(name="geometry")
+
+
+class FakeRecording:
+    """Stands in for trackforce.record.rerun_log.ColumnStream: writes b"RRF2" and the row count."""
+
+    calls: list = []
+    fail_on_write: OSError | None = None
+
+    def __init__(self, output, geometry, name, log_rate, plots_every_step):
+        assert geometry is GEOMETRY
+        self.output, self.rows = output, 0
+        self.calls.append((name, Path(output.name), log_rate))
+
+    def write(self, rows, names):
+        if self.fail_on_write is not None:
+            raise self.fail_on_write
+        self.rows += len(rows)
+
+    def close(self):
+        Path(self.output.stage()).write_bytes(b"RRF2" + bytes([self.rows]))
+
+    def discard(self):
+        self.output.discard()
+
+
 @pytest.fixture
 def recorder(monkeypatch):
-    calls = []
-    mod = types.ModuleType("trackforce.record")
-
-    def write_rrd(result, path, log_rate=None, plots_every_step=False):
-        calls.append((result, Path(path), log_rate))
-        Path(path).write_bytes(b"RRF2")
-        return Path(path)
-
-    mod.write_rrd = write_rrd
-    monkeypatch.setitem(sys.modules, "trackforce.record", mod)
-    return calls
+    mod = types.ModuleType("trackforce.record.rerun_log")
+    monkeypatch.setattr(FakeRecording, "calls", [])
+    mod.ColumnStream = FakeRecording
+    monkeypatch.setitem(sys.modules, "trackforce.record.rerun_log", mod)
+    return FakeRecording
 
 
 def scenario(folder: Path, name: str = "s", text: str = GOOD) -> Path:
@@ -158,9 +182,25 @@ def test_every_bad_file_is_reported(tmp_path, capsys, runner):
     assert runner.calls == []
 
 
-def test_out_dir_must_exist(tmp_path, capsys, runner):
-    rc = main(["run", str(scenario(tmp_path)), "--out-dir", str(tmp_path / "results")])
-    assert_bad_input(rc, capsys, "--out-dir", "results", "no such folder")
+def test_out_dir_is_created_as_mkdir_p(tmp_path, capsys, runner):
+    rc = main(["run", str(scenario(tmp_path)), "--out-dir", str(tmp_path / "results" / "today")])
+    assert rc == 0, capsys.readouterr().err
+    assert files(tmp_path / "results" / "today") == ["s.csv"]
+
+
+def test_out_dir_is_not_created_for_a_bad_scenario(tmp_path, capsys, runner):
+    bad = scenario(tmp_path, text=GOOD.replace("duration = 2.0", "duration = -5"))
+    rc = main(["run", str(bad), "--out-dir", str(tmp_path / "results")])
+    assert_bad_input(rc, capsys, "duration")
+    assert files(tmp_path) == ["s.toml"]
+
+
+@pytest.mark.parametrize("in_the_way", ["file", "parent file"])
+def test_out_dir_blocked_by_a_file(tmp_path, capsys, runner, in_the_way):
+    (tmp_path / "results").write_text("")
+    out_dir = tmp_path / "results" if in_the_way == "file" else tmp_path / "results" / "sub"
+    rc = main(["run", str(scenario(tmp_path)), "--out-dir", str(out_dir)])
+    assert_bad_input(rc, capsys, "--out-dir", "results")
     assert runner.calls == []
 
 
@@ -285,27 +325,79 @@ def test_non_finite_in_a_later_scenario_leaves_no_output(tmp_path, capsys, runne
     assert len(runner.calls) == 2
 
 
-def test_write_error(tmp_path, capsys, runner, monkeypatch):
-    mod = types.ModuleType("trackforce.record")
-
-    def write_rrd(result, path, log_rate=None, plots_every_step=False):
-        raise OSError(28, "No space left on device")
-
-    mod.write_rrd = write_rrd
-    monkeypatch.setitem(sys.modules, "trackforce.record", mod)
+def test_full_disk_while_recording(tmp_path, capsys, runner, recorder, monkeypatch):
+    monkeypatch.setattr(recorder, "fail_on_write", OSError(28, "No space left on device"))
     path = scenario(tmp_path)
     rc = main(["run", str(path), "--csv", str(tmp_path / "o.csv"), "--rrd", str(tmp_path / "o.rrd")])
     assert_bad_input(rc, capsys, "cannot write", "o.rrd", "No space left on device")
     assert files(tmp_path) == ["s.toml"]
 
 
-def test_interrupt_is_quiet(tmp_path, capsys, runner):
+def test_full_disk_while_writing_the_csv(tmp_path, capsys, runner, monkeypatch):
+    from trackforce.scenario import csvout
+
+    def full(self, chunk, names=None):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(csvout.CsvStream, "write", full)
+    rc = main(["run", str(scenario(tmp_path)), "--csv", str(tmp_path / "o.csv")])
+    assert_bad_input(rc, capsys, "cannot write", "o.csv", "No space left on device", max_lines=1)
+    assert files(tmp_path) == ["s.toml"]
+
+
+def test_symlink_loop_at_csv(tmp_path, capsys, runner):
+    (tmp_path / "loop.csv").symlink_to(tmp_path / "loop.csv")
+    rc = main(["run", str(scenario(tmp_path)), "--csv", str(tmp_path / "loop.csv")])
+    assert_bad_input(rc, capsys, "--csv", "loop.csv", "symbolic links", max_lines=1)
+    assert runner.calls == []
+
+
+@pytest.mark.parametrize("exc, status, message", [
+    (KeyboardInterrupt(), 130, "trackforce: error: interrupted"),
+    (cli._Terminated(), 143, "trackforce: error: terminated (SIGTERM)"),
+])
+def test_interrupt_is_one_line_and_leaves_nothing(tmp_path, capsys, runner, exc, status, message):
     path = scenario(tmp_path)
-    runner.fail["s"] = KeyboardInterrupt()
+    runner.fail["s"] = exc
     rc = main(["run", str(path), "--csv", str(tmp_path / "out.csv")])
     out, err = capsys.readouterr()
-    assert rc == 130 and err == ""
+    assert rc == status and err.strip() == message
     assert files(tmp_path) == ["s.toml"]
+
+
+def test_internal_error_is_one_line_with_status_4(tmp_path, capsys, runner, monkeypatch):
+    monkeypatch.delenv(cli.DEBUG_VARIABLE, raising=False)
+    runner.fail["s"] = ZeroDivisionError("float division by zero")
+    rc = main(["run", str(scenario(tmp_path)), "--csv", str(tmp_path / "out.csv")])
+    out, err = capsys.readouterr()
+    assert rc == 4 and "Traceback" not in err
+    assert err.startswith("trackforce: error: internal error: ZeroDivisionError: float division by zero")
+    assert "please report" in err and len(err.strip().splitlines()) == 1
+    assert files(tmp_path) == ["s.toml"]
+    monkeypatch.setenv(cli.DEBUG_VARIABLE, "1")
+    assert main(["run", str(scenario(tmp_path))]) == 4
+    assert "Traceback" in capsys.readouterr().err
+
+
+def test_python_warnings_become_notes(tmp_path, capsys, runner, monkeypatch):
+    import warnings
+
+    def warn(names, rows):
+        warnings.warn("the default slip_speed_eps rises to 0.0683 m/s", UserWarning)
+
+    real = runner.run_scenario
+
+    def run_scenario(scn, progress=None, sink=None, keep=True, **kw):
+        warn(None, None)
+        return real(scn, progress, sink, keep, **kw)
+
+    monkeypatch.setattr(sys.modules["trackforce.scenario.runner"], "run_scenario", run_scenario)
+    path = scenario(tmp_path)
+    assert main(["run", str(path)]) == 0
+    err = capsys.readouterr().err
+    assert err == "trackforce: note: the default slip_speed_eps rises to 0.0683 m/s\n"
+    assert main(["run", str(path), "-q"]) == 0
+    assert capsys.readouterr().err == ""
 
 
 def test_unknown_expect_column_is_bad_input(tmp_path, capsys, runner):
@@ -320,7 +412,7 @@ def test_unknown_expect_column_is_bad_input(tmp_path, capsys, runner):
 # ------------------------------------------------------------------------------------------
 
 SUMMARY = re.compile(r"^s: final x=3\.000 m y=-0\.500 m yaw=10\.00° \| 2 s simulated in 0\.50 s "
-                     r"\(4\.00x real time\)$")
+                     r"\(4\.00x real time\), output rows at 2 Hz$")
 
 
 def test_run_writes_the_csv_and_prints_a_summary(tmp_path, capsys, runner):
@@ -361,8 +453,8 @@ def test_out_dir_with_rrd(tmp_path, capsys, runner, recorder):
     rc = main(["run", str(a), str(b), "--out-dir", str(out_dir), "--rrd", "--log-rate", "25"])
     assert rc == 0, capsys.readouterr().err
     assert files(out_dir) == ["a.csv", "a.rrd", "b.csv", "b.rrd"]
-    assert [c[2] for c in recorder] == [25.0, 25.0]
-    assert [c[0].scenario.name for c in recorder] == ["a", "b"]
+    assert [c[2] for c in recorder.calls] == [25.0, 25.0]
+    assert [c[0] for c in recorder.calls] == ["a", "b"]
 
 
 def test_out_dir_with_one_scenario(tmp_path, capsys, runner):
@@ -377,13 +469,13 @@ def test_single_rrd(tmp_path, capsys, runner, recorder):
     path = scenario(tmp_path)
     rc = main(["run", str(path), "--rrd", str(tmp_path / "out.rrd")])
     assert rc == 0
-    assert (tmp_path / "out.rrd").read_bytes() == b"RRF2"
-    assert recorder[0][2] is None
+    assert (tmp_path / "out.rrd").read_bytes() == b"RRF2" + bytes([5])   # every row streamed
+    assert recorder.calls[0][2] is None
     assert files(tmp_path) == ["out.rrd", "s.toml"]
 
 
 def test_rrd_is_imported_only_when_asked(tmp_path, capsys, runner, monkeypatch):
-    monkeypatch.setitem(sys.modules, "trackforce.record", None)  # any import of it would fail
+    monkeypatch.setitem(sys.modules, "trackforce.record.rerun_log", None)  # an import would fail
     assert main(["run", str(scenario(tmp_path)), "--csv", str(tmp_path / "o.csv")]) == 0
 
 

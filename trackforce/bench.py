@@ -279,9 +279,11 @@ def report(res) -> str:
     return "\n".join(lines)
 
 
-def main(steps=2000, repeats=25, as_json=False, stream=sys.stdout):
+def main(steps=2000, repeats=25, as_json=False):
+    """``trackforce bench``: the table on stdout; with ``as_json``, the JSON object of the figures
+    alone on stdout (so ``trackforce bench --json > figures.json`` works) and the table on stderr."""
     res = run(steps, repeats)
-    print(report(res), file=stream)
+    print(report(res), file=sys.stderr if as_json else sys.stdout)
     if as_json:
-        print(json.dumps(res), file=stream)
+        print(json.dumps(res), flush=True)
     return 0

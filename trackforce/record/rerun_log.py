@@ -89,6 +89,7 @@ from pathlib import Path
 import numpy as np
 
 from ..outfile import OutputFile
+from .defaults import DEFAULT_LOG_RATE
 
 __all__ = ["write_rrd", "write_columns", "ColumnStream", "columns_geometry", "Recording",
            "SceneRecording", "geometries_of",
@@ -96,8 +97,6 @@ __all__ = ["write_rrd", "write_columns", "ColumnStream", "columns_geometry", "Re
 
 APPLICATION_ID = "trackforce"
 TIMELINE = "sim_time"
-DEFAULT_LOG_RATE = 50.0
-"""Hz: rate of the 3-D data (and of the plots unless ``plots_every_step``) when none is given."""
 SHEAR_SCALE = 1.0e-4
 """m per N: shear arrows are 1 m long per 10 kN."""
 LOAD_SCALE = 1.0e-4
@@ -205,7 +204,7 @@ class ColumnStream:
     records in flat memory.
 
     >>> stream = ColumnStream("out.rrd", geometry)          # doctest: +SKIP
-    >>> stream.write(names, rows)   # per chunk: 2-D array of rows, columns in ``names`` order
+    >>> stream.write(rows, names)   # per chunk: 2-D array of rows, columns in ``names`` order
     >>> stream.close()              # complete the file (and put it in place)
 
     The file is the one ``write_columns`` writes from the same rows. ``path`` is a file name
@@ -227,8 +226,9 @@ class ColumnStream:
         self.recording_id = recording_id
         self._session = self._part = None
 
-    def write(self, names, rows) -> None:
-        """Log a chunk: ``rows`` a 2-D array (rows x len(names)), ``t`` among ``names``."""
+    def write(self, rows, names) -> None:
+        """Log a chunk: ``rows`` a 2-D array (rows x len(names)), ``t`` among ``names`` (the
+        argument order of ``CsvStream.write``)."""
         rows = np.asarray(rows, dtype=np.float64)
         if rows.ndim != 2 or rows.shape[1] != len(names):
             raise ValueError(f"ColumnStream.write: rows of shape {rows.shape} do not fit {len(names)} columns")

@@ -15,7 +15,10 @@ import numpy as np
 
 from ..outfile import OutputFile
 
-__all__ = ["CsvStream", "read_csv", "write_csv"]
+__all__ = ["CsvStream", "read_csv", "write_csv", "DEFAULT_OUTPUT_RATE"]
+
+DEFAULT_OUTPUT_RATE = 100.0
+"""Hz: output rows per simulated second when ``[output] rate`` is not given (SCENARIO.md)."""
 
 
 def write_csv(columns: Mapping[str, np.ndarray], path: str | os.PathLike) -> None:

@@ -8,6 +8,7 @@ and the run steps in one compiled loop (``Tracks.rollout_chunk``), a chunk of ro
 from __future__ import annotations
 
 import math
+import threading
 import time as _time
 import warnings
 from dataclasses import dataclass, field
@@ -24,14 +25,24 @@ from ..mj.scene import set_drivetrain
 from ..mj.vehicles import builtin_names, scene_path
 from ..physics.params import Vehicle
 from ..physics.params import P_VEPS
+from .csvout import DEFAULT_OUTPUT_RATE
 from .expect import ColumnStats
 from .spec import InputProfile, Scenario, ScenarioError
 
 CHUNK_ROWS = 4096
+"""Steps per compiled chunk: the run checks for a stop request, reports progress and hands
+rows to its sink between chunks."""
+COMPILE_NOTICE_DELAY = 1.0
+"""s: ``notice`` is called when preparing a run (building the model, loading or compiling the
+kernels) takes longer than this, i.e. when numba compiles (a cached load takes a fraction)."""
 
 
 class NonFiniteError(RuntimeError):
     """The simulation went non-finite; the message says at which time and what."""
+
+
+class Stopped(Exception):
+    """The run was asked to stop (``stop`` was set) before it finished."""
 
 
 @dataclass
@@ -48,6 +59,18 @@ class RunResult:
     steps: int
     stats: ColumnStats = field(default_factory=ColumnStats)
     info: dict = field(default_factory=dict)
+    row_rate: float = math.nan
+    """Hz: output rows per simulated second (``output_stride``)."""
+    compile_time: float = 0.0
+    """s: building the model and loading or compiling the kernels, not in ``wall_time``."""
+
+
+def output_stride(rate: float | None, dt: float) -> int:
+    """Steps between output rows for ``[output] rate`` [Hz] (None: ``DEFAULT_OUTPUT_RATE``) at
+    time step ``dt`` [s]: the nearest whole number of steps, at least 1. The rows' rate is then
+    ``1 / (stride * dt)``, which differs from ``rate`` unless ``1 / (rate * dt)`` is whole."""
+    rate = DEFAULT_OUTPUT_RATE if rate is None else rate
+    return max(1, int(round(1.0 / (rate * dt))))
 
 
 def _err(scn: Scenario, key: str, msg: str) -> ScenarioError:
@@ -69,8 +92,7 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
     try:
         spec = mujoco.MjSpec.from_file(str(path))
     except Exception as e:  # MuJoCo raises ValueError with the parser's message
-        first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-        raise _err(scn, "vehicle.model", f"cannot load MJCF {str(path)!r}: {first}") from None
+        raise _err(scn, "vehicle.model", f"cannot load MJCF {str(path)!r}: {_mujoco_message(e)}") from None
     prefixes = [n.name[: -len(declare.MARKER)] for n in spec.numerics if n.name.endswith(declare.MARKER)]
     if len(prefixes) != 1:
         raise _err(scn, "vehicle.model", f"{str(path)!r} must declare exactly one trackforce vehicle "
@@ -113,6 +135,13 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
     return spec
 
 
+def _mujoco_message(err: Exception) -> str:
+    """MuJoCo's whole message on one line: its parser puts the element and line on the lines
+    after the first ("XML parse error 14:\nError=... Line=3 ..."), so none is dropped."""
+    text = " ".join(line.strip() for line in str(err).splitlines() if line.strip())
+    return text or type(err).__name__
+
+
 def _track_speeds(scn: Scenario, prof: InputProfile, r_s: float) -> np.ndarray:
     """The input profile in the track actuators' ctrl units: track speeds [m/s] (kinematic and
     servo drivetrains) or sprocket torques [N m] (torque drivetrain). Rows: time, right, left."""
@@ -133,8 +162,7 @@ def prepare(scn: Scenario):
     try:
         model = spec.compile()
     except Exception as e:
-        first = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-        raise _err(scn, "vehicle.model", f"the MJCF does not compile: {first}") from None
+        raise _err(scn, "vehicle.model", f"the MJCF does not compile: {_mujoco_message(e)}") from None
     m = scn.model
     opts = dict(slip=m.slip, slip_speed_eps=m.slip_speed_eps, history=m.history, load_iterations=m.load_iterations)
     try:
@@ -174,49 +202,76 @@ def prepare(scn: Scenario):
     return model, data, tracks, prefix
 
 
-def run_scenario(scn: Scenario, progress=None, sink=None, keep: bool = True) -> RunResult:
+def run_scenario(scn: Scenario, progress=None, sink=None, keep: bool = True, *, stop=None,
+                 start=None, notice=None) -> RunResult:
     """Run a scenario headless.
+
+    Every step goes into ``RunResult.stats`` (what [expect] checks); the output rows, every
+    ``output_stride``-th step and the last, go to ``sink`` and ``columns``.
 
     Args:
       progress: ``progress(fraction)``, called about every 0.1 s of wall time.
       sink: ``sink(names, rows)``, called with each chunk of output rows (2-D array, columns in
         ``names`` order) as the run produces it, e.g. a ``CsvStream``; memory then stays flat.
-      keep: keep every row in ``RunResult.columns`` (False: only ``RunResult.stats``).
+      keep: keep every output row in ``RunResult.columns`` (False: only ``RunResult.stats``).
+      stop: a ``threading.Event``; once set, the run raises ``Stopped`` at its next chunk.
+      start: ``start(geometry)``, called once the model is built, before the first row (a
+        recording streamed from the sink draws the vehicle with it).
+      notice: ``notice()``, called once (from a timer thread) if building the model and loading
+        the kernels takes more than ``COMPILE_NOTICE_DELAY``: numba is compiling them.
 
-    Raises ScenarioError (bad input found while building) or NonFiniteError; no sink is called
-    with a non-finite row.
+    Raises ScenarioError (bad input found while building), NonFiniteError or Stopped; no sink
+    is called with a non-finite row. ``wall_time`` counts the stepping only; building and
+    compiling is ``compile_time``.
     """
-    model, data, tracks, prefix = prepare(scn)
-    slot = tracks.slots[prefix]
+    prep0 = _time.perf_counter()
+    timer = None
+    if notice is not None:
+        timer = threading.Timer(COMPILE_NOTICE_DELAY, notice)
+        timer.daemon = True
+        timer.start()
+    try:
+        model, data, tracks, prefix = prepare(scn)
+        slot = tracks.slots[prefix]
+        prof = _track_speeds(scn, scn.input, slot.decl.vehicle.sprocket_radius)
+        names = slot.columns
+        buf = np.empty((CHUNK_ROWS + 1, len(names)))
+        # A run of no steps loads (or compiles) the compiled loop before the clock starts.
+        tracks.rollout_chunk(data, prefix, prof, 0, 0, 0, 1, buf, 0)
+    finally:
+        if timer is not None:
+            timer.cancel()
+    compile_time = _time.perf_counter() - prep0
     vehicle = slot.decl.vehicle
+    geometry = tracks.geometry(prefix)
+    if start is not None:
+        start(geometry)
     dt = float(model.opt.timestep)
     n_steps = max(1, int(round(scn.duration / dt)))
-    stride = 1
-    if scn.output.rate is not None:
-        stride = max(1, int(round(1.0 / (scn.output.rate * dt))))
-    prof = _track_speeds(scn, scn.input, vehicle.sprocket_radius)
-    names = slot.columns
-    buf = np.empty((CHUNK_ROWS + 1, len(names)))
+    stride = output_stride(scn.output.rate, dt)
     kept = []
     stats = ColumnStats()
     wall0 = _time.perf_counter()
     last_report = wall0
     n = 0
-    chunk = CHUNK_ROWS * stride
     while n <= n_steps:
-        n1 = min(n + chunk, n_steps + 1)
-        rows, bad = tracks.rollout_chunk(data, prefix, prof, n, n1, n_steps, stride, buf, 0)
+        if stop is not None and stop.is_set():
+            raise Stopped(f"{scn.path or scn.name}: stopped at t = {n * dt:.6g} s")
+        n1 = min(n + CHUNK_ROWS, n_steps + 1)
+        rows, bad = tracks.rollout_chunk(data, prefix, prof, n, n1, n_steps, 1, buf, 0)
         block = buf[:rows]
         if bad >= 0 or not np.all(np.isfinite(block)):
             if bad < 0:
-                bad = n + stride * int(np.argmax(~np.all(np.isfinite(block), axis=1)))
+                bad = n + int(np.argmax(~np.all(np.isfinite(block), axis=1)))
             raise NonFiniteError(f"{scn.path or scn.name}: the simulation went non-finite at t = {bad * dt:.6g} s "
                                  f"(step {bad}): the hull state or the track forces are NaN or infinite")
         stats.update(names, block)
-        if sink is not None:
-            sink(names, block)
+        step = np.arange(n, n + rows)
+        out = block[(step % stride == 0) | (step == n_steps)]
+        if sink is not None and len(out):
+            sink(names, out)
         if keep:
-            kept.append(block.copy())
+            kept.append(out.copy())
         n = n1
         now = _time.perf_counter()
         if progress is not None and now - last_report > 0.1:
@@ -230,34 +285,54 @@ def run_scenario(scn: Scenario, progress=None, sink=None, keep: bool = True) -> 
         out = np.concatenate(kept) if kept else np.empty((0, len(names)))
         columns = {name: out[:, k].copy() for k, name in enumerate(names)}
     return RunResult(scenario=scn, columns=columns, wall_time=wall, vehicle=vehicle,
-                     geometry=tracks.geometry(prefix), timestep=dt, steps=n_steps, stats=stats,
-                     info={"v_eps": float(slot.par[P_VEPS])})
+                     geometry=geometry, timestep=dt, steps=n_steps, stats=stats,
+                     info={"v_eps": float(slot.par[P_VEPS])}, row_rate=1.0 / (stride * dt),
+                     compile_time=compile_time)
 
 
-def run_many(scenarios, threads: int | None = None, sinks=None, keeps=None) -> list:
+def run_many(scenarios, threads: int | None = None, sinks=None, keeps=None, *, starts=None,
+             notice=None) -> list:
     """Run independent scenarios in parallel, one MjData each, on ``threads`` threads (default:
     the machine's cores). The compiled loop releases the GIL, so the runs use every core; each
     result equals the one-by-one run exactly. Returns, in order, a RunResult or the exception
-    (ScenarioError, NonFiniteError) that scenario raised. ``sinks``/``keeps``: per scenario, as
-    ``run_scenario``'s ``sink``/``keep``."""
+    (ScenarioError, NonFiniteError) that scenario raised. ``sinks``/``keeps``/``starts``: per
+    scenario, as ``run_scenario``'s ``sink``/``keep``/``start``; ``notice`` as there.
+
+    The calling thread waits interruptibly: on KeyboardInterrupt (or any exception raised in it
+    by a signal handler) every run stops at its next chunk, and the exception is re-raised once
+    the workers have returned (within one chunk's time).
+    """
     import os
-    from concurrent.futures import ThreadPoolExecutor
+    from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
 
     scenarios = list(scenarios)
     threads = max(1, min(len(scenarios), threads or os.cpu_count() or 1))
     sinks = [None] * len(scenarios) if sinks is None else list(sinks)
     keeps = [True] * len(scenarios) if keeps is None else list(keeps)
+    starts = [None] * len(scenarios) if starts is None else list(starts)
+    stop = threading.Event()
 
     def one(k):
         try:
-            return run_scenario(scenarios[k], sink=sinks[k], keep=keeps[k])
+            return run_scenario(scenarios[k], sink=sinks[k], keep=keeps[k], stop=stop,
+                                start=starts[k], notice=notice)
         except (ScenarioError, NonFiniteError) as e:
             return e
 
-    if threads == 1:
-        return [one(k) for k in range(len(scenarios))]
-    with ThreadPoolExecutor(max_workers=threads) as pool:
-        return list(pool.map(one, range(len(scenarios))))
+    pool = ThreadPoolExecutor(max_workers=threads)
+    futures = []
+    try:
+        futures = [pool.submit(one, k) for k in range(len(scenarios))]
+        pending = set(futures)
+        while pending:   # short waits, so that a signal handler runs in this thread promptly
+            done, pending = wait(pending, timeout=0.1, return_when=FIRST_EXCEPTION)
+            for f in done:
+                if f.exception() is not None:
+                    raise f.exception()
+        return [f.result() for f in futures]
+    finally:
+        stop.set()   # after an exception, the runs still going stop at their next chunk
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def run(scenario, progress=None) -> dict[str, np.ndarray]:

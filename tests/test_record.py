@@ -230,6 +230,57 @@ def test_an_exception_mid_write_leaves_no_file(tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == [target] and target.read_bytes() == b"previous"
 
 
+def _logged(entities):
+    """Entity -> (times, values) of every plot and the vehicle's pose, as read back."""
+    out = {k: scalars(v) for k, v in entities.items() if k.startswith("/plots/")}
+    out["pose"] = temporal(entities["/world/vehicle"], "Transform3D:translation")
+    return out
+
+
+@pytest.mark.parametrize("chunks", [[1, 2010], [7, 13, 500, 1491], [1000, 1010, 1], [2000, 11]])
+def test_streamed_chunks_log_what_the_whole_columns_log(tmp_path, chunks):
+    """ColumnStream (what `trackforce run --rrd` writes, chunk by chunk as the run goes) picks
+    the same rows as write_columns: every 20th at 50 Hz and the last, whatever the chunks."""
+    cols = synthetic_columns(rows=2011)
+    whole = _logged(read_rrd(rerun_log.write_columns(cols, Geometry(), tmp_path / "whole.rrd")))
+    stream = rerun_log.ColumnStream(tmp_path / "chunks.rrd", Geometry())
+    names = list(cols)
+    data = np.column_stack([cols[k] for k in names])
+    start = 0
+    for size in chunks:
+        stream.write(data[start:start + size], names)
+        start += size
+    stream.close()
+    streamed = _logged(read_rrd(tmp_path / "chunks.rrd"))
+    assert streamed.keys() == whole.keys()
+    for key, (times, values) in whole.items():
+        np.testing.assert_array_equal(streamed[key][0], times)
+        if key != "pose":
+            np.testing.assert_array_equal(streamed[key][1], values)
+    rows = np.append(np.arange(0, 2011, 20), 2010)
+    np.testing.assert_array_equal(whole["/plots/vx"][1], cols["vx"][rows])
+
+
+def test_stream_leaves_no_file_when_discarded(tmp_path):
+    cols = synthetic_columns(rows=101)
+    stream = rerun_log.ColumnStream(tmp_path / "out.rrd", Geometry())
+    stream.write(np.column_stack(list(cols.values())), list(cols))
+    stream.discard()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_write_rrd_takes_the_columns_of_trackforce_run(tmp_path):
+    """``write_rrd(trackforce.run(...), path)``: a bare columns dict gets the paper vehicle's
+    geometry, with the sensor point the columns show."""
+    cols = synthetic_columns(rows=201)
+    entities = read_rrd(write_rrd(cols, tmp_path / "run.rrd"))
+    times, values = scalars(entities["/plots/vx"])
+    np.testing.assert_array_equal(values, cols["vx"][::20])
+    geometry = rerun_log.columns_geometry(cols)
+    assert len(geometry.wheel_x_right) == N_WHEELS
+    np.testing.assert_allclose(geometry.sensor, Geometry().sensor, atol=1e-9)
+
+
 def test_bad_arguments_are_named(tmp_path):
     result = synthetic_result(rows=11)
     with pytest.raises(ValueError, match="log_rate"):

@@ -111,3 +111,26 @@ print(len(seen), "QPOS" in seen[0], mujoco.get_mju_user_warning())
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == "1 True None"      # no "WARNING: ..." line; handler put back
     assert list(tmp_path.iterdir()) == []            # no MUJOCO_LOG.TXT
+
+
+def test_csv_columns_are_the_recordings_plots_value_for_value(tmp_path, capsys):
+    """`run --csv --rrd --plots-every-step`: each CSV column c is plots/c on sim_time, exactly."""
+    rr = pytest.importorskip("rerun")
+    path = scenario(tmp_path)
+    assert main(["run", str(path), "--csv", str(tmp_path / "o.csv"), "--rrd", str(tmp_path / "o.rrd"),
+                 "--plots-every-step", "-q"]) == 0, capsys.readouterr().err
+    csv = read_csv(tmp_path / "o.csv")
+    plots: dict[str, list] = {}
+    for chunk in rr.chunk.RrdReader(str(tmp_path / "o.rrd")).stream():
+        entity = str(chunk.entity_path)
+        batch = chunk.to_record_batch()
+        if entity.startswith("/plots/") and "sim_time" in batch.schema.names:
+            plots.setdefault(entity[len("/plots/"):], []).append(batch)
+    assert set(plots) == set(csv) - {"t"}
+    expected_ns = np.round(csv["t"] * 1e9).astype(np.int64)
+    for name, batches in plots.items():
+        ns = np.concatenate([b.column("sim_time").cast("int64").to_numpy() for b in batches])
+        values = np.array([v[0] for b in batches for v in b.column("Scalars:scalars").to_pylist()])
+        order = np.argsort(ns, kind="stable")
+        np.testing.assert_array_equal(ns[order], expected_ns)
+        np.testing.assert_array_equal(values[order], csv[name])

@@ -125,3 +125,29 @@ def test_output_file_kinds(tmp_path):
     assert regular.read_text() == "old\n"          # in place only once committed
     out.commit()
     assert regular.read_text() == "new\n" and listing(tmp_path) == ["fifo", "old.csv"]
+
+
+@pytest.fixture
+def full_disk(tmp_path):
+    """A 200 kB tmpfs mounted in tmp_path (root only): a disk that fills up mid-run."""
+    folder = tmp_path / "tiny"
+    folder.mkdir()
+    if os.geteuid() != 0 or subprocess.run(["mount", "-t", "tmpfs", "-o", "size=200k", "tmpfs", str(folder)],
+                                           capture_output=True).returncode != 0:
+        pytest.skip("cannot mount a small tmpfs here")
+    try:
+        yield folder
+    finally:
+        subprocess.run(["umount", str(folder)], check=True)
+
+
+@pytest.mark.parametrize("option", ["--csv", "--rrd"])
+def test_full_disk_is_exit_2_and_leaves_no_file(tmp_path, full_disk, option):
+    path = tmp_path / "long.toml"
+    path.write_text(SHORT.replace("duration = 0.5", "duration = 20.0") + "[output]\nrate = 1000.0\n")
+    proc = subprocess.run([sys.executable, "-m", "trackforce.cli", "run", str(path), option,
+                           str(full_disk / f"out.{option[2:]}"), "-q"], capture_output=True, text=True,
+                          timeout=300, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr == f"trackforce: error: cannot write {full_disk}/out.{option[2:]}: No space left on device\n"
+    assert listing(full_disk) == []

@@ -332,8 +332,14 @@ class _Output:
         self.file.discard()
 
 
+RERUN_LOG_VARIABLE = "RUST_LOG"
+"""rerun's own log: off unless the user sets it (a failed write is reported as our one line)."""
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from trackforce.scenario.spec import ScenarioError
+
+    os.environ.setdefault(RERUN_LOG_VARIABLE, "off")
 
     try:
         targets = _plan_outputs(args)

@@ -655,6 +655,10 @@ class _Session:
         try:
             self.rec.flush()
             self.rec.disconnect()
+        except RuntimeError as err:   # rerun's file writer died: a full disk, most likely
+            error = _write_error(self.output, err)   # before the discard frees the space
+            self.discard()
+            raise error from None
         except BaseException:
             self.discard()
             raise
@@ -670,6 +674,22 @@ class _Session:
 
 
 _PATH_COLUMNS = ("x", "y", "sensor_x", "sensor_y")
+
+
+def _write_error(output: OutputFile, err: RuntimeError) -> OSError:
+    """rerun reports a failed file write as a RuntimeError without its cause (and logs the OS
+    error itself): an OSError naming the file, ENOSPC when its folder has no space left."""
+    import errno
+    import os
+
+    folder = output.target.parent if output.target is not None else None
+    try:
+        full = folder is not None and os.statvfs(folder).f_bavail == 0
+    except OSError:
+        full = False
+    if full:
+        return OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), output.name)
+    return OSError(errno.EIO, f"rerun could not write the recording ({err})", output.name)
 
 
 class _PartStream:

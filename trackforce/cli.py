@@ -199,7 +199,7 @@ def _build_parser() -> argparse.ArgumentParser:
         epilog="examples:\n"
                "  trackforce run examples/step_steer.toml --csv out.csv --rrd out.rrd\n"
                "  trackforce run examples/*.toml --out-dir results --rrd\n"
-               "  trackforce run examples/step_steer.toml --csv - | head\n"
+               "  trackforce run examples/step_steer.toml --csv - | gzip > out.csv.gz\n"
                + textwrap.fill("exit status: 0 ok, 1 an [expect] failed (outputs are still "
                                "written), 2 bad input or an output that cannot be written "
                                "(e.g. a full disk), 3 the run went non-finite, 4 internal "
@@ -227,8 +227,8 @@ def _build_parser() -> argparse.ArgumentParser:
                      help="log every output row to the recording's plots/* series (default: at "
                           "the log rate, like the 3-D data)")
     run.add_argument("-q", "--quiet", action="store_true",
-                     help="print no summary line and no progress bar (errors and [expect] "
-                          "failures are still printed)")
+                     help="print no summary line, no notes and no progress bar (errors and "
+                          "[expect] failures are still printed)")
     run.set_defaults(command=_cmd_run)
 
     bench = sub.add_parser(

@@ -16,7 +16,7 @@ from trackforce.mj.tracks import Tracks
 from trackforce.mj.vehicles import scene_path
 from trackforce.physics.params import Terrain, shear_damping, stability_speed
 from trackforce.scenario.runner import run_scenario
-from trackforce.scenario.spec import InputProfile, ModelSpec, Scenario, VehicleSpec
+from trackforce.scenario.spec import InputProfile, ModelSpec, OutputSpec, Scenario, VehicleSpec
 
 STOP = InputProfile(time=np.array([0.0, 1.0, 3.0, 3.5]), right=np.array([0.0, 3.0, 3.0, 0.0]),
                     left=np.array([0.0, 3.0, 3.0, 0.0]))   # 3 m/s, then stopped from t = 3.5 s
@@ -34,7 +34,8 @@ def _stop(dt, eps=None, **vehicle):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")     # eps below v_min warns: that is the point here
         r = run_scenario(Scenario(duration=9.5, input=STOP, timestep=dt, model=ModelSpec(slip_speed_eps=eps),
-                                  vehicle=VehicleSpec(drivetrain="servo", **vehicle)))
+                                  vehicle=VehicleSpec(drivetrain="servo", **vehicle),
+                                  output=OutputSpec(rate=1.0 / dt)))   # every step: a cycle flips each step
     c = r.columns
     w = (c["t"] >= 6.5 - 1e-9) & (c["t"] <= 9.5 + 1e-9)
     ptp = max(np.ptp(c["force_right"][w]), np.ptp(c["force_left"][w]))

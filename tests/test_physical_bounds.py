@@ -121,11 +121,15 @@ def test_nan_input_stops_the_run():
         run_scenario(scenario([0.0, 0.5, 0.5, 1.0], [1.0, 1.0, nan, 1.0], [1.0] * 4, 1.0))
 
 
-def test_mujoco_warning_stops_the_run():
-    """MuJoCo's own checks (here a NaN ctrl of a servo) stop the run at once, with its message."""
+def test_mujoco_warning_stops_the_run(tmp_path, monkeypatch, capfd):
+    """MuJoCo's own checks (here a NaN ctrl of a servo) stop the run at once, with its message;
+    MuJoCo prints nothing and leaves no MUJOCO_LOG.TXT in the working folder."""
+    monkeypatch.chdir(tmp_path)
     nan = float("nan")
     with pytest.raises(DivergedError, match=r"(?s)t = 0\.501 s.*MuJoCo warned: Nan, Inf or huge value in CTRL"):
         run_scenario(scenario([0.0, 0.5, 0.5, 1.0], [1.0, 1.0, nan, 1.0], [1.0] * 4, 1.0, drivetrain="servo"))
+    assert list(tmp_path.iterdir()) == []
+    assert "WARNING" not in capfd.readouterr().out
 
 
 # ------------------------------------------------------------------------------------------

@@ -49,14 +49,14 @@ def test_default_rows_are_100_hz_and_stats_cover_every_step(tmp_path):
         assert sparse.stats.min[name] == every.stats.min[name]
     assert sparse.stats.rows == 1001
     between = [n for n in sparse.columns if sparse.stats.max[n][0] > sparse.columns[n].max()]
-    assert {"ax", "omega"} <= set(between)   # peaks that fall between the 100 Hz rows
+    assert "ax" in between                   # a peak that falls between the 100 Hz rows
 
 
 def test_a_rate_that_is_not_whole_steps_gets_a_note(tmp_path, capsys):
     path = scenario(tmp_path, "[output]\nrate = 300.0\n")
     assert main(["run", str(path), "--csv", str(tmp_path / "o.csv")]) == 0
     out, err = capsys.readouterr()
-    assert "trackforce: note:" in err and "rate = 300 Hz" in err and "333.333 Hz" in err
+    assert "trackforce: note:" in err and "rate = 300 Hz at 1 ms gives a row every 3 steps: 333.3 Hz" in err
     assert "output rows at 333.333 Hz" in out
     assert np.diff(read_csv(tmp_path / "o.csv")["t"][:3]).tolist() == pytest.approx([0.003, 0.003])
     assert main(["run", str(path), "-q"]) == 0

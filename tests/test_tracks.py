@@ -14,7 +14,7 @@ from trackforce.mj.scene import add_vehicle, state_doubles
 from trackforce.mj.tracks import Tracks, profile_value
 from trackforce.physics import history
 from trackforce.scenario.runner import run_scenario
-from trackforce.scenario.spec import InputProfile, Scenario, VehicleSpec
+from trackforce.scenario.spec import InputProfile, OutputSpec, Scenario, VehicleSpec
 
 PROFILE = InputProfile(time=np.array([0.0, 1.0, 2.0, 2.2, 4.0]), right=np.array([0.0, 4.0, 4.0, 3.0, 3.0]),
                        left=np.array([0.0, 4.0, 4.0, 5.0, 5.0]))
@@ -54,7 +54,7 @@ def uninstall_all():
 
 
 def test_added_vehicle_matches_trackforce_run():
-    ref = run_scenario(Scenario(duration=4.0, input=PROFILE)).columns
+    ref = run_scenario(Scenario(duration=4.0, input=PROFILE, output=OutputSpec(rate=1000.0))).columns
     spec = _empty_scene()
     add_vehicle(spec, "paper", prefix="a/", pos=(0.0, 0.0))
     model = spec.compile()

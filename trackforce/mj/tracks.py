@@ -142,7 +142,7 @@ def _finite_state(io):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def mujoco_warnings(io):
+def warning_count(io):
     """How many warnings MuJoCo has raised on this MjData so far (all kinds)."""
     w = i32_ptr(io[IO_WARN])
     total = 0
@@ -168,7 +168,7 @@ def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, pro
     r = r0
     n_row = -(-n0 // stride) * stride          # the next step that writes a row (no modulo per step)
     p_t, p_1, p_2 = prof[0], prof[1], prof[2]  # views made once (each costs reference counting)
-    warned = mujoco_warnings(io)
+    warned = warning_count(io)
     for n in range(n0, n1):
         v1 = profile_value(p_t, p_1, t)
         v2 = profile_value(p_t, p_2, t)
@@ -192,7 +192,7 @@ def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, pro
         else:
             call_mj(fn_step, m_ptr, d_ptr)
             t = t + dt
-            if mujoco_warnings(io) != warned:
+            if warning_count(io) != warned:
                 return r - r0, t, n + 1, STOP_MUJOCO_WARNING
             if not _finite_state(io):
                 return r - r0, t, n + 1, STOP_DIVERGED

@@ -17,7 +17,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from ..mj import declare
+from ..mj import declare, mujoco_warnings
 from ..mj.declare import DeclarationError
 from ..mj.geometry import Geometry
 from ..mj.tracks import Tracks
@@ -222,7 +222,15 @@ def run_scenario(scn: Scenario, progress=None, sink=None, keep: bool = True, *, 
     run diverged, MuJoCo warned, or the vehicle rolled over) or Stopped; no sink is called with
     the rows of a stopped chunk. ``wall_time`` counts the stepping only; building and compiling
     is ``compile_time``.
+    MuJoCo's own warnings are recorded (``mj.mujoco_warnings``), not printed: no
+    ``MUJOCO_LOG.TXT`` is left in the working folder, and a warning during the run stops it
+    with ``DivergedError`` naming it.
     """
+    with mujoco_warnings.recording():
+        return _run_scenario(scn, progress, sink, keep, stop, start, notice)
+
+
+def _run_scenario(scn, progress, sink, keep, stop, start, notice) -> RunResult:
     prep0 = _time.perf_counter()
     timer = None
     if notice is not None:

@@ -3,13 +3,15 @@
 numba caches a compiled function by its own source file only: a kernel that inlines or calls a
 function from another file keeps its stale machine code when only that other file changes (an
 editable install after a pull, a local edit). Before any kernel is compiled, this drops every
-cached kernel of the package when the package's sources differ from those the cache was built
-from. A read-only installation is left alone (its sources never change).
+cached kernel of the package when the package's sources, or the installed MuJoCo version (the
+engine plugin's callbacks compile in MuJoCo's struct offsets), differ from those the cache was
+built from. A read-only installation is left alone (its sources never change).
 """
 
 from __future__ import annotations
 
 import hashlib
+from importlib import metadata
 from pathlib import Path
 
 
@@ -17,6 +19,10 @@ def invalidate_if_stale() -> None:
     root = Path(__file__).resolve().parent
     try:
         digest = hashlib.sha1()
+        try:
+            digest.update(metadata.version("mujoco").encode())
+        except metadata.PackageNotFoundError:
+            pass
         for path in sorted(root.rglob("*.py")):
             digest.update(path.relative_to(root).as_posix().encode())
             digest.update(path.read_bytes())

@@ -1,0 +1,65 @@
+"""Declaring a vehicle's engine plugin in a spec: ``attach``.
+
+    trackforce.add_vehicle(spec, "paper", prefix="a/")
+    attach(spec, "a/", history=5.0)
+
+adds, to a spec that has a trackforce vehicle under ``prefix``, everything the plugin needs, as
+plain MJCF that a saved XML keeps:
+
+* ``<extension><plugin plugin="trackforce.tracks"><instance name="<p>tf_plugin">`` with the
+  kernel options and the state size as config attributes (``layout.Config``);
+* the force body ``<p>tf_force``: a jointless child of ``<p>hull`` at its centre of mass with an
+  explicit ``<inertial pos="0 0 0" mass=FORCE_BODY_MASS/>`` (without one MuJoCo puts its CoM at
+  twice its offset), holding ``<plugin instance="<p>tf_plugin"/>``. The plugin writes this
+  body's ``xfrc_applied`` row, so the hull's own row stays the user's (and the viewer's);
+* the custom numeric ``<p>tf_par``, sized for the vehicle's packed parameters, which the plugin
+  fills in the compiled model (``params``).
+"""
+
+from __future__ import annotations
+
+import mujoco
+
+from ...physics.params import Options
+from .. import declare
+from .layout import FORCE_BODY_SUFFIX, INSTANCE_SUFFIX, PAR_SUFFIX, PLUGIN_NAME, Par
+from .params import parameter_block
+from .register import register
+
+FORCE_BODY_MASS = 1e-9
+"""[kg] mass of the force body (MuJoCo needs one for a body with an explicit inertial)."""
+
+
+def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = None, slip: str | None = None,
+           slip_speed_eps: float | None = None, load_iterations: int | None = None) -> str:
+    """Give the vehicle under ``prefix`` (added with ``add_vehicle``) the engine plugin; returns
+    the instance name. Keywords are the kernel options (``Tracks``' keywords; None: its default);
+    ``history`` [s] sizes the state (plugin_state grows with history / timestep)."""
+    if spec.numeric(prefix + declare.MARKER) is None:
+        raise declare.DeclarationError(f"attach: the spec has no trackforce vehicle with prefix {prefix!r} "
+                                       f"(add it with trackforce.add_vehicle first)")
+    if spec.numeric(prefix + PAR_SUFFIX) is not None:
+        raise ValueError(f"attach: the vehicle {prefix!r} already has the engine plugin")
+    if not register():
+        raise RuntimeError("attach: the engine plugin is not available (NUMBA_DISABLE_JIT is set)")
+    given = {"history": history, "slip": slip, "slip_speed_eps": slip_speed_eps, "load_iterations": load_iterations}
+    options = Options(**{k: v for k, v in given.items() if v is not None})
+    hull = spec.body(prefix + "hull")
+    if hull is None:
+        raise declare.DeclarationError(f"attach: missing body {prefix + 'hull'!r}")
+    body = hull.add_body(name=prefix + FORCE_BODY_SUFFIX, pos=list(hull.ipos))
+    body.explicitinertial = True
+    body.ipos = [0.0, 0.0, 0.0]
+    body.mass = FORCE_BODY_MASS
+    body.inertia = [0.0, 0.0, 0.0]
+    # The block's size needs the compiled vehicle; the plugin is not declared yet, so this compile
+    # packs nothing of this vehicle.
+    block = parameter_block(spec.copy().compile(), prefix, options)
+    spec.add_numeric(name=prefix + PAR_SUFFIX, size=block.size)
+    config = {k: str(v) for k, v in given.items() if v is not None}
+    config["nstate"] = str(int(block[Par.STATE_NUM]))
+    spec.activate_plugin(PLUGIN_NAME)
+    instance = spec.add_plugin(name=prefix + INSTANCE_SUFFIX, plugin_name=PLUGIN_NAME, active=True)
+    instance.config = config
+    body.plugin = instance
+    return prefix + INSTANCE_SUFFIX

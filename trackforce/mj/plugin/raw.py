@@ -1,0 +1,80 @@
+"""Raw memory access and MuJoCo's C functions for the plugin's compiled callbacks.
+
+The callbacks get ``mjModel*``/``mjData*`` as plain integers and read fields at the byte
+offsets of ``fields``. MuJoCo's stack functions are declared as external symbols resolved by
+name in the ``libmujoco`` that the ``mujoco`` package ships (made visible to LLVM once, here), so
+no process address is baked into numba's cache.
+"""
+
+from __future__ import annotations
+
+from llvmlite import binding
+from numba import njit, types
+from numba.extending import intrinsic
+
+from ...physics.ptr import f64_ptr, i32_ptr
+from ..native import _library
+
+binding.load_library_permanently(_library()._name)
+
+mj_markStack = types.ExternalFunction("mj_markStack", types.void(types.intp))
+mj_freeStack = types.ExternalFunction("mj_freeStack", types.void(types.intp))
+mj_stackAllocNum = types.ExternalFunction("mj_stackAllocNum", types.intp(types.intp, types.uintp))
+"""``mjtNum* mj_stackAllocNum(mjData*, size_t)`` (pointers passed as 64-bit integers: same ABI)."""
+
+
+@intrinsic
+def void_address(typingctx, p):
+    """The integer address of a ``void*`` callback argument."""
+    sig = types.intp(types.voidptr)
+
+    def codegen(context, builder, signature, args):
+        return builder.ptrtoint(args[0], context.get_value_type(types.intp))
+
+    return sig, codegen
+
+
+@intrinsic
+def i64_ptr(typingctx, addr):
+    """The int64 pointer at integer address ``addr``."""
+    sig = types.CPointer(types.int64)(types.intp)
+
+    def codegen(context, builder, signature, args):
+        return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.int64)))
+
+    return sig, codegen
+
+
+@intrinsic
+def u8_ptr(typingctx, addr):
+    """The uint8 (char) pointer at integer address ``addr``."""
+    sig = types.CPointer(types.uint8)(types.intp)
+
+    def codegen(context, builder, signature, args):
+        return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.uint8)))
+
+    return sig, codegen
+
+
+@njit(cache=True, inline="always")
+def size_at(base, off):
+    """An ``mjtSize`` (int64) field."""
+    return i64_ptr(base + off)[0]
+
+
+@njit(cache=True, inline="always")
+def pointer_at(base, off):
+    """The address held by a pointer field."""
+    return i64_ptr(base + off)[0]
+
+
+@njit(cache=True, inline="always")
+def int_elem(base, off, k):
+    """Element k of an ``int*`` array field."""
+    return i32_ptr(pointer_at(base, off))[k]
+
+
+@njit(cache=True, inline="always")
+def num_elem(base, off, k):
+    """Element k of an ``mjtNum*`` array field."""
+    return f64_ptr(pointer_at(base, off))[k]

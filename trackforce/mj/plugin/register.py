@@ -1,0 +1,83 @@
+"""Registering the engine plugin ``trackforce.tracks`` with MuJoCo, once per process.
+
+The plugin's ``compute``, ``reset`` and ``nstate`` are numba C functions (``callbacks``); its
+``init`` is a ctypes callback into Python (``params.init_instance``: it runs when an MjData is
+made, and packs the vehicle's parameters into the model). MuJoCo keeps pointers to the
+registered struct's strings and functions for ever (a plugin cannot be unregistered), so they
+are kept alive here for the life of the process.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import sys
+
+import mujoco
+
+from ..native import _library
+from .layout import PLUGIN_NAME, Config
+
+_INIT = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int)
+_KEEP: list = []      # everything MuJoCo points to, alive for the process
+_SLOT: int | None = None
+
+
+def _init(m_ptr, d_ptr, instance):
+    """``init``: must return 0 (MuJoCo turns -1 into mju_error) and must not raise (ctypes would print)."""
+    try:
+        from .params import errors, init_instance
+
+        try:
+            init_instance(m_ptr, instance)
+        except Exception as e:   # noqa: BLE001 - reported by status(), never raised into MuJoCo
+            errors[f"instance {instance}"] = f"{type(e).__name__}: {e}"
+    except BaseException:        # noqa: BLE001 - interpreter shutting down
+        pass
+    return 0
+
+
+def registered() -> bool:
+    return _SLOT is not None
+
+
+def register() -> bool:
+    """Register ``trackforce.tracks`` with MuJoCo (idempotent). Returns whether it is registered;
+    False, with a one-line notice on stderr, when numba's JIT is disabled (NUMBA_DISABLE_JIT=1:
+    the callbacks cannot be compiled, so models that name the plugin cannot be loaded)."""
+    global _SLOT
+    if _SLOT is not None:
+        return True
+    import numba
+
+    if numba.config.DISABLE_JIT:
+        sys.stderr.write("trackforce: NUMBA_DISABLE_JIT is set: the engine plugin trackforce.tracks is not "
+                         "registered (use Tracks.apply before each mj_step)\n")
+        return False
+    from . import callbacks, fields, mjplugin
+
+    fields.check()
+    lib = _library()
+    lib.mjp_getPlugin.restype = ctypes.c_void_p
+    lib.mjp_getPlugin.argtypes = (ctypes.c_char_p, ctypes.POINTER(ctypes.c_int))
+    slot = ctypes.c_int(-1)
+    if lib.mjp_getPlugin(PLUGIN_NAME.encode(), ctypes.byref(slot)):
+        raise RuntimeError(f"trackforce: a plugin named {PLUGIN_NAME} is already registered in this process by "
+                           f"other code (another copy of trackforce?); it cannot be replaced")
+    struct = mjplugin.build()
+    plugin = struct()
+    lib.mjp_defaultPlugin(ctypes.byref(plugin))
+    attributes = (ctypes.c_char_p * len(Config))(*(n.encode() for n in Config._fields))
+    init = _INIT(_init)
+    plugin.name = PLUGIN_NAME.encode()       # kept alive by the struct (ctypes _objects)
+    plugin.nattribute = len(Config)
+    plugin.attributes = ctypes.cast(attributes, ctypes.c_void_p)
+    plugin.capabilityflags = mjplugin.PLUGIN_PASSIVE
+    plugin.needstage = int(mujoco.mjtStage.mjSTAGE_NONE)
+    plugin.nstate = callbacks.nstate.address
+    plugin.init = ctypes.cast(init, ctypes.c_void_p)
+    plugin.reset = callbacks.reset.address
+    plugin.compute = callbacks.compute.address
+    lib.mjp_registerPlugin.restype = ctypes.c_int
+    _KEEP.extend([struct, plugin, attributes, init, callbacks.nstate, callbacks.reset, callbacks.compute])
+    _SLOT = lib.mjp_registerPlugin(ctypes.byref(plugin))
+    return True

@@ -63,3 +63,14 @@ def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = Non
     instance.config = config
     body.plugin = instance
     return prefix + INSTANCE_SUFFIX
+
+
+def without_plugin(spec: mujoco.MjSpec) -> mujoco.MjSpec:
+    """A copy of ``spec`` with every trackforce plugin instance removed (force bodies and
+    ``tf_par`` stay, so the model is otherwise the same): the bare scene for ``Tracks.apply`` and
+    for timing the plugin against."""
+    bare = spec.copy()
+    for instance in list(bare.plugins):
+        if instance.plugin_name == PLUGIN_NAME:
+            bare.delete(instance)
+    return bare

@@ -1,0 +1,237 @@
+"""The engine plugin (trackforce.mj.plugin): the track forces inside plain mujoco.mj_step.
+
+Each test fails without the plugin: the reference is ``Tracks.apply`` before ``mj_step`` on the
+same scene with the plugin removed (``without_plugin``), which has been the drop-in path."""
+
+import copy
+import subprocess
+import sys
+import textwrap
+
+import mujoco
+import mujoco.rollout
+import numpy as np
+import pytest
+
+from trackforce.mj.plugin import register
+from trackforce.mj.plugin.declare import attach, without_plugin
+from trackforce.mj.plugin.layout import State, Status
+from trackforce.mj.plugin.params import refresh
+from trackforce.mj.scene import add_vehicle
+from trackforce.mj.tracks import Tracks, profile_value
+
+HISTORY = 1.0     # [s] a short horizon keeps plugin_state small (7069 doubles for the paper vehicle)
+STEER = (np.array([0.0, 0.5, 1.0, 1.0, 2.0]), np.array([0.0, 3.0, 3.0, 2.0, 2.0]), np.array([0.0, 3.0, 3.0, 4.0, 4.0]))
+"""A step steer: time [s], right and left track speeds [m/s]."""
+FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
+
+
+@pytest.fixture(scope="module", autouse=True)
+def registered():
+    assert register()
+
+
+def _scene(prefixes=("a/",), drivetrain="kinematic", dt=0.001):
+    spec = mujoco.MjSpec()
+    spec.option.timestep = dt
+    spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
+    for k, p in enumerate(prefixes):
+        add_vehicle(spec, "paper", prefix=p, pos=(0.0, 20.0 * k), history=HISTORY, drivetrain=drivetrain)
+        attach(spec, p, history=HISTORY)
+    return spec
+
+
+def _steer(model, data):
+    """The step steer's ctrl at data.time into every vehicle's track actuators (before mj_step)."""
+    t, right, left = STEER
+    for a in range(model.nu):
+        name = model.actuator(a).name
+        data.ctrl[a] = profile_value(t, right if name.endswith("right") else left, data.time)
+
+
+def _run(model, data, steps, tracks=None):
+    """qpos after each step of the step steer; ``tracks``: apply it before each step."""
+    out = []
+    for _ in range(steps):
+        _steer(model, data)
+        if tracks is not None:
+            tracks.apply(data)
+        mujoco.mj_step(model, data)
+        out.append(data.qpos.copy())
+    return np.array(out)
+
+
+def _status(model, data, instance=0):
+    return Status._fields[int(data.plugin_state[model.plugin_stateadr[instance] + State.STATUS])]
+
+
+def test_plain_mj_step_matches_tracks_apply():
+    spec = _scene(("a/", "b/"))
+    model = spec.compile()
+    bare = without_plugin(spec).compile()
+    assert model.nplugin == 2 and bare.nplugin == 0
+    got = _run(model, mujoco.MjData(model), 2000)
+    want = _run(bare, mujoco.MjData(bare), 2000, Tracks(bare, history=HISTORY))
+    assert np.max(np.abs(got - want)) <= 1e-9
+    assert abs(got[-1, 2]) > 0.3          # the vehicles turned
+    assert np.max(np.abs(got[:, :3] - got[:, 3:6])) <= 1e-9   # and the two did alike
+
+
+@pytest.mark.filterwarnings("ignore:trackforce. vehicle a/. at time step")   # both paths use the same v_eps
+def test_servo_drivetrain_reaction_matches_tracks_apply():
+    spec = _scene(drivetrain="servo")
+    model = spec.compile()
+    bare = without_plugin(spec).compile()
+    got = _run(model, mujoco.MjData(model), 1000)
+    want = _run(bare, mujoco.MjData(bare), 1000, Tracks(bare, history=HISTORY))
+    assert np.max(np.abs(got - want)) <= 1e-9
+
+
+def test_nstep_copies_and_restored_states_continue_bit_identically():
+    model = _scene().compile()
+    data = mujoco.MjData(model)
+    _run(model, data, 800)
+    saved = np.empty(mujoco.mj_stateSize(model, FULL))
+    mujoco.mj_getState(model, data, saved, FULL)
+    twin = copy.copy(data)
+    _steer(model, data)
+    mujoco.mj_step(model, data, nstep=500)
+    for other in (twin, mujoco.MjData(model)):
+        if other is not twin:
+            mujoco.mj_setState(model, other, saved, FULL)
+        _steer(model, other)
+        for _ in range(500):
+            mujoco.mj_step(model, other)
+        np.testing.assert_array_equal(other.qpos, data.qpos)
+        np.testing.assert_array_equal(other.plugin_state, data.plugin_state)
+    assert _status(model, data) == "OK" and data.qvel[0] > 1.0
+
+
+def test_two_thread_rollout_from_mid_run_states_equals_continuing():
+    model = _scene().compile()
+    data = mujoco.MjData(model)
+    starts = []
+    for _ in range(4):
+        _run(model, data, 300)
+        state = np.empty(mujoco.mj_stateSize(model, FULL))
+        mujoco.mj_getState(model, data, state, FULL)
+        starts.append(state)
+    control = np.array([[2.0, 4.0], [4.0, 2.0], [3.0, 3.0], [0.0, 5.0]])[:, None, :].repeat(400, axis=1)
+    datas = [mujoco.MjData(model) for _ in range(2)]
+    states, _ = mujoco.rollout.rollout(model, datas, np.array(starts), control)
+    for b, start in enumerate(starts):
+        mujoco.mj_setState(model, data, start, FULL)
+        data.ctrl[:] = control[b, 0]
+        mujoco.mj_step(model, data, nstep=400)
+        serial = np.empty(mujoco.mj_stateSize(model, FULL))
+        mujoco.mj_getState(model, data, serial, FULL)
+        np.testing.assert_array_equal(states[b, -1], serial)
+    vx = states[2, -1, 1 + model.nq]                        # tracks at 3 m/s: the hull follows
+    assert 2.5 < vx <= 3.0 and _status(model, data) == "OK"
+
+
+def test_reset_data_rebuilds_the_history():
+    model = _scene().compile()
+    data = mujoco.MjData(model)
+    _run(model, data, 500)
+    mujoco.mj_resetData(model, data)
+    assert _status(model, data) == "NOT_EVALUATED"
+    np.testing.assert_array_equal(_run(model, data, 500), _run(model, mujoco.MjData(model), 500))
+
+
+def test_a_push_on_the_hull_adds_to_the_track_forces():
+    spec = _scene()
+    model = spec.compile()
+    bare = without_plugin(spec).compile()
+    push = np.array([0.0, 2.0e4, 0.0, 0.0, 0.0, 0.0])       # sideways [N]
+    data, ref = mujoco.MjData(model), mujoco.MjData(bare)
+    data.xfrc_applied[model.body("a/hull").id] = push
+    tracks = Tracks(bare, history=HISTORY)
+    force_body = bare.body("a/tf_force").id                 # at the hull's CoM: the same push
+    for _ in range(1000):
+        _steer(model, data)
+        _steer(bare, ref)
+        tracks.apply(ref)
+        ref.xfrc_applied[force_body] = push
+        mujoco.mj_step(model, data)
+        mujoco.mj_step(bare, ref)
+    assert np.max(np.abs(data.qpos - ref.qpos)) <= 1e-9
+    assert ref.qpos[1] > 0.05                                # the push moved it
+
+
+def test_changed_timestep_is_reported_until_refreshed():
+    model = _scene().compile()
+    model.opt.timestep = 0.002                               # fewer history samples: still fits
+    data = mujoco.MjData(model)                              # (making it packs again)
+    _run(model, data, 10)
+    assert _status(model, data) == "OK"
+    model.opt.timestep = 0.001
+    _run(model, data, 10)
+    assert _status(model, data) == "STALE_PARAMETERS"
+    assert not data.xfrc_applied.any()                       # no force from stale parameters
+    refresh(model)
+    _run(model, data, 10)
+    assert _status(model, data) == "OK"
+
+
+def _python(code, **env):
+    """Run code in a fresh interpreter; its stdout."""
+    import os
+
+    res = subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True,
+                         env={**os.environ, **env}, timeout=300)
+    assert res.returncode == 0, res.stderr
+    return res
+
+
+def test_saved_xml_reloads_in_a_new_process_and_steps_the_same(tmp_path):
+    spec = _scene()
+    model = spec.compile()
+    path = tmp_path / "scene.xml"
+    path.write_text(spec.to_xml())
+    data = mujoco.MjData(model)
+    data.ctrl[:] = (2.0, 4.0)
+    mujoco.mj_step(model, data, nstep=700)
+    out = _python(f"""
+        import mujoco
+        from trackforce.mj.plugin import register
+        register()
+        m = mujoco.MjModel.from_xml_path({str(path)!r})
+        d = mujoco.MjData(m)
+        d.ctrl[:] = (2.0, 4.0)
+        mujoco.mj_step(m, d, nstep=700)
+        print(repr([float(v) for v in d.qpos]))
+    """).stdout
+    assert eval(out) == [float(v) for v in data.qpos]
+
+
+def test_a_model_without_vehicle_steps_as_without_trackforce():
+    code = """
+        import mujoco
+        m = mujoco.MjModel.from_xml_string("<mujoco><worldbody><body><joint type='hinge' damping='0.1'/>"
+                                           "<geom size='.1' pos='0 0 -.5'/></body></worldbody></mujoco>")
+        d = mujoco.MjData(m)
+        d.qvel[:] = 1.0
+        mujoco.mj_step(m, d, nstep=1000)
+        print(repr(float(d.qpos[0])))
+    """
+    plain = _python(code).stdout
+    registered = _python("from trackforce.mj.plugin import register; register()\n" + textwrap.dedent(code)).stdout
+    assert plain == registered
+
+
+def test_another_model_compiled_in_between_changes_nothing():
+    spec = _scene()
+    model = spec.compile()
+    data, twin = mujoco.MjData(model), mujoco.MjData(model)
+    first = _run(model, data, 300)
+    _scene(("z/",)).compile()                  # another vehicle's model, packed at its compile
+    mujoco.MjModel.from_xml_string("<mujoco/>")
+    np.testing.assert_array_equal(_run(model, twin, 300), first)
+    assert first[-1, 0] > 0.1
+
+
+def test_without_jit_nothing_is_registered_and_one_line_says_so():
+    res = _python("from trackforce.mj.plugin import register; print(register())", NUMBA_DISABLE_JIT="1")
+    assert res.stdout.strip() == "False"
+    assert len(res.stderr.strip().splitlines()) == 1 and "NUMBA_DISABLE_JIT" in res.stderr

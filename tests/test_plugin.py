@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from trackforce.mj.plugin import register
-from trackforce.mj.plugin.declare import attach, without_plugin
+from trackforce.mj.plugin.declare import attach, output_columns, without_plugin
 from trackforce.mj.plugin.layout import State, Status
 from trackforce.mj.plugin.params import refresh
 from trackforce.mj.scene import add_vehicle
@@ -85,6 +85,28 @@ def test_servo_drivetrain_reaction_matches_tracks_apply():
     got = _run(model, mujoco.MjData(model), 1000)
     want = _run(bare, mujoco.MjData(bare), 1000, Tracks(bare, history=HISTORY))
     assert np.max(np.abs(got - want)) <= 1e-9
+
+
+def test_sensor_holds_the_output_columns_before_the_step():
+    spec = _scene()
+    model = spec.compile()
+    bare = without_plugin(spec).compile()
+    data, ref = mujoco.MjData(model), mujoco.MjData(bare)
+    tracks = Tracks(bare, history=HISTORY)
+    names = output_columns(model, "a/")
+    sensor = model.sensor("a/tf_outputs")
+    assert sensor.dim[0] == len(names) == len(tracks.columns("a/")) + 1
+    for n in range(1200):
+        _steer(model, data)
+        _steer(bare, ref)
+        want = tracks.outputs(ref, "a/")                     # the row at t_n, applied over the step
+        mujoco.mj_step(model, data)
+        mujoco.mj_step(bare, ref)
+        got = dict(zip(names, data.sensordata[sensor.adr[0]:sensor.adr[0] + sensor.dim[0]]))
+        if n % 100 == 99:
+            for k in ("t", "x", "vx", "vy", "omega", "beta", "force_right", "force_left", "load_left_3", "status"):
+                assert got[k] == pytest.approx(want[k], rel=1e-9, abs=1e-9), k
+    assert Status._fields[int(got["plugin_status"])] == "OK" and got["force_right"] != 0.0
 
 
 def test_nstep_copies_and_restored_states_continue_bit_identically():

@@ -7,8 +7,10 @@ instance of the plugin: it finds the vehicle's parameters in the model it is giv
 qpos, qvel and the track actuators' ctrl (or the sprocket speeds of a drivetrain, MODEL.md
 section 9a), and writes the world-frame wrench at the CoG (MODEL.md section 9) into the
 ``xfrc_applied`` row of the vehicle's force body, a child of the hull that nothing else writes;
-the sprocket reactions ``-r_s F_j`` go into ``qfrc_passive``. The history lives in the
-instance's ``plugin_state``, the scratch on the mjData stack. A problem is reported in the
+the sprocket reactions ``-r_s F_j`` go into ``qfrc_passive``. It keeps the SCENARIO.md row of
+the evaluation (``physics.outputs.write_row``) in the state, and the sensor stage (velocity,
+after the passive one) copies it, and the Status, into the plugin sensor ``<p>tf_outputs``. The
+history lives in the instance's ``plugin_state``, the scratch on the mjData stack. A problem is reported in the
 state's ``State.STATUS`` (``layout.Status``) with no force applied: the callbacks never call
 ``mju_error`` and never print.
 
@@ -24,10 +26,10 @@ import math
 
 from numba import cfunc, njit, types
 
-from ...physics import step
+from ...physics import outputs, step
 from ...physics.params import P_RS, P_YAW0
 from ...physics.ptr import address, f64_ptr, i32_ptr
-from . import fields
+from . import fields, mjplugin
 from .fields import DATA, MODEL, OPTION
 from .layout import FORMAT, INSTANCE_SUFFIX, PAR_HEADER, PAR_SUFFIX, STATE_HEADER, Config, Par, State, Status
 from .raw import int_elem, mj_freeStack, mj_markStack, mj_stackAllocNum, num_elem, pointer_at, size_at, u8_ptr, void_address
@@ -37,10 +39,12 @@ fields.require("mjModel", {"nq": "mjtSize", "nv": "mjtSize", "nu": "mjtSize", "n
                            "numeric_data": "mjtNum*", "name_numericadr": "int*", "name_pluginadr": "int*",
                            "names": "char*", "plugin_stateadr": "int*", "plugin_statenum": "int*",
                            "plugin_attr": "char*", "plugin_attradr": "int*", "body_subtreemass": "mjtNum*",
-                           "opt": "mjOption"})
+                           "opt": "mjOption", "nsensor": "mjtSize", "sensor_plugin": "int*",
+                           "sensor_adr": "int*", "sensor_dim": "int*"})
 fields.require("mjOption", {"timestep": "mjtNum"})
 fields.require("mjData", {"time": "mjtNum", "qpos": "mjtNum*", "qvel": "mjtNum*", "ctrl": "mjtNum*",
                           "xfrc_applied": "mjtNum*", "qfrc_passive": "mjtNum*", "plugin_state": "mjtNum*",
+                          "sensordata": "mjtNum*",
                           "narena": "mjtSize", "pstack": "size_t", "parena": "size_t"})
 
 _M_NQ, _M_NV, _M_NU, _M_NBODY, _M_NNUMERIC = (MODEL[k] for k in ("nq", "nv", "nu", "nbody", "nnumeric"))
@@ -49,11 +53,14 @@ _M_NAMES, _M_NAME_NUMERIC, _M_NAME_PLUGIN = MODEL["names"], MODEL["name_numerica
 _M_STATEADR, _M_STATENUM = MODEL["plugin_stateadr"], MODEL["plugin_statenum"]
 _M_ATTR, _M_ATTRADR = MODEL["plugin_attr"], MODEL["plugin_attradr"]
 _M_SUBTREEMASS = MODEL["body_subtreemass"]
+_M_NSENSOR, _M_SENSOR_PLUGIN = MODEL["nsensor"], MODEL["sensor_plugin"]
+_M_SENSOR_ADR, _M_SENSOR_DIM = MODEL["sensor_adr"], MODEL["sensor_dim"]
 _M_TIMESTEP = MODEL["opt"] + OPTION["timestep"]
 _M_GRAVITY = MODEL["opt"] + OPTION["gravity"]
 _D_TIME, _D_QPOS, _D_QVEL, _D_CTRL = DATA["time"], DATA["qpos"], DATA["qvel"], DATA["ctrl"]
 _D_XFRC, _D_QFRC_PASSIVE, _D_STATE = DATA["xfrc_applied"], DATA["qfrc_passive"], DATA["plugin_state"]
 _D_NARENA, _D_PSTACK, _D_PARENA = DATA["narena"], DATA["pstack"], DATA["parena"]
+_D_SENSORDATA = DATA["sensordata"]
 
 _SUFFIX = tuple(INSTANCE_SUFFIX.encode())
 _PAR = tuple(PAR_SUFFIX.encode())
@@ -159,13 +166,17 @@ def _evaluate(m, d, p, st, par):
         ctrl = f64_ptr(pointer_at(d, _D_CTRL))
         vt1 = ctrl[int(p[Par.ACT_RIGHT])]
         vt2 = ctrl[int(p[Par.ACT_LEFT])]
-    hist = f64_ptr(address(st) + 8 * STATE_HEADER)
-    cache = i32_ptr(address(st) + 8 * (STATE_HEADER + int(p[Par.HISTORY_NUM])))
+    row = f64_ptr(address(st) + 8 * STATE_HEADER)
+    hist = f64_ptr(address(row) + 8 * int(p[Par.ROW_NUM]))
+    cache = i32_ptr(address(hist) + 8 * int(p[Par.HISTORY_NUM]))
+    t = f64_ptr(d + _D_TIME)[0]
+    x, y, psi = qpos[int(p[Par.QX])], qpos[int(p[Par.QY])], qpos[int(p[Par.QYAW])] + par[P_YAW0]
+    om = qvel[int(p[Par.DYAW])]
     mj_markStack(d)
     diag = f64_ptr(mj_stackAllocNum(d, ndiag))
-    step.evaluate_p(par, hist, cache, diag, f64_ptr(d + _D_TIME)[0], qpos[int(p[Par.QX])], qpos[int(p[Par.QY])],
-                    qpos[int(p[Par.QYAW])] + par[P_YAW0], qvel[int(p[Par.DX])], qvel[int(p[Par.DY])],
-                    qvel[int(p[Par.DYAW])], vt1, vt2, _EPOCH)
+    step.evaluate_p(par, hist, cache, diag, t, x, y, psi, qvel[int(p[Par.DX])], qvel[int(p[Par.DY])], om,
+                    vt1, vt2, _EPOCH)
+    outputs.write_row(par, diag, row, t, x, y, psi, diag[step.G_VX], diag[step.G_VY], om, r_s)
     kernel = diag[step.G_STATUS]
     fx, fy, mz, f1, f2 = diag[step.G_FX], diag[step.G_FY], diag[step.G_MZ], diag[step.G_F1], diag[step.G_F2]
     mj_freeStack(d)
@@ -213,9 +224,33 @@ def compute_instance(m, d, instance):
     st[State.STATUS] = _evaluate(m, d, p, st, f64_ptr(address(p) + 8 * PAR_HEADER))
 
 
+@njit(cache=True)
+def report_instance(m, d, instance):
+    """The sensor-stage work: the last evaluation's row and the Status into each sensor of the
+    instance (as many values as the sensor has)."""
+    st = f64_ptr(pointer_at(d, _D_STATE) + 8 * int_elem(m, _M_STATEADR, instance))
+    nstate = int_elem(m, _M_STATENUM, instance)
+    sensordata = f64_ptr(pointer_at(d, _D_SENSORDATA))
+    for k in range(size_at(m, _M_NSENSOR)):
+        if int_elem(m, _M_SENSOR_PLUGIN, k) != instance:
+            continue
+        out = f64_ptr(address(sensordata) + 8 * int_elem(m, _M_SENSOR_ADR, k))
+        dim = int_elem(m, _M_SENSOR_DIM, k)
+        nrow = min(dim - 1, nstate - STATE_HEADER)
+        for i in range(nrow):
+            out[i] = st[STATE_HEADER + i]
+        for i in range(max(nrow, 0), dim - 1):
+            out[i] = 0.0
+        if dim > 0 and nstate > State.STATUS:
+            out[dim - 1] = st[State.STATUS]
+
+
 @cfunc(types.void(types.voidptr, types.voidptr, types.int32, types.int32), cache=True, error_model="numpy")
 def compute(m, d, instance, capability):
-    compute_instance(void_address(m), void_address(d), instance)
+    if capability == mjplugin.PLUGIN_PASSIVE:
+        compute_instance(void_address(m), void_address(d), instance)
+    elif capability == mjplugin.PLUGIN_SENSOR:
+        report_instance(void_address(m), void_address(d), instance)
 
 
 @cfunc(types.void(types.voidptr, types.voidptr, types.voidptr, types.int32), cache=True, error_model="numpy")
@@ -244,6 +279,13 @@ def config_int(m, instance, which):
         value = 10 * value + (c - 48)
         n += 1
     return value if n > 0 else -1
+
+
+@cfunc(types.int32(types.voidptr, types.int32, types.int32), cache=True, error_model="numpy")
+def nsensordata(m, instance, sensor_id):
+    """The sensor's dimension: the ``noutput`` config attribute that ``attach`` writes (0 if absent)."""
+    n = config_int(void_address(m), instance, Config.noutput)
+    return n if n > 0 else 0
 
 
 @cfunc(types.int32(types.voidptr, types.int32), cache=True, error_model="numpy")

@@ -13,16 +13,19 @@ plain MJCF that a saved XML keeps:
   twice its offset), holding ``<plugin instance="<p>tf_plugin"/>``. The plugin writes this
   body's ``xfrc_applied`` row, so the hull's own row stays the user's (and the viewer's);
 * the custom numeric ``<p>tf_par``, sized for the vehicle's packed parameters, which the plugin
-  fills in the compiled model (``params``).
+  fills in the compiled model (``params``);
+* the plugin sensor ``<p>tf_outputs``: the SCENARIO.md columns of the vehicle at the state
+  (``output_columns``), then the plugin's ``layout.Status``, in ``sensordata``.
 """
 
 from __future__ import annotations
 
 import mujoco
 
+from ...physics import outputs
 from ...physics.params import Options
 from .. import declare
-from .layout import FORCE_BODY_SUFFIX, INSTANCE_SUFFIX, PAR_SUFFIX, PLUGIN_NAME, Par
+from .layout import FORCE_BODY_SUFFIX, INSTANCE_SUFFIX, PAR_SUFFIX, PLUGIN_NAME, SENSOR_SUFFIX, Par
 from .params import parameter_block
 from .register import register
 
@@ -58,19 +61,32 @@ def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = Non
     spec.add_numeric(name=prefix + PAR_SUFFIX, size=block.size)
     config = {k: str(v) for k, v in given.items() if v is not None}
     config["nstate"] = str(int(block[Par.STATE_NUM]))
+    config["noutput"] = str(int(block[Par.ROW_NUM]) + 1)
     spec.activate_plugin(PLUGIN_NAME)
     instance = spec.add_plugin(name=prefix + INSTANCE_SUFFIX, plugin_name=PLUGIN_NAME, active=True)
     instance.config = config
     body.plugin = instance
+    sensor = spec.add_sensor(name=prefix + SENSOR_SUFFIX, type=mujoco.mjtSensor.mjSENS_PLUGIN)
+    sensor.plugin = instance
     return prefix + INSTANCE_SUFFIX
 
 
+def output_columns(model: mujoco.MjModel, prefix: str = "") -> list[str]:
+    """Names of the values of the sensor ``<p>tf_outputs``: ``Tracks.columns``, then "plugin_status"."""
+    vehicle = declare.read_vehicle(model, prefix).vehicle
+    return outputs.column_names(vehicle.right.n, vehicle.left.n) + ["plugin_status"]
+
+
 def without_plugin(spec: mujoco.MjSpec) -> mujoco.MjSpec:
-    """A copy of ``spec`` with every trackforce plugin instance removed (force bodies and
-    ``tf_par`` stay, so the model is otherwise the same): the bare scene for ``Tracks.apply`` and
-    for timing the plugin against."""
+    """A copy of ``spec`` with every trackforce plugin instance and its sensor removed (force
+    bodies and ``tf_par`` stay, so the model is otherwise the same): the bare scene for
+    ``Tracks.apply`` and for timing the plugin against."""
     bare = spec.copy()
+    ours = {p.name for p in bare.plugins if p.plugin_name == PLUGIN_NAME}
+    for sensor in list(bare.sensors):
+        if sensor.type == mujoco.mjtSensor.mjSENS_PLUGIN and sensor.plugin.name in ours:
+            bare.delete(sensor)
     for instance in list(bare.plugins):
-        if instance.plugin_name == PLUGIN_NAME:
+        if instance.name in ours:
             bare.delete(instance)
     return bare

@@ -5,9 +5,10 @@ Three blocks, each declared once as a tuple of names from which the slot numbers
 * ``Par``: the header of the model's custom numeric ``<p>tf_par`` (float64): the signature of
   the model the parameters were packed for, the vehicle's addresses in that model, the sizes of
   the plugin state and scratch; the packed kernel parameters (``physics.params.pack``) follow.
-* ``State``: the head of the instance's ``plugin_state`` (float64): status and bookkeeping; the
-  track history (``history.state_size`` doubles) and its int32 cache (``history.cache_size``
-  int32s, stored two per double) follow.
+* ``State``: the head of the instance's ``plugin_state`` (float64): status and bookkeeping; then
+  the outputs of the last evaluation (the SCENARIO.md row of ``physics.outputs.write_row``, which
+  the plugin's sensor reports), the track history (``history.state_size`` doubles) and its int32
+  cache (``history.cache_size`` int32s, stored two per double).
 * ``Config``: the plugin's MJCF config attributes (``<config key=... value=.../>``), in order.
 """
 
@@ -41,6 +42,7 @@ Par = slots("Par", [
     "DX", "DY", "DYAW",         # dof addresses of the same joints
     "ACT_RIGHT", "ACT_LEFT",    # actuator ids of track_right, track_left
     "SPROCKET_RIGHT", "SPROCKET_LEFT",   # dof addresses of the sprockets (-1: kinematic tracks)
+    "ROW_NUM",                  # output row doubles (physics.outputs.column_count)
     "HISTORY_NUM", "CACHE_NUM", "DIAG_NUM",   # history doubles, cache int32s, scratch doubles
     "STATE_NUM",                # plugin_state doubles the instance needs
 ])
@@ -52,7 +54,11 @@ State = slots("State", [
 ])
 STATE_HEADER = len(State)
 
-Config = slots("Config", ["history", "slip", "slip_speed_eps", "load_iterations", "nstate"])
+Config = slots("Config", ["history", "slip", "slip_speed_eps", "load_iterations", "nstate", "noutput"])
+"""``nstate`` and ``noutput`` (the sensor's dimension) are sizes that ``attach`` writes: MuJoCo asks
+for them while compiling, before the model's numerics exist."""
+SENSOR_SUFFIX = "tf_outputs"
+"""The plugin sensor ``<p>tf_outputs``: the output row, then the plugin's Status."""
 
 Status = slots("Status", [
     "NOT_EVALUATED",            # no evaluation since the state was made or reset
@@ -66,6 +72,7 @@ Status = slots("Status", [
 ])
 
 
-def state_num(history_num: int, cache_num: int) -> int:
-    """plugin_state doubles of one instance: the head, the history, the cache (int32, two per double)."""
-    return STATE_HEADER + history_num + (cache_num + 1) // 2
+def state_num(row_num: int, history_num: int, cache_num: int) -> int:
+    """plugin_state doubles of one instance: the head, the output row, the history, the cache
+    (int32, two per double)."""
+    return STATE_HEADER + row_num + history_num + (cache_num + 1) // 2

@@ -21,8 +21,8 @@ import threading
 import mujoco
 import numpy as np
 
-from ...physics import history, step
-from ...physics.params import P_X0, P_Y0, P_YAW0, Options, pack
+from ...physics import history, outputs, step
+from ...physics.params import P_N1, P_N2, P_X0, P_Y0, P_YAW0, Options, pack
 from ..declare import read_vehicle
 from ..native import _library
 from .fields import MODEL
@@ -74,10 +74,11 @@ def parameter_block(model: mujoco.MjModel, prefix: str, options: Options) -> np.
     head[[Par.DX, Par.DY, Par.DYAW]] = decl.dof
     head[[Par.ACT_RIGHT, Par.ACT_LEFT]] = decl.actuators
     head[[Par.SPROCKET_RIGHT, Par.SPROCKET_LEFT]] = decl.sprockets
+    head[Par.ROW_NUM] = outputs.column_count(int(par[P_N1]), int(par[P_N2]))
     head[Par.HISTORY_NUM] = history.state_size(par)
     head[Par.CACHE_NUM] = history.cache_size(par)
     head[Par.DIAG_NUM] = step.diag_size(par)
-    head[Par.STATE_NUM] = state_num(history.state_size(par), history.cache_size(par))
+    head[Par.STATE_NUM] = state_num(int(head[Par.ROW_NUM]), history.state_size(par), history.cache_size(par))
     return np.concatenate([head, par])
 
 

@@ -71,13 +71,15 @@ def register() -> bool:
     plugin.name = PLUGIN_NAME.encode()       # kept alive by the struct (ctypes _objects)
     plugin.nattribute = len(Config)
     plugin.attributes = ctypes.cast(attributes, ctypes.c_void_p)
-    plugin.capabilityflags = mjplugin.PLUGIN_PASSIVE
-    plugin.needstage = int(mujoco.mjtStage.mjSTAGE_NONE)
+    plugin.capabilityflags = mjplugin.PLUGIN_PASSIVE | mjplugin.PLUGIN_SENSOR
+    plugin.needstage = int(mujoco.mjtStage.mjSTAGE_VEL)      # sensors after the passive stage
     plugin.nstate = callbacks.nstate.address
+    plugin.nsensordata = callbacks.nsensordata.address
     plugin.init = ctypes.cast(init, ctypes.c_void_p)
     plugin.reset = callbacks.reset.address
     plugin.compute = callbacks.compute.address
     lib.mjp_registerPlugin.restype = ctypes.c_int
-    _KEEP.extend([struct, plugin, attributes, init, callbacks.nstate, callbacks.reset, callbacks.compute])
+    _KEEP.extend([struct, plugin, attributes, init, callbacks.nstate, callbacks.nsensordata, callbacks.reset,
+                  callbacks.compute])
     _SLOT = lib.mjp_registerPlugin(ctypes.byref(plugin))
     return True

@@ -13,7 +13,7 @@ import mujoco.rollout
 import numpy as np
 import pytest
 
-from trackforce.mj.plugin import register
+from trackforce.mj.plugin import register, status
 from trackforce.mj.plugin.declare import attach, output_columns, without_plugin
 from trackforce.mj.plugin.layout import State, Status
 from trackforce.mj.plugin.params import refresh
@@ -191,9 +191,19 @@ def test_changed_timestep_is_reported_until_refreshed():
     _run(model, data, 10)
     assert _status(model, data) == "STALE_PARAMETERS"
     assert not data.xfrc_applied.any()                       # no force from stale parameters
+    assert "refresh(model)" in status(model, data, "a/")
     refresh(model)
     _run(model, data, 10)
     assert _status(model, data) == "OK"
+
+
+def test_disabled_passive_stage_is_named():
+    model = _scene().compile()
+    model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_SPRING | mujoco.mjtDisableBit.mjDSBL_DAMPER
+    data = mujoco.MjData(model)
+    _run(model, data, 10)
+    assert _status(model, data) == "NOT_EVALUATED" and data.qpos[0] == 0.0
+    assert "spring and damper are disabled" in status(model, data, "a/")
 
 
 def _python(code, **env):
@@ -216,7 +226,7 @@ def test_saved_xml_reloads_in_a_new_process_and_steps_the_same(tmp_path):
     mujoco.mj_step(model, data, nstep=700)
     out = _python(f"""
         import mujoco
-        from trackforce.mj.plugin import register
+        from trackforce.mj.plugin import register, status
         register()
         m = mujoco.MjModel.from_xml_path({str(path)!r})
         d = mujoco.MjData(m)

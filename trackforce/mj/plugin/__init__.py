@@ -4,8 +4,20 @@
     plugin.register()                       # once per process (idempotent)
     trackforce.add_vehicle(spec, "paper", prefix="a/")
     plugin.attach(spec, "a/")               # the vehicle now steps with plain mujoco.mj_step
+    model = spec.compile(); data = mujoco.MjData(model)
+    data.ctrl[:] = 3.0                      # track speeds [m/s]: set before mj_step
+    mujoco.mj_step(model, data, nstep=1000)
+    plugin.status(model, data, "a/")        # "a/tf_plugin: OK: ok"
+
+Modules: ``register`` (registration), ``declare`` (``attach``, ``without_plugin``,
+``output_columns``), ``params`` (the parameters stored in the model; ``refresh``), ``callbacks``
+(the compiled callbacks), ``layout`` (named slots shared by all of them), ``fields`` and
+``mjplugin`` (MuJoCo's struct layouts, from the installed package), ``report`` (``status``).
 """
 
+from .declare import attach, output_columns, without_plugin
+from .params import refresh
 from .register import register, registered
+from .report import status
 
-__all__ = ["register", "registered"]
+__all__ = ["attach", "output_columns", "refresh", "register", "registered", "status", "without_plugin"]

@@ -1,0 +1,43 @@
+"""What the engine plugin did for a vehicle, in words: ``status(model, data, prefix)``.
+
+The compiled callbacks can only leave a ``layout.Status`` code in the state; this turns it into
+one line with its likely cause and remedy, for users and for error messages.
+"""
+
+from __future__ import annotations
+
+import mujoco
+
+from .layout import INSTANCE_SUFFIX, PAR_SUFFIX, State, Status
+from .params import errors
+
+_MEANING = {
+    "NOT_EVALUATED": "not evaluated since the MjData was made or reset (step it)",
+    "OK": "ok",
+    "ROLLOVER": "a track has carried no load for 0.1 s: the vehicle is rolling over (forces still applied)",
+    "DIVERGED": "the state or the forces diverged: no force applied",
+    "NO_PARAMETERS": f"the model has no numeric <p>{PAR_SUFFIX} for this instance: no force (declare it with attach)",
+    "STALE_PARAMETERS": ("the parameters were packed for another model (time step, gravity, hull mass or sizes "
+                         "changed after compiling): no force; call trackforce.mj.plugin.refresh(model)"),
+    "STATE_TOO_SMALL": ("plugin_state is smaller than the parameters need (a smaller time step or a longer "
+                        "history than attach sized it for): no force; attach with the final time step"),
+    "NO_STACK": "the mjData stack has no room for the scratch: no force; raise <size memory=...>",
+}
+
+
+def status(model: mujoco.MjModel, data: mujoco.MjData, prefix: str = "") -> str:
+    """One line: the plugin's status for the vehicle under ``prefix`` after the last evaluation."""
+    name = prefix + INSTANCE_SUFFIX
+    instance = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, name)
+    if instance < 0:
+        raise KeyError(f"the model has no trackforce plugin instance {name!r} (see trackforce.mj.plugin.attach)")
+    code = Status._fields[int(data.plugin_state[model.plugin_stateadr[instance] + State.STATUS])]
+    flags = int(model.opt.disableflags)
+    passive_off = (flags & mujoco.mjtDisableBit.mjDSBL_SPRING) and (flags & mujoco.mjtDisableBit.mjDSBL_DAMPER)
+    if passive_off:
+        return (f"{name}: NO FORCE: both spring and damper are disabled in <option><flag>, so MuJoCo skips the "
+                f"passive stage where the track forces are computed; enable either")
+    line = f"{name}: {code}: {_MEANING[code]}"
+    if name in errors:
+        line += f" ({errors[name]})"
+    return line

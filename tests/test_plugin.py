@@ -197,13 +197,17 @@ def test_changed_timestep_is_reported_until_refreshed():
     assert _status(model, data) == "OK"
 
 
-def test_disabled_passive_stage_is_named():
-    model = _scene().compile()
-    model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_SPRING | mujoco.mjtDisableBit.mjDSBL_DAMPER
+@pytest.mark.parametrize("drivetrain, flags, why", [
+    ("kinematic", mujoco.mjtDisableBit.mjDSBL_ACTUATION, "actuation is disabled"),
+    ("servo", mujoco.mjtDisableBit.mjDSBL_SPRING | mujoco.mjtDisableBit.mjDSBL_DAMPER, "spring and damper are disabled")])
+@pytest.mark.filterwarnings("ignore:trackforce. vehicle a/. at time step")
+def test_a_skipped_force_stage_is_named(drivetrain, flags, why):
+    model = _scene(drivetrain=drivetrain).compile()
+    model.opt.disableflags |= flags
     data = mujoco.MjData(model)
     _run(model, data, 10)
-    assert _status(model, data) == "NOT_EVALUATED" and data.qpos[0] == 0.0
-    assert "spring and damper are disabled" in status(model, data, "a/")
+    assert _status(model, data) == "NOT_EVALUATED" and not data.xfrc_applied.any()
+    assert why in status(model, data, "a/")
 
 
 def _python(code, **env):
@@ -267,3 +271,45 @@ def test_without_jit_nothing_is_registered_and_one_line_says_so():
     res = _python("from trackforce.mj.plugin import register; print(register())", NUMBA_DISABLE_JIT="1")
     assert res.stdout.strip() == "False"
     assert len(res.stderr.strip().splitlines()) == 1 and "NUMBA_DISABLE_JIT" in res.stderr
+
+
+def test_rk4_matches_the_control_callback():
+    spec = _scene()
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    model = spec.compile()
+    bare = without_plugin(spec).compile()
+    with Tracks(bare, history=HISTORY):        # a Python control callback: every RK4 stage
+        want = _run(bare, mujoco.MjData(bare), 400)
+    got = _run(model, mujoco.MjData(model), 400)
+    assert np.max(np.abs(got - want)) <= 1e-9 and got[-1, 0] > 0.1
+
+
+def test_forward_and_finite_difference_derivatives_leave_the_run_unchanged():
+    model = _scene().compile()
+    data, twin = mujoco.MjData(model), mujoco.MjData(model)
+    _run(model, data, 400)
+    _run(model, twin, 400)
+    mujoco.mj_forward(model, data)
+    mujoco.mj_forward(model, data)
+    nv = model.nv
+    a, b = np.zeros((2 * nv, 2 * nv)), np.zeros((2 * nv, model.nu))
+    mujoco.mjd_transitionFD(model, data, 1e-6, True, a, b, None, None)
+    # ctrl (the track speeds) acts within the step: faster tracks push forward, the faster right
+    # track turns left (evaluated in the actuator stage; from the passive stage B would be 0)
+    assert b[nv, 0] > 1e-7 and b[nv, 1] > 1e-7 and b[nv + 2, 0] > 1e-7 > -1e-7 > b[nv + 2, 1]
+    np.testing.assert_array_equal(_run(model, data, 200), _run(model, twin, 200))
+
+
+def test_ctrl_set_in_a_control_callback_acts_in_the_same_step():
+    model = _scene().compile()
+    want = _run(model, mujoco.MjData(model), 300)
+    data = mujoco.MjData(model)
+    got = []
+    mujoco.set_mjcb_control(_steer)            # a user's callback coexists with the plugin
+    try:
+        for _ in range(300):
+            mujoco.mj_step(model, data)
+            got.append(data.qpos.copy())
+    finally:
+        mujoco.set_mjcb_control(None)
+    np.testing.assert_array_equal(np.array(got), want)

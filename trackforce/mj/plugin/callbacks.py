@@ -1,18 +1,23 @@
 """The engine plugin's callbacks, compiled by numba as C functions (no Python, no GIL).
 
-``compute`` runs in MuJoCo's passive stage (``mj_passive``, inside ``mj_fwdVelocity``), for each
-instance of the plugin: it finds the vehicle's parameters in the model it is given (the numeric
-``<p>tf_par``, packed by ``params.pack_into``), checks that they were packed for this model
-(time step, gravity, hull mass, sizes), evaluates the vehicle (``physics.step.evaluate_p``) from
-qpos, qvel and the track actuators' ctrl (or the sprocket speeds of a drivetrain, MODEL.md
-section 9a), and writes the world-frame wrench at the CoG (MODEL.md section 9) into the
-``xfrc_applied`` row of the vehicle's force body, a child of the hull that nothing else writes;
-the sprocket reactions ``-r_s F_j`` go into ``qfrc_passive``. It keeps the SCENARIO.md row of
-the evaluation (``physics.outputs.write_row``) in the state, and the sensor stage (velocity,
-after the passive one) copies it, and the Status, into the plugin sensor ``<p>tf_outputs``. The
-history lives in the instance's ``plugin_state``, the scratch on the mjData stack. A problem is reported in the
-state's ``State.STATUS`` (``layout.Status``) with no force applied: the callbacks never call
-``mju_error`` and never print.
+``compute`` evaluates each vehicle once per force evaluation, in the stage that sees all its
+inputs: for kinematic tracks (the track speeds are the ctrl of ``<p>track_right``/``_left``) in
+the actuator stage (``mj_fwdActuation``, after ``mjcb_control``, so a speed set there acts at
+once, and finite differences of ctrl see the forces change); for a drivetrain (the track speed
+is r_s times the sprocket's speed, MODEL.md section 9a; ctrl does not enter) in the passive stage
+(``mj_passive``), whose ``qfrc_passive`` takes the sprocket reactions ``-r_s F_j``.
+
+Each evaluation finds the vehicle's parameters in the model it is given (the numeric
+``<p>tf_par``, packed by ``params``), checks that they were packed for this model (time step,
+gravity, hull mass, sizes), evaluates the vehicle (``physics.step.evaluate_p``) from qpos and
+qvel, and writes the world-frame wrench at the CoG (MODEL.md section 9) into the
+``xfrc_applied`` row of the vehicle's force body, a child of the hull that nothing else writes
+(``xfrc_applied`` is read in ``mj_fwdAcceleration``, after both stages). It keeps the SCENARIO.md
+row of the evaluation (``physics.outputs.write_row``) in the state; the sensor stage
+(acceleration) copies it, and the Status, into the plugin sensor ``<p>tf_outputs``. The history
+lives in the instance's ``plugin_state``, the scratch on the mjData stack. A problem is
+reported in the state's ``State.STATUS`` (``layout.Status``) with no force applied: the
+callbacks never call ``mju_error`` and never print.
 
 The history commits itself when time has moved on by one step (``physics.history.sync``), so
 the four evaluations of an RK4 step, ``mj_forward`` and finite differences are harmless, and
@@ -199,8 +204,9 @@ def _evaluate(m, d, p, st, par):
 
 
 @njit(cache=True)
-def compute_instance(m, d, instance):
-    """The passive-stage work of one instance (see the module docstring)."""
+def compute_instance(m, d, instance, capability):
+    """The force-stage work of one instance (see the module docstring): nothing unless
+    ``capability`` is the vehicle's stage (ACTUATOR for kinematic tracks, PASSIVE for a drivetrain)."""
     st = f64_ptr(pointer_at(d, _D_STATE) + 8 * int_elem(m, _M_STATEADR, instance))
     nstate = int_elem(m, _M_STATENUM, instance)
     if nstate < STATE_HEADER:
@@ -216,6 +222,9 @@ def compute_instance(m, d, instance):
         st[State.STATUS] = Status.STALE_PARAMETERS
         if size > PAR_HEADER and p[Par.FORMAT] == FORMAT and 0 <= p[Par.BODY] < size_at(m, _M_NBODY):
             _clear_force(d, p)
+        return
+    stage = mjplugin.PLUGIN_PASSIVE if p[Par.SPROCKET_RIGHT] >= 0 else mjplugin.PLUGIN_ACTUATOR
+    if capability != stage:
         return
     if nstate < p[Par.STATE_NUM]:
         st[State.STATUS] = Status.STATE_TOO_SMALL
@@ -247,10 +256,10 @@ def report_instance(m, d, instance):
 
 @cfunc(types.void(types.voidptr, types.voidptr, types.int32, types.int32), cache=True, error_model="numpy")
 def compute(m, d, instance, capability):
-    if capability == mjplugin.PLUGIN_PASSIVE:
-        compute_instance(void_address(m), void_address(d), instance)
-    elif capability == mjplugin.PLUGIN_SENSOR:
+    if capability == mjplugin.PLUGIN_SENSOR:
         report_instance(void_address(m), void_address(d), instance)
+    else:
+        compute_instance(void_address(m), void_address(d), instance, capability)
 
 
 @cfunc(types.void(types.voidptr, types.voidptr, types.voidptr, types.int32), cache=True, error_model="numpy")

@@ -21,8 +21,9 @@ REQUIRED = ("name", "nattribute", "attributes", "capabilityflags", "needstage", 
             "init", "destroy", "copy", "reset", "compute", "advance")
 """Fields trackforce fills or relies on; a header without any of them is a MuJoCo it does not know."""
 
-PLUGIN_PASSIVE = 1 << 2   # mjtPluginCapabilityBit.mjPLUGIN_PASSIVE
+PLUGIN_ACTUATOR = 1 << 0  # mjtPluginCapabilityBit.mjPLUGIN_ACTUATOR
 PLUGIN_SENSOR = 1 << 1    # mjtPluginCapabilityBit.mjPLUGIN_SENSOR
+PLUGIN_PASSIVE = 1 << 2   # mjtPluginCapabilityBit.mjPLUGIN_PASSIVE
 
 _SCALARS = {"int": ctypes.c_int, "const char*": ctypes.c_char_p}
 

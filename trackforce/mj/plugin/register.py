@@ -71,8 +71,8 @@ def register() -> bool:
     plugin.name = PLUGIN_NAME.encode()       # kept alive by the struct (ctypes _objects)
     plugin.nattribute = len(Config)
     plugin.attributes = ctypes.cast(attributes, ctypes.c_void_p)
-    plugin.capabilityflags = mjplugin.PLUGIN_PASSIVE | mjplugin.PLUGIN_SENSOR
-    plugin.needstage = int(mujoco.mjtStage.mjSTAGE_VEL)      # sensors after the passive stage
+    plugin.capabilityflags = mjplugin.PLUGIN_ACTUATOR | mjplugin.PLUGIN_PASSIVE | mjplugin.PLUGIN_SENSOR
+    plugin.needstage = int(mujoco.mjtStage.mjSTAGE_ACC)      # sensors after both force stages
     plugin.nstate = callbacks.nstate.address
     plugin.nsensordata = callbacks.nsensordata.address
     plugin.init = ctypes.cast(init, ctypes.c_void_p)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import mujoco
 
-from .layout import INSTANCE_SUFFIX, PAR_SUFFIX, State, Status
+from .layout import INSTANCE_SUFFIX, PAR_SUFFIX, Par, State, Status
 from .params import errors
 
 _MEANING = {
@@ -32,12 +32,26 @@ def status(model: mujoco.MjModel, data: mujoco.MjData, prefix: str = "") -> str:
     if instance < 0:
         raise KeyError(f"the model has no trackforce plugin instance {name!r} (see trackforce.mj.plugin.attach)")
     code = Status._fields[int(data.plugin_state[model.plugin_stateadr[instance] + State.STATUS])]
-    flags = int(model.opt.disableflags)
-    passive_off = (flags & mujoco.mjtDisableBit.mjDSBL_SPRING) and (flags & mujoco.mjtDisableBit.mjDSBL_DAMPER)
-    if passive_off:
-        return (f"{name}: NO FORCE: both spring and damper are disabled in <option><flag>, so MuJoCo skips the "
-                f"passive stage where the track forces are computed; enable either")
+    skipped = _skipped_stage(model, prefix)
+    if skipped:
+        return f"{name}: NO FORCE: {skipped}"
     line = f"{name}: {code}: {_MEANING[code]}"
     if name in errors:
         line += f" ({errors[name]})"
     return line
+
+
+def _skipped_stage(model: mujoco.MjModel, prefix: str) -> str:
+    """Why MuJoCo never calls the vehicle's force stage, or "" (see ``callbacks``: the actuator
+    stage for kinematic tracks, the passive stage for a drivetrain)."""
+    flags = int(model.opt.disableflags)
+    bit = mujoco.mjtDisableBit
+    k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, prefix + PAR_SUFFIX)
+    driven = k >= 0 and model.numeric_data[model.numeric_adr[k] + Par.SPROCKET_RIGHT] >= 0
+    if driven and flags & bit.mjDSBL_SPRING and flags & bit.mjDSBL_DAMPER:
+        return ("both spring and damper are disabled in <option><flag>, so MuJoCo skips the passive stage where "
+                "a drivetrain's track forces are computed; enable either")
+    if not driven and flags & bit.mjDSBL_ACTUATION:
+        return ("actuation is disabled in <option><flag>, so MuJoCo skips the actuator stage where the track "
+                "forces are computed; enable it")
+    return ""

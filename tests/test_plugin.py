@@ -197,6 +197,22 @@ def test_changed_timestep_is_reported_until_refreshed():
     assert _status(model, data) == "OK"
 
 
+def test_a_copy_with_another_hull_mass_is_reported_until_repacked():
+    model = _scene().compile()
+    data = mujoco.MjData(model)
+    hull = model.body("a/hull").id
+    light = copy.copy(model)                                 # e.g. one model of a randomised batch
+    light.body_mass[hull] *= 0.8
+    mujoco.mj_setConst(light, mujoco.MjData(light))
+    _run(light, data, 10)                                    # one MjData, another model
+    assert _status(light, data) == "STALE_PARAMETERS" and not data.xfrc_applied.any()
+    refresh(light)
+    _run(light, data, 10)
+    assert _status(light, data) == "OK"
+    _run(model, data, 10)                                    # the original is still its own
+    assert _status(model, data) == "OK"
+
+
 @pytest.mark.parametrize("drivetrain, flags, why", [
     ("kinematic", mujoco.mjtDisableBit.mjDSBL_ACTUATION, "actuation is disabled"),
     ("servo", mujoco.mjtDisableBit.mjDSBL_SPRING | mujoco.mjtDisableBit.mjDSBL_DAMPER, "spring and damper are disabled")])
@@ -313,3 +329,24 @@ def test_ctrl_set_in_a_control_callback_acts_in_the_same_step():
     finally:
         mujoco.set_mjcb_control(None)
     np.testing.assert_array_equal(np.array(got), want)
+
+
+def test_a_scene_attached_under_another_prefix_keeps_its_plugin():
+    inner = _scene()
+    outer = mujoco.MjSpec()
+    outer.option.timestep = 0.001
+    outer.nuserdata = inner.nuserdata
+    outer.attach(inner, frame=outer.worldbody.add_frame(), prefix="x/")
+    model = outer.compile()
+    data = mujoco.MjData(model)
+    data.ctrl[:] = (3.0, 3.0)
+    mujoco.mj_step(model, data, nstep=500)
+    assert status(model, data, "x/a/") == "x/a/tf_plugin: OK: ok" and data.qvel[0] > 1.0
+
+
+def test_batch_example_runs(tmp_path):
+    out = tmp_path / "paths.svg"
+    res = subprocess.run([sys.executable, "examples/rollout_batch.py", "--vehicles", "8", "--seconds", "0.5",
+                          "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert out.read_text().count("<polyline") == 8 and "8 vehicles x 500 steps" in res.stdout

@@ -9,7 +9,7 @@
     mujoco.mj_step(model, data, nstep=1000)
     plugin.status(model, data, "a/")        # "a/tf_plugin: OK: ok"
 
-Modules: ``register`` (registration), ``declare`` (``attach``, ``without_plugin``,
+Modules: ``registration`` (``register``), ``declare`` (``attach``, ``without_plugin``,
 ``output_columns``), ``params`` (the parameters stored in the model; ``refresh``), ``callbacks``
 (the compiled callbacks), ``layout`` (named slots shared by all of them), ``fields`` and
 ``mjplugin`` (MuJoCo's struct layouts, from the installed package), ``report`` (``status``).
@@ -17,7 +17,7 @@ Modules: ``register`` (registration), ``declare`` (``attach``, ``without_plugin`
 
 from .declare import attach, output_columns, without_plugin
 from .params import refresh
-from .register import register, registered
+from .registration import register, registered
 from .report import status
 
 __all__ = ["attach", "output_columns", "refresh", "register", "registered", "status", "without_plugin"]

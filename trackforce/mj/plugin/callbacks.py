@@ -44,6 +44,7 @@ fields.require("mjModel", {"nq": "mjtSize", "nv": "mjtSize", "nu": "mjtSize", "n
                            "numeric_data": "mjtNum*", "name_numericadr": "int*", "name_pluginadr": "int*",
                            "names": "char*", "plugin_stateadr": "int*", "plugin_statenum": "int*",
                            "plugin_attr": "char*", "plugin_attradr": "int*", "body_subtreemass": "mjtNum*",
+                           "body_mass": "mjtNum*", "body_inertia": "mjtNum*",
                            "opt": "mjOption", "nsensor": "mjtSize", "sensor_plugin": "int*",
                            "sensor_adr": "int*", "sensor_dim": "int*"})
 fields.require("mjOption", {"timestep": "mjtNum"})
@@ -57,7 +58,7 @@ _M_NUMADR, _M_NUMSIZE, _M_NUMDATA = MODEL["numeric_adr"], MODEL["numeric_size"],
 _M_NAMES, _M_NAME_NUMERIC, _M_NAME_PLUGIN = MODEL["names"], MODEL["name_numericadr"], MODEL["name_pluginadr"]
 _M_STATEADR, _M_STATENUM = MODEL["plugin_stateadr"], MODEL["plugin_statenum"]
 _M_ATTR, _M_ATTRADR = MODEL["plugin_attr"], MODEL["plugin_attradr"]
-_M_SUBTREEMASS = MODEL["body_subtreemass"]
+_M_SUBTREEMASS, _M_BODY_MASS, _M_BODY_INERTIA = MODEL["body_subtreemass"], MODEL["body_mass"], MODEL["body_inertia"]
 _M_NSENSOR, _M_SENSOR_PLUGIN = MODEL["nsensor"], MODEL["sensor_plugin"]
 _M_SENSOR_ADR, _M_SENSOR_DIM = MODEL["sensor_adr"], MODEL["sensor_dim"]
 _M_TIMESTEP = MODEL["opt"] + OPTION["timestep"]
@@ -127,7 +128,8 @@ def find_parameters(m, instance, hint):
 
 @njit(cache=True)
 def parameters_fit(m, p, size):
-    """Whether the tf_par block at ``p`` (``size`` doubles) was packed for model ``m``."""
+    """Whether the tf_par block at ``p`` (``size`` doubles) was packed for model ``m`` (its
+    ``Par`` signature: time step, gravity, the hull's masses and inertia, the model's sizes)."""
     if size <= PAR_HEADER or p[Par.FORMAT] != FORMAT:
         return False
     g = f64_ptr(m + _M_GRAVITY)
@@ -136,7 +138,9 @@ def parameters_fit(m, p, size):
     return (p[Par.TIMESTEP] == f64_ptr(m + _M_TIMESTEP)[0] and p[Par.GX] == g[0] and p[Par.GY] == g[1]
             and p[Par.GZ] == g[2] and p[Par.NQ] == size_at(m, _M_NQ) and p[Par.NV] == size_at(m, _M_NV)
             and p[Par.NU] == size_at(m, _M_NU) and p[Par.NBODY] == nbody and 0 <= hull < nbody
-            and p[Par.SUBTREEMASS] == num_elem(m, _M_SUBTREEMASS, hull))
+            and p[Par.SUBTREEMASS] == num_elem(m, _M_SUBTREEMASS, hull)
+            and p[Par.HULL_MASS] == num_elem(m, _M_BODY_MASS, hull)
+            and p[Par.HULL_IZ] == num_elem(m, _M_BODY_INERTIA, 3 * hull + 2))
 
 
 @njit(cache=True)

@@ -27,17 +27,19 @@ from ...physics.params import Options
 from .. import declare
 from .layout import FORCE_BODY_SUFFIX, INSTANCE_SUFFIX, PAR_SUFFIX, PLUGIN_NAME, SENSOR_SUFFIX, Par
 from .params import parameter_block
-from .register import register
+from .registration import register
 
 FORCE_BODY_MASS = 1e-9
 """[kg] mass of the force body (MuJoCo needs one for a body with an explicit inertial)."""
 
 
 def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = None, slip: str | None = None,
-           slip_speed_eps: float | None = None, load_iterations: int | None = None) -> str:
+           slip_speed_eps: float | None = None, load_iterations: int | None = None, sensor: bool = True) -> str:
     """Give the vehicle under ``prefix`` (added with ``add_vehicle``) the engine plugin; returns
     the instance name. Keywords are the kernel options (``Tracks``' keywords; None: its default);
-    ``history`` [s] sizes the state (plugin_state grows with history / timestep)."""
+    ``history`` [s] sizes the state (plugin_state grows with history / timestep). ``sensor``:
+    add the sensor ``<p>tf_outputs`` (``output_columns`` values per step in sensordata; a batch
+    that records sensordata and needs only a few values is lighter without it)."""
     if spec.numeric(prefix + declare.MARKER) is None:
         raise declare.DeclarationError(f"attach: the spec has no trackforce vehicle with prefix {prefix!r} "
                                        f"(add it with trackforce.add_vehicle first)")
@@ -66,8 +68,9 @@ def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = Non
     instance = spec.add_plugin(name=prefix + INSTANCE_SUFFIX, plugin_name=PLUGIN_NAME, active=True)
     instance.config = config
     body.plugin = instance
-    sensor = spec.add_sensor(name=prefix + SENSOR_SUFFIX, type=mujoco.mjtSensor.mjSENS_PLUGIN)
-    sensor.plugin = instance
+    if sensor:
+        outputs_sensor = spec.add_sensor(name=prefix + SENSOR_SUFFIX, type=mujoco.mjtSensor.mjSENS_PLUGIN)
+        outputs_sensor.plugin = instance
     return prefix + INSTANCE_SUFFIX
 
 

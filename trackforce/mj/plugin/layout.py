@@ -35,7 +35,8 @@ FORMAT = 1.0
 
 Par = slots("Par", [
     "FORMAT",                   # FORMAT when packed, else 0
-    "TIMESTEP", "GX", "GY", "GZ", "SUBTREEMASS",   # signature: opt.timestep [s], opt.gravity [m/s^2], hull subtree mass [kg]
+    "TIMESTEP", "GX", "GY", "GZ",   # signature: opt.timestep [s], opt.gravity [m/s^2]
+    "SUBTREEMASS", "HULL_MASS", "HULL_IZ",   # signature: the hull's subtree mass, mass [kg], inertia about z [kg m^2]
     "NQ", "NV", "NU", "NBODY",  # signature: sizes of the model packed for
     "HULL", "BODY",             # body ids: the hull and the force body
     "QX", "QY", "QYAW",         # qpos addresses of slide_x, slide_y, yaw

@@ -10,7 +10,8 @@ MjData carries them; ``compute`` checks the signature against the model it is gi
 They are packed by the plugin's ``init`` callback (``init_instance``), which MuJoCo calls when an
 MjData is made (the compiler makes one at the end of every compile, so every compiled or loaded
 model is packed before it is returned), and by ``refresh`` (after changing ``opt.timestep``,
-gravity or masses of a compiled model).
+gravity or the hull's mass or inertia of a compiled model; after a mass change call
+``mujoco.mj_setConst`` first, which updates the subtree masses the vehicle's mass is read from).
 """
 
 from __future__ import annotations
@@ -67,6 +68,8 @@ def parameter_block(model: mujoco.MjModel, prefix: str, options: Options) -> np.
     head[Par.TIMESTEP] = dt
     head[[Par.GX, Par.GY, Par.GZ]] = model.opt.gravity
     head[Par.SUBTREEMASS] = model.body_subtreemass[decl.hull]
+    head[Par.HULL_MASS] = model.body_mass[decl.hull]
+    head[Par.HULL_IZ] = model.body_inertia[decl.hull][2]
     head[[Par.NQ, Par.NV, Par.NU, Par.NBODY]] = model.nq, model.nv, model.nu, model.nbody
     head[Par.HULL] = decl.hull
     head[Par.BODY] = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, prefix + FORCE_BODY_SUFFIX)
@@ -98,7 +101,11 @@ def _pack(model: mujoco.MjModel, instance: int, numeric_data: int) -> None:
     if k < 0:
         errors[name] = f"no <numeric name=\"{prefix + PAR_SUFFIX}\"> (declare the vehicle with trackforce.mj.plugin.attach)"
         return
-    block = parameter_block(model, prefix, options_of(model, instance))
+    try:
+        block = parameter_block(model, prefix, options_of(model, instance))
+    except ValueError as e:            # DeclarationError, a bad config value
+        errors[name] = str(e)
+        return
     size = int(model.numeric_size[k])
     if block.size != size:
         errors[name] = (f"numeric {prefix + PAR_SUFFIX} has {size} values, the vehicle needs {block.size} "

@@ -185,7 +185,8 @@ def _evaluate(m, d, p, st, par):
     diag = f64_ptr(mj_stackAllocNum(d, ndiag))
     step.evaluate_p(par, hist, cache, diag, t, x, y, psi, qvel[int(p[Par.DX])], qvel[int(p[Par.DY])], om,
                     vt1, vt2, _EPOCH)
-    outputs.write_row(par, diag, row, t, x, y, psi, diag[step.G_VX], diag[step.G_VY], om, r_s)
+    if p[Par.SENSED] != 0.0:
+        outputs.write_row(par, diag, row, t, x, y, psi, diag[step.G_VX], diag[step.G_VY], om, r_s)
     kernel = diag[step.G_STATUS]
     fx, fy, mz, f1, f2 = diag[step.G_FX], diag[step.G_FY], diag[step.G_MZ], diag[step.G_F1], diag[step.G_F2]
     mj_freeStack(d)
@@ -224,8 +225,8 @@ def compute_instance(m, d, instance, capability):
     size = int_elem(m, _M_NUMSIZE, k)
     if not parameters_fit(m, p, size):
         st[State.STATUS] = Status.STALE_PARAMETERS
-        if size > PAR_HEADER and p[Par.FORMAT] == FORMAT and 0 <= p[Par.BODY] < size_at(m, _M_NBODY):
-            _clear_force(d, p)
+        if size > PAR_HEADER and p[Par.FORMAT] == FORMAT and p[Par.NBODY] == size_at(m, _M_NBODY):
+            _clear_force(d, p)              # the same bodies: the force body's row, no one else's
         return
     stage = mjplugin.PLUGIN_PASSIVE if p[Par.SPROCKET_RIGHT] >= 0 else mjplugin.PLUGIN_ACTUATOR
     if capability != stage:

@@ -46,6 +46,7 @@ Par = slots("Par", [
     "ROW_NUM",                  # output row doubles (physics.outputs.column_count)
     "HISTORY_NUM", "CACHE_NUM", "DIAG_NUM",   # history doubles, cache int32s, scratch doubles
     "STATE_NUM",                # plugin_state doubles the instance needs
+    "SENSED",                   # 1 if the instance has a sensor (the output row is kept), else 0
 ])
 PAR_HEADER = len(Par)
 

@@ -54,9 +54,10 @@ def options_of(model: mujoco.MjModel, instance: int) -> Options:
     return Options(**kwargs)
 
 
-def parameter_block(model: mujoco.MjModel, prefix: str, options: Options) -> np.ndarray:
+def parameter_block(model: mujoco.MjModel, prefix: str, options: Options, instance: int = -1) -> np.ndarray:
     """The contents of ``<p>tf_par`` for the vehicle under ``prefix`` of a compiled model: the
-    ``layout.Par`` header, then ``physics.params.pack`` as ``Tracks`` packs it."""
+    ``layout.Par`` header, then ``physics.params.pack`` as ``Tracks`` packs it. ``instance``: the
+    vehicle's plugin instance (-1 before it is declared)."""
     decl = read_vehicle(model, prefix)
     dt = float(model.opt.timestep)
     i_s = float(model.dof_armature[decl.sprockets[0]]) if decl.sprockets[0] >= 0 else None
@@ -81,6 +82,7 @@ def parameter_block(model: mujoco.MjModel, prefix: str, options: Options) -> np.
     head[Par.HISTORY_NUM] = history.state_size(par)
     head[Par.CACHE_NUM] = history.cache_size(par)
     head[Par.DIAG_NUM] = step.diag_size(par)
+    head[Par.SENSED] = instance >= 0 and bool(np.any(model.sensor_plugin == instance))
     head[Par.STATE_NUM] = state_num(int(head[Par.ROW_NUM]), history.state_size(par), history.cache_size(par))
     return np.concatenate([head, par])
 
@@ -102,7 +104,7 @@ def _pack(model: mujoco.MjModel, instance: int, numeric_data: int) -> None:
         errors[name] = f"no <numeric name=\"{prefix + PAR_SUFFIX}\"> (declare the vehicle with trackforce.mj.plugin.attach)"
         return
     try:
-        block = parameter_block(model, prefix, options_of(model, instance))
+        block = parameter_block(model, prefix, options_of(model, instance), instance)
     except ValueError as e:            # DeclarationError, a bad config value
         errors[name] = str(e)
         return

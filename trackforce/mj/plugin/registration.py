@@ -16,6 +16,7 @@ import mujoco
 
 from ..native import _library
 from .layout import PLUGIN_NAME, Config
+from .params import errors, init_instance
 
 _INIT = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int)
 _KEEP: list = []      # everything MuJoCo points to, alive for the process
@@ -25,14 +26,9 @@ _SLOT: int | None = None
 def _init(m_ptr, d_ptr, instance):
     """``init``: must return 0 (MuJoCo turns -1 into mju_error) and must not raise (ctypes would print)."""
     try:
-        from .params import errors, init_instance
-
-        try:
-            init_instance(m_ptr, instance)
-        except Exception as e:   # noqa: BLE001 - reported by status(), never raised into MuJoCo
-            errors[f"instance {instance}"] = f"{type(e).__name__}: {e}"
-    except BaseException:        # noqa: BLE001 - interpreter shutting down
-        pass
+        init_instance(m_ptr, instance)
+    except Exception as e:       # noqa: BLE001 - reported by status(), never raised into MuJoCo
+        errors[f"instance {instance}"] = f"{type(e).__name__}: {e}"
     return 0
 
 

@@ -36,8 +36,9 @@ def status(model: mujoco.MjModel, data: mujoco.MjData, prefix: str = "") -> str:
     if skipped:
         return f"{name}: NO FORCE: {skipped}"
     line = f"{name}: {code}: {_MEANING[code]}"
-    if name in errors:
-        line += f" ({errors[name]})"
+    error = errors.get(name) or errors.get(f"instance {instance}")
+    if error:
+        line += f" (packing the parameters failed: {error})"
     return line
 
 

@@ -350,3 +350,22 @@ def test_batch_example_runs(tmp_path):
                           "--out", str(out)], capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
     assert out.read_text().count("<polyline") == 8 and "8 vehicles x 500 steps" in res.stdout
+
+
+def test_a_rollout_over_several_models_uses_each_models_vehicle():
+    model = _scene().compile()
+    heavier = copy.copy(model)
+    heavier.body_mass[heavier.body("a/hull").id] *= 1.5
+    mujoco.mj_setConst(heavier, mujoco.MjData(heavier))
+    refresh(heavier)
+    data = mujoco.MjData(model)
+    start = np.empty(mujoco.mj_stateSize(model, FULL))
+    mujoco.mj_getState(model, data, start, FULL)
+    control = np.tile([[[2.0, 4.0]]], (2, 300, 1))
+    states, _ = mujoco.rollout.rollout([model, heavier], data, np.tile(start, (2, 1)), control)
+    for b, m in enumerate((model, heavier)):
+        serial = mujoco.MjData(m)
+        serial.ctrl[:] = (2.0, 4.0)
+        mujoco.mj_step(m, serial, nstep=300)
+        np.testing.assert_array_equal(states[b, -1, 1:1 + m.nq], serial.qpos)
+    assert abs(states[0, -1, 3] - states[1, -1, 3]) > 1e-3     # the heavier one turned less quickly

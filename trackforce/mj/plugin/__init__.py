@@ -1,0 +1,23 @@
+"""trackforce as a MuJoCo engine plugin: the track forces inside ``mj_step`` itself.
+
+    from trackforce.mj import plugin
+    plugin.register()                       # once per process (idempotent)
+    trackforce.add_vehicle(spec, "paper", prefix="a/")
+    plugin.attach(spec, "a/")               # the vehicle now steps with plain mujoco.mj_step
+    model = spec.compile(); data = mujoco.MjData(model)
+    data.ctrl[:] = 3.0                      # track speeds [m/s]: set before mj_step
+    mujoco.mj_step(model, data, nstep=1000)
+    plugin.status(model, data, "a/")        # "a/tf_plugin: OK: ok"
+
+Modules: ``registration`` (``register``), ``declare`` (``attach``, ``without_plugin``,
+``output_columns``), ``params`` (the parameters stored in the model; ``refresh``), ``callbacks``
+(the compiled callbacks), ``layout`` (named slots shared by all of them), ``fields`` and
+``mjplugin`` (MuJoCo's struct layouts, from the installed package), ``report`` (``status``).
+"""
+
+from .declare import attach, output_columns, without_plugin
+from .params import refresh
+from .registration import register, registered
+from .report import status
+
+__all__ = ["attach", "output_columns", "refresh", "register", "registered", "status", "without_plugin"]

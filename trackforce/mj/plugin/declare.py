@@ -1,0 +1,95 @@
+"""Declaring a vehicle's engine plugin in a spec: ``attach``.
+
+    trackforce.add_vehicle(spec, "paper", prefix="a/")
+    attach(spec, "a/", history=5.0)
+
+adds, to a spec that has a trackforce vehicle under ``prefix``, everything the plugin needs, as
+plain MJCF that a saved XML keeps:
+
+* ``<extension><plugin plugin="trackforce.tracks"><instance name="<p>tf_plugin">`` with the
+  kernel options and the state size as config attributes (``layout.Config``);
+* the force body ``<p>tf_force``: a jointless child of ``<p>hull`` at its centre of mass with an
+  explicit ``<inertial pos="0 0 0" mass=FORCE_BODY_MASS/>`` (without one MuJoCo puts its CoM at
+  twice its offset), holding ``<plugin instance="<p>tf_plugin"/>``. The plugin writes this
+  body's ``xfrc_applied`` row, so the hull's own row stays the user's (and the viewer's);
+* the custom numeric ``<p>tf_par``, sized for the vehicle's packed parameters, which the plugin
+  fills in the compiled model (``params``);
+* the plugin sensor ``<p>tf_outputs``: the SCENARIO.md columns of the vehicle at the state
+  (``output_columns``), then the plugin's ``layout.Status``, in ``sensordata``.
+"""
+
+from __future__ import annotations
+
+import mujoco
+
+from ...physics import outputs
+from ...physics.params import Options
+from .. import declare
+from .layout import FORCE_BODY_SUFFIX, INSTANCE_SUFFIX, PAR_SUFFIX, PLUGIN_NAME, SENSOR_SUFFIX, Par
+from .params import parameter_block
+from .registration import register
+
+FORCE_BODY_MASS = 1e-9
+"""[kg] mass of the force body (MuJoCo needs one for a body with an explicit inertial)."""
+
+
+def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = None, slip: str | None = None,
+           slip_speed_eps: float | None = None, load_iterations: int | None = None, sensor: bool = True) -> str:
+    """Give the vehicle under ``prefix`` (added with ``add_vehicle``) the engine plugin; returns
+    the instance name. Keywords are the kernel options (``Tracks``' keywords; None: its default);
+    ``history`` [s] sizes the state (plugin_state grows with history / timestep). ``sensor``:
+    add the sensor ``<p>tf_outputs`` (``output_columns`` values per step in sensordata; a batch
+    that records sensordata and needs only a few values is lighter without it)."""
+    if spec.numeric(prefix + declare.MARKER) is None:
+        raise declare.DeclarationError(f"attach: the spec has no trackforce vehicle with prefix {prefix!r} "
+                                       f"(add it with trackforce.add_vehicle first)")
+    if spec.numeric(prefix + PAR_SUFFIX) is not None:
+        raise ValueError(f"attach: the vehicle {prefix!r} already has the engine plugin")
+    if not register():
+        raise RuntimeError("attach: the engine plugin is not available (NUMBA_DISABLE_JIT is set)")
+    given = {"history": history, "slip": slip, "slip_speed_eps": slip_speed_eps, "load_iterations": load_iterations}
+    options = Options(**{k: v for k, v in given.items() if v is not None})
+    hull = spec.body(prefix + "hull")
+    if hull is None:
+        raise declare.DeclarationError(f"attach: missing body {prefix + 'hull'!r}")
+    body = hull.add_body(name=prefix + FORCE_BODY_SUFFIX, pos=list(hull.ipos))
+    body.explicitinertial = True
+    body.ipos = [0.0, 0.0, 0.0]
+    body.mass = FORCE_BODY_MASS
+    body.inertia = [0.0, 0.0, 0.0]
+    # The block's size needs the compiled vehicle; the plugin is not declared yet, so this compile
+    # packs nothing of this vehicle.
+    block = parameter_block(spec.copy().compile(), prefix, options)
+    spec.add_numeric(name=prefix + PAR_SUFFIX, size=block.size)
+    config = {k: str(v) for k, v in given.items() if v is not None}
+    config["nstate"] = str(int(block[Par.STATE_NUM]))
+    config["noutput"] = str(int(block[Par.ROW_NUM]) + 1)
+    spec.activate_plugin(PLUGIN_NAME)
+    instance = spec.add_plugin(name=prefix + INSTANCE_SUFFIX, plugin_name=PLUGIN_NAME, active=True)
+    instance.config = config
+    body.plugin = instance
+    if sensor:
+        outputs_sensor = spec.add_sensor(name=prefix + SENSOR_SUFFIX, type=mujoco.mjtSensor.mjSENS_PLUGIN)
+        outputs_sensor.plugin = instance
+    return prefix + INSTANCE_SUFFIX
+
+
+def output_columns(model: mujoco.MjModel, prefix: str = "") -> list[str]:
+    """Names of the values of the sensor ``<p>tf_outputs``: ``Tracks.columns``, then "plugin_status"."""
+    vehicle = declare.read_vehicle(model, prefix).vehicle
+    return outputs.column_names(vehicle.right.n, vehicle.left.n) + ["plugin_status"]
+
+
+def without_plugin(spec: mujoco.MjSpec) -> mujoco.MjSpec:
+    """A copy of ``spec`` with every trackforce plugin instance and its sensor removed (force
+    bodies and ``tf_par`` stay, so the model is otherwise the same): the bare scene for
+    ``Tracks.apply`` and for timing the plugin against."""
+    bare = spec.copy()
+    ours = {p.name for p in bare.plugins if p.plugin_name == PLUGIN_NAME}
+    for sensor in list(bare.sensors):
+        if sensor.type == mujoco.mjtSensor.mjSENS_PLUGIN and sensor.plugin.name in ours:
+            bare.delete(sensor)
+    for instance in list(bare.plugins):
+        if instance.name in ours:
+            bare.delete(instance)
+    return bare

@@ -37,7 +37,8 @@ def call_mj(typingctx, fn, m, d):
 _LIB = None
 
 
-def _library() -> ctypes.CDLL:
+def library() -> ctypes.CDLL:
+    """The MuJoCo C library the mujoco package ships and has loaded (ctypes)."""
     global _LIB
     if _LIB is None:
         here = os.path.dirname(mujoco.__file__)
@@ -50,4 +51,4 @@ def _library() -> ctypes.CDLL:
 
 def function_address(name: str) -> int:
     """Address of a C function of the loaded MuJoCo library (``mj_step``, ``mj_forward``)."""
-    return ctypes.cast(getattr(_library(), name), ctypes.c_void_p).value
+    return ctypes.cast(getattr(library(), name), ctypes.c_void_p).value

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import mujoco
 
-from ..native import _library
+from ..native import library
 
 REQUIRED = ("name", "nattribute", "attributes", "capabilityflags", "needstage", "nstate", "nsensordata",
             "init", "destroy", "copy", "reset", "compute", "advance")
@@ -74,7 +74,7 @@ def default_size() -> int:
     """How many bytes ``mjp_defaultPlugin`` writes (it zeroes the whole struct)."""
     fill = 0xA5
     buf = (ctypes.c_ubyte * 4096)(*([fill] * 4096))
-    _library().mjp_defaultPlugin(buf)
+    library().mjp_defaultPlugin(buf)
     written = [i for i in range(len(buf)) if buf[i] != fill]
     if not written or written[0] != 0:
         raise _fail("mjp_defaultPlugin does not zero the struct from its start")

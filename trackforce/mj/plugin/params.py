@@ -23,13 +23,14 @@ import mujoco
 import numpy as np
 
 from ...physics import history, outputs, step
-from ...physics.params import P_N1, P_N2, P_X0, P_Y0, P_YAW0, Options, pack
+from ...physics.params import P_N1, P_N2, Options
 from ..declare import read_vehicle
-from ..native import _library
+from ..tracks import implicit_integrator, vehicle_parameters
+from ..native import library
 from .fields import MODEL
 from .layout import FORMAT, FORCE_BODY_SUFFIX, INSTANCE_SUFFIX, PAR_HEADER, PAR_SUFFIX, Config, Par, state_num
 
-_lib = _library()
+_lib = library()
 _lib.mj_copyModel.restype = ctypes.c_void_p
 _lib.mj_copyModel.argtypes = (ctypes.c_void_p, ctypes.c_void_p)
 _busy = threading.local()
@@ -60,10 +61,7 @@ def parameter_block(model: mujoco.MjModel, prefix: str, options: Options, instan
     vehicle's plugin instance (-1 before it is declared)."""
     decl = read_vehicle(model, prefix)
     dt = float(model.opt.timestep)
-    i_s = float(model.dof_armature[decl.sprockets[0]]) if decl.sprockets[0] >= 0 else None
-    par = pack(decl.vehicle, decl.terrain, options, dt, sprocket_inertia=i_s)
-    par[P_X0], par[P_Y0] = decl.origin
-    par[P_YAW0] = decl.yaw0
+    par, _ = vehicle_parameters(model, decl, decl.terrain, options, dt, implicit_integrator(model))
     head = np.zeros(PAR_HEADER)
     head[Par.FORMAT] = FORMAT
     head[Par.TIMESTEP] = dt

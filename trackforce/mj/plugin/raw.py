@@ -13,9 +13,9 @@ from numba import njit, types
 from numba.extending import intrinsic
 
 from ...physics.ptr import f64_ptr, i32_ptr
-from ..native import _library
+from ..native import library
 
-binding.load_library_permanently(_library()._name)
+binding.load_library_permanently(library()._name)
 
 mj_markStack = types.ExternalFunction("mj_markStack", types.void(types.intp))
 mj_freeStack = types.ExternalFunction("mj_freeStack", types.void(types.intp))

@@ -14,7 +14,7 @@ import sys
 
 import mujoco
 
-from ..native import _library
+from ..native import library
 from .layout import PLUGIN_NAME, Config
 from .params import errors, init_instance
 
@@ -52,7 +52,7 @@ def register() -> bool:
     from . import callbacks, fields, mjplugin
 
     fields.check()
-    lib = _library()
+    lib = library()
     lib.mjp_getPlugin.restype = ctypes.c_void_p
     lib.mjp_getPlugin.argtypes = (ctypes.c_char_p, ctypes.POINTER(ctypes.c_int))
     slot = ctypes.c_int(-1)

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import mujoco
 
-from ..physics.history import NSIG, S_RING
-from ..physics.params import history_samples
+from ..physics import layout
+from ..physics.params import history_knots
 from . import declare
 from .vehicles import builtin_names, vehicle_path
 
@@ -41,8 +41,9 @@ def _load_vehicle(vehicle) -> mujoco.MjSpec:
 
 
 def state_doubles(timestep: float, history: float = 30.0) -> int:
-    """userdata doubles one vehicle's track history takes at this time step and horizon."""
-    return S_RING + NSIG * history_samples(history, timestep)
+    """userdata doubles one vehicle's track history takes at this time step [s] and horizon [s]
+    (``history.state_size`` of the vehicle's parameters: the layout of ``physics.layout``)."""
+    return layout.state_doubles(history_knots(history, timestep))
 
 
 def set_drivetrain(spec: mujoco.MjSpec, prefix: str, mode: str, sprocket_inertia: float = 40.0,

@@ -1,33 +1,47 @@
 """Track-travel history and contact windows: MODEL.md section 5 (Eqs. 13-17).
 
 The slip displacement of a cell integrates over the time its piece of track has been on the
-ground. Everything it needs reduces to a few running signals sampled once per step,
+ground. Everything it needs reduces to a few running signals (``layout.SIG_*``),
 
     A, B   paper model: running integrals of body-frame Vx, Vy [m]
            material model: CoG ground position X, Y [m]
     psi    yaw [rad] (continuous)
-    S1, S2 track travel S_j = integral of Vt_j [m]
+    S1, S2 track travel S_j = integral of Vt_j [m] (trapezoid rule over the steps)
 
-kept in a ring of N = round(T_h/dt) committed samples, plus the *head*: the sample of the
-current time, which is rebuilt (not committed) when MuJoCo evaluates the same instant again
-(``mj_forward``, RK4's last stage) and committed when time has moved on by exactly one step.
+at the window start tau0 and now. They are computed every step, but kept only at *knots*,
+per increment of track travel (Decision 5): track j stores the step just committed as a knot,
+(t, S_j, A, B, psi), when it has travelled delta_j since its last knot (|S_j - S_j,last| >=
+delta_j, delta_j = span/HISTORY_SPAN_KNOTS) or when dt_max has passed since it (sparse knots in
+time, for the horizon cap at standstill and in slow creep). Besides the knots the state keeps
+the *head*, the signals at the current time, which is rebuilt (not committed) when MuJoCo
+evaluates the same instant again (``mj_forward``, RK4's last stage) and committed when time has
+moved on by exactly one step, and the last committed step (the trapezoid's previous sample).
 
 Contact window (section 5): the material now at xc entered the contact span [x_trail, x_lead]
-at tau0, the latest time at which S_j(t) - S_j(tau) > a = x_lead - xc or < -b, b = xc - x_trail.
-The latest sample with S_j below a threshold is always a *suffix minimum* of S_j (everything
-after it is larger), so a monotone deque of suffix minima (and one of suffix maxima) per track
-answers the query by bisection: O(1) amortised per step to maintain, O(log N) per query, and
-O(1) in practice because each column keeps a hint from its previous answer. The usual case, a
-track running one way, needs no deque at all: if the hinted sample is below the threshold, the
-next is not and S_j has not fallen since (a per-track marker of its newest fall), it is the
-one. Between the found sample and the next one tau0 is placed where the linearly interpolated
-S_j crosses the threshold, and every signal is interpolated there. Without an exit inside the
-ring the window is the horizon T_h (Decision 4). The steady pre-history of Decision 3 fills
-the ring at a rebuild.
+at tau0, the latest time at which S_j(t) - S_j(tau) > a = x_lead - xc or < -b, b = xc - x_trail,
+never earlier than t - T_h (Decision 4; T_h = N dt). It is found exactly among what is stored:
+the latest knot with S_j below S_j(t) - a or above S_j(t) + b, then tau0 where S_j, linear
+between that knot and the next one (or the head), crosses the threshold, every signal
+interpolated there with the same fraction. The latest knot below a threshold is always a
+*suffix minimum* of S_j (every later knot is larger), so a monotone deque of suffix minima
+and one of suffix maxima per track answer it by bisection, O(1) amortised to maintain per knot.
+Without a crossing after t - T_h the window starts at t - T_h, the signals interpolated in time
+between the knots around it (Decision 4).
 
-The ring ``st`` (float64) is the canonical state (it can live in MjData.userdata); the deques
-and hints ``dq`` (int32) are a cache derived from it, tagged with the ring's (epoch, count) so a
-copied or restored state is detected and the cache rebuilt (``ensure_cache``).
+What is kept. A knot can start a window only while it is within one contact span of travel
+(L_j = x_lead - x_trail) of the present: once a later knot has been more than L_j (+ delta_j)
+from the then current S_j, no earlier knot can ever be a window's start, its successor or the
+cap's (the material there has left the span since, one way or the other), so the oldest knot is
+dropped then, and when the knot after it is older than t - T_h. A track running one way keeps
+about L_j/delta_j knots plus the sparse ones in time; ``params.history_knots`` adds room for
+back-and-forth travel. A ring that is full all the same (travel back and forth of more than
+1.5 spans within T_h) drops its oldest knot: the window is then capped at the oldest knot kept
+rather than at t - T_h. The steady pre-history of Decision 3 fills the rings at a rebuild.
+
+Everything the next step depends on is the float64 state ``st`` (layout: ``layout``; it can
+live in MjData.userdata or a plugin's state, and a copy continues bit-identically). The int32
+array ``dq`` holds per-column search hints only: any contents give the same results (a hint
+only makes the search faster), so it needs no validation when a state is copied or restored.
 """
 
 from __future__ import annotations
@@ -37,177 +51,184 @@ import math
 import numpy as np
 from numba import njit
 
-from .params import P_DT, P_NCOL, P_NH, P_OFF_COL, P_SLIP, COL_STRIDE, COL_TRACK, COL_A, COL_B
+from .layout import (DEQUES, K_A, K_B, K_PSI, K_S, K_T, KNOT_SIZE, NSIG, S_COUNT, S_DEQUE_LO, S_DEQUE_NUM,
+                     S_FRESH, S_HEAD, S_HEADCS, S_HEADF, S_HEADU, S_HEADV, S_KNOT_LO, S_KNOT_NUM, S_LAST, S_PREVCS,
+                     S_PREVF, S_PREVU, S_PREVV, S_TIME, S_VALID, SIG_A, SIG_B, SIG_PSI, SIG_S1, deque_adr, knots_adr,
+                     knots_num, state_doubles)
+from .params import (COL_A, COL_B, COL_STRIDE, COL_TRACK, P_DT, P_KNOT_CAP, P_KNOT_DS1, P_KNOT_DT, P_LEAD1,
+                     P_NCOL, P_NH, P_OFF_COL, P_SLIP, P_TRAIL1)
 
-NSIG = 5
-SIG_A, SIG_B, SIG_PSI, SIG_S1, SIG_S2 = range(NSIG)
-
-# Layout of the float64 state ``st``.
-S_VALID, S_EPOCH, S_COUNT, S_TIME, S_NEWEST, S_FRESH = range(6)
-S_HEAD = 6            # NSIG head signals
-S_HEADV = 11          # vx, vy, vt1, vt2 at the head
-S_HEADF = 15          # F1, F2 computed at the head
-S_PREVV = 17          # vx, vy, vt1, vt2 at the newest committed sample
-S_PREVF = 21          # F1, F2 computed at the newest committed sample
-S_HEADA = 23          # ax, ay (body frame) the loads used at the head
-S_HEADCS = 25         # cos, sin of the head's yaw
-S_PREVCS = 27         # cos, sin of the newest committed sample's yaw (the loads' previous frame)
-S_HEADU = 29          # how long a track has carried no load, up to and including the head's step [s]
-S_PREVU = 30          # the same at the newest committed sample [s]
-S_RING = 31
-
-# Layout of the int32 cache ``dq``: 4 deques (min S1, max S1, min S2, max S2).
-D_EPOCH, D_COUNT = 0, 1
-D_LO = 2              # 4 front slots
-D_SIZE = 6            # 4 sizes
-D_DEC = 10            # per track: ring position of the newest sample where S_j fell, or -1
-D_HINT = 12           # HINTS per column: min and max deque slot, then H_POS
-HINTS = 3
-H_POS = 2             # the fast path's hint: a ring position
+HINTS = 2
+"""Search hints per column in ``dq``: the deque slot to try first on the near (min) and far side."""
+TIME_TOL = 1e-6
+"""Times within TIME_TOL dt count as equal (the time MuJoCo accumulates is a sum of steps)."""
 
 
 def state_size(par) -> int:
     """Length of the float64 state array for parameters ``par``."""
-    return S_RING + NSIG * int(par[P_NH])
+    return state_doubles(int(par[P_KNOT_CAP]))
 
 
 def cache_size(par) -> int:
-    """Length of the int32 deque cache for parameters ``par``."""
-    return D_HINT + HINTS * int(par[P_NCOL]) + 4 * int(par[P_NH])
+    """Length of the int32 hint array for parameters ``par``."""
+    return HINTS * int(par[P_NCOL])
 
 
 def new_state(par):
-    """Fresh (invalid, to be rebuilt) state and cache arrays for ``par``."""
+    """Fresh (invalid, to be rebuilt) state and hint arrays for ``par``."""
     return np.zeros(state_size(par)), np.zeros(cache_size(par), np.int32)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _dbase(par, d):
-    return D_HINT + HINTS * int(par[P_NCOL]) + d * int(par[P_NH])
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _ring(st, pos, sig):
-    return st[S_RING + pos * NSIG + sig]
-
-
-@njit(cache=True, error_model="numpy", inline="always")
 def _wrap(k, c):
-    """k mod c for 0 <= k < 2c."""
+    """k mod c for 0 <= k < 2c (a conditional subtraction: an integer modulo costs tens of cycles)."""
     return k - c if k >= c else k
 
 
-@njit(cache=True, error_model="numpy")
-def _push(par, st, dq, pos):
-    """Add ring sample ``pos`` (just written, newest) to the four deques."""
-    c = int(par[P_NH])
-    for d in range(4):
-        sig = SIG_S1 if d < 2 else SIG_S2
-        sign = 1.0 if d % 2 == 0 else -1.0     # min deque: pop back while S >= new; max: S <= new
-        base = _dbase(par, d)
-        lo = dq[D_LO + d]
-        size = dq[D_SIZE + d]
-        # The overwritten oldest sample can only sit at the front. (Indices wrap by a
-        # conditional subtraction: an integer modulo costs tens of cycles, four deques a step.)
-        if size > 0 and dq[base + lo] == pos:
-            lo = _wrap(lo + 1, c)
-            size -= 1
-        v = sign * _ring(st, pos, sig)
-        while size > 0 and sign * _ring(st, dq[base + _wrap(lo + size - 1, c)], sig) >= v:
-            size -= 1
-        dq[base + _wrap(lo + size, c)] = pos
-        dq[D_LO + d] = lo
-        dq[D_SIZE + d] = size + 1
-
-
 @njit(cache=True, error_model="numpy", inline="always")
-def _mark_fall(par, st, dq, pos, prev):
-    """Keep D_DEC: ring sample ``pos`` (just written, newest) follows ``prev``. A marker on the
-    sample being overwritten (the oldest) leaves the ring: no fall is left in it then."""
-    for j in range(2):
-        sig = SIG_S1 + j
-        if dq[D_DEC + j] == pos:
-            dq[D_DEC + j] = -1
-        if _ring(st, pos, sig) < _ring(st, prev, sig):
-            dq[D_DEC + j] = pos
+def _span(par, j):
+    """L_j = x_lead - x_trail of track j [m]."""
+    return par[P_LEAD1 + j] - par[P_TRAIL1 + j]
+
+
+# ------------------------------------------------------------------------------------------
+# The knot rings and their deques
+# ------------------------------------------------------------------------------------------
+@njit(cache=True, error_model="numpy", inline="always")
+def _newest(st, j, m):
+    """Ring position of track j's newest knot."""
+    return _wrap(int(st[S_KNOT_LO + j]) + int(st[S_KNOT_NUM + j]) - 1, m)
 
 
 @njit(cache=True, error_model="numpy")
-def rebuild_cache(par, st, dq):
-    """Rebuild the deques from the ring (after a copy, restore or reset of the state)."""
-    c = int(par[P_NH])
-    for d in range(4):
-        dq[D_LO + d] = 0
-        dq[D_SIZE + d] = 0
-    for k in range(HINTS * int(par[P_NCOL])):
-        dq[D_HINT + k] = 0
-    dq[D_DEC] = dq[D_DEC + 1] = -1
-    newest = int(st[S_NEWEST])
-    for a in range(c - 1, -1, -1):
-        pos = (newest - a) % c
-        _push(par, st, dq, pos)
-        if a < c - 1:                      # the oldest sample has no predecessor in the ring
-            _mark_fall(par, st, dq, pos, (pos - 1) % c)
-    dq[D_EPOCH] = int(st[S_EPOCH])
-    dq[D_COUNT] = int(st[S_COUNT])
+def _drop_oldest(par, st, j):
+    """Forget track j's oldest knot (it can only be at the front of a deque)."""
+    m = knots_num(par)
+    lo = int(st[S_KNOT_LO + j])
+    for d in range(2 * j, 2 * j + 2):
+        db = deque_adr(par, d)
+        dlo = int(st[S_DEQUE_LO + d])
+        if st[S_DEQUE_NUM + d] > 0.0 and int(st[db + dlo]) == lo:
+            st[S_DEQUE_LO + d] = _wrap(dlo + 1, m)
+            st[S_DEQUE_NUM + d] -= 1.0
+    st[S_KNOT_LO + j] = _wrap(lo + 1, m)
+    st[S_KNOT_NUM + j] -= 1.0
 
 
 @njit(cache=True, error_model="numpy")
-def fresh_epoch(epoch):
-    """``epoch`` if it is a valid tag (>= 1), else a random one: callers that cannot keep a
-    counter pass 0 (a collision of two random 31-bit tags only costs a needless cache reuse
-    check, and needs two copies of one state at the same step count)."""
-    if epoch >= 1:
-        return epoch
-    return np.random.randint(1, 2**31 - 1)
+def _add_knot(par, st, j, t, sig, o):
+    """Append a knot at time t [s] with the signals sig[o:o + NSIG] to track j's ring (the oldest
+    goes if it is full) and to its two deques (popping what it dominates from their backs)."""
+    m = knots_num(par)
+    if int(st[S_KNOT_NUM + j]) == m:
+        _drop_oldest(par, st, j)
+    kb = knots_adr(par, j)
+    pos = _wrap(int(st[S_KNOT_LO + j]) + int(st[S_KNOT_NUM + j]), m)
+    k = kb + KNOT_SIZE * pos
+    s = sig[o + SIG_S1 + j]
+    st[k + K_T] = t
+    st[k + K_S] = s
+    st[k + K_A] = sig[o + SIG_A]
+    st[k + K_B] = sig[o + SIG_B]
+    st[k + K_PSI] = sig[o + SIG_PSI]
+    st[S_KNOT_NUM + j] += 1.0
+    for side in range(2):
+        d = 2 * j + side
+        sign = 1.0 if side == 0 else -1.0   # min deque: pop back while S >= new; max: while S <= new
+        db = deque_adr(par, d)
+        dlo = int(st[S_DEQUE_LO + d])
+        dn = int(st[S_DEQUE_NUM + d])
+        while dn > 0 and sign * st[kb + KNOT_SIZE * int(st[db + _wrap(dlo + dn - 1, m)]) + K_S] >= sign * s:
+            dn -= 1
+        st[db + _wrap(dlo + dn, m)] = pos
+        st[S_DEQUE_NUM + d] = dn + 1
 
 
 @njit(cache=True, error_model="numpy")
-def ensure_cache(par, st, dq, epoch):
-    """Make the cache match the state; cheap when it already does.
-
-    A mismatch means the state was copied from another MjData or restored: the cache is rebuilt
-    and the state re-tagged with the fresh ``epoch``, so two copies that go on separately can
-    never be mistaken for each other later."""
-    if dq[D_EPOCH] != int(st[S_EPOCH]) or dq[D_COUNT] != int(st[S_COUNT]):
-        st[S_EPOCH] = float(fresh_epoch(epoch))
-        rebuild_cache(par, st, dq)
+def _trim(par, st, j, t, s_now):
+    """Drop track j's oldest knot while the one after it is older than t - T_h, or further than
+    the span L_j (+ delta_j) from the travel s_now: nothing can start a window there any more."""
+    m = knots_num(par)
+    kb = knots_adr(par, j)
+    t_cut = t - par[P_NH] * par[P_DT] + TIME_TOL * par[P_DT]
+    reach = _span(par, j) + par[P_KNOT_DS1 + j]
+    while st[S_KNOT_NUM + j] >= 2.0:
+        k1 = kb + KNOT_SIZE * _wrap(int(st[S_KNOT_LO + j]) + 1, m)
+        if st[k1 + K_T] <= t_cut or abs(st[k1 + K_S] - s_now) > reach:
+            _drop_oldest(par, st, j)
+        else:
+            break
 
 
 @njit(cache=True, error_model="numpy")
-def _steady_sample(par, out, tau, x, y, psi, vx, vy, om, vt1, vt2):
-    """Signals of the steady pre-history (Decision 3) at tau [s] relative to the head (tau <= 0)."""
+def _knot_due(par, st, j, t, s):
+    """The knot rule: the step at time t with travel s [m] is a knot of track j if the track has
+    travelled delta_j since its newest knot, or dt_max has passed since it."""
+    k = knots_adr(par, j) + KNOT_SIZE * _newest(st, j, knots_num(par))
+    return abs(s - st[k + K_S]) >= par[P_KNOT_DS1 + j] or t - st[k + K_T] >= par[P_KNOT_DT] - TIME_TOL * par[P_DT]
+
+
+# ------------------------------------------------------------------------------------------
+# Rebuild, head and commit
+# ------------------------------------------------------------------------------------------
+@njit(cache=True, error_model="numpy")
+def _steady_sample(par, out, o, tau, x, y, psi, vx, vy, om, vt1, vt2):
+    """Signals of the steady pre-history (Decision 3) at tau [s] relative to the head (tau <= 0),
+    into out[o:o + NSIG]."""
     if int(par[P_SLIP]) == 0:
-        out[SIG_A] = vx * tau
-        out[SIG_B] = vy * tau
+        out[o + SIG_A] = vx * tau
+        out[o + SIG_B] = vy * tau
     else:
         # Body-frame velocity constant, yaw rate constant: the CoG runs on a circle (a line if
         # om = 0). integral_0^tau e(psi + om s) ds = tau * sinc(om tau / 2) * e(psi + om tau / 2).
         h = 0.5 * om * tau
         sc = 1.0 if abs(h) < 1e-8 else math.sin(h) / h
         c, s = math.cos(psi + h), math.sin(psi + h)
-        out[SIG_A] = x + tau * sc * (c * vx - s * vy)
-        out[SIG_B] = y + tau * sc * (s * vx + c * vy)
-    out[SIG_PSI] = psi + om * tau
-    out[SIG_S1] = vt1 * tau
-    out[SIG_S2] = vt2 * tau
+        out[o + SIG_A] = x + tau * sc * (c * vx - s * vy)
+        out[o + SIG_B] = y + tau * sc * (s * vx + c * vy)
+    out[o + SIG_PSI] = psi + om * tau
+    out[o + SIG_S1] = vt1 * tau
+    out[o + SIG_S1 + 1] = vt2 * tau
 
 
 @njit(cache=True, error_model="numpy")
-def rebuild(par, st, dq, t, x, y, psi, vx, vy, om, vt1, vt2, epoch):
-    """Start the history at time t from the current state, with the steady pre-history of
-    MODEL.md section 5, Decision 3: body-frame Vx, Vy, om and the track speeds held for ever."""
-    c = int(par[P_NH])
+def _steady_spacing(par, j, v):
+    """Steps between two knots of track j at the constant track speed v [m/s] (the knot rule)."""
     dt = par[P_DT]
+    steps = max(1, int(math.ceil(par[P_KNOT_DT] / dt - TIME_TOL)))
+    travel = abs(v) * dt
+    if travel > 0.0:
+        steps = min(steps, max(1, int(math.ceil(par[P_KNOT_DS1 + j] / travel))))
+    return steps
+
+
+@njit(cache=True, error_model="numpy")
+def rebuild(par, st, t, x, y, psi, vx, vy, om, vt1, vt2):
+    """Start the history at time t from the current state, with the steady pre-history of
+    MODEL.md section 5, Decision 3 (body-frame Vx, Vy, om and the track speeds held for ever),
+    its knots placed as the knot rule places them, back to t - T_h or one span of travel."""
+    n = int(par[P_NH])
+    dt = par[P_DT]
+    m = knots_num(par)
     tmp = np.empty(NSIG)
-    for a in range(c):
-        pos = c - 1 - a                    # newest committed sample (age 0) at position c - 1
-        _steady_sample(par, tmp, -(a + 1) * dt, x, y, psi, vx, vy, om, vt1, vt2)
-        for k in range(NSIG):
-            st[S_RING + pos * NSIG + k] = tmp[k]
-    _steady_sample(par, tmp, 0.0, x, y, psi, vx, vy, om, vt1, vt2)
-    for k in range(NSIG):
-        st[S_HEAD + k] = tmp[k]
+    _steady_sample(par, st, S_HEAD, 0.0, x, y, psi, vx, vy, om, vt1, vt2)
+    _steady_sample(par, st, S_LAST, -dt, x, y, psi, vx, vy, om, vt1, vt2)
+    for d in range(DEQUES):
+        st[S_DEQUE_LO + d] = 0.0
+        st[S_DEQUE_NUM + d] = 0.0
+    for j in range(2):
+        v = vt1 if j == 0 else vt2
+        steps = _steady_spacing(par, j, v)
+        reach = _span(par, j) + par[P_KNOT_DS1 + j]
+        count = 1                          # knots at ages steps, 2 steps, ... (the last at most n)
+        while count < m and count * steps < n and abs(v) * count * steps * dt <= reach:
+            count += 1
+        st[S_KNOT_LO + j] = 0.0
+        st[S_KNOT_NUM + j] = 0.0
+        for k in range(count, 0, -1):       # oldest first
+            age = min(k * steps, n)
+            _steady_sample(par, tmp, 0, -age * dt, x, y, psi, vx, vy, om, vt1, vt2)
+            _add_knot(par, st, j, t - age * dt, tmp, 0)
     st[S_HEADV], st[S_HEADV + 1], st[S_HEADV + 2], st[S_HEADV + 3] = vx, vy, vt1, vt2
     st[S_PREVV], st[S_PREVV + 1], st[S_PREVV + 2], st[S_PREVV + 3] = vx, vy, vt1, vt2
     st[S_HEADF] = st[S_HEADF + 1] = st[S_PREVF] = st[S_PREVF + 1] = 0.0
@@ -215,38 +236,38 @@ def rebuild(par, st, dq, t, x, y, psi, vx, vy, om, vt1, vt2, epoch):
     st[S_HEADCS], st[S_HEADCS + 1] = math.cos(psi), math.sin(psi)
     st[S_PREVCS], st[S_PREVCS + 1] = math.cos(psi - om * dt), math.sin(psi - om * dt)
     st[S_VALID] = 1.0
-    st[S_EPOCH] = float(fresh_epoch(epoch))
     st[S_COUNT] = 0.0
     st[S_TIME] = t
-    st[S_NEWEST] = float(c - 1)
     st[S_FRESH] = 1.0
-    rebuild_cache(par, st, dq)
 
 
 @njit(cache=True, error_model="numpy")
 def head_sample(par, st, head, x, y, psi, vx, vy, vt1, vt2):
-    """Signals at the current instant, one step after the newest committed sample, into ``head``."""
+    """Signals at the current instant, one step after the last committed one, into ``head``."""
     dt = par[P_DT]
-    newest = int(st[S_NEWEST])
     pv = S_PREVV
     if int(par[P_SLIP]) == 0:
-        head[SIG_A] = _ring(st, newest, SIG_A) + 0.5 * dt * (st[pv] + vx)
-        head[SIG_B] = _ring(st, newest, SIG_B) + 0.5 * dt * (st[pv + 1] + vy)
+        head[SIG_A] = st[S_LAST + SIG_A] + 0.5 * dt * (st[pv] + vx)
+        head[SIG_B] = st[S_LAST + SIG_B] + 0.5 * dt * (st[pv + 1] + vy)
     else:
         head[SIG_A] = x
         head[SIG_B] = y
     head[SIG_PSI] = psi
-    head[SIG_S1] = _ring(st, newest, SIG_S1) + 0.5 * dt * (st[pv + 2] + vt1)
-    head[SIG_S2] = _ring(st, newest, SIG_S2) + 0.5 * dt * (st[pv + 3] + vt2)
+    head[SIG_S1] = st[S_LAST + SIG_S1] + 0.5 * dt * (st[pv + 2] + vt1)
+    head[SIG_S1 + 1] = st[S_LAST + SIG_S1 + 1] + 0.5 * dt * (st[pv + 3] + vt2)
 
 
 @njit(cache=True, error_model="numpy")
-def commit_head(par, st, dq):
-    """Move the head into the ring as the newest committed sample."""
-    c = int(par[P_NH])
-    pos = _wrap(int(st[S_NEWEST]) + 1, c)
+def commit_head(par, st, t):
+    """Commit the head (its step is over; t [s] is the new head's time): it becomes the last
+    committed step, and a knot of each track whose knot rule it meets; then the rings are trimmed."""
+    th = st[S_TIME]
+    for j in range(2):
+        if _knot_due(par, st, j, th, st[S_HEAD + SIG_S1 + j]):
+            _add_knot(par, st, j, th, st, S_HEAD)
+        _trim(par, st, j, t, st[S_HEAD + SIG_S1 + j])
     for k in range(NSIG):
-        st[S_RING + pos * NSIG + k] = st[S_HEAD + k]
+        st[S_LAST + k] = st[S_HEAD + k]
     for k in range(4):
         st[S_PREVV + k] = st[S_HEADV + k]
     st[S_PREVF] = st[S_HEADF]
@@ -254,20 +275,15 @@ def commit_head(par, st, dq):
     st[S_PREVCS] = st[S_HEADCS]
     st[S_PREVCS + 1] = st[S_HEADCS + 1]
     st[S_PREVU] = st[S_HEADU]
-    st[S_NEWEST] = float(pos)
-    count = int(st[S_COUNT]) + 1
-    st[S_COUNT] = float(count if count < 2147483647 else 0)
+    st[S_COUNT] += 1.0
     st[S_FRESH] = 0.0
-    _push(par, st, dq, pos)
-    _mark_fall(par, st, dq, pos, pos - 1 if pos > 0 else c - 1)   # c >= 2 (history_samples)
-    dq[D_COUNT] = int(st[S_COUNT])
 
 
 SYNC_SAME, SYNC_ADVANCED, SYNC_INTERMEDIATE, SYNC_REBUILT = 0, 1, 2, 3
 
 
 @njit(cache=True, error_model="numpy")
-def sync(par, st, dq, head, t, x, y, psi, vx, vy, om, vt1, vt2, epoch):
+def sync(par, st, head, t, x, y, psi, vx, vy, om, vt1, vt2):
     """Bring the history to time t and write the head sample to use into ``head``.
 
     * t equal to the head's time: the same instant evaluated again; the head is recomputed.
@@ -277,31 +293,27 @@ def sync(par, st, dq, head, t, x, y, psi, vx, vy, om, vt1, vt2, epoch):
     Returns one of SYNC_SAME, SYNC_ADVANCED, SYNC_INTERMEDIATE, SYNC_REBUILT.
     """
     dt = par[P_DT]
-    tol = 1e-6 * dt
+    tol = TIME_TOL * dt
     if st[S_VALID] != 1.0:
-        rebuild(par, st, dq, t, x, y, psi, vx, vy, om, vt1, vt2, epoch)
+        rebuild(par, st, t, x, y, psi, vx, vy, om, vt1, vt2)
         code = SYNC_REBUILT
     else:
-        ensure_cache(par, st, dq, epoch)
         th = st[S_TIME]
         if abs(t - th) <= tol:
             code = SYNC_SAME
         elif abs(t - (th + dt)) <= tol:
-            commit_head(par, st, dq)
+            commit_head(par, st, t)
             st[S_TIME] = t
             code = SYNC_ADVANCED
         elif th < t < th + dt:
             code = SYNC_INTERMEDIATE
         else:
-            rebuild(par, st, dq, t, x, y, psi, vx, vy, om, vt1, vt2, epoch)
+            rebuild(par, st, t, x, y, psi, vx, vy, om, vt1, vt2)
             code = SYNC_REBUILT
-    if code == SYNC_REBUILT:
-        for k in range(NSIG):
-            head[k] = st[S_HEAD + k]
-        return code
-    if code == SYNC_INTERMEDIATE:
-        # An RK4 stage between two steps: the slip displacements (and the loads' inputs) of the
-        # step's start are reused; only the slip velocities follow the stage's state.
+    if code == SYNC_REBUILT or code == SYNC_INTERMEDIATE:
+        # A rebuilt head is the steady sample at t. An RK4 stage between two steps reuses the
+        # slip displacements (and the loads' inputs) of the step's start; only the slip
+        # velocities follow the stage's state.
         for k in range(NSIG):
             head[k] = st[S_HEAD + k]
         return code
@@ -312,61 +324,43 @@ def sync(par, st, dq, head, t, x, y, psi, vx, vy, om, vt1, vt2, epoch):
     return code
 
 
+# ------------------------------------------------------------------------------------------
+# The contact-window search
+# ------------------------------------------------------------------------------------------
 @njit(cache=True, error_model="numpy", inline="always")
-def _key(st, dq, base, lo, i, c, sig, sign):
-    k = lo + i                              # 0 <= lo, i < c: a conditional subtraction wraps
-    if k >= c:
-        k -= c
-    return sign * st[S_RING + dq[base + k] * NSIG + sig]
+def _key(st, kb, db, dlo, i, m, sign):
+    """sign * S_j of the knot in slot dlo + i of a deque (keys increase along a deque)."""
+    return sign * st[kb + KNOT_SIZE * int(st[db + _wrap(dlo + i, m)]) + K_S]
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _last_below(st, dq, base, lo, size, c, sig, sign, thr, hint):
-    """Last logical index i of a deque whose key sign*S is < sign*thr (keys increase with i), or -1.
+def _last_below(st, kb, db, dlo, size, m, sign, kt, hint):
+    """Last logical index i of a deque whose key sign*S_j is < kt, or -1 (keys increase with i).
 
     Gallops from ``hint`` (a logical index; any value is correct, a good one is fast)."""
-    if size == 0:
-        return -1
-    kt = sign * thr
-    # The front holds the smallest key: nothing below the threshold at all (the usual answer on
-    # the side the track is not moving towards).
-    if _key(st, dq, base, lo, 0, c, sig, sign) >= kt:
-        return -1
+    if size == 0 or _key(st, kb, db, dlo, 0, m, sign) >= kt:
+        return -1                           # the usual answer on the side the track is not moving to
     i = hint
     if i < 0 or i >= size:
         i = size - 1
-    # The common case, a window of unchanged length: the answer is exactly the hint.
-    if _key(st, dq, base, lo, i, c, sig, sign) < kt and (i + 1 == size or _key(st, dq, base, lo, i + 1, c, sig, sign) >= kt):
-        return i
-    if _key(st, dq, base, lo, i, c, sig, sign) < kt:
-        # Answer is at i or after: gallop towards the newest end.
-        step = 1
-        while i + step < size and _key(st, dq, base, lo, i + step, c, sig, sign) < kt:
+    if _key(st, kb, db, dlo, i, m, sign) < kt:
+        if i + 1 == size or _key(st, kb, db, dlo, i + 1, m, sign) >= kt:
+            return i                        # the usual case: the hint itself
+        step = 1                            # the answer is after i: gallop towards the newest end
+        while i + step < size and _key(st, kb, db, dlo, i + step, m, sign) < kt:
             i += step
             step *= 2
-        hi = min(i + step, size)           # key at hi is >= kt (or hi == size)
-        lo_i = i                            # key at lo_i is < kt
-        while hi - lo_i > 1:
-            mid = (lo_i + hi) // 2
-            if _key(st, dq, base, lo, mid, c, sig, sign) < kt:
-                lo_i = mid
-            else:
-                hi = mid
-        return lo_i
-    # Answer is before i: gallop towards the oldest end.
-    step = 1
-    hi = i                                  # key at hi is >= kt
-    while hi - step >= 0 and _key(st, dq, base, lo, hi - step, c, sig, sign) >= kt:
-        hi -= step
-        step *= 2
-    lo_i = hi - step                        # key at lo_i is < kt, or lo_i < 0
-    if lo_i < 0:
-        if _key(st, dq, base, lo, 0, c, sig, sign) >= kt:
-            return -1
-        lo_i = 0
+        lo_i, hi = i, min(i + step, size)   # key at lo_i is < kt; at hi >= kt (or hi == size)
+    else:
+        step = 1                            # the answer is before i: gallop towards the oldest end
+        hi = i                              # key at hi is >= kt
+        while hi - step > 0 and _key(st, kb, db, dlo, hi - step, m, sign) >= kt:
+            hi -= step
+            step *= 2
+        lo_i = max(hi - step, 0)            # key at lo_i is < kt (the front's is)
     while hi - lo_i > 1:
         mid = (lo_i + hi) // 2
-        if _key(st, dq, base, lo, mid, c, sig, sign) < kt:
+        if _key(st, kb, db, dlo, mid, m, sign) < kt:
             lo_i = mid
         else:
             hi = mid
@@ -374,157 +368,89 @@ def _last_below(st, dq, base, lo, size, c, sig, sign, thr, hint):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _track_view(par, st, dq, head, j, newest):
-    """What every column of track j looks at: (S_j now, the largest S_j in the ring or -inf,
-    and the age of the newest sample where S_j fell, or the ring size c if it never falls)."""
-    c = int(par[P_NH])
-    sig = SIG_S1 + j
-    d1 = 2 * j + 1
-    s_max = -np.inf
-    if dq[D_SIZE + d1] > 0:
-        s_max = _ring(st, dq[_dbase(par, d1) + dq[D_LO + d1]], sig)
-    fall = dq[D_DEC + j]
-    fall_age = c
-    if fall >= 0:
-        fall_age = newest - fall
-        if fall_age < 0:
-            fall_age += c
-    return head[sig], s_max, fall_age
+def _interpolate(st, head, kb, pos, newest, j, f, m, out, o):
+    """Signals the fraction f (clamped to [0, 1]) of the way from track j's knot at ring position
+    ``pos`` to the next knot (the head after the newest), into out[o:o + NSIG] (S_j only of the
+    two travels); returns their time [s]."""
+    f = min(max(f, 0.0), 1.0)
+    k0 = kb + KNOT_SIZE * pos
+    if pos == newest:
+        t1, s1, a1, b1, p1 = st[S_TIME], head[SIG_S1 + j], head[SIG_A], head[SIG_B], head[SIG_PSI]
+    else:
+        k1 = kb + KNOT_SIZE * _wrap(pos + 1, m)
+        t1, s1, a1, b1, p1 = st[k1 + K_T], st[k1 + K_S], st[k1 + K_A], st[k1 + K_B], st[k1 + K_PSI]
+    out[o + SIG_A] = st[k0 + K_A] + f * (a1 - st[k0 + K_A])
+    out[o + SIG_B] = st[k0 + K_B] + f * (b1 - st[k0 + K_B])
+    out[o + SIG_PSI] = st[k0 + K_PSI] + f * (p1 - st[k0 + K_PSI])
+    out[o + SIG_S1 + j] = st[k0 + K_S] + f * (s1 - st[k0 + K_S])
+    return st[k0 + K_T] + f * (t1 - st[k0 + K_T])
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _hinted(st, dq, head, hpos, a, b, sig, s_now, s_max, fall_age, newest, c, dt, out, o):
-    """The usual case of a track running one way, or -1.0 when it does not apply: no exit on the
-    far side (``s_max``, the largest S_j in the ring, is not beyond s_now + b), and the ring
-    sample at the column's position hint (at ``hpos``) is the last one below the near threshold:
-    it is below, the next one is not, and S_j does not fall anywhere after that (``fall_age``,
-    the age of the newest sample where it falls), so nothing later is below either. Where it
-    applies it gives exactly what ``_search`` gives, with two dependent loads (hint, ring) where
-    the deques need four. Everything the columns share comes in as arguments: read once per
-    track, not reloaded after each store (the compiler cannot tell the arrays apart)."""
-    if s_max > s_now + b:
-        return -1.0
-    pos = dq[hpos]
-    age = newest - pos
-    if age < 0:
-        age += c
-    if fall_age < age - 1:
-        return -1.0
-    thr = s_now - a
-    s_k = _ring(st, pos, sig)
-    s_n = head[sig] if age == 0 else _ring(st, _wrap(pos + 1, c), sig)
-    if not (s_k < thr and s_n >= thr):
-        return -1.0
-    dq[hpos] = _wrap(pos + 1, c)     # next step a steadily moving track's window starts one later
-    return _interpolate(st, head, pos, age, (thr - s_k) / (s_n - s_k), c, dt, out, o)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def window_start(par, st, dq, head, col, out, o=0):
-    """Signals at tau0, the start of the contact window of column ``col``, into
-    ``out[o:o + NSIG]`` (an offset, not a slice: slices cost reference counting in the hot loop).
-
-    Returns the window length t - tau0 [s]. ``head`` holds the signals at t.
-    """
+def _window(par, st, dq, head, col, out, o):
+    """The contact-window search of column ``col`` (the one search): signals at tau0 into
+    out[o:o + NSIG]; returns the window length t - tau0 [s]."""
     off = int(par[P_OFF_COL]) + COL_STRIDE * col
     j = int(par[off + COL_TRACK])
-    newest = int(st[S_NEWEST])
-    s_now, s_max, fall_age = _track_view(par, st, dq, head, j, newest)
-    w = _hinted(st, dq, head, D_HINT + HINTS * col + H_POS, par[off + COL_A], par[off + COL_B], SIG_S1 + j,
-                s_now, s_max, fall_age, newest, int(par[P_NH]), par[P_DT], out, o)
-    if w >= 0.0:
-        return w
-    return _search(par, st, dq, head, col, out, o)
-
-
-@njit(cache=True, error_model="numpy")
-def window_starts(par, st, dq, head, out, o):
-    """``window_start`` of every column, column ``col`` into ``out[o + NSIG*col:][:NSIG]``.
-
-    The columns come track by track, so what all columns of a track look at is read once."""
-    c = int(par[P_NH])
-    dt = par[P_DT]
-    newest = int(st[S_NEWEST])
-    off_col = int(par[P_OFF_COL])
-    jv = -1
-    s_now = s_max = 0.0
-    fall_age = 0
-    for col in range(int(par[P_NCOL])):
-        off = off_col + COL_STRIDE * col
-        j = int(par[off + COL_TRACK])
-        if j != jv:
-            jv = j
-            s_now, s_max, fall_age = _track_view(par, st, dq, head, j, newest)
-        oc = o + NSIG * col
-        if _hinted(st, dq, head, D_HINT + HINTS * col + H_POS, par[off + COL_A], par[off + COL_B], SIG_S1 + j,
-                   s_now, s_max, fall_age, newest, c, dt, out, oc) < 0.0:
-            _search(par, st, dq, head, col, out, oc)
-
-
-@njit(cache=True, error_model="numpy")
-def _search(par, st, dq, head, col, out, o):
-    """``window_start`` by search of both deques: the general case."""
-    c = int(par[P_NH])
-    dt = par[P_DT]
-    off = int(par[P_OFF_COL]) + COL_STRIDE * col
-    j = int(par[off + COL_TRACK])
-    sig = SIG_S1 + j
-    s_now = head[sig]
-    newest = int(st[S_NEWEST])
-    best_age = c                            # sentinel: no exit found
-    best_f = 0.0
+    m = knots_num(par)
+    kb = knots_adr(par, j)
+    t = st[S_TIME]
+    s_now = head[SIG_S1 + j]
+    newest = _newest(st, j, m)
+    best_age = m                            # sentinel: no knot beyond either threshold
+    best_pos = 0
+    best_thr = 0.0
     for side in range(2):
         d = 2 * j + side
         sign = 1.0 if side == 0 else -1.0
         thr = s_now - par[off + COL_A] if side == 0 else s_now + par[off + COL_B]
-        base = _dbase(par, d)
-        lo = dq[D_LO + d]
-        size = dq[D_SIZE + d]
-        hslot = D_HINT + HINTS * col + side
-        hint = dq[hslot] - lo
+        db = deque_adr(par, d)
+        dlo = int(st[S_DEQUE_LO + d])
+        hslot = HINTS * col + side
+        hint = dq[hslot] - dlo              # the hint is a deque slot: its logical index
         if hint < 0:
-            hint += c
-        i = _last_below(st, dq, base, lo, size, c, sig, sign, thr, hint)
+            hint += m
+        i = _last_below(st, kb, db, dlo, int(st[S_DEQUE_NUM + d]), m, sign, sign * thr, hint)
         if i < 0:
             continue
-        slot = lo + i
-        if slot >= c:
-            slot -= c
-        pos = dq[base + slot]
-        # Next step the window of a steadily moving track ends one sample later: predict that.
-        dq[hslot] = _wrap(slot + 1, c)
-        if side == 0:
-            dq[D_HINT + HINTS * col + H_POS] = _wrap(pos + 1, c)   # and the fast path's ring position
+        slot = _wrap(dlo + i, m)
+        dq[hslot] = _wrap(slot + 1, m)      # a steadily moving track's window starts one knot later next
+        pos = int(st[db + slot])
         age = newest - pos
         if age < 0:
-            age += c
+            age += m
         if age < best_age:
-            s_k = _ring(st, pos, sig)
-            nxt = _wrap(pos + 1, c)
-            s_n = head[sig] if age == 0 else _ring(st, nxt, sig)
-            best_age = age
-            best_f = (thr - s_k) / (s_n - s_k)
-    if best_age == c:
-        # No exit within the horizon: the window is the whole ring (Decision 4).
-        pos = _wrap(newest + 1, c)
-        for k in range(NSIG):
-            out[o + k] = _ring(st, pos, k)
-        return c * dt
-    pos = newest - best_age
-    if pos < 0:
-        pos += c
-    return _interpolate(st, head, pos, best_age, best_f, c, dt, out, o)
+            best_age, best_pos, best_thr = age, pos, thr
+    horizon = par[P_NH] * par[P_DT]
+    if best_age < m:
+        # The crossing of the threshold between the found knot and the next (linear S_j).
+        k0 = kb + KNOT_SIZE * best_pos
+        s1 = head[SIG_S1 + j] if best_pos == newest else st[kb + KNOT_SIZE * _wrap(best_pos + 1, m) + K_S]
+        tau0 = _interpolate(st, head, kb, best_pos, newest, j, (best_thr - st[k0 + K_S]) / (s1 - st[k0 + K_S]),
+                            m, out, o)
+        if tau0 >= t - horizon:
+            return t - tau0
+    # No exit after t - T_h: the window is the horizon (Decision 4), or reaches the oldest knot.
+    oldest = int(st[S_KNOT_LO + j])
+    k0 = kb + KNOT_SIZE * oldest
+    f = 0.0
+    if st[k0 + K_T] < t - horizon:
+        t1 = st[S_TIME] if oldest == newest else st[kb + KNOT_SIZE * _wrap(oldest + 1, m) + K_T]
+        f = (t - horizon - st[k0 + K_T]) / (t1 - st[k0 + K_T])
+    return t - _interpolate(st, head, kb, oldest, newest, j, f, m, out, o)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _interpolate(st, head, pos, age, f, c, dt, out, o):
-    """Signals at tau0 = the fraction f (clamped to [0, 1]) of the way from ring sample ``pos``
-    (``age`` steps before the head) to the next sample (the head when age is 0), into
-    ``out[o:o + NSIG]``; returns the window length t - tau0 [s]."""
-    nxt = _wrap(pos + 1, c)
-    f = min(max(f, 0.0), 1.0)
-    for k in range(NSIG):
-        v0 = _ring(st, pos, k)
-        v1 = head[k] if age == 0 else _ring(st, nxt, k)
-        out[o + k] = v0 + f * (v1 - v0)
-    return (age + 1 - f) * dt
+@njit(cache=True, error_model="numpy")
+def window_start(par, st, dq, head, col, out, o=0):
+    """Signals at tau0, the start of the contact window of column ``col``, into
+    ``out[o:o + NSIG]`` (an offset, not a slice: slices cost reference counting in the hot loop;
+    of the two travels only the column's track's is written). ``head`` holds the signals at t;
+    ``dq`` the search hints (updated). Returns the window length t - tau0 [s]."""
+    return _window(par, st, dq, head, col, out, o)
+
+
+@njit(cache=True, error_model="numpy")
+def window_starts(par, st, dq, head, out, o):
+    """``window_start`` of every column, column ``col`` into ``out[o + NSIG*col:][:NSIG]``."""
+    for col in range(int(par[P_NCOL])):
+        _window(par, st, dq, head, col, out, o + NSIG * col)

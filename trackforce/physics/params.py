@@ -272,7 +272,10 @@ P_RS = 40             # sprocket radius r_s [m]
 P_OFF_LOAD = 41       # offset of the load table (loads.load_table: n1 + n2 rows of LOAD_TERMS)
 LOAD_TERMS = 7
 """Columns of the load table: 1, a_x, a_y, and the vertical tension pulls V_11, V_n1, V_12, V_n2."""
-P_HEADER = 44
+P_KNOT_CAP = 42       # knots the history holds per track (history_knots)
+P_KNOT_DT = 43        # dt_max [s]: a knot at least this often, moving or not
+P_KNOT_DS1, P_KNOT_DS2 = 44, 45   # delta_j [m]: a knot each time track j has travelled this far
+P_HEADER = 46
 CELL_X, CELL_Y, CELL_TRACK = range(3)
 CELL_BLOCKS = 3
 """Per-cell geometry, one block of ncell values each (structure of arrays, so that the kernel's
@@ -286,10 +289,30 @@ of one shoe that share xc (section 5: they share their contact window); cell col
 overlapping shoes that happen to share xc are two columns with the same window."""
 
 
+HISTORY_SPAN_KNOTS = 300
+"""Knots per contact span: the history stores a knot each time track j has travelled
+delta_j = (x_lead - x_trail)/300 since its last knot (1.03 cm for Table 1; MODEL.md section 5,
+Decision 5). The trade-off of this choice is measured by tools/history_tradeoff.py."""
+HISTORY_TIME_KNOTS = 120
+"""Knots per horizon at standstill: a knot also when dt_max = N·dt/120 has passed since the
+last one (0.25 s at T_h = 30 s), for the T_h cap and slow creep."""
+HISTORY_SPARE = 0.5
+"""Room for back-and-forth travel, as a share of the span's knots (see ``history_knots``)."""
+
+
 def history_samples(history: float, dt: float) -> int:
-    """Samples kept per signal, N = floor(T_h/dt): the window is never longer than N·dt <= T_h
+    """Time steps in the horizon, N = floor(T_h/dt): the window is never longer than N·dt <= T_h
     (MODEL.md section 5, Decision 4; a T_h within 1e-9 of a multiple of dt counts as one)."""
     return max(2, int(math.floor(history / dt + 1e-9)))
+
+
+def history_knots(history: float, dt: float) -> int:
+    """Knots the history holds per track: a contact span's worth (HISTORY_SPAN_KNOTS, plus the
+    knot beyond each end and HISTORY_SPARE for travel back and forth), the sparse ones in time
+    over the horizon (HISTORY_TIME_KNOTS), and never more than the N + 2 that N steps can make.
+    It depends on neither the vehicle nor (beyond that last bound) the time step."""
+    per_span = HISTORY_SPAN_KNOTS + math.ceil(HISTORY_SPARE * HISTORY_SPAN_KNOTS) + 4
+    return min(history_samples(history, dt) + 2, per_span + HISTORY_TIME_KNOTS + 2)
 
 
 def pack(vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, lever_origin: float = 0.0,
@@ -321,6 +344,8 @@ def pack(vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, lever_
     par[P_N1], par[P_N2] = n1, n2
     par[P_SLIP] = SLIP_MODELS.index(options.slip)
     par[P_NH] = history_samples(options.history, dt)
+    par[P_KNOT_CAP] = history_knots(options.history, dt)
+    par[P_KNOT_DT] = par[P_NH] * dt / HISTORY_TIME_KNOTS
     par[P_ITER] = options.load_iterations
     par[P_NCELL] = ncell
     par[P_Y1], par[P_Y2] = vehicle.right.y, vehicle.left.y
@@ -329,6 +354,8 @@ def pack(vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, lever_
     par[P_SINR1] = math.sin(math.radians(vehicle.right.departure_deg))
     par[P_SINR2] = math.sin(math.radians(vehicle.left.departure_deg))
     (par[P_LEAD1], par[P_TRAIL1]), (par[P_LEAD2], par[P_TRAIL2]) = vehicle.contact_span(0), vehicle.contact_span(1)
+    par[P_KNOT_DS1] = (par[P_LEAD1] - par[P_TRAIL1]) / HISTORY_SPAN_KNOTS
+    par[P_KNOT_DS2] = (par[P_LEAD2] - par[P_TRAIL2]) / HISTORY_SPAN_KNOTS
     par[P_OFF_WX], par[P_OFF_CELL], par[P_NCOL], par[P_OFF_COL] = off_wx, off_cell, len(cols), off_col
     par[P_SX], par[P_SY] = vehicle.sensor
     par[P_LG] = lever_origin

@@ -21,8 +21,8 @@ import math
 
 from numba import njit
 
-from .history import (NSIG, S_FRESH, S_HEADA, S_HEADCS, S_HEADF, S_HEADU, S_PREVCS, S_PREVF, S_PREVU, S_PREVV,
-                      SYNC_INTERMEDIATE, sync, window_starts)
+from .history import SYNC_INTERMEDIATE, sync, window_starts
+from .layout import NSIG, S_FRESH, S_HEADA, S_HEADCS, S_HEADF, S_HEADU, S_PREVCS, S_PREVF, S_PREVU, S_PREVV
 from .loads import normal_loads
 from .params import (CELL_TRACK, CELL_X, CELL_Y, COL_STRIDE, COL_TRACK, P_DT, P_FR, P_ITER, P_K, P_KX, P_KY,
                      P_MASS, P_MU, P_N1, P_N2, P_NCELL, P_NCOL, P_OFF_CELL, P_OFF_COL, P_SLIP, P_VEPS, P_Y1, P_Y2)
@@ -154,8 +154,10 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
 
     The loads use the previous step's body-frame acceleration, taken from the velocity change
     over that step, and its tractive forces; the first evaluation after a (re)build of the history
-    uses zero acceleration and tractive force (MODEL.md section 8, Decision 1). ``epoch`` tags a
-    rebuilt history (any integer in [1, 2**31)).
+    uses zero acceleration and tractive force (MODEL.md section 8, Decision 1). ``st`` is the
+    vehicle's state (``history``), ``dq`` its contact-window search hints (any contents give the
+    same results). ``epoch`` is not used any more (the history needs no cache to validate); it
+    stays so that callers keep working.
 
     Writes everything into ``diag`` (``G_*`` slots); returns nothing.
     """
@@ -172,7 +174,7 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
     ocol = ocj + 3 * ncell
     ohead = ocol + COLBLK * ncol
     head = fptr_at(diag, ohead)
-    code = sync(par, st, dq, head, t, x, y, psi, vx, vy, om, vt1, vt2, epoch)
+    code = sync(par, st, head, t, x, y, psi, vx, vy, om, vt1, vt2)
 
     # Loads' inputs: the previous step's acceleration and tractive forces (section 8, Decision 1).
     # The acceleration is the hull's velocity change over the previous step, in the body frame of

@@ -18,7 +18,12 @@ can be compared to rounding):
 * the integral of omega over a window is psi(t) - psi(tau0) (psi is the integral of omega);
 * tau0 itself is where the linearly interpolated S_j crosses the window threshold;
 * before t = 0 the vehicle has been in its initial state for ever (Decision 3): the pre-history
-  is a list of explicit steady states, one per time step, back to -T_h.
+  is a list of explicit steady states, one per time step, back to -T_h;
+* with ``history="knots"`` (the default, the kernels' discretisation) the window is searched
+  only over the samples that the knot rule keeps (``naive_knots``: a knot each delta_j of travel
+  or dt_max of time), all of them (nothing is trimmed), and the horizon cap interpolates in time
+  between the knots around t - T_h (``naive_knot_window_start``); ``history="steps"`` searches
+  every step's sample, as the kernels did before the knots.
 
 The material model is computed with MODEL.md's literal formula with C_j and D_j
 (``material_formula="literal"``) or, as a cross-check, as the ground displacement of the
@@ -33,6 +38,8 @@ import math
 from types import SimpleNamespace
 
 import numpy as np
+
+from trackforce.physics.params import HISTORY_SPAN_KNOTS, HISTORY_TIME_KNOTS
 
 
 # ----------------------------------------------------------------------------------------------
@@ -214,8 +221,68 @@ def naive_window_start(S_hist, t_hist, S_now, a, b, T_h):
     return t - T_h, oldest, 0.0, True
 
 
-def _interp(sig, k, f):
-    return sig[k] + f * (sig[k + 1] - sig[k])
+def _interp(sig, k, f, k1=None):
+    """sig between samples k and k1 (default k + 1) at fraction f."""
+    k1 = k + 1 if k1 is None else k1
+    return sig[k] + f * (sig[k1] - sig[k])
+
+
+KNOT_TOL = 1e-6
+"""Times within KNOT_TOL dt count as equal (as in the kernels)."""
+
+
+def naive_knots(t, S, v0, delta, dt_max, N, dt):
+    """Indices of the samples the knot history keeps for one track, oldest first (the last
+    sample, the current instant, is the head and never a knot).
+
+    t, S: time and travel of every sample, steady pre-history (t < 0, N samples, one per step,
+    at the track speed v0) first. The pre-history's knots are where the knot rule puts them at its constant speed, every
+    ``steps`` steps back from t = 0 (the first at -steps dt), plus one at -N dt; after t = 0 a
+    sample is a knot when |S - S_last knot| >= delta or t - t_last knot >= dt_max (MODEL.md
+    section 5, Decision 5; history.py's module docstring)."""
+    n0 = N                                           # index of t = 0
+    steps = max(1, math.ceil(dt_max / dt - KNOT_TOL))
+    if abs(v0) * dt * steps > delta:
+        steps = max(1, math.ceil(delta / (abs(v0) * dt)))
+    ages = list(range(steps, N, steps)) + [N]
+    idx = sorted(n0 - a for a in ages)
+    for i in range(n0, len(S) - 1):
+        last = idx[-1]
+        if abs(S[i] - S[last]) >= delta or t[i] - t[last] >= dt_max - KNOT_TOL * dt:
+            idx.append(i)
+    return idx
+
+
+def naive_knot_window_start(S, t, idx, S_now, a, b, H, dt):
+    """Start of the contact window by a plain backward scan over the knots ``idx`` (indices into
+    S, t; the last sample of S, t is the head, the current instant).
+
+    The latest knot with S below S_now - a or above S_now + b, the crossing of the threshold by
+    S linear between it and the next knot (or the head); no crossing after t - H: the window
+    starts at t - H, interpolated in time between the knots around it (or at the latest knot at
+    or before it). Returns (tau0, i0, i1, f, capped): tau0 is f of the way from sample i0 to i1.
+    """
+    now = len(S) - 1
+    pts = list(idx) + [now]
+    t_now = t[now]
+    for q in range(len(idx) - 1, -1, -1):
+        s = S[pts[q]]
+        if s < S_now - a:
+            thr = S_now - a
+        elif s > S_now + b:
+            thr = S_now + b
+        else:
+            continue
+        f = (thr - s) / (S[pts[q + 1]] - s)
+        tau = t[pts[q]] + f * (t[pts[q + 1]] - t[pts[q]])
+        if tau >= t_now - H:
+            return tau, pts[q], pts[q + 1], f, False
+        break
+    q = max(q for q in range(len(idx)) if t[pts[q]] <= t_now - H + KNOT_TOL * dt)
+    f = 0.0
+    if t[pts[q]] < t_now - H:
+        f = (t_now - H - t[pts[q]]) / (t[pts[q + 1]] - t[pts[q]])
+    return t[pts[q]] + f * (t[pts[q + 1]] - t[pts[q]]), pts[q], pts[q + 1], f, True
 
 
 def _cumtrapz(t, v):
@@ -230,10 +297,11 @@ def _cumtrapz(t, v):
 # Sections 4-7: slip, shear, forces, wrench
 # ----------------------------------------------------------------------------------------------
 def naive_forces(vehicle, terrain, options, states, T_h, ax=0.0, ay=0.0, F=(0.0, 0.0),
-                 v_eps=None, material_formula="literal"):
+                 v_eps=None, material_formula="literal", history="knots"):
     """Cell forces, shoe sums and the wrench at the current instant (the last of ``states``).
 
-    ``states``: the explicit history (see the module docstring), pre-history included.
+    ``states``: the explicit history (see the module docstring), pre-history included (T_h/dt
+    samples before t = 0). history: "knots" or "steps" (the module docstring).
     (ax, ay, F): the loads' inputs (MODEL.md section 8, Decision 1). v_eps: None takes
     ``options.slip_speed_eps``. Returns a namespace (arrays in MODEL.md order: shoes right front
     to rear then left; cells in ``naive_cells`` order).
@@ -265,6 +333,16 @@ def naive_forces(vehicle, terrain, options, states, T_h, ax=0.0, ay=0.0, F=(0.0,
         return c - c[k0]
 
     S = [anchored(vt[0]), anchored(vt[1])]
+    if history == "knots":
+        N = int(np.sum(t < 0.0))
+        dt = T_h / N
+        dt_max = T_h / HISTORY_TIME_KNOTS
+        knots = []
+        for j, tr in enumerate(vehicle.tracks):
+            lead, trail = vehicle.contact_span(j)
+            knots.append(naive_knots(t, S[j], vt[j][0], (lead - trail) / HISTORY_SPAN_KNOTS, dt_max, N, dt))
+    elif history != "steps":
+        raise ValueError(history)
     A, Bsig = anchored(vx), anchored(vy)
     C = [np.stack([anchored(vt[j] * e[:, 0]), anchored(vt[j] * e[:, 1])], axis=1) for j in range(2)]
     D = [np.stack([anchored(S[j] * om * nrm[:, 0]), anchored(S[j] * om * nrm[:, 1])], axis=1) for j in range(2)]
@@ -292,26 +370,32 @@ def naive_forces(vehicle, terrain, options, states, T_h, ax=0.0, ay=0.0, F=(0.0,
         vsx = now["vx"] - yc * now["om"] - vtj
         vsy = now["vy"] + xc * now["om"]
         # Section 5: window
-        tau0, k, f, capped = naive_window_start(S[j], t, S[j][-1], x_lead - xc, xc - x_trail, T_h)
+        if history == "knots":
+            tau0, k, k1, f, capped = naive_knot_window_start(S[j], t, knots[j], S[j][-1], x_lead - xc,
+                                                             xc - x_trail, T_h, dt)
+        else:
+            tau0, k, f, capped = naive_window_start(S[j], t, S[j][-1], x_lead - xc, xc - x_trail, T_h)
+            k1 = k + 1
         ctau0[c] = tau0
         if options.slip == "paper":
-            jx = (A[-1] - _interp(A, k, f)) - yc * (psi[-1] - _interp(psi, k, f)) - (S[j][-1] - _interp(S[j], k, f))
-            jy = (Bsig[-1] - _interp(Bsig, k, f)) + xc * (psi[-1] - _interp(psi, k, f))
+            jx = ((A[-1] - _interp(A, k, f, k1)) - yc * (psi[-1] - _interp(psi, k, f, k1))
+                  - (S[j][-1] - _interp(S[j], k, f, k1)))
+            jy = (Bsig[-1] - _interp(Bsig, k, f, k1)) + xc * (psi[-1] - _interp(psi, k, f, k1))
             jj = math.hypot(jx, jy)
         else:
-            psi0 = _interp(psi, k, f)
-            X0, Y0 = _interp(X, k, f), _interp(Y, k, f)
+            psi0 = _interp(psi, k, f, k1)
+            X0, Y0 = _interp(X, k, f, k1), _interp(Y, k, f, k1)
             if material_formula == "literal":
                 # J = d(X, Y) - yc d(sin psi, -cos psi) - dC_j + (xc + S_j(t)) d e(psi) - dD_j
                 dG = np.array([X[-1] - X0, Y[-1] - Y0])
                 dsc = np.array([math.sin(psi[-1]) - math.sin(psi0), -math.cos(psi[-1]) + math.cos(psi0)])
-                dC = C[j][-1] - (C[j][k] + f * (C[j][k + 1] - C[j][k]))
-                dD = D[j][-1] - (D[j][k] + f * (D[j][k + 1] - D[j][k]))
+                dC = C[j][-1] - (C[j][k] + f * (C[j][k1] - C[j][k]))
+                dD = D[j][-1] - (D[j][k] + f * (D[j][k1] - D[j][k]))
                 de = np.array([math.cos(psi[-1]) - math.cos(psi0), math.sin(psi[-1]) - math.sin(psi0)])
                 J = dG - yc * dsc - dC + (xc + S[j][-1]) * de - dD
             elif material_formula == "telescoped":
                 # ground position of the material point: now at (xc, yc), at tau0 at (xc + dS, yc)
-                xe = xc + S[j][-1] - _interp(S[j], k, f)
+                xe = xc + S[j][-1] - _interp(S[j], k, f, k1)
                 Pnow = np.array([X[-1] + math.cos(psi[-1]) * xc - math.sin(psi[-1]) * yc,
                                  Y[-1] + math.sin(psi[-1]) * xc + math.cos(psi[-1]) * yc])
                 P0 = np.array([X0 + math.cos(psi0) * xe - math.sin(psi0) * yc,
@@ -382,7 +466,8 @@ def pre_history(initial, dt, T_h, vt1, vt2):
     return [steady_state_at(initial, -a * dt, vt1, vt2) for a in range(c, -1, -1)]
 
 
-def simulate(vehicle, terrain, options, dt, T, vt_fn, initial, material_formula="literal", v_eps=None):
+def simulate(vehicle, terrain, options, dt, T, vt_fn, initial, material_formula="literal", v_eps=None,
+             history="knots"):
     """Integrate the hull with semi-implicit Euler (MuJoCo's Euler: velocity first, then the
     pose with the new velocity), recomputing every force from the full stored history each step.
 
@@ -412,7 +497,7 @@ def simulate(vehicle, terrain, options, dt, T, vt_fn, initial, material_formula=
         vy = -sp * vxw + cp * vyw
         states.append(dict(t=t, X=X, Y=Y, psi=psi, vx=vx, vy=vy, om=om, vt1=vt1, vt2=vt2))
         r = naive_forces(vehicle, terrain, options, states, T_h, ax, ay, Fp, v_eps=v_eps,
-                         material_formula=material_formula)
+                         material_formula=material_formula, history=history)
         r.state = dict(states[-1])
         out.append(r)
         # semi-implicit Euler

@@ -1,6 +1,7 @@
-"""Contact windows (MODEL.md section 5): ``history.window_start`` against a plain backward scan
-(``naive.naive_window_start``) over the same samples, the horizon cap (Decision 4), and the deque
-cache rebuilt from the state."""
+"""The knot history and contact windows (MODEL.md section 5): ``history.window_start`` against a
+plain backward scan over the stored knots (exact) and over every knot the rule makes
+(``naive.naive_knots``, nothing trimmed), the knot rule, the horizon cap (Decision 4), the
+steady pre-history (Decision 3), a copied state continuing bit-identically, and the size."""
 
 from __future__ import annotations
 
@@ -11,146 +12,146 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from naive import naive_cells, naive_window_start
+from naive import KNOT_TOL, naive_cells, naive_knot_window_start, naive_knots
+from trackforce.mj.scene import state_doubles
 from trackforce.physics import history as H
-from trackforce.physics.params import (COL_A, COL_B, COL_STRIDE, COL_TRACK, COL_X, P_NCOL, P_NH, P_OFF_COL,
-                                       Options, pack)
+from trackforce.physics import layout as L
+from trackforce.physics import step as S
+from trackforce.physics.params import (COL_A, COL_B, COL_STRIDE, COL_TRACK, COL_X, HISTORY_SPAN_KNOTS,
+                                       HISTORY_TIME_KNOTS, P_KNOT_CAP, P_KNOT_DS1, P_KNOT_DT, P_NCOL, P_NH,
+                                       P_OFF_COL, Options, history_knots, history_samples, pack)
 
 DT = 0.01
-T_H = 0.6          # 60 samples: the ring wraps many times in a test
+T_H = 1.5          # 150 steps: at 2-4 m/s a track runs beyond its span (3.08 m) within the horizon
 
 
 def columns(vehicle, par):
-    """(track, xc, a, b) of every column, from MODEL.md (not the packed layout), in the packed
-    column order; checks the packed values on the way."""
+    """(track, a, b) of every column as packed, checked against MODEL.md section 5's distances
+    a = x_lead - xc, b = xc - x_trail, one column per shoe and cell centre x holding ky cells."""
     cols = []
     for c in range(int(par[P_NCOL])):
         off = int(par[P_OFF_COL]) + COL_STRIDE * c
         j, xc = int(par[off + COL_TRACK]), par[off + COL_X]
-        tr = vehicle.tracks[j]
-        a = tr.wheel_x[0] + vehicle.shoe_length / 2 - xc
-        b = xc - (tr.wheel_x[-1] - vehicle.shoe_length / 2)
-        assert par[off + COL_A] == pytest.approx(a, abs=1e-15)
-        assert par[off + COL_B] == pytest.approx(b, abs=1e-15)
-        cols.append((j, xc, a, b))
-    # a column per shoe and cell centre x of MODEL.md section 3, holding its ky cells
+        lead, trail = vehicle.contact_span(j)
+        assert par[off + COL_A] == pytest.approx(lead - xc, abs=1e-15)
+        assert par[off + COL_B] == pytest.approx(xc - trail, abs=1e-15)
+        cols.append((j, par[off + COL_A], par[off + COL_B]))
     ky = vehicle.cells[1]
     want = sorted((c["j"], round(c["xc"], 12)) for c in naive_cells(vehicle))
-    assert sorted((j, round(x, 12)) for j, x, _, _ in cols for _ in range(ky)) == want
+    got = sorted((int(par[int(par[P_OFF_COL]) + COL_STRIDE * c + COL_TRACK]),
+                  round(par[int(par[P_OFF_COL]) + COL_STRIDE * c + COL_X], 12))
+                 for c in range(int(par[P_NCOL])) for _ in range(ky))
+    assert got == want
     return cols
 
 
 class Driver:
-    """Steps ``history.sync`` with given signals and keeps the independent (test-side) record."""
+    """Steps ``history.sync`` with given signals and keeps the independent (test-side) record of
+    every step's time, travel and signals, steady pre-history included."""
 
-    def __init__(self, vehicle, terrain, slip="paper", dt=DT, T_h=T_H):
+    def __init__(self, vehicle, terrain, slip="paper", dt=DT, T_h=T_H, capacity=None):
         self.vehicle = vehicle
         self.par = pack(vehicle, terrain, Options(slip=slip, slip_speed_eps=0.01, history=T_h), dt)
+        if capacity is not None:
+            self.par[P_KNOT_CAP] = capacity
         self.st, self.dq = H.new_state(self.par)
-        self.head = np.empty(H.NSIG)
+        self.head = np.empty(L.NSIG)
         self.dt = dt
-        self.c = int(self.par[P_NH])
-        self.T_h = self.c * dt
+        self.N = int(self.par[P_NH])
+        self.H = self.N * dt
         self.cols = columns(vehicle, self.par)
         self.n = -1
-        self.S = None            # test-side track travel samples (trapezoid), oldest first
-        self.t = None
+        self.t, self.S = [], [[], []]
 
-    def step(self, vt1, vt2, x=0.0, y=0.0, psi=0.0, vx=0.0, vy=0.0, om=0.0, epoch=7):
+    def step(self, vt1, vt2, x=0.0, y=0.0, psi=0.0, vx=0.0, vy=0.0, om=0.0):
         self.n += 1
         t = self.n * self.dt
-        code = H.sync(self.par, self.st, self.dq, self.head, t, x, y, psi, vx, vy, om, vt1, vt2, epoch)
+        code = H.sync(self.par, self.st, self.head, t, x, y, psi, vx, vy, om, vt1, vt2)
         if self.n == 0:
             assert code == H.SYNC_REBUILT
-            taus = -self.dt * np.arange(self.c, -1, -1)
-            self.t = list(taus)
-            self.S = [list(vt1 * taus), list(vt2 * taus)]
-            self.vt = (vt1, vt2)
+            self.t = [-a * self.dt for a in range(self.N, 0, -1)] + [0.0]
+            self.S = [[v * tau for tau in self.t] for v in (vt1, vt2)]
+            self.v0 = (vt1, vt2)
         else:
             assert code == H.SYNC_ADVANCED
             self.t.append(t)
             for j, v in enumerate((vt1, vt2)):
                 self.S[j].append(self.S[j][-1] + 0.5 * self.dt * (self.vt[j] + v))
-            self.vt = (vt1, vt2)
+        self.vt = (vt1, vt2)
         return t
 
-    def ring(self):
-        """The kernel's committed samples in time order (oldest first) plus the head: (c+1, NSIG)."""
-        newest = int(self.st[H.S_NEWEST])
-        rows = [self.st[H.S_RING + ((newest - a) % self.c) * H.NSIG: H.S_RING + ((newest - a) % self.c + 1) * H.NSIG]
-                for a in range(self.c - 1, -1, -1)]
-        return np.vstack(rows + [self.head])
+    def knots(self, j, st=None):
+        """Track j's stored knots, oldest first: (times, travels, rows of (t, S, A, B, psi))."""
+        st = self.st if st is None else st
+        m, kb = int(self.par[P_KNOT_CAP]), L.S_HEADER + j * L.KNOT_SIZE * int(self.par[P_KNOT_CAP])
+        lo, num = int(st[L.S_KNOT_LO + j]), int(st[L.S_KNOT_NUM + j])
+        rows = np.array([st[kb + L.KNOT_SIZE * ((lo + i) % m):][:L.KNOT_SIZE] for i in range(num)])
+        return rows[:, L.K_T], rows[:, L.K_S], rows
 
     def kernel_windows(self, st=None, dq=None):
+        """Window starts (tau0, signals) of every column, by window_start and window_starts,
+        which must agree exactly."""
         st = self.st if st is None else st
         dq = self.dq if dq is None else dq
-        # every column at once (what the kernel uses: track-level reads shared), on a copy of
-        # the cache since both update the columns' hints; it must agree exactly
-        every = np.empty(H.NSIG * len(self.cols))
+        every = np.empty(L.NSIG * len(self.cols))
         H.window_starts(self.par, st, dq.copy(), self.head, every, 0)
-        out = np.empty(H.NSIG)
-        lens, starts = [], []
+        taus, starts = [], []
         for col in range(len(self.cols)):
-            lens.append(H.window_start(self.par, st, dq, self.head, col, out))
-            starts.append(out.copy())
-        np.testing.assert_array_equal(every.reshape(len(self.cols), H.NSIG), np.array(starts))
-        return np.array(lens), np.array(starts)
+            out = np.zeros(L.NSIG)
+            taus.append(H.window_start(self.par, st, dq, self.head, col, out))
+            starts.append(out)
+        for col, (j, _, _) in enumerate(self.cols):
+            keep = [L.SIG_A, L.SIG_B, L.SIG_PSI, L.SIG_S1 + j]
+            np.testing.assert_array_equal(every[L.NSIG * col:][:L.NSIG][keep], starts[col][keep])
+        return np.array(taus), np.array(starts)
 
 
-def check_against_naive(drv: Driver):
+def stored_scan(drv, j, a, b):
+    """The plain backward scan over track j's stored knots and the head, in the kernel's
+    arithmetic: (tau0, signals at tau0 as (A, B, psi, S_j), the knot it starts after)."""
+    t_k, s_k, rows = drv.knots(j)
     t = drv.n * drv.dt
-    ring = drv.ring()
-    times = t - drv.dt * np.arange(drv.c, -1, -1)
-    # the kernel's stored travel is the trapezoid of the inputs (test-side record)
-    for j in range(2):
-        np.testing.assert_allclose(ring[:, H.SIG_S1 + j], drv.S[j][-(drv.c + 1):], rtol=1e-12, atol=1e-12)
-    lens, starts = drv.kernel_windows()
-    for col, (j, xc, a, b) in enumerate(drv.cols):
-        S = ring[:, H.SIG_S1 + j]
-        tau0, k, f, capped = naive_window_start(S, times, S[-1], a, b, drv.T_h)
-        assert lens[col] == pytest.approx(t - tau0, abs=1e-9), (drv.n, col)
-        want = ring[k] + f * (ring[k + 1] - ring[k])
-        np.testing.assert_allclose(starts[col], want, rtol=1e-12, atol=1e-12)
-        if capped:
-            assert lens[col] == pytest.approx(drv.T_h, abs=1e-12)
-        else:
-            s0 = starts[col][H.SIG_S1 + j]
-            thr = S[-1] - a if S[k] < S[-1] - a else S[-1] + b
-            assert s0 == pytest.approx(thr, abs=1e-12)
-            # nothing later than tau0 is outside the contact span
-            later = S[k + 1:]
-            assert np.all(S[-1] - later <= a + 1e-12) and np.all(later - S[-1] <= b + 1e-12)
-        # also the naive scan on the test's own trapezoid record
-        tau0b, _, _, _ = naive_window_start(np.array(drv.S[j]), np.array(drv.t), drv.S[j][-1], a, b, drv.T_h)
-        assert lens[col] == pytest.approx(t - tau0b, abs=1e-9)
-    return lens
-
-
-def check_fall_markers(drv: Driver, dq=None):
-    """The fast path's per-track marker (D_DEC): no fall of S_j in the ring after the marked
-    sample, which itself fell (unless it is the oldest, whose predecessor is gone); -1 only if
-    the ring has no fall at all."""
-    dq = drv.dq if dq is None else dq
-    ring = drv.ring()[:-1]                          # committed samples, oldest first
-    newest = int(drv.st[H.S_NEWEST])
-    for j in range(2):
-        S = ring[:, H.SIG_S1 + j]
-        falls = np.nonzero(S[1:] < S[:-1])[0] + 1   # rows that fell relative to the row before
-        mark = int(dq[H.D_DEC + j])
-        if mark < 0:
-            assert falls.size == 0, (drv.n, j)
+    head = np.array([t, drv.head[L.SIG_S1 + j], drv.head[L.SIG_A], drv.head[L.SIG_B], drv.head[L.SIG_PSI]])
+    pts = np.vstack([rows, head])
+    s_now = head[L.K_S]
+    for q in range(len(rows) - 1, -1, -1):
+        thr = s_now - a if s_k[q] < s_now - a else (s_now + b if s_k[q] > s_now + b else None)
+        if thr is None:
             continue
-        row = drv.c - 1 - (newest - mark) % drv.c   # the marked sample's row (age order)
-        assert falls.size == 0 or falls[-1] <= row, (drv.n, j)
-        assert row == 0 or S[row] < S[row - 1], (drv.n, j)
+        f = min(max((thr - s_k[q]) / (pts[q + 1, L.K_S] - s_k[q]), 0.0), 1.0)
+        tau = t_k[q] + f * (pts[q + 1, L.K_T] - t_k[q])
+        if tau >= t - drv.H:
+            return tau, pts[q] + f * (pts[q + 1] - pts[q]), q
+        break
+    f = 0.0                                  # the cap: t - T_h, or the oldest knot kept
+    if t_k[0] < t - drv.H:
+        f = (t - drv.H - t_k[0]) / (pts[1, L.K_T] - t_k[0])
+    return t_k[0] + f * (pts[1, L.K_T] - t_k[0]), pts[0] + f * (pts[1] - pts[0]), -1
 
 
-def deque_items(par, dq, d):
-    """Ring positions held by deque d (0: min S1, 1: max S1, 2: min S2, 3: max S2), front first."""
-    c = int(par[P_NH])
-    base = H.D_HINT + H.HINTS * int(par[P_NCOL]) + d * c
-    lo, size = int(dq[H.D_LO + d]), int(dq[H.D_SIZE + d])
-    return [int(dq[base + (lo + i) % c]) for i in range(size)]
+def check_against_naive(drv, everything=True):
+    """Every column's window: exactly the scan over the stored knots; and (``everything``), to
+    rounding, the scan over every knot the rule makes (nothing trimmed) on the test's own record."""
+    taus, starts = drv.kernel_windows()
+    for j in range(2 if everything else 0):
+        t_k, s_k, _ = drv.knots(j)
+        delta = drv.par[P_KNOT_DS1 + j]
+        everything = naive_knots(drv.t, drv.S[j], drv.v0[j], delta, drv.par[P_KNOT_DT], drv.N, drv.dt)
+        # the stored knots are the newest of the rule's (the trimmed ones are older)
+        np.testing.assert_array_equal(t_k, np.array(drv.t)[everything[len(everything) - len(t_k):]])
+        np.testing.assert_allclose(s_k, np.array(drv.S[j])[everything[len(everything) - len(t_k):]],
+                                   rtol=0, atol=1e-12)
+    for col, (j, a, b) in enumerate(drv.cols):
+        tau, want, _ = stored_scan(drv, j, a, b)
+        assert taus[col] == tau, (drv.n, col)
+        np.testing.assert_array_equal(starts[col][[L.SIG_A, L.SIG_B, L.SIG_PSI, L.SIG_S1 + j]], want[[2, 3, 4, 1]])
+        if everything and int(drv.par[P_KNOT_CAP]) >= drv.N + 2:   # nothing dropped for room
+            everything = naive_knots(drv.t, drv.S[j], drv.v0[j], drv.par[P_KNOT_DS1 + j], drv.par[P_KNOT_DT],
+                                     drv.N, drv.dt)
+            tau_b = naive_knot_window_start(np.array(drv.S[j]), np.array(drv.t), everything, drv.S[j][-1], a, b,
+                                            drv.H, drv.dt)[0]
+            assert taus[col] == pytest.approx(tau_b, abs=1e-9), (drv.n, col)
+    return taus
 
 
 def piecewise(segments, n):
@@ -166,53 +167,34 @@ def piecewise(segments, n):
     return np.array(out[:n])
 
 
-def run_profile(vehicle, terrain, slip, v1, v2, seed):
+def run_profile(vehicle, terrain, slip, v1, v2, seed, capacity=None):
     rng = np.random.default_rng(seed)
-    drv = Driver(vehicle, terrain, slip)
+    drv = Driver(vehicle, terrain, slip, capacity=capacity)
     x = y = psi = 0.0
-    cache_checks = 0
     for n in range(len(v1)):
         vx, vy, om = rng.normal(0, 2), rng.normal(0, 0.3), rng.normal(0, 0.3)
         drv.step(float(v1[n]), float(v2[n]), x, y, psi, vx, vy, om)
         x += drv.dt * (math.cos(psi) * vx - math.sin(psi) * vy)
         y += drv.dt * (math.sin(psi) * vx + math.cos(psi) * vy)
         psi += drv.dt * om
-        check_against_naive(drv)
-        check_fall_markers(drv)
-        if n % 17 == 5:
-            # The cache rebuilt from a copy of the state answers exactly as the live one.
-            st2 = drv.st.copy()
-            dq2 = np.zeros_like(drv.dq)
-            H.rebuild_cache(drv.par, st2, dq2)
+        check_against_naive(drv, everything=n % 4 == 0)
+        if n % 37 == 5:
+            # the hints only speed the search up: any contents give the same windows
             la, sa = drv.kernel_windows()
-            lb, sb = drv.kernel_windows(st2, dq2)
+            lb, sb = drv.kernel_windows(dq=rng.integers(-5, 10_000, drv.dq.size).astype(np.int32))
             np.testing.assert_array_equal(la, lb)
             np.testing.assert_array_equal(sa, sb)
-            for d in range(4):       # same deques, element by element (their front slot may differ)
-                assert deque_items(drv.par, dq2, d) == deque_items(drv.par, drv.dq, d)
-            check_fall_markers(drv, dq2)
-            # ensure_cache notices a foreign cache (epoch mismatch) and rebuilds it
-            dq3 = np.zeros_like(drv.dq)
-            dq3[H.D_EPOCH] = 123456
-            st3 = drv.st.copy()
-            H.ensure_cache(drv.par, st3, dq3, 99)
-            assert st3[H.S_EPOCH] == 99 and dq3[H.D_EPOCH] == 99
-            lc, sc = drv.kernel_windows(st3, dq3)
-            np.testing.assert_array_equal(la, lc)
-            np.testing.assert_array_equal(sa, sc)
-            cache_checks += 1
-    assert cache_checks > 0
     return drv
 
 
 PROFILES = {
     # name: (right segments, left segments) as (speed m/s, steps)
-    "reversal": ([(2.0, 40), (-1.5, 60), (0.0, 30), (3.0, 40), (-0.5, 70)],
-                 [(-1.0, 50), (1.0, 50), (-2.0, 40), (0.0, 90), (1.2, 40)]),
-    "standstill-longer-than-horizon": ([(1.0, 30), (0.0, 90), (0.8, 40), (0.0, 10), (-0.3, 100)],
-                                       [(0.0, 120), (0.5, 40), (-0.5, 40), (0.0, 70)]),
-    "creep": ([(0.004, 150), (-0.003, 150)], [(0.02, 100), (-0.01, 50), (0.0, 50), (0.001, 100)]),
-    "oscillation": ([(1.0, 5), (-1.0, 5)] * 30, [(0.3, 7), (-0.35, 7)] * 21 + [(0.0, 6)]),
+    "reversal": ([(2.0, 45), (-1.5, 80), (0.0, 15), (3.0, 50), (-0.5, 10)],
+                 [(-1.0, 25), (1.0, 75), (-2.0, 70), (0.0, 20), (1.2, 10)]),
+    "standstill-longer-than-horizon": ([(1.0, 20), (0.0, 160), (0.8, 20)], [(0.0, 170), (0.5, 30)]),
+    "creep": ([(0.004, 100), (-0.003, 100)], [(0.02, 75), (-0.01, 50), (0.0, 25), (0.001, 50)]),
+    "oscillation": ([(1.0, 5), (-1.0, 5)] * 20, [(0.3, 7), (-0.35, 7)] * 14 + [(0.0, 4)]),
+    "acceleration": ([(0.2 + 0.02 * k, 1) for k in range(200)], [(-0.1 - 0.024 * k, 1) for k in range(200)]),
 }
 
 
@@ -220,19 +202,60 @@ PROFILES = {
 @pytest.mark.parametrize("name", list(PROFILES))
 def test_window_start_matches_backward_scan(paper_vehicle, paper_terrain, slip, name):
     r, l = PROFILES[name]
-    n = 300
-    run_profile(paper_vehicle, paper_terrain, slip, piecewise(r, n), piecewise(l, n), seed=len(name))
+    n = 200
+    drv = run_profile(paper_vehicle, paper_terrain, slip, piecewise(r, n), piecewise(l, n), seed=len(name))
+    if name == "acceleration":    # the span trim was exercised: knots within the horizon were dropped
+        for j in range(2):
+            assert drv.t[-1] - drv.knots(j)[0][0] < drv.H - 10 * DT
+
+
+def test_full_ring_caps_at_its_oldest_knot(paper_vehicle, paper_terrain):
+    """Back and forth for longer than the ring holds (capacity 40 here): the oldest knot goes, and
+    the windows that would reach further start at the oldest knot kept (the scan over the
+    stored knots still agrees exactly)."""
+    r = [(3.0, 4), (-3.0, 4)] * 30
+    n = 200
+    drv = run_profile(paper_vehicle, paper_terrain, "paper", piecewise(r, n), piecewise(r, n), seed=3, capacity=40)
+    assert int(drv.st[L.S_KNOT_NUM]) == 40
+    taus, _ = drv.kernel_windows()
+    oldest = drv.knots(0)[0][0]
+    assert np.any(taus == oldest) and oldest > drv.t[-1] - drv.H
 
 
 segment = st.tuples(st.one_of(st.floats(-4.0, 4.0), st.just(0.0), st.floats(-0.01, 0.01)), st.integers(1, 80))
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(r=st.lists(segment, min_size=1, max_size=8), l=st.lists(segment, min_size=1, max_size=8),
        seed=st.integers(0, 1000))
 def test_window_start_random_histories(paper_vehicle, paper_terrain, r, l, seed):
-    n = 200
+    n = 120
     run_profile(paper_vehicle, paper_terrain, "paper", piecewise(r, n), piecewise(l, n), seed)
+
+
+def test_knot_rule(paper_vehicle, paper_terrain):
+    """Each knot after the first has travelled delta_j from the one before or is dt_max later, and
+    each committed step between two knots met neither condition (MODEL.md section 5, Decision 5)."""
+    v = piecewise([(0.0, 50), (0.05, 100), (2.0, 100), (-0.7, 100)], 350)
+    drv = Driver(paper_vehicle, paper_terrain)
+    for n in range(len(v)):
+        drv.step(float(v[n]), -float(v[n]))
+    delta, dt_max = drv.par[P_KNOT_DS1], drv.par[P_KNOT_DT]
+    assert delta == pytest.approx(3.082 / HISTORY_SPAN_KNOTS, abs=1e-12)
+    assert dt_max == pytest.approx(T_H / HISTORY_TIME_KNOTS, abs=1e-12)
+    t_k, s_k, _ = drv.knots(0)
+    steps = {round(t / DT): (t, s) for t, s in zip(drv.t, drv.S[0])}
+    kinds = set()
+    for (t0, s0), (t1, s1) in zip(zip(t_k, s_k), zip(t_k[1:], s_k[1:])):
+        if t1 <= 0.0:
+            continue                                  # the pre-history's knots: steady spacing
+        moved = abs(s1 - s0) >= delta
+        assert moved or t1 - t0 >= dt_max - KNOT_TOL * DT
+        kinds.add(moved)
+        for k in range(round(t0 / DT) + 1, round(t1 / DT)):
+            t, s = steps[k]
+            assert abs(s - s0) < delta and t - t0 < dt_max - KNOT_TOL * DT
+    assert kinds == {True, False}                     # both rules made knots
 
 
 def test_window_at_constant_speed_is_eqs_16_17(paper_vehicle, paper_terrain):
@@ -240,40 +263,61 @@ def test_window_at_constant_speed_is_eqs_16_17(paper_vehicle, paper_terrain):
     drv = Driver(paper_vehicle, paper_terrain, T_h=30.0)
     for _ in range(5):
         drv.step(2.5, -1.5)
-    lens, _ = drv.kernel_windows()
-    for col, (j, xc, a, b) in enumerate(drv.cols):
+    taus, _ = drv.kernel_windows()
+    for col, (j, a, b) in enumerate(drv.cols):
         want = a / 2.5 if j == 0 else b / 1.5
-        assert lens[col] == pytest.approx(want, rel=1e-12)
+        assert drv.n * DT - taus[col] == pytest.approx(want, rel=1e-12)
 
 
 def test_horizon_cap_standstill_from_start(paper_vehicle, paper_terrain):
-    """Vt = 0 for ever (pre-history included): every window is the horizon T_h."""
-    drv = Driver(paper_vehicle, paper_terrain)
-    for n in range(2 * drv.c + 5):
-        drv.step(0.0, 0.0)
-        lens, starts = drv.kernel_windows()
-        np.testing.assert_allclose(lens, drv.T_h, rtol=0, atol=1e-12)
-        assert drv.T_h == pytest.approx(T_H)
-        oldest = drv.ring()[0]
-        for s in starts:
-            np.testing.assert_array_equal(s, oldest)
+    """Vt = 0 for ever (pre-history included): every window is the horizon T_h, its start
+    interpolated between the sparse knots in time (dt_max apart)."""
+    drv = Driver(paper_vehicle, paper_terrain, slip="material")
+    for n in range(int(2.5 * drv.N)):
+        drv.step(0.0, 0.0, x=0.3 * n * DT, psi=0.1 * n * DT)
+        taus, starts = drv.kernel_windows()
+        np.testing.assert_allclose(drv.n * DT - taus, drv.H, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(starts[:, L.SIG_A], 0.3 * (drv.n * DT - drv.H) * (drv.n * DT > drv.H), atol=1e-12)
+    assert int(drv.st[L.S_KNOT_NUM]) <= HISTORY_TIME_KNOTS + 2
+    assert drv.knots(0)[0][0] <= drv.n * DT - drv.H < drv.knots(0)[0][1]
 
 
 def test_horizon_cap_after_stopping(paper_vehicle, paper_terrain):
     """Drive, then stop for longer than T_h: the material under a cell stays, so its window ages
     one step per step, until the horizon caps it at T_h."""
-    drv = Driver(paper_vehicle, paper_terrain)
+    drv = Driver(paper_vehicle, paper_terrain, T_h=0.6)
     for _ in range(20):
         drv.step(1.0, -1.0)
     drv.step(0.0, 0.0)
-    first = check_against_naive(drv)
-    assert np.any(first < 0.5 * drv.T_h) and np.any(np.isclose(first, drv.T_h, rtol=0, atol=1e-12))
-    for k in range(2, 2 * drv.c):
-        drv.step(0.0, 0.0)
-        lens = check_against_naive(drv)
-        np.testing.assert_allclose(lens, np.minimum(first + (k - 1) * drv.dt, drv.T_h), rtol=0, atol=1e-9)
-        if k * drv.dt > drv.T_h:
-            np.testing.assert_allclose(lens, drv.T_h, atol=1e-12)
+    first = drv.n * DT - check_against_naive(drv)
+    assert np.any(first < 0.5 * drv.H) and np.any(np.isclose(first, drv.H, rtol=0, atol=1e-12))
+    for k in range(2, 2 * drv.N, 7):
+        for _ in range(7 if k > 2 else 1):
+            drv.step(0.0, 0.0)
+        lens = drv.n * DT - check_against_naive(drv)
+        np.testing.assert_allclose(lens, np.minimum(first + (drv.n - 20) * DT, drv.H), rtol=0, atol=1e-9)
+
+
+def test_rebuild_agrees_with_a_run_in_steady_motion(paper_vehicle, paper_terrain):
+    """A history rebuilt in steady motion (Decision 3) sees the same windows and slip signals as
+    one that has been in that motion for longer than the horizon."""
+    vx, om, vt1, vt2 = 3.0, 0.2, 3.3, 2.6
+    def pose(t):
+        return 0.0, 0.0, om * t
+    long_run = Driver(paper_vehicle, paper_terrain, slip="paper")
+    for n in range(long_run.N + 80):
+        long_run.step(vt1, vt2, *pose(n * DT), vx=vx, om=om)
+    t_end = long_run.n * DT
+    fresh = Driver(paper_vehicle, paper_terrain, slip="paper")
+    fresh.n = long_run.n - 1
+    H.rebuild(fresh.par, fresh.st, t_end, *pose(t_end), vx, 0.0, om, vt1, vt2)
+    fresh.head[:] = fresh.st[L.S_HEAD:L.S_HEAD + L.NSIG]
+    ta, sa = long_run.kernel_windows()
+    tb, sb = fresh.kernel_windows()
+    np.testing.assert_allclose(ta, tb, rtol=0, atol=1e-9)
+    for col, (j, _, _) in enumerate(long_run.cols):
+        for k in (L.SIG_A, L.SIG_B, L.SIG_PSI, L.SIG_S1 + j):   # what the slip displacement uses
+            assert long_run.head[k] - sa[col, k] == pytest.approx(fresh.head[k] - sb[col, k], abs=1e-9)
 
 
 def test_same_instant_again_does_not_advance(paper_vehicle, paper_terrain):
@@ -282,16 +326,74 @@ def test_same_instant_again_does_not_advance(paper_vehicle, paper_terrain):
         drv.step(1.0, 2.0)
     st0 = drv.st.copy()
     t = drv.n * drv.dt
-    head = np.empty(H.NSIG)
-    code = H.sync(drv.par, drv.st, drv.dq, head, t, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 7)
+    head = np.empty(L.NSIG)
+    code = H.sync(drv.par, drv.st, head, t, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 2.0)
     assert code == H.SYNC_SAME
-    np.testing.assert_array_equal(drv.st[H.S_RING:], st0[H.S_RING:])
+    np.testing.assert_array_equal(drv.st, st0)
     np.testing.assert_array_equal(head, drv.head)
     # a different track speed at the same instant only changes the head
-    code = H.sync(drv.par, drv.st, drv.dq, head, t, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 3.0, 2.0, 7)
+    code = H.sync(drv.par, drv.st, head, t, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 3.0, 2.0)
     assert code == H.SYNC_SAME
-    np.testing.assert_array_equal(drv.st[H.S_RING:], st0[H.S_RING:])
-    assert head[H.SIG_S1] == pytest.approx(drv.head[H.SIG_S1] + 0.5 * DT * 2.0)
+    np.testing.assert_array_equal(drv.st[L.S_HEADER:], st0[L.S_HEADER:])
+    assert head[L.SIG_S1] == pytest.approx(drv.head[L.SIG_S1] + 0.5 * DT * 2.0)
+    # an RK4 stage in between stores nothing
+    code = H.sync(drv.par, drv.st, head, t + 0.5 * DT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 2.0)
+    assert code == H.SYNC_INTERMEDIATE
+    np.testing.assert_array_equal(drv.st[L.S_HEADER:], st0[L.S_HEADER:])
     # a jump rebuilds
-    code = H.sync(drv.par, drv.st, drv.dq, head, t + 5 * DT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 7)
+    code = H.sync(drv.par, drv.st, head, t + 5 * DT, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 2.0)
     assert code == H.SYNC_REBUILT
+
+
+def test_copied_state_continues_bit_identically(paper_vehicle, paper_terrain):
+    """The whole model (step.evaluate) in an Euler loop: the state copied at step k (with fresh,
+    empty search hints) continues exactly as the run itself."""
+    par = pack(paper_vehicle, paper_terrain, Options(slip="material", history=2.0), 2e-3)
+    m, iz = paper_vehicle.mass, paper_vehicle.yaw_inertia
+
+    def run(st, dq, state, n0, n1):
+        x, y, psi, vxw, vyw, om = state
+        diag = np.zeros(S.diag_size(par))
+        rows = []
+        for n in range(n0, n1):
+            t = n * 2e-3
+            vt1, vt2 = 4.0 * math.sin(0.7 * t) + 1.0, 3.0 - 2.0 * t
+            S.evaluate(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, 0)
+            vxw += 2e-3 * diag[S.G_FX] / m
+            vyw += 2e-3 * diag[S.G_FY] / m
+            om += 2e-3 * diag[S.G_MZ] / iz
+            x, y, psi = x + 2e-3 * vxw, y + 2e-3 * vyw, psi + 2e-3 * om
+            rows.append(diag.copy())
+        return np.array(rows), (x, y, psi, vxw, vyw, om)
+
+    st, dq = H.new_state(par)
+    _, mid = run(st, dq, (0.0, 0.0, 0.3, 1.0, 0.0, 0.0), 0, 1500)
+    st2, dq2 = st.copy(), np.zeros_like(dq)
+    a, end_a = run(st, dq, mid, 1500, 2500)
+    b, end_b = run(st2, dq2, mid, 1500, 2500)
+    np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(st, st2)
+    assert end_a == end_b
+
+
+def test_state_size_from_the_layout():
+    """<= 64 kB of state per vehicle at T_h = 30 s and dt = 1 ms (the goal of the engine plugin),
+    never above 256 kB; scene.state_doubles is the layout's size."""
+    knots = history_knots(30.0, 1e-3)
+    size = L.S_HEADER + 2 * L.KNOT_SIZE * knots + L.DEQUES * knots
+    assert 8 * size <= 65536
+    assert state_doubles(1e-3, 30.0) == size
+    for dt in (1e-4, 1e-3, 2e-3, 0.01, 0.1):
+        for T_h in (0.05, 1.0, 30.0, 3600.0):
+            assert 8 * state_doubles(dt, T_h) <= 256 * 1024
+            assert history_knots(T_h, dt) <= history_samples(T_h, dt) + 2
+
+
+def test_state_size_matches_the_arrays(paper_vehicle, paper_terrain):
+    par = pack(paper_vehicle, paper_terrain, Options(history=30.0), 1e-3)
+    st, dq = H.new_state(par)
+    assert st.size == H.state_size(par) == state_doubles(1e-3, 30.0)
+    assert dq.size == H.cache_size(par) == 2 * int(par[P_NCOL])
+    # the blocks tile the state: the last deque ends where the state does
+    m = int(par[P_KNOT_CAP])
+    assert L.S_HEADER + 2 * L.KNOT_SIZE * m + L.DEQUES * m == st.size

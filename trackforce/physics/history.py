@@ -197,8 +197,8 @@ def _steady_spacing(par, j, v):
     dt = par[P_DT]
     steps = max(1, int(math.ceil(par[P_KNOT_DT] / dt - TIME_TOL)))
     travel = abs(v) * dt
-    if travel > 0.0:
-        steps = min(steps, max(1, int(math.ceil(par[P_KNOT_DS1 + j] / travel))))
+    if travel * steps > par[P_KNOT_DS1 + j]:          # (so the quotient below fits an integer)
+        steps = max(1, int(math.ceil(par[P_KNOT_DS1 + j] / travel)))
     return steps
 
 
@@ -389,7 +389,7 @@ def _interpolate(st, head, kb, pos, newest, j, f, m, out, o):
 @njit(cache=True, error_model="numpy", inline="always")
 def _window(par, st, dq, head, col, out, o):
     """The contact-window search of column ``col`` (the one search): signals at tau0 into
-    out[o:o + NSIG]; returns the window length t - tau0 [s]."""
+    out[o:o + NSIG]; returns tau0 [s]."""
     off = int(par[P_OFF_COL]) + COL_STRIDE * col
     j = int(par[off + COL_TRACK])
     m = knots_num(par)
@@ -429,7 +429,7 @@ def _window(par, st, dq, head, col, out, o):
         tau0 = _interpolate(st, head, kb, best_pos, newest, j, (best_thr - st[k0 + K_S]) / (s1 - st[k0 + K_S]),
                             m, out, o)
         if tau0 >= t - horizon:
-            return t - tau0
+            return tau0
     # No exit after t - T_h: the window is the horizon (Decision 4), or reaches the oldest knot.
     oldest = int(st[S_KNOT_LO + j])
     k0 = kb + KNOT_SIZE * oldest
@@ -437,7 +437,7 @@ def _window(par, st, dq, head, col, out, o):
     if st[k0 + K_T] < t - horizon:
         t1 = st[S_TIME] if oldest == newest else st[kb + KNOT_SIZE * _wrap(oldest + 1, m) + K_T]
         f = (t - horizon - st[k0 + K_T]) / (t1 - st[k0 + K_T])
-    return t - _interpolate(st, head, kb, oldest, newest, j, f, m, out, o)
+    return _interpolate(st, head, kb, oldest, newest, j, f, m, out, o)
 
 
 @njit(cache=True, error_model="numpy")
@@ -445,7 +445,7 @@ def window_start(par, st, dq, head, col, out, o=0):
     """Signals at tau0, the start of the contact window of column ``col``, into
     ``out[o:o + NSIG]`` (an offset, not a slice: slices cost reference counting in the hot loop;
     of the two travels only the column's track's is written). ``head`` holds the signals at t;
-    ``dq`` the search hints (updated). Returns the window length t - tau0 [s]."""
+    ``dq`` the search hints (updated). Returns tau0 [s]; the window is t - tau0 long."""
     return _window(par, st, dq, head, col, out, o)
 
 

@@ -227,6 +227,14 @@ def _interp(sig, k, f, k1=None):
     return sig[k] + f * (sig[k1] - sig[k])
 
 
+def _interp_ground(X, Y, psi, k, f, k1):
+    """Ground position between knots k and k1 at fraction f on the arc of a hull at constant
+    body-frame velocity (history.py: the chord turned by -(1 - f) dpsi/2, to second order)."""
+    dx, dy, dp = X[k1] - X[k], Y[k1] - Y[k], psi[k1] - psi[k]
+    c = -0.5 * f * (1.0 - f) * dp
+    return X[k] + f * dx - c * dy, Y[k] + f * dy + c * dx
+
+
 KNOT_TOL = 1e-6
 """Times within KNOT_TOL dt count as equal (as in the kernels)."""
 
@@ -384,7 +392,10 @@ def naive_forces(vehicle, terrain, options, states, T_h, ax=0.0, ay=0.0, F=(0.0,
             jj = math.hypot(jx, jy)
         else:
             psi0 = _interp(psi, k, f, k1)
-            X0, Y0 = _interp(X, k, f, k1), _interp(Y, k, f, k1)
+            if history == "knots":
+                X0, Y0 = _interp_ground(X, Y, psi, k, f, k1)
+            else:
+                X0, Y0 = _interp(X, k, f), _interp(Y, k, f)
             if material_formula == "literal":
                 # J = d(X, Y) - yc d(sin psi, -cos psi) - dC_j + (xc + S_j(t)) d e(psi) - dD_j
                 dG = np.array([X[-1] - X0, Y[-1] - Y0])

@@ -51,6 +51,7 @@ class Driver:
 
     def __init__(self, vehicle, terrain, slip="paper", dt=DT, T_h=T_H, capacity=None):
         self.vehicle = vehicle
+        self.slip = slip
         self.par = pack(vehicle, terrain, Options(slip=slip, slip_speed_eps=0.01, history=T_h), dt)
         if capacity is not None:
             self.par[P_KNOT_CAP] = capacity
@@ -121,12 +122,24 @@ def stored_scan(drv, j, a, b):
         f = min(max((thr - s_k[q]) / (pts[q + 1, L.K_S] - s_k[q]), 0.0), 1.0)
         tau = t_k[q] + f * (pts[q + 1, L.K_T] - t_k[q])
         if tau >= t - drv.H:
-            return tau, pts[q] + f * (pts[q + 1] - pts[q]), q
+            return tau, between(drv, pts[q], pts[q + 1], f), q
         break
     f = 0.0                                  # the cap: t - T_h, or the oldest knot kept
     if t_k[0] < t - drv.H:
         f = (t - drv.H - t_k[0]) / (pts[1, L.K_T] - t_k[0])
-    return t_k[0] + f * (pts[1, L.K_T] - t_k[0]), pts[0] + f * (pts[1] - pts[0]), -1
+    return t_k[0] + f * (pts[1, L.K_T] - t_k[0]), between(drv, pts[0], pts[1], f), -1
+
+
+def between(drv, p0, p1, f):
+    """Knot fields f of the way from p0 to p1: linear, except the material model's ground
+    position, on the arc of a constant body-frame velocity (history._interpolate's rule)."""
+    d = p1 - p0
+    out = p0 + f * d
+    if drv.slip == "material":
+        c = -0.5 * f * (1.0 - f) * d[L.K_PSI]
+        out[L.K_A] = p0[L.K_A] + f * d[L.K_A] - c * d[L.K_B]
+        out[L.K_B] = p0[L.K_B] + f * d[L.K_B] + c * d[L.K_A]
+    return out
 
 
 def check_against_naive(drv, everything=True):

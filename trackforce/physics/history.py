@@ -368,10 +368,15 @@ def _last_below(st, kb, db, dlo, size, m, sign, kt, hint):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _interpolate(st, head, kb, pos, newest, j, f, m, out, o):
+def _interpolate(st, head, kb, pos, newest, j, f, m, ground, out, o):
     """Signals the fraction f (clamped to [0, 1]) of the way from track j's knot at ring position
     ``pos`` to the next knot (the head after the newest), into out[o:o + NSIG] (S_j only of the
-    two travels); returns their time [s]."""
+    two travels); returns their time [s].
+
+    Every signal is linear between knots, except a ground position (``ground``: the material
+    model's X, Y), which follows the arc that a hull at constant body-frame velocity turning by
+    dpsi traces: the chord turned by -(1 - f) dpsi/2, to second order in dpsi (a chord's error
+    in a turn of radius R is delta^2/(8 R): with knots 1 cm apart, a few µm against mm of slip)."""
     f = min(max(f, 0.0), 1.0)
     k0 = kb + KNOT_SIZE * pos
     if pos == newest:
@@ -379,9 +384,13 @@ def _interpolate(st, head, kb, pos, newest, j, f, m, out, o):
     else:
         k1 = kb + KNOT_SIZE * _wrap(pos + 1, m)
         t1, s1, a1, b1, p1 = st[k1 + K_T], st[k1 + K_S], st[k1 + K_A], st[k1 + K_B], st[k1 + K_PSI]
-    out[o + SIG_A] = st[k0 + K_A] + f * (a1 - st[k0 + K_A])
-    out[o + SIG_B] = st[k0 + K_B] + f * (b1 - st[k0 + K_B])
-    out[o + SIG_PSI] = st[k0 + K_PSI] + f * (p1 - st[k0 + K_PSI])
+    da = a1 - st[k0 + K_A]
+    db = b1 - st[k0 + K_B]
+    dp = p1 - st[k0 + K_PSI]
+    c = -0.5 * f * (1.0 - f) * dp if ground else 0.0
+    out[o + SIG_A] = st[k0 + K_A] + f * da - c * db
+    out[o + SIG_B] = st[k0 + K_B] + f * db + c * da
+    out[o + SIG_PSI] = st[k0 + K_PSI] + f * dp
     out[o + SIG_S1 + j] = st[k0 + K_S] + f * (s1 - st[k0 + K_S])
     return st[k0 + K_T] + f * (t1 - st[k0 + K_T])
 
@@ -397,6 +406,7 @@ def _window(par, st, dq, head, col, out, o):
     t = st[S_TIME]
     s_now = head[SIG_S1 + j]
     newest = _newest(st, j, m)
+    ground = int(par[P_SLIP]) != 0           # the material model's signals A, B are X, Y
     best_age = m                            # sentinel: no knot beyond either threshold
     best_pos = 0
     best_thr = 0.0
@@ -427,7 +437,7 @@ def _window(par, st, dq, head, col, out, o):
         k0 = kb + KNOT_SIZE * best_pos
         s1 = head[SIG_S1 + j] if best_pos == newest else st[kb + KNOT_SIZE * _wrap(best_pos + 1, m) + K_S]
         tau0 = _interpolate(st, head, kb, best_pos, newest, j, (best_thr - st[k0 + K_S]) / (s1 - st[k0 + K_S]),
-                            m, out, o)
+                            m, ground, out, o)
         if tau0 >= t - horizon:
             return tau0
     # No exit after t - T_h: the window is the horizon (Decision 4), or reaches the oldest knot.
@@ -437,7 +447,7 @@ def _window(par, st, dq, head, col, out, o):
     if st[k0 + K_T] < t - horizon:
         t1 = st[S_TIME] if oldest == newest else st[kb + KNOT_SIZE * _wrap(oldest + 1, m) + K_T]
         f = (t - horizon - st[k0 + K_T]) / (t1 - st[k0 + K_T])
-    return _interpolate(st, head, kb, oldest, newest, j, f, m, out, o)
+    return _interpolate(st, head, kb, oldest, newest, j, f, m, ground, out, o)
 
 
 @njit(cache=True, error_model="numpy")

@@ -335,18 +335,22 @@ def _key(st, kb, db, dlo, i, m, sign):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _last_below(st, kb, db, dlo, size, m, sign, kt, hint):
-    """Last logical index i of a deque whose key sign*S_j is < kt, or -1 (keys increase with i).
+    """Last logical index i of a deque whose key sign*S_j is < kt (keys increase with i), given
+    that the front's is (the caller checks that once per track: ``_track``).
 
     Gallops from ``hint`` (a logical index; any value is correct, a good one is fast)."""
-    if size == 0 or _key(st, kb, db, dlo, 0, m, sign) >= kt:
-        return -1                           # the usual answer on the side the track is not moving to
     i = hint
     if i < 0 or i >= size:
         i = size - 1
     if _key(st, kb, db, dlo, i, m, sign) < kt:
+        # The usual cases: the hint itself (the window started after the same knot last step)
+        # or the one after it (the track has travelled on past a knot since).
         if i + 1 == size or _key(st, kb, db, dlo, i + 1, m, sign) >= kt:
-            return i                        # the usual case: the hint itself
-        step = 1                            # the answer is after i: gallop towards the newest end
+            return i
+        i += 1
+        if i + 1 == size or _key(st, kb, db, dlo, i + 1, m, sign) >= kt:
+            return i
+        step = 1                            # the answer is further on: gallop towards the newest end
         while i + step < size and _key(st, kb, db, dlo, i + step, m, sign) < kt:
             i += step
             step *= 2
@@ -368,86 +372,100 @@ def _last_below(st, kb, db, dlo, size, m, sign, kt, hint):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _interpolate(st, head, kb, pos, newest, j, f, m, ground, out, o):
+def _interpolate(st, head, kb, pos, newest, j, f, m, t_now, ground, out, o):
     """Signals the fraction f (clamped to [0, 1]) of the way from track j's knot at ring position
-    ``pos`` to the next knot (the head after the newest), into out[o:o + NSIG] (S_j only of the
-    two travels); returns their time [s].
+    ``pos`` to the next knot (the head, at t_now, after the newest), into out[o:o + NSIG] (S_j
+    only of the two travels); returns their time [s].
 
     Every signal is linear between knots, except a ground position (``ground``: the material
     model's X, Y), which follows the arc that a hull at constant body-frame velocity turning by
     dpsi traces: the chord turned by -(1 - f) dpsi/2, to second order in dpsi (a chord's error
-    in a turn of radius R is delta^2/(8 R): with knots 1 cm apart, a few µm against mm of slip)."""
+    in a turn of radius R is delta^2/(8 R): with knots 1 cm apart, a few µm against mm of slip).
+    Everything is read before anything is written (the compiler cannot tell the arrays apart)."""
     f = min(max(f, 0.0), 1.0)
     k0 = kb + KNOT_SIZE * pos
+    t0, s0, a0, b0, p0 = st[k0 + K_T], st[k0 + K_S], st[k0 + K_A], st[k0 + K_B], st[k0 + K_PSI]
     if pos == newest:
-        t1, s1, a1, b1, p1 = st[S_TIME], head[SIG_S1 + j], head[SIG_A], head[SIG_B], head[SIG_PSI]
+        t1, s1, a1, b1, p1 = t_now, head[SIG_S1 + j], head[SIG_A], head[SIG_B], head[SIG_PSI]
     else:
         k1 = kb + KNOT_SIZE * _wrap(pos + 1, m)
         t1, s1, a1, b1, p1 = st[k1 + K_T], st[k1 + K_S], st[k1 + K_A], st[k1 + K_B], st[k1 + K_PSI]
-    da = a1 - st[k0 + K_A]
-    db = b1 - st[k0 + K_B]
-    dp = p1 - st[k0 + K_PSI]
+    da, db, dp = a1 - a0, b1 - b0, p1 - p0
     c = -0.5 * f * (1.0 - f) * dp if ground else 0.0
-    out[o + SIG_A] = st[k0 + K_A] + f * da - c * db
-    out[o + SIG_B] = st[k0 + K_B] + f * db + c * da
-    out[o + SIG_PSI] = st[k0 + K_PSI] + f * dp
-    out[o + SIG_S1 + j] = st[k0 + K_S] + f * (s1 - st[k0 + K_S])
-    return st[k0 + K_T] + f * (t1 - st[k0 + K_T])
+    out[o + SIG_A] = a0 + f * da - c * db
+    out[o + SIG_B] = b0 + f * db + c * da
+    out[o + SIG_PSI] = p0 + f * dp
+    out[o + SIG_S1 + j] = s0 + f * (s1 - s0)
+    return t0 + f * (t1 - t0)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _window(par, st, dq, head, col, out, o):
-    """The contact-window search of column ``col`` (the one search): signals at tau0 into
-    out[o:o + NSIG]; returns tau0 [s]."""
-    off = int(par[P_OFF_COL]) + COL_STRIDE * col
-    j = int(par[off + COL_TRACK])
-    m = knots_num(par)
-    kb = knots_adr(par, j)
-    t = st[S_TIME]
+def _side(st, dq, hslot, kb, db, dlo, size, m, newest, sign, thr, front):
+    """The latest knot of track j beyond ``thr`` on one side (sign 1: S_j < thr, the suffix
+    minima's deque; -1: S_j > thr, the maxima's), by ``_last_below`` from the column's hint in
+    dq[hslot] (updated); returns (its age in knots before the newest, its ring position), or
+    (m, 0) if there is none. ``front``: S_j at the deque's front, the ring's extreme."""
+    if sign * front >= sign * thr:
+        return m, 0                        # the usual answer on the side the track is not moving to
+    hint = dq[hslot] - dlo                 # the hint is a deque slot: its logical index
+    if hint < 0:
+        hint += m
+    i = _last_below(st, kb, db, dlo, size, m, sign, sign * thr, hint)
+    if i < 0:
+        return m, 0
+    slot = _wrap(dlo + i, m)
+    pos = int(st[db + slot])
+    dq[hslot] = slot                        # next step the answer is this knot or one of the next
+    age = newest - pos
+    return (age + m if age < 0 else age), pos
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _window(st, dq, head, col, a, b, j, m, kb, db0, db1, lo0, n0, lo1, n1, s_min, s_max, oldest, newest, t,
+            horizon, ground, out, o):
+    """The contact-window search of one column (the one search; MODEL.md section 5): the latest
+    knot of its track j beyond either threshold, S_j(t) - a or S_j(t) + b, then the crossing
+    between it and the next; no crossing after t - T_h: the horizon (Decision 4). Signals at tau0
+    into out[o:o + NSIG]; returns tau0 [s]. What all columns of a track share comes in as
+    arguments (``_track``): read once per track, not reloaded after each store."""
     s_now = head[SIG_S1 + j]
-    newest = _newest(st, j, m)
-    ground = int(par[P_SLIP]) != 0           # the material model's signals A, B are X, Y
-    best_age = m                            # sentinel: no knot beyond either threshold
-    best_pos = 0
-    best_thr = 0.0
-    for side in range(2):
-        d = 2 * j + side
-        sign = 1.0 if side == 0 else -1.0
-        thr = s_now - par[off + COL_A] if side == 0 else s_now + par[off + COL_B]
-        db = deque_adr(par, d)
-        dlo = int(st[S_DEQUE_LO + d])
-        hslot = HINTS * col + side
-        hint = dq[hslot] - dlo              # the hint is a deque slot: its logical index
-        if hint < 0:
-            hint += m
-        i = _last_below(st, kb, db, dlo, int(st[S_DEQUE_NUM + d]), m, sign, sign * thr, hint)
-        if i < 0:
-            continue
-        slot = _wrap(dlo + i, m)
-        dq[hslot] = _wrap(slot + 1, m)      # a steadily moving track's window starts one knot later next
-        pos = int(st[db + slot])
-        age = newest - pos
-        if age < 0:
-            age += m
-        if age < best_age:
-            best_age, best_pos, best_thr = age, pos, thr
-    horizon = par[P_NH] * par[P_DT]
-    if best_age < m:
-        # The crossing of the threshold between the found knot and the next (linear S_j).
-        k0 = kb + KNOT_SIZE * best_pos
-        s1 = head[SIG_S1 + j] if best_pos == newest else st[kb + KNOT_SIZE * _wrap(best_pos + 1, m) + K_S]
-        tau0 = _interpolate(st, head, kb, best_pos, newest, j, (best_thr - st[k0 + K_S]) / (s1 - st[k0 + K_S]),
-                            m, ground, out, o)
+    thr_lo = s_now - a
+    thr_hi = s_now + b
+    age0, pos0 = _side(st, dq, HINTS * col, kb, db0, lo0, n0, m, newest, 1.0, thr_lo, s_min)
+    age1, pos1 = _side(st, dq, HINTS * col + 1, kb, db1, lo1, n1, m, newest, -1.0, thr_hi, s_max)
+    if age0 < m or age1 < m:
+        pos, thr = (pos0, thr_lo) if age0 < age1 else (pos1, thr_hi)
+        k0 = kb + KNOT_SIZE * pos
+        s0 = st[k0 + K_S]
+        s1 = s_now if pos == newest else st[kb + KNOT_SIZE * _wrap(pos + 1, m) + K_S]
+        tau0 = _interpolate(st, head, kb, pos, newest, j, (thr - s0) / (s1 - s0), m, t, ground, out, o)
         if tau0 >= t - horizon:
             return tau0
     # No exit after t - T_h: the window is the horizon (Decision 4), or reaches the oldest knot.
-    oldest = int(st[S_KNOT_LO + j])
     k0 = kb + KNOT_SIZE * oldest
+    t0 = st[k0 + K_T]
     f = 0.0
-    if st[k0 + K_T] < t - horizon:
-        t1 = st[S_TIME] if oldest == newest else st[kb + KNOT_SIZE * _wrap(oldest + 1, m) + K_T]
-        f = (t - horizon - st[k0 + K_T]) / (t1 - st[k0 + K_T])
-    return _interpolate(st, head, kb, oldest, newest, j, f, m, ground, out, o)
+    if t0 < t - horizon:
+        t1 = t if oldest == newest else st[kb + KNOT_SIZE * _wrap(oldest + 1, m) + K_T]
+        f = (t - horizon - t0) / (t1 - t0)
+    return _interpolate(st, head, kb, oldest, newest, j, f, m, t, ground, out, o)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _track(par, st, j):
+    """What every column of track j looks at: (m, its knot ring's offset, its two deques'
+    offsets, fronts and sizes, the smallest and largest S_j in the ring (the deques' front
+    knots), the oldest and newest knots' ring positions). A ring always holds a knot."""
+    m = knots_num(par)
+    lo = int(st[S_KNOT_LO + j])
+    newest = _wrap(lo + int(st[S_KNOT_NUM + j]) - 1, m)
+    kb = knots_adr(par, j)
+    db0, db1 = deque_adr(par, 2 * j), deque_adr(par, 2 * j + 1)
+    lo0, lo1 = int(st[S_DEQUE_LO + 2 * j]), int(st[S_DEQUE_LO + 2 * j + 1])
+    s_min = st[kb + KNOT_SIZE * int(st[db0 + lo0]) + K_S]
+    s_max = st[kb + KNOT_SIZE * int(st[db1 + lo1]) + K_S]
+    return (m, kb, db0, db1, lo0, int(st[S_DEQUE_NUM + 2 * j]), lo1, int(st[S_DEQUE_NUM + 2 * j + 1]),
+            s_min, s_max, lo, newest)
 
 
 @njit(cache=True, error_model="numpy")
@@ -456,11 +474,30 @@ def window_start(par, st, dq, head, col, out, o=0):
     ``out[o:o + NSIG]`` (an offset, not a slice: slices cost reference counting in the hot loop;
     of the two travels only the column's track's is written). ``head`` holds the signals at t;
     ``dq`` the search hints (updated). Returns tau0 [s]; the window is t - tau0 long."""
-    return _window(par, st, dq, head, col, out, o)
+    off = int(par[P_OFF_COL]) + COL_STRIDE * col
+    j = int(par[off + COL_TRACK])
+    m, kb, db0, db1, lo0, n0, lo1, n1, s_min, s_max, oldest, newest = _track(par, st, j)
+    return _window(st, dq, head, col, par[off + COL_A], par[off + COL_B], j, m, kb, db0, db1, lo0, n0, lo1, n1,
+                   s_min, s_max, oldest, newest, st[S_TIME], par[P_NH] * par[P_DT], int(par[P_SLIP]) != 0, out, o)
 
 
 @njit(cache=True, error_model="numpy")
 def window_starts(par, st, dq, head, out, o):
-    """``window_start`` of every column, column ``col`` into ``out[o + NSIG*col:][:NSIG]``."""
+    """``window_start`` of every column, column ``col`` into ``out[o + NSIG*col:][:NSIG]``.
+
+    The columns come track by track, so what all columns of a track look at is read once."""
+    t = st[S_TIME]
+    horizon = par[P_NH] * par[P_DT]
+    ground = int(par[P_SLIP]) != 0          # the material model's signals A, B are X, Y
+    off_col = int(par[P_OFF_COL])
+    jv = -1
+    m = kb = db0 = db1 = lo0 = n0 = lo1 = n1 = oldest = newest = 0
+    s_min = s_max = 0.0
     for col in range(int(par[P_NCOL])):
-        _window(par, st, dq, head, col, out, o + NSIG * col)
+        off = off_col + COL_STRIDE * col
+        j = int(par[off + COL_TRACK])
+        if j != jv:
+            jv = j
+            m, kb, db0, db1, lo0, n0, lo1, n1, s_min, s_max, oldest, newest = _track(par, st, j)
+        _window(st, dq, head, col, par[off + COL_A], par[off + COL_B], j, m, kb, db0, db1, lo0, n0, lo1, n1,
+                s_min, s_max, oldest, newest, t, horizon, ground, out, o + NSIG * col)

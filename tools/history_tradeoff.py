@@ -33,8 +33,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 BASE = "5e16980"
 """The last revision with the per-step history."""
-SETTINGS = [(0.25, 120), (0.5, 120), (1.0, 120), (2.0, 120), (5.0, 120), (1.0, 60), (1.0, 240)]
-"""(delta for Table 1 [cm], knots per horizon) of each row."""
+SETTINGS = [(1233, 120), (616, 120), (300, 120), (154, 120), (62, 120), (300, 60), (300, 240)]
+"""(knots per contact span, knots per horizon) of each row: delta = 0.25, 0.5, 1.03 (the
+default), 2 and 5 cm for Table 1; dt_max = 0.25 s (the default), 0.5 s and 0.125 s at 30 s."""
 SPAN = 3.082
 """x_lead - x_trail of the Table 1 vehicle's tracks [m] (both the same)."""
 
@@ -59,9 +60,8 @@ def runs(tree: Path, dest: Path) -> dict[str, np.ndarray]:
     return {k: np.array(v) for k, v in json.loads(dest.read_text()).items()}
 
 
-def this_tree(delta_cm: float, time_knots: int, dest: Path) -> tuple[dict[str, np.ndarray], int]:
+def this_tree(span_knots: int, time_knots: int, dest: Path) -> tuple[dict[str, np.ndarray], int]:
     """``runs`` of this tree with one knot setting, and its state bytes at the defaults."""
-    span_knots = round(SPAN / (delta_cm / 100.0))
     code = (f"import trackforce.physics.params as p; p.HISTORY_SPAN_KNOTS = {span_knots}; "
             f"p.HISTORY_TIME_KNOTS = {time_knots}\n" + _RUN.format(tools=str(ROOT / "tools"), dest=str(dest)))
     code += ("\nfrom trackforce.mj.scene import state_doubles\n"
@@ -96,15 +96,15 @@ def main(argv=None) -> int:
         print(f"running the examples with {args.base}", file=sys.stderr)
         ref = runs(tmp / "base", tmp / "base.json")
         rows = []
-        for delta, nt in SETTINGS:
-            print(f"running the examples with delta = {delta} cm, {nt} knots per horizon", file=sys.stderr)
-            new, size = this_tree(delta, nt, tmp / f"new_{delta}_{nt}.json")
-            rows.append((delta, 30.0 / nt, size, *gaps(ref, new)))
+        for n, nt in SETTINGS:
+            print(f"running the examples with {n} knots per span, {nt} per horizon", file=sys.stderr)
+            new, size = this_tree(n, nt, tmp / f"new_{n}_{nt}.json")
+            rows.append((100.0 * SPAN / n, 30.0 / nt, size, *gaps(ref, new)))
     print("| delta (Table 1) [cm] | dt_max at T_h = 30 s [s] | state per vehicle [B] | max path gap | "
           "final path gap | max yaw gap [deg] |")
     print("|---:|---:|---:|---:|---:|---:|")
     for delta, dtmax, size, worst, final, yaw in rows:
-        print(f"| {delta:g} | {dtmax:g} | {size} | {100 * worst:.2g} % | {100 * final:.2g} % | {yaw:.2g} |")
+        print(f"| {delta:.3g} | {dtmax:g} | {size} | {100 * worst:.2g} % | {100 * final:.2g} % | {yaw:.2g} |")
     return 0
 
 

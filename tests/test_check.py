@@ -107,16 +107,6 @@ def test_the_models_own_step_is_bounded(tmp_path, capsys):
     assert err.rstrip().endswith("got 1e-06; set [run] timestep"), err
 
 
-def test_history_memory_at_the_models_step(tmp_path, capsys):
-    _scene_with_step(tmp_path, 2e-5)
-    path = write(tmp_path, '[run]\nduration = 2.0\n[vehicle]\nmodel = "tank.xml"\n' + INPUT
-                 + "[model]\nhistory = 600\n")
-    rc, out, err = check(capsys, path)
-    assert rc == 2
-    assert f"{path}: [model] history: 600.0 s at the model's timestep, 2e-05 s is a 1.12 GB " in err
-    assert "i.e. history <= 134.2 s at this step" in err
-
-
 # ------------------------------------------------------------------------------------------
 # The output rate (spec.output_stride, effective_rate, rate_note)
 # ------------------------------------------------------------------------------------------

@@ -16,7 +16,6 @@ from pathlib import Path
 import pytest
 
 from trackforce.cli import main
-from trackforce.scenario.load import HISTORY_BYTES_PER_STEP
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -108,8 +107,6 @@ CASES = {
                        "line 4, column time"),
     "timestep 0.05": (toml(RUN + "timestep = 0.05\n" + INPUT), "[run] timestep",
                       "<= 0.02 s (above it the explicit shear damper"),
-    "history memory at 1e-5": (toml(RUN + "timestep = 1e-5\n" + INPUT + "[model]\nhistory = 3000\n"),
-                               "[model] history", "[run] timestep = 1e-05 s is a 11.2 GB history ring"),
     "1e9 steps": (toml("[run]\nduration = 1e5\ntimestep = 1e-4\n" + INPUT), "[run] duration",
                   "1e9 steps at [run] timestep = 0.0001 s: at most 1e8 steps"),
     "rate above the step rate": (toml(RUN + "timestep = 0.001\n" + INPUT + "[output]\nrate = 2000\n"),
@@ -177,12 +174,6 @@ def test_every_message_is_one_line(tmp_path, capsys):
         main(["check", str(path)])
         err = capsys.readouterr().err
         assert len(err.strip().splitlines()) == 1, (key, fragment, err)
-
-
-def test_history_bytes_per_step_is_the_ring_layout():
-    from trackforce.physics.history import NSIG
-
-    assert HISTORY_BYTES_PER_STEP == NSIG * 8
 
 
 def test_a_byte_order_mark_is_accepted(tmp_path, capsys):

@@ -512,4 +512,3 @@ def test_bound_reasons_quote_their_constants():
     """The reasons spell out numbers of the constants beside them: they must agree."""
     assert load_mod.STEP_LIMIT == 10**8 and load_mod.TIMESTEP_RANGE == (1e-5, 0.02)
     assert load_mod.BOUNDS["run.duration"].high == 2e6
-    assert load_mod.HISTORY_BYTES_PER_STEP * 30.0 / load_mod.TIMESTEP_RANGE[0] == pytest.approx(120e6)

@@ -310,12 +310,18 @@ def test_timestep_changed_after_tracks_follows_the_new_step():
     fresh = _drive(fresh_model, mujoco.MjData(fresh_model), Tracks(fresh_model), "a/", 1000)
     for k in ("x", "y", "yaw", "load_right_1", "slip_left_3"):
         np.testing.assert_array_equal(changed[k], fresh[k], err_msg=k)
-    # Back to a finer step than the userdata was sized for: a clear error, every call.
+    # Back to a finer step than the model was built at: the knot history's size does not
+    # depend on the step (params.history_knots), so it fits and follows too.
     tracks_2ms = Tracks(fresh_model)
     fresh_model.opt.timestep = 0.001
-    with pytest.raises(ValueError, match=r"timestep changed from 0.002 s to 0.001 s after Tracks\(model\).*"
-                                         r"set the time step before add_vehicle"):
-        tracks_2ms.apply(mujoco.MjData(fresh_model))
+    back = _drive(fresh_model, mujoco.MjData(fresh_model), tracks_2ms, "a/", 1000)
+    assert tracks_2ms.info["a/"]["dt"] == 0.001
+    ms_spec = _empty_scene(dt=0.001)
+    add_vehicle(ms_spec, "paper", prefix="a/")
+    ms_model = ms_spec.compile()
+    at_1ms = _drive(ms_model, mujoco.MjData(ms_model), Tracks(ms_model), "a/", 1000)
+    for k in ("x", "yaw", "load_right_1"):
+        np.testing.assert_array_equal(back[k], at_1ms[k], err_msg=k)
 
 
 def test_light_vehicles_compile_and_run():

@@ -275,7 +275,7 @@ def report(res) -> str:
     if res.get("wheels_over_compiled"):
         lines.append(f"wheel workaround / compiled     {r('wheels_over_compiled'):.2f}  (goal >= 4)")
     lines.append(f"two threads over one            {res['batch_speedup_2_threads']:.2f}  (goal >= 1.8)")
-    lines.append(f"history per vehicle             {res['history_bytes_per_vehicle'] / 1e6:.2f} MB  (goal <= 2 MB)")
+    lines.append(f"history per vehicle             {res['history_bytes_per_vehicle'] / 1e3:.1f} kB  (goal <= 64 kB)")
     return "\n".join(lines)
 
 

@@ -13,9 +13,10 @@ State. The track history of a vehicle is float64 state that lives in ``data.user
 model has room for it (``add_vehicle`` and ``trackforce run`` make room), so ``mj_copyData``,
 ``mj_getState``/``mj_setState`` and rollouts carry it; the history advances only when
 ``data.time`` has moved on by exactly one time step, and is rebuilt from the current state (the
-steady pre-history of MODEL.md section 5) on any other jump. A derived int32 cache (contact
-window deques) is kept per MjData and revalidated against the state each call. Trackforce owns
-``userdata[0:Tracks.userdata_size]``.
+steady pre-history of MODEL.md section 5) on any other jump. The history is knots per
+increment of track travel (``physics.history``: 64 kB per vehicle at the defaults); only the
+contact-window search hints (int32, any contents give the same results) are kept per MjData
+outside it. Trackforce owns ``userdata[0:Tracks.userdata_size]``.
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ import numpy as np
 from numba import njit
 
 from ..physics import history, outputs, step
-from ..physics.params import (P_NH, P_RS, P_VEPS, P_X0, P_Y0, P_YAW0, Options, Terrain, check_stability,
+from ..physics.params import (P_KNOT_CAP, P_RS, P_VEPS, P_X0, P_Y0, P_YAW0, Options, Terrain, check_stability,
                               default_slip_speed_eps, pack)
 from .declare import DeclarationError, Declared, drivetrain, find_prefixes, read_vehicle, signature
 from ..physics.ptr import f64_ptr, fptr, i32_ptr, iptr
@@ -222,8 +223,10 @@ class _Bound:
         self.data_ref = weakref.ref(data) if _weakrefable(data) else (lambda d=data: d)
         if in_userdata:
             self.st = data.userdata[slot.offset:slot.offset + slot.size]
-            newest = self.st[history.S_NEWEST]
-            if not (0.0 <= newest < slot.par[P_NH] and newest == int(newest)):
+            cap = slot.par[P_KNOT_CAP]
+            held = self.st[history.S_KNOT_LO:history.S_KNOT_LO + 2].tolist() + \
+                self.st[history.S_KNOT_NUM:history.S_KNOT_NUM + 2].tolist()
+            if not all(0.0 <= v <= cap and v == int(v) for v in held):
                 self.st[history.S_VALID] = 0.0     # not a history of this layout (another time step)
         else:
             self.st = np.zeros(slot.size)

@@ -100,10 +100,6 @@ TIMESTEP_RANGE = (1e-5, 0.02)
 STEP_LIMIT = 10**8
 """Most steps in one run: about 15 min of computing at 10 us per step (a typed 1e20 s duration
 would never end)."""
-HISTORY_BYTES_PER_STEP = 40
-"""History ring bytes per step of horizon: five float64 signals per sample (physics.history)."""
-HISTORY_MEMORY_LIMIT = 256 * 2**20
-"""Most bytes of history ring per vehicle: floor(T_h/dt) * HISTORY_BYTES_PER_STEP."""
 CSV_NOTE_BYTES = 1e9
 """A scenario whose CSV would exceed this many bytes gets a note from ``trackforce check``."""
 CSV_BYTES_PER_VALUE = 20
@@ -121,8 +117,7 @@ BOUNDS: dict[str, Bound] = {
     "run.timestep": Bound(*TIMESTEP_RANGE, "s",
                           "above it the explicit shear damper (MODEL.md section 6) needs v_eps > "
                           "0.1 m/s, blurring slip at walking pace",
-                          low_reason="below it a run takes over 1e5 steps per simulated second "
-                                     "and 120 MB of history per vehicle at the default 30 s"),
+                          low_reason="below it a run takes over 1e5 steps per simulated second"),
     "vehicle.mass": Bound(None, 1e8, "kg", "above the heaviest tracked machine, 1.4e7 kg"),
     "vehicle.yaw_inertia": Bound(None, 1e11, "kg m^2", _FAR),
     "vehicle.cog_height": Bound(None, 100.0, "m", _FAR),
@@ -267,9 +262,10 @@ def check_timestep(scn: Scenario, dt: float) -> None:
     """Raise ScenarioError if the scenario cannot run at time step ``dt`` [s].
 
     The bounds that tie keys to the step: dt itself (BOUNDS["run.timestep"]), the run's
-    round(duration/dt) steps (at most STEP_LIMIT), the history ring of floor(T_h/dt) samples
-    (HISTORY_BYTES_PER_STEP each, at most HISTORY_MEMORY_LIMIT per vehicle) and [output] rate
-    (at most the step rate). ``load_scenario`` calls it when the file sets [run] timestep;
+    round(duration/dt) steps (at most STEP_LIMIT) and [output] rate (at most the step rate). The
+    history's memory needs no bound: it holds knots per increment of track travel and sparse
+    ones in time (``physics.history``), at most ``params.history_knots`` per track whatever
+    the horizon and the step (64 kB per vehicle at the defaults). ``load_scenario`` calls it when the file sets [run] timestep;
     otherwise the step is the vehicle model's, and the caller passes it once the model is read
     and before anything is allocated for it (``runner.build_spec(scn).option.timestep``).
     """
@@ -287,15 +283,6 @@ def check_timestep(scn: Scenario, dt: float) -> None:
         raise r.error("run.duration", f"{_show(scn.duration)} s is {_num(steps)} steps at {at}: at "
                                       f"most {_num(STEP_LIMIT)} steps (about 15 min of computing); "
                                       "shorten the run or lengthen the step")
-    samples = math.floor(scn.model.history / dt + 1e-9)
-    ring = samples * HISTORY_BYTES_PER_STEP
-    if ring > HISTORY_MEMORY_LIMIT:
-        most = HISTORY_MEMORY_LIMIT / HISTORY_BYTES_PER_STEP * dt
-        raise r.error("model.history", f"{_show(scn.model.history)} s at {at} is a "
-                                       f"{_bytes(ring)} history ring per vehicle ({_num(samples)} "
-                                       f"steps of {HISTORY_BYTES_PER_STEP} bytes): at most "
-                                       f"{_bytes(HISTORY_MEMORY_LIMIT)}, "
-                                       f"i.e. history <= {most:.4g} s at this step")
     rate = scn.output.rate
     if rate is not None and rate * dt > 1.0 + 1e-9:
         raise r.error("output.rate", f"must not exceed the step rate, one row per step "

@@ -15,7 +15,7 @@ import pytest
 rr = pytest.importorskip("rerun")
 
 from trackforce.record import LOAD_SCALE, SHEAR_SCALE, Recording, SceneRecording, write_rrd  # noqa: E402
-from trackforce.record import rerun_log  # noqa: E402
+from trackforce.record import blueprint, drawing, rerun_log, shapes  # noqa: E402
 
 N_WHEELS = 5
 
@@ -218,7 +218,7 @@ def test_an_exception_mid_write_leaves_no_file(tmp_path, monkeypatch):
     def boom(*args, **kwargs):
         raise RuntimeError("disk on fire")
 
-    monkeypatch.setattr(rerun_log, "_log_plots", boom)
+    monkeypatch.setattr(drawing, "log_plots", boom)
     target = tmp_path / "out.rrd"
     with pytest.raises(RuntimeError, match="disk on fire"):
         write_rrd(synthetic_result(rows=201), target)
@@ -467,11 +467,15 @@ def test_scene_file_verifies_and_carries_a_blueprint(scene_file):
 
 
 def test_scene_blueprint_puts_every_vehicle_in_each_panel():
-    parts = [SimpleNamespace(plots_root=f"plots/{p}", cols=synthetic_columns(3)) for p in ("a", "b")]
-    panels = dict(rerun_log._scene_panels(parts))
+    views = [blueprint.VehicleView(root=f"world/{p}", plots_root=f"plots/{p}",
+                                   names=tuple(synthetic_columns(3)), start=(0.0, 0.0, 0.0),
+                                   length=5.0, bounds=(0.0, 1.0, 0.0, 1.0), label=p)
+             for p in ("a", "b")]
+    panels = {title: paths for _, views_ in blueprint.panels(blueprint.SCENE_PANEL_TABS, views)
+              for title, paths, _ in views_}
     assert panels["forward speed vx [m/s]"] == ["/plots/a/vx", "/plots/b/vx"]
-    assert panels["track forces [N]"] == ["/plots/a/force_right", "/plots/b/force_right",
-                                          "/plots/a/force_left", "/plots/b/force_left"]
+    assert panels["track forces [N]"] == ["/plots/a/force_right", "/plots/a/force_left",
+                                          "/plots/b/force_right", "/plots/b/force_left"]
 
 
 def test_scene_empty_prefix_and_box_poses_after_a_static_box(tmp_path):

@@ -1,0 +1,177 @@
+"""The layout a recording opens on (rerun's default blueprint), sized for a laptop screen.
+
+Top row: the 3-D view that follows the vehicle (``EyeControls3D(tracking_entity=...)``) from
+behind and above, its name stating the arrow scales; beside it the map, the paths of every
+vehicle seen from straight above (the paper's X-Y trajectories, Figs. 6b, 8 and 10b). Bottom
+row: tabs of time series side by side (``PANEL_TABS``): motion (speeds and yaw rate; yaw
+angle; side-slip and curvature), loads per track, tensions and track forces, and with a
+drivetrain the sprocket torques and powers. Each plot's legend sits in its top right corner
+over a band the plot's initial y range leaves free (the curves fill the lower part), or is
+hidden (the names show on hover) when it would need more than ``LEGEND_MAX_ENTRIES`` lines.
+A scene with several vehicles gets one follow view per vehicle (tabs), one map with all of
+them, and panels that hold the same quantities of every vehicle. The time panel opens
+following the latest time (the end of the run); blueprint and selection panels collapsed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from .checks import numbered
+from .drawing import SCALES_TEXT, TIMELINE
+
+PANEL_TABS = (
+    ("motion", (
+        ("speeds [m/s], yaw rate [rad/s]", ("vx", "vy", "speed", "vt_right", "vt_left", "omega")),
+        ("yaw angle [rad]", ("yaw",)),
+        ("side-slip [rad], curvature [1/m]", ("beta", "kappa")))),
+    ("loads", (
+        ("loads, right track [N]", "load_right_"),
+        ("loads, left track [N]", "load_left_"))),
+    ("tensions and forces", (
+        ("track tensions [N]", ("tension_front_right", "tension_rear_right",
+                                "tension_front_left", "tension_rear_left")),
+        ("track forces [N]", ("force_right", "force_left", "resistance_right", "resistance_left")))),
+    ("drivetrain", (
+        ("sprocket torque [N m]", ("sprocket_torque_right", "sprocket_torque_left")),
+        ("sprocket power [W]", ("power_right", "power_left")))),
+)
+"""(tab, ((panel title, columns), ...)): columns a tuple of names, or a prefix of numbered names."""
+
+SCENE_PANEL_TABS = (
+    ("motion", (
+        ("forward speed vx [m/s]", ("vx",)),
+        ("yaw rate omega [rad/s]", ("omega",)),
+        ("yaw angle [rad]", ("yaw",)),
+        ("side-slip beta [rad]", ("beta",)))),
+    ("tracks", (
+        ("track speeds [m/s]", ("vt_right", "vt_left")),
+        ("track forces [N]", ("force_right", "force_left")))),
+    ("loads", (
+        ("loads, right track [N]", "load_right_"),
+        ("loads, left track [N]", "load_left_"))),
+)
+"""The panels of a scene: one quantity (or two) of every vehicle each."""
+
+LEGEND_MAX_ENTRIES = 8
+LEGEND_BAND = 0.45
+"""The top fraction of a plot's initial y range left free for its legend."""
+FOLLOW_DISTANCE = 1.6
+"""The follow view's eye: this many hull lengths behind the vehicle, half that to its right and
+0.55 of it above the ground."""
+MAP_FOV = math.radians(55.0)
+"""The viewer's vertical field of view, for the map's eye height."""
+
+
+@dataclass
+class VehicleView:
+    """What the layout needs of one vehicle of a recording (``stream.PartStream.view``)."""
+
+    root: str                  # "world/vehicle"
+    plots_root: str            # "plots"
+    names: tuple               # its columns
+    start: tuple               # (x, y, yaw) of the first row [m, m, rad]
+    length: float              # hull length [m]
+    bounds: tuple              # (x_min, x_max, y_min, y_max) of its ground paths [m]
+    ranges: dict = field(default_factory=dict)   # column -> (min, max) of its finite values
+    label: str | None = None   # the vehicle's name in a scene
+
+
+def panels(tabs, vehicles) -> list:
+    """(tab, [(title, [entity paths], [(min, max)])]) of the panels with any column present."""
+    out = []
+    for tab, specs in tabs:
+        views = []
+        for title, columns in specs:
+            paths, ranges = [], []
+            names_of = (lambda v: numbered(v.names, columns)) if isinstance(columns, str) else \
+                (lambda v: [k for k in columns if k in v.names])
+            for v in vehicles:
+                for k in names_of(v):
+                    paths.append(f"/{v.plots_root}/{k}")
+                    if k in v.ranges:
+                        ranges.append(v.ranges[k])
+            if paths:
+                views.append((title, paths, ranges))
+        if views:
+            out.append((tab, views))
+    return out
+
+
+def legend_room(ranges, entries: int):
+    """(y range with the legend's band free at the top, legend visible) of one plot."""
+    if not ranges or entries > LEGEND_MAX_ENTRIES:
+        return None, entries <= LEGEND_MAX_ENTRIES
+    lo, hi = min(r[0] for r in ranges), max(r[1] for r in ranges)
+    span = hi - lo if hi > lo else max(abs(hi), 1.0) * 0.2
+    band = LEGEND_BAND * min(1.0, 0.25 + 0.15 * entries)
+    return (lo - 0.05 * span, hi + span * band / (1.0 - band)), True
+
+
+def time_series(title: str, paths, ranges, origin: str):
+    import rerun.blueprint as rrb
+
+    y_range, shown = legend_room(ranges, len(paths))
+    axis = rrb.ScalarAxis(range=y_range, zoom_lock=False) if y_range else None
+    return rrb.TimeSeriesView(name=title, origin=f"/{origin}", contents=paths, axis_y=axis,
+                              plot_legend=rrb.PlotLegend(corner="RightTop", visible=shown))
+
+
+def follow_eye(v: VehicleView):
+    """Orbital eye behind, right of and above the vehicle's start, tracking ``v.root``."""
+    import rerun.blueprint as rrb
+
+    x, y, yaw = v.start
+    d = FOLLOW_DISTANCE * v.length
+    c, s = math.cos(yaw), math.sin(yaw)
+    bx, by = -d, -0.5 * d                     # body frame: behind, to the right
+    return rrb.EyeControls3D(kind="Orbital", position=[x + c * bx - s * by, y + s * bx + c * by, 0.55 * d],
+                             look_target=[x, y, 0.5], eye_up=[0.0, 0.0, 1.0],
+                             tracking_entity=f"/{v.root}")
+
+
+def map_eye(bounds):
+    """Eye straight above the middle of ``bounds``, high enough to see all of it (x right, y up)."""
+    import rerun.blueprint as rrb
+
+    x0, x1, y0, y1 = bounds
+    extent = max(x1 - x0, (y1 - y0) * 1.25, 10.0) * 1.15
+    height = 0.5 * extent / math.tan(0.5 * MAP_FOV)
+    cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+    return rrb.EyeControls3D(kind="Orbital", position=[cx, cy - 1e-3 * height, height],
+                             look_target=[cx, cy, 0.0], eye_up=[0.0, 1.0, 0.0])
+
+
+def union(bounds):
+    """The box (x_min, x_max, y_min, y_max) round several."""
+    b = list(bounds)
+    return (min(v[0] for v in b), max(v[1] for v in b), min(v[2] for v in b), max(v[3] for v in b))
+
+
+def blueprint(vehicles, scene: bool = False, extra_bounds=()):
+    """The default layout of a recording of ``vehicles`` (``VehicleView``s); ``scene`` picks the
+    scene's panels and view names; ``extra_bounds`` widen the map (boxes)."""
+    import rerun.blueprint as rrb
+
+    follow = [rrb.Spatial3DView(
+        name=f"{v.label or 'vehicle'} (followed; {SCALES_TEXT})", origin="/world",
+        contents=["+ /world/**"], line_grid=rrb.LineGrid3D(visible=True),
+        eye_controls=follow_eye(v)) for v in vehicles]
+    contents = ["+ /world/path/**", "+ /world/obstacles/**"]
+    for v in vehicles:
+        contents += [f"+ /{v.root}/**", f"- /{v.root}/shear/**", f"- /{v.root}/load/**"]
+    top_down = rrb.Spatial3DView(name="map: ground paths from above (CoG yellow, sensor magenta)",
+                                 origin="/world", contents=contents,
+                                 line_grid=rrb.LineGrid3D(visible=True),
+                                 eye_controls=map_eye(union([v.bounds for v in vehicles] + list(extra_bounds))))
+    tabs = []
+    for tab, views in panels(SCENE_PANEL_TABS if scene else PANEL_TABS, vehicles):
+        plots = [time_series(title, paths, ranges, "plots" if scene else vehicles[0].plots_root)
+                 for title, paths, ranges in views]
+        tabs.append(rrb.Horizontal(*plots, name=tab))
+    top = rrb.Horizontal(follow[0] if len(follow) == 1 else rrb.Tabs(*follow), top_down,
+                         column_shares=[3, 2])
+    layout = rrb.Vertical(top, rrb.Tabs(*tabs), row_shares=[3, 2]) if tabs else top
+    return rrb.Blueprint(layout, rrb.TimePanel(timeline=TIMELINE, play_state="following", state="collapsed"),
+                         rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"))

@@ -23,11 +23,14 @@ class Geometry:
     hull_size: tuple[float, float, float]
     mass: float
     gravity: float
+    wheel_radius: float | None = None      # road wheels as the model draws them, if it does
+    sprocket_radius: float | None = None   # r_s
 
     @classmethod
-    def of(cls, v: Vehicle, hull_size=None) -> "Geometry":
+    def of(cls, v: Vehicle, hull_size=None, wheel_radius=None) -> "Geometry":
         xs = v.right.wheel_x + v.left.wheel_x
         if hull_size is None:
             hull_size = (max(xs) - min(xs) + 1.5, v.tread + 0.5, 1.5)
         return cls(v.right.wheel_x, v.left.wheel_x, v.right.y, v.left.y, v.shoe_length, v.shoe_width,
-                   v.cells, v.cog_height, v.sensor, tuple(hull_size), v.mass, v.gravity)
+                   v.cells, v.cog_height, v.sensor, tuple(hull_size), v.mass, v.gravity,
+                   wheel_radius, v.sprocket_radius)

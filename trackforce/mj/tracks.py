@@ -551,7 +551,9 @@ class Tracks:
         decl = self.slots[list(self.slots)[self._slot_index(prefix)]].decl
         gid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, prefix + "hull_collision")
         size = None if gid < 0 else tuple(float(v) for v in 2.0 * self.model.geom_size[gid])
-        return Geometry.of(decl.vehicle, size)
+        wid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, prefix + "wheel_right_1")
+        radius = None if wid < 0 else float(self.model.geom_size[wid][0])
+        return Geometry.of(decl.vehicle, size, radius)
 
     def diagnostics(self, data, prefix: str = "") -> np.ndarray:
         """The raw ``diag`` array of the last evaluation (slots: ``physics.step.G_*``)."""

@@ -1,16 +1,16 @@
 """The layout a recording opens on (rerun's default blueprint), sized for a laptop screen.
 
-Top row: the 3-D view that follows the vehicle (``EyeControls3D(tracking_entity=...)``) from
-behind and above, its name stating the arrow scales; beside it the map, the paths of every
-vehicle seen from straight above (the paper's X-Y trajectories, Figs. 6b, 8 and 10b). Bottom
-row: tabs of time series side by side (``PANEL_TABS``): motion (speeds and yaw rate; yaw
-angle; side-slip and curvature), loads per track, tensions and track forces, and with a
-drivetrain the sprocket torques and powers. Each plot's legend sits in its top right corner
-over a band the plot's initial y range leaves free (the curves fill the lower part), or is
-hidden (the names show on hover) when it would need more than ``LEGEND_MAX_ENTRIES`` lines.
-A scene with several vehicles gets one follow view per vehicle (tabs), one map with all of
-them, and panels that hold the same quantities of every vehicle. The time panel opens
-following the latest time (the end of the run); blueprint and selection panels collapsed.
+Top row, in two halves: the map, the paths of every vehicle seen from straight above (the
+paper's X-Y trajectories, Figs. 6b, 8 and 10b), and the 3-D view that follows the vehicle
+(``EyeControls3D(tracking_entity=...)``) from behind and above, its name stating the arrow
+scales. Bottom row: tabs of time series side by side (``PANEL_TABS``): motion (speeds and yaw
+rate; yaw angle; side-slip and curvature), loads per track, tensions and track forces, and the
+sprocket torques and powers. Each plot's legend sits in its top right corner over a band the
+plot's initial y range leaves free (the curves fill the lower part), or is hidden (the names
+show on hover) when it would need more than ``LEGEND_MAX_ENTRIES`` lines. A scene with several
+vehicles gets one follow view per vehicle (tabs), one map with all of them, and panels that
+hold the same quantity of every vehicle. The time panel opens following the latest time (the
+end of the run); the blueprint and selection panels are collapsed.
 """
 
 from __future__ import annotations
@@ -55,8 +55,9 @@ SCENE_PANEL_TABS = (
 """The panels of a scene: one quantity (or two) of every vehicle each."""
 
 LEGEND_MAX_ENTRIES = 8
-LEGEND_BAND = 0.45
-"""The top fraction of a plot's initial y range left free for its legend."""
+LEGEND_BAND = 0.6
+"""At most this top fraction of a plot's initial y range is left free for its legend (0.1 plus
+0.075 per legend line: a line is about 20 px of a plot about 260 px high)."""
 FOLLOW_DISTANCE = 1.6
 """The follow view's eye: this many hull lengths behind the vehicle, half that to its right and
 0.55 of it above the ground."""
@@ -105,7 +106,7 @@ def legend_room(ranges, entries: int):
         return None, entries <= LEGEND_MAX_ENTRIES
     lo, hi = min(r[0] for r in ranges), max(r[1] for r in ranges)
     span = hi - lo if hi > lo else max(abs(hi), 1.0) * 0.2
-    band = LEGEND_BAND * min(1.0, 0.25 + 0.15 * entries)
+    band = min(LEGEND_BAND, 0.1 + 0.075 * entries)
     return (lo - 0.05 * span, hi + span * band / (1.0 - band)), True
 
 
@@ -119,7 +120,9 @@ def time_series(title: str, paths, ranges, origin: str):
 
 
 def follow_eye(v: VehicleView):
-    """Orbital eye behind, right of and above the vehicle's start, tracking ``v.root``."""
+    """Orbital eye behind, right of and above the vehicle's start, tracking its CoG point
+    (``<root>/cog``: the viewer follows an entity with something drawn, not a bare transform),
+    so it keeps that offset (in the world frame) as the vehicle moves."""
     import rerun.blueprint as rrb
 
     x, y, yaw = v.start
@@ -128,7 +131,7 @@ def follow_eye(v: VehicleView):
     bx, by = -d, -0.5 * d                     # body frame: behind, to the right
     return rrb.EyeControls3D(kind="Orbital", position=[x + c * bx - s * by, y + s * bx + c * by, 0.55 * d],
                              look_target=[x, y, 0.5], eye_up=[0.0, 0.0, 1.0],
-                             tracking_entity=f"/{v.root}")
+                             tracking_entity=f"/{v.root}/cog")
 
 
 def map_eye(bounds):
@@ -170,8 +173,7 @@ def blueprint(vehicles, scene: bool = False, extra_bounds=()):
         plots = [time_series(title, paths, ranges, "plots" if scene else vehicles[0].plots_root)
                  for title, paths, ranges in views]
         tabs.append(rrb.Horizontal(*plots, name=tab))
-    top = rrb.Horizontal(follow[0] if len(follow) == 1 else rrb.Tabs(*follow), top_down,
-                         column_shares=[3, 2])
+    top = rrb.Horizontal(top_down, follow[0] if len(follow) == 1 else rrb.Tabs(*follow))
     layout = rrb.Vertical(top, rrb.Tabs(*tabs), row_shares=[3, 2]) if tabs else top
     return rrb.Blueprint(layout, rrb.TimePanel(timeline=TIMELINE, play_state="following", state="collapsed"),
                          rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"))

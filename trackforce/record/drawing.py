@@ -4,7 +4,7 @@ its ground paths (``world/path``), the plotted columns (``plots``) and boxes (``
 Static entities under ``world/<vehicle>`` (logged once, in the body frame, so the one transform
 on ``world/<vehicle>`` moves them all; shapes as in ``shapes``):
 
-- ``hull``: the lower hull between the belts and the upper hull over them (solid, olive);
+- ``hull``: the hull box between the belts (olive, see-through);
 - ``track_<side>``: the belt, links about half a shoe length long round the road wheels, the
   drive sprocket (front) and the idler (rear), to scale;
 - ``wheels_<side>``: the road wheels (radius r_w less the belt's thickness, on the belt);
@@ -57,7 +57,7 @@ SHEAR_COLOR = {"right": (230, 60, 60), "left": (60, 110, 230)}
 LOAD_COLOR = {"right": (255, 165, 40), "left": (40, 200, 220)}
 SHOE_DARK = np.array([60, 60, 60, 255], dtype=np.float64)
 LIFTED_COLOR = (235, 235, 235, 70)
-HULL_COLOR = (107, 115, 84)
+HULL_COLOR = (107, 115, 84, 170)   # see-through: the far belt and the arrows show
 BELT_COLOR = (55, 55, 55)
 WHEEL_COLOR = (185, 185, 185)
 SPROCKET_COLOR = (140, 140, 150)
@@ -76,8 +76,8 @@ def log_vehicle_shape(rec, geometry, root: str) -> None:
     """The static drawing of one vehicle under ``root`` (``world/vehicle``), body frame."""
     import rerun as rr
 
-    centers, half = shapes.hull_boxes(geometry)
-    rec.log(f"{root}/hull", rr.Boxes3D(centers=centers, half_sizes=half, colors=[HULL_COLOR],
+    center, half = shapes.hull_box(geometry)
+    rec.log(f"{root}/hull", rr.Boxes3D(centers=[center], half_sizes=[half], colors=[HULL_COLOR],
                                        fill_mode="solid"), static=True)
     for side in SIDES:
         g = shapes.gear(geometry, side)

@@ -28,7 +28,7 @@ from .checks import SIDES
 SPROCKET_CLEARANCE = 0.05
 """m: gap between the drive sprocket (idler) and the front (rear) road wheel."""
 FENDER_CLEARANCE = 0.05
-"""m: gap between the belt's top run and the fenders over it."""
+"""m: gap between a belt and the hull's side."""
 
 
 @dataclass(frozen=True)
@@ -56,10 +56,6 @@ class Gear:
         """m: length of the belt's pitch line."""
         return float(np.sum(np.hypot(*np.diff(self.loop, axis=0).T)))
 
-    @property
-    def top(self) -> float:
-        """z of the top of the belt (over the sprocket and idler)."""
-        return float(np.max(self.loop[:, 1])) + 0.5 * self.belt_thickness
 
 
 def fallback_wheel_radius(geometry) -> float:
@@ -146,19 +142,14 @@ def links(g: Gear, pitch: float) -> tuple[np.ndarray, np.ndarray]:
     return np.column_stack([x, z]), angle
 
 
-def hull_boxes(geometry) -> tuple[np.ndarray, np.ndarray]:
-    """Centres (2, 3) and half sizes (2, 3) of the hull as drawn: a lower hull between the belts
-    from 1.5 r_w above the ground up to the fenders, and the upper hull over the belts (at least
-    the declared ``hull_size`` wide), so that the declared hull height is kept."""
+def hull_box(geometry) -> tuple[np.ndarray, np.ndarray]:
+    """Centre (3,) and half sizes (3,) of the hull as drawn: the declared ``hull_size`` length
+    and height, from 1.5 r_w above the ground, between the belts (at most the declared width,
+    so that both belts show from above and from the side)."""
     length, width, height = (float(v) for v in geometry.hull_size)
     g = gear(geometry, "right")
     bottom = g.ground + 1.5 * g.wheel_radius
-    fender = max(gear(geometry, "left").top, g.top) + FENDER_CLEARANCE
-    top = max(bottom + height, fender + 0.1)
-    inner = min(width, tread(geometry) - g.belt_width - 0.1)
-    outer = max(width, tread(geometry) + g.belt_width + 0.1)
+    inner = min(width, tread(geometry) - g.belt_width - 2.0 * FENDER_CLEARANCE)
     y = 0.5 * (float(geometry.y_left) + float(geometry.y_right))
-    centers = np.array([[0.0, y, 0.5 * (bottom + fender)], [0.0, y, 0.5 * (fender + top)]])
-    half = np.array([[0.5 * length, 0.5 * inner, 0.5 * (fender - bottom)],
-                     [0.5 * length, 0.5 * outer, 0.5 * (top - fender)]])
-    return centers, half
+    return (np.array([0.0, y, bottom + 0.5 * height]),
+            np.array([0.5 * length, 0.5 * inner, 0.5 * height]))

@@ -107,7 +107,8 @@ def legend_room(ranges, entries: int):
     lo, hi = min(r[0] for r in ranges), max(r[1] for r in ranges)
     span = hi - lo if hi > lo else max(abs(hi), 1.0) * 0.2
     band = min(LEGEND_BAND, 0.1 + 0.075 * entries)
-    return (lo - 0.05 * span, hi + span * band / (1.0 - band)), True
+    bottom = lo - 0.05 * span
+    return (bottom, bottom + (hi - bottom) / (1.0 - band)), True
 
 
 def time_series(title: str, paths, ranges, origin: str):

@@ -2,7 +2,7 @@
 
     python tools/screenshot_rrd.py out.rrd shot.png                  # the screen the file opens on
     python tools/screenshot_rrd.py out.rrd shot.png --at 0.7 --at 6  # shot_0.7s.png, shot_6s.png
-    python tools/screenshot_rrd.py out.rrd shot.png --width 1600 --height 1000 --scale 0.5
+    python tools/screenshot_rrd.py out.rrd shot.png --scale 0.5 --colors 256  # small, for docs
 
 Needs (installs nothing): the ``rerun`` viewer of rerun-sdk, ``xvfb-run`` (Debian package
 ``xvfb``) and Mesa's software Vulkan driver (``mesa-vulkan-drivers``, the ICD file
@@ -74,15 +74,18 @@ def cut(rrd, at: float, folder, timeline: str = "sim_time") -> Path:
     return first[0] if first else parts[0]
 
 
-def shrink(png: Path, scale: float) -> None:
-    """Scale the picture by ``scale`` (Pillow) and save it as an optimised PNG."""
-    if scale == 1.0:
+def shrink(png: Path, scale: float, colors: int = 0) -> None:
+    """Scale the picture by ``scale`` and, with ``colors`` > 0, reduce it to that many colours
+    (Pillow), saved as an optimised PNG: 0.5 and 256 make a 1600 x 1000 screen about 100 kB."""
+    if scale == 1.0 and not colors:
         return
     from PIL import Image
 
     with Image.open(png) as im:
         small = im.convert("RGB").resize((round(im.width * scale), round(im.height * scale)),
                                          Image.LANCZOS)
+    if colors:
+        small = small.quantize(colors=colors, method=Image.Quantize.FASTOCTREE)  # keeps small reds
     small.save(png, optimize=True)
 
 
@@ -96,6 +99,7 @@ def main(argv=None) -> int:
     ap.add_argument("--width", type=int, default=1600)
     ap.add_argument("--height", type=int, default=1000)
     ap.add_argument("--scale", type=float, default=1.0, help="shrink the PNG by this factor (Pillow)")
+    ap.add_argument("--colors", type=int, default=0, help="reduce the PNG to this many colours (Pillow)")
     args = ap.parse_args(argv)
     lacking = missing()
     if lacking:
@@ -104,13 +108,13 @@ def main(argv=None) -> int:
     png = Path(args.png)
     try:
         if not args.at:
-            shrink(render(args.rrd, png, args.width, args.height), args.scale)
+            shrink(render(args.rrd, png, args.width, args.height), args.scale, args.colors)
             print(png)
         for t in args.at:
             out = png.with_name(f"{png.stem}_{t:g}s{png.suffix}")
             with tempfile.TemporaryDirectory() as folder:
                 shrink(render(cut(args.rrd, t, folder, args.timeline), out, args.width, args.height),
-                       args.scale)
+                       args.scale, args.colors)
             print(out)
     except (RuntimeError, subprocess.TimeoutExpired) as err:
         print(f"screenshot_rrd: {err}", file=sys.stderr)

@@ -1,8 +1,11 @@
 """Rerun recordings of runs: ``write_rrd(result, "out.rrd")``, or ``Recording`` for your own loop,
 ``SceneRecording`` for several vehicles (and boxes) of one scene.
 
-See ``trackforce.record.rerun_log`` for what is logged where, the arrow scales and colours.
-Open a recording with ``rerun out.rrd``.
+The package by job: ``rerun_log`` (the API), ``scene`` (several vehicles, boxes), ``stream``
+(writing the file as rows come), ``drawing`` (what is logged where, colours, arrow scales),
+``shapes`` (the running gear to scale), ``blueprint`` (the layout the file opens on), ``checks``
+and ``rows``. Open a recording with ``rerun out.rrd``; ``tools/screenshot_rrd.py`` renders one
+to PNG without a display.
 
 Recording is an optional extra (``pip install 'trackforce[rerun]'``: rerun-sdk and pyarrow, about
 660 MB). Importing this package imports neither rerun nor ``rerun_log``; the names load on first

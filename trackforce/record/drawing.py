@@ -153,9 +153,10 @@ def log_vehicle_motion(rec, cols, geometry, times, root: str) -> None:
                      columns=rr.Transform3D.columns(translation=translation, quaternion=quat))
     static_load = static_shoe_load(geometry)
     for side in SIDES:
-        g = shapes.gear(geometry, side)
-        n = g.wheel_x.size
-        origins = np.column_stack([g.wheel_x, np.full(n, g.y), np.full(n, -H)])  # shoe centres, ground
+        xs = np.asarray(getattr(geometry, f"wheel_x_{side}"), dtype=np.float64)
+        n = xs.size
+        y = float(getattr(geometry, f"y_{side}"))
+        origins = np.column_stack([xs, np.full(n, y), np.full(n, -H)])  # shoe centres, ground
         qx_keys = [f"qx_{side}_{i}" for i in range(1, n + 1)]
         qy_keys = [f"qy_{side}_{i}" for i in range(1, n + 1)]
         if all(k in cols for k in qx_keys + qy_keys):

@@ -105,10 +105,11 @@ def gear(geometry, side: str) -> Gear:
 
 
 def _hull_of_circles(circles, points_per_circle: int = 72) -> np.ndarray:
-    """Closed convex outline (m+1, 2) round circles (x, z, r), counter-clockwise in x-z."""
+    """Closed convex outline (m+1, 2) round circles (x, z, r), counter-clockwise in x-z
+    (Andrew's monotone chain over points on the circles)."""
     a = np.linspace(0.0, 2.0 * np.pi, points_per_circle, endpoint=False)
     pts = np.vstack([np.column_stack([x + r * np.cos(a), z + r * np.sin(a)]) for x, z, r in circles])
-    pts = pts[np.lexsort((pts[:, 1], pts[:, 0]))]
+    pts = sorted(map(tuple, pts.tolist()))
 
     def half(points):
         out = []
@@ -118,14 +119,13 @@ def _hull_of_circles(circles, points_per_circle: int = 72) -> np.ndarray:
             out.append(p)
         return out
 
-    lower, upper = half(pts), half(pts[::-1])
-    loop = np.array(lower[:-1] + upper[:-1])
-    return np.vstack([loop, loop[:1]])
+    loop = half(pts)[:-1] + half(pts[::-1])[:-1]
+    return np.array(loop + loop[:1])
 
 
 def _turn(o, a, b) -> float:
     """z of (a - o) x (b - o): > 0 when o, a, b turn counter-clockwise."""
-    return float((a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]))
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
 
 
 def links(g: Gear, pitch: float) -> tuple[np.ndarray, np.ndarray]:

@@ -105,3 +105,13 @@ def test_loaded_shoes_are_shaded_by_load_and_a_lifted_one_is_a_ghost(entities):
     ramp = shoe_colors(np.array([0.1, 0.5, 1.0, 2.0, 3.0]) * static_load, "right", static_load)
     assert np.all(np.diff(ramp[:, 0].astype(int)) >= 0) and np.array_equal(ramp[3], ramp[4])
     assert static_load == pytest.approx(13200.0 * 9.81 / 10)
+
+
+@pytest.mark.parametrize("field, value", [("wheel_radius", 0.0), ("sprocket_radius", "big"),
+                                          ("wheel_radius", float("nan"))])
+def test_a_bad_declared_radius_is_named(tmp_path, field, value):
+    g = declared()
+    setattr(g, field, value)
+    with pytest.raises(ValueError, match=f"geometry.{field} must be > 0"):
+        write_rrd(synthetic_columns(5), tmp_path / "a.rrd", geometry=g)
+    assert list(tmp_path.iterdir()) == []

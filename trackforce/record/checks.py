@@ -49,7 +49,11 @@ def check_geometry(geometry) -> None:
         raise ValueError("geometry.hull_size must be (length, width, height) and geometry.sensor (x, y)")
     for name in ("wheel_radius", "sprocket_radius"):
         value = getattr(geometry, name, None)
-        if value is not None and not (math.isfinite(float(value)) and float(value) > 0.0):
+        try:
+            ok = value is None or (math.isfinite(float(value)) and float(value) > 0.0)
+        except (TypeError, ValueError):
+            ok = False
+        if not ok:
             raise ValueError(f"geometry.{name} must be > 0 [m] or None, got {value!r}")
 
 

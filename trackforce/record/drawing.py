@@ -46,7 +46,7 @@ SHEAR_SCALE = 2.0e-4
 """m per N: shear arrows are 1 m long per 5 kN (readable from the 3-D view's follow distance)."""
 LOAD_SCALE = 1.0e-4
 """m per N: load arrows are 1 m long per 10 kN."""
-SCALES_TEXT = "arrows: shear 1 m per 5 kN, load 1 m per 10 kN"
+SCALES_TEXT = f"arrows: shear 1 m per {1e-3 / SHEAR_SCALE:g} kN, load 1 m per {1e-3 / LOAD_SCALE:g} kN"
 """The arrow scales as the 3-D view's name states them."""
 PATH_Z = 0.01
 """m: height of the ground paths above the ground plane."""

@@ -83,10 +83,9 @@ def _run(script, arg):
 def test_entry_points_refuse_data_of_another_model(entry):
     got = _run(SCRIPT, entry)
     assert got["own"] == "OK" and got["copy"] == "OK" and got["model_copy"] == "OK", got
-    from trackforce.mj.scene import state_doubles
-    assert got["dt2ms"] == (f"ValueError: trackforce: this MjData belongs to another model (nuserdata "
-                            f"{state_doubles(0.002)}, expected {state_doubles(0.001)}): build Tracks(model) "
-                            f"for that model"), got
+    # Same sizes (the knot history's size does not depend on the step): the time step tells.
+    assert got["dt2ms"] == ("ValueError: trackforce: this MjData belongs to another model (time step 0.002 s, "
+                            "expected 0.001 s): build Tracks(model) for that model"), got
     for which in ("other", "free") if entry != "callback" else ():
         assert got[which].startswith("ValueError: trackforce: this MjData belongs to another model"), got
     if entry == "callback":

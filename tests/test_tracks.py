@@ -295,18 +295,20 @@ def test_two_vehicle_example_scene(tmp_path, capsys):
     assert rrd.stat().st_size > 0
 
 
+def _paper_scene(dt):
+    spec = _empty_scene(dt=dt)
+    add_vehicle(spec, "paper", prefix="a/")
+    return spec.compile()
+
+
 def test_timestep_changed_after_tracks_follows_the_new_step():
     # Issue 14 item 6: the history was packed for the old step and rebuilt at every new one.
-    spec = _empty_scene(dt=0.001)
-    add_vehicle(spec, "paper", prefix="a/")
-    model = spec.compile()
+    model = _paper_scene(0.001)
     tracks = Tracks(model)
     model.opt.timestep = 0.002
     changed = _drive(model, mujoco.MjData(model), tracks, "a/", 1000)
     assert tracks.info["a/"]["dt"] == 0.002
-    fresh_spec = _empty_scene(dt=0.002)
-    add_vehicle(fresh_spec, "paper", prefix="a/")
-    fresh_model = fresh_spec.compile()
+    fresh_model = _paper_scene(0.002)
     fresh = _drive(fresh_model, mujoco.MjData(fresh_model), Tracks(fresh_model), "a/", 1000)
     for k in ("x", "y", "yaw", "load_right_1", "slip_left_3"):
         np.testing.assert_array_equal(changed[k], fresh[k], err_msg=k)
@@ -316,9 +318,7 @@ def test_timestep_changed_after_tracks_follows_the_new_step():
     fresh_model.opt.timestep = 0.001
     back = _drive(fresh_model, mujoco.MjData(fresh_model), tracks_2ms, "a/", 1000)
     assert tracks_2ms.info["a/"]["dt"] == 0.001
-    ms_spec = _empty_scene(dt=0.001)
-    add_vehicle(ms_spec, "paper", prefix="a/")
-    ms_model = ms_spec.compile()
+    ms_model = _paper_scene(0.001)
     at_1ms = _drive(ms_model, mujoco.MjData(ms_model), Tracks(ms_model), "a/", 1000)
     for k in ("x", "yaw", "load_right_1"):
         np.testing.assert_array_equal(back[k], at_1ms[k], err_msg=k)

@@ -13,26 +13,25 @@ from numba import njit, types
 from numba.extending import intrinsic
 
 
-@intrinsic
-def f64_ptr(typingctx, addr):
-    """The float64 pointer at integer address ``addr``."""
-    sig = types.CPointer(types.float64)(types.intp)
+def pointer_intrinsic(element, name: str):
+    """An intrinsic ``name(addr)``: the pointer to ``element`` values (a numba type) at integer
+    address ``addr``. One definition for every element type the kernels and the plugin use."""
 
-    def codegen(context, builder, signature, args):
-        return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.float64)))
+    def ptr(typingctx, addr):
+        sig = types.CPointer(element)(types.intp)
 
-    return sig, codegen
+        def codegen(context, builder, signature, args):
+            return builder.inttoptr(args[0], context.get_value_type(types.CPointer(element)))
+
+        return sig, codegen
+
+    ptr.__name__ = ptr.__qualname__ = name
+    ptr.__doc__ = f"The {element} pointer at integer address ``addr``."
+    return intrinsic(ptr)
 
 
-@intrinsic
-def i32_ptr(typingctx, addr):
-    """The int32 pointer at integer address ``addr``."""
-    sig = types.CPointer(types.int32)(types.intp)
-
-    def codegen(context, builder, signature, args):
-        return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.int32)))
-
-    return sig, codegen
+f64_ptr = pointer_intrinsic(types.float64, "f64_ptr")
+i32_ptr = pointer_intrinsic(types.int32, "i32_ptr")
 
 
 @njit(cache=True, inline="always")

@@ -12,7 +12,7 @@ from llvmlite import binding
 from numba import njit, types
 from numba.extending import intrinsic
 
-from ...physics.ptr import f64_ptr, i32_ptr
+from ...physics.ptr import f64_ptr, i32_ptr, pointer_intrinsic
 from ..native import library
 
 binding.load_library_permanently(library()._name)
@@ -34,26 +34,8 @@ def void_address(typingctx, p):
     return sig, codegen
 
 
-@intrinsic
-def i64_ptr(typingctx, addr):
-    """The int64 pointer at integer address ``addr``."""
-    sig = types.CPointer(types.int64)(types.intp)
-
-    def codegen(context, builder, signature, args):
-        return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.int64)))
-
-    return sig, codegen
-
-
-@intrinsic
-def u8_ptr(typingctx, addr):
-    """The uint8 (char) pointer at integer address ``addr``."""
-    sig = types.CPointer(types.uint8)(types.intp)
-
-    def codegen(context, builder, signature, args):
-        return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.uint8)))
-
-    return sig, codegen
+i64_ptr = pointer_intrinsic(types.int64, "i64_ptr")
+u8_ptr = pointer_intrinsic(types.uint8, "u8_ptr")
 
 
 @njit(cache=True, inline="always")

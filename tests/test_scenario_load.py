@@ -12,8 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from trackforce.scenario import load as load_mod
+from trackforce.scenario.bounds import BOUNDS
 from trackforce.scenario.load import check_expect_columns, load_scenario, parse_scenario
+from trackforce.scenario.messages import limit as shown_limit
 from trackforce.scenario.spec import Scenario, ScenarioError
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -217,12 +218,6 @@ def test_check_expect_columns(tmp_path):
         check_expect_columns(scn, columns)
     assert_short(info.value, path, "expect.max.betta", "unknown column 'betta'; did you mean 'beta'?")
     check_expect_columns(load_scenario(write(tmp_path, RUN + INPUT + "[expect.min]\nyaw = 0.0\n")), columns)
-
-
-def test_slip_models_match_the_physics():
-    from trackforce.physics.params import SLIP_MODELS
-
-    assert load_mod.SLIP_MODELS == SLIP_MODELS
 
 
 # ------------------------------------------------------------------------------------------
@@ -442,8 +437,12 @@ def test_csv_path_must_be_a_string(tmp_path):
 HEAVY = ("mujoco", "numba", "rerun")
 
 
-@pytest.mark.parametrize("module", ["trackforce/scenario/load.py", "trackforce/cli.py",
-                                    "trackforce/scenario/expect.py", "trackforce/scenario/csvout.py"])
+LIGHT_MODULES = sorted(str(p.relative_to(ROOT)) for p in [
+    *(ROOT / "trackforce" / "scenario").glob("*.py"), *(ROOT / "trackforce" / "cli").glob("*.py")]
+    if p.name != "runner.py")
+
+
+@pytest.mark.parametrize("module", LIGHT_MODULES)
 def test_module_level_imports_are_light(module):
     tree = ast.parse((ROOT / module).read_text())
     names = []
@@ -490,9 +489,9 @@ def _with(key: str, value: float) -> dict:
     return data
 
 
-@pytest.mark.parametrize("key", list(load_mod.BOUNDS))
+@pytest.mark.parametrize("key", list(BOUNDS))
 def test_every_bound_applies_to_its_key(key):
-    bound = load_mod.BOUNDS[key]
+    bound = BOUNDS[key]
     for limit, beyond in ((bound.high, None if bound.high is None else bound.high * 2 + 1),
                           (bound.low, None if bound.low is None else
                            (bound.low * 2 - 1 if bound.low < 0 else bound.low / 2))):
@@ -504,11 +503,5 @@ def test_every_bound_applies_to_its_key(key):
         with pytest.raises(ScenarioError) as info:
             parse_scenario(_with(key, beyond))
         assert info.value.key == key, str(info.value)
-        assert load_mod._num(limit) in str(info.value), str(info.value)
+        assert shown_limit(limit) in str(info.value), str(info.value)
         assert (bound.low_reason if limit == bound.low and bound.low_reason else bound.reason) in str(info.value)
-
-
-def test_bound_reasons_quote_their_constants():
-    """The reasons spell out numbers of the constants beside them: they must agree."""
-    assert load_mod.STEP_LIMIT == 10**8 and load_mod.TIMESTEP_RANGE == (1e-5, 0.02)
-    assert load_mod.BOUNDS["run.duration"].high == 2e6

@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from trackforce.physics.params import Options
+
 DEFAULT_OUTPUT_RATE = 100.0
 """CSV rows per simulated second [Hz] when [output] rate is absent (SCENARIO.md). The output
 rate thins the written rows only: [expect] and the summary statistics use every step."""
@@ -89,10 +91,10 @@ class TerrainSpec:
 class ModelSpec:
     """[model]: options of MODEL.md; None for slip_speed_eps means the default for the time step."""
 
-    slip: str = "paper"
+    slip: str = Options.slip
     slip_speed_eps: float | None = None
-    history: float = 30.0
-    load_iterations: int = 0
+    history: float = Options.history
+    load_iterations: int = Options.load_iterations
 
 
 @dataclass(frozen=True)

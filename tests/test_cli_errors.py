@@ -1,6 +1,7 @@
 """The `trackforce` command: exit statuses, short messages, no stray output files.
 
-The simulator and the recorder are replaced by fakes (``sys.modules`` entries), so these tests
+The simulator and the recorder are replaced by fakes (the ``trackforce.scenario.runner``
+attribute the command imports, and a ``sys.modules`` entry for the recorder), so these tests
 need neither MuJoCo nor rerun and run in a fraction of a second.
 """
 
@@ -15,8 +16,10 @@ import numpy as np
 
 import pytest
 
+import trackforce.scenario
 from trackforce import cli
-from trackforce.cli import main
+from trackforce.cli import main, progress
+from trackforce.cli.signals import Terminated
 from trackforce.scenario.csvout import read_csv
 from trackforce.scenario.expect import ColumnStats as ExpectStats
 from trackforce.scenario.spec import ScenarioError
@@ -86,7 +89,7 @@ def runner(monkeypatch):
     mod.run_scenario = fake.run_scenario
     mod.run_many = fake.run_many
     mod.DivergedError = DivergedError
-    monkeypatch.setitem(sys.modules, "trackforce.scenario.runner", mod)
+    monkeypatch.setattr(trackforce.scenario, "runner", mod, raising=False)
     return fake
 
 
@@ -354,7 +357,7 @@ def test_symlink_loop_at_csv(tmp_path, capsys, runner):
 
 @pytest.mark.parametrize("exc, status, message", [
     (KeyboardInterrupt(), 130, "trackforce: error: interrupted"),
-    (cli._Terminated(), 143, "trackforce: error: terminated (SIGTERM)"),
+    (Terminated(), 143, "trackforce: error: terminated (SIGTERM)"),
 ])
 def test_interrupt_is_one_line_and_leaves_nothing(tmp_path, capsys, runner, exc, status, message):
     path = scenario(tmp_path)
@@ -391,7 +394,7 @@ def test_python_warnings_become_notes(tmp_path, capsys, runner, monkeypatch):
         warn(None, None)
         return real(scn, progress, sink, keep, **kw)
 
-    monkeypatch.setattr(sys.modules["trackforce.scenario.runner"], "run_scenario", run_scenario)
+    monkeypatch.setattr(trackforce.scenario.runner, "run_scenario", run_scenario)
     path = scenario(tmp_path)
     assert main(["run", str(path)]) == 0
     err = capsys.readouterr().err
@@ -529,7 +532,7 @@ class Clock:
 
 
 def test_no_progress_when_stderr_is_not_a_terminal(tmp_path, capsys, runner, monkeypatch):
-    monkeypatch.setattr(cli, "_clock", Clock(1.0))
+    monkeypatch.setattr(progress, "clock", Clock(1.0))
     runner.progress_steps = 10
     assert main(["run", str(scenario(tmp_path))]) == 0
     assert runner.calls[0][1] is None
@@ -538,7 +541,7 @@ def test_no_progress_when_stderr_is_not_a_terminal(tmp_path, capsys, runner, mon
 
 def test_progress_bar_on_a_terminal_after_two_seconds(tmp_path, capsys, runner, monkeypatch):
     monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
-    monkeypatch.setattr(cli, "_clock", Clock(0.5))
+    monkeypatch.setattr(progress, "clock", Clock(0.5))
     runner.progress_steps = 10
     assert main(["run", str(scenario(tmp_path))]) == 0
     out, err = capsys.readouterr()
@@ -550,7 +553,7 @@ def test_progress_bar_on_a_terminal_after_two_seconds(tmp_path, capsys, runner, 
 
 def test_no_progress_bar_for_a_quick_run(tmp_path, capsys, runner, monkeypatch):
     monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
-    monkeypatch.setattr(cli, "_clock", Clock(0.01))
+    monkeypatch.setattr(progress, "clock", Clock(0.01))
     runner.progress_steps = 10
     assert main(["run", str(scenario(tmp_path))]) == 0
     assert runner.calls[0][1] is not None

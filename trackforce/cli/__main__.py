@@ -1,0 +1,5 @@
+"""``python -m trackforce.cli``: the ``trackforce`` command."""
+
+from trackforce.cli import main
+
+raise SystemExit(main())

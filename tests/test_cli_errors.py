@@ -592,3 +592,40 @@ def test_top_level_help(capsys):
     assert main(["--help"]) == 0
     out = capsys.readouterr().out
     assert "run" in out and "check" in out and "--version" in out
+
+
+# ------------------------------------------------------------------------------------------
+# The subcommand table: a command is one entry (name -> module with add_parser and main)
+# ------------------------------------------------------------------------------------------
+
+@pytest.fixture
+def extra_command(monkeypatch):
+    """A subcommand ``demo`` in a module of its own, entered in the table as sweep and fit
+    will be: its parser takes ``--fail``, its main returns 1 with it and 0 without."""
+    module = types.ModuleType("demo_command")
+
+    def add_parser(subparsers):
+        parser = subparsers.add_parser("demo", help="a command added by one table entry")
+        parser.add_argument("--fail", action="store_true")
+        return parser
+
+    module.add_parser = add_parser
+    module.main = lambda args: 1 if args.fail else 0
+    monkeypatch.setitem(sys.modules, "demo_command", module)
+    monkeypatch.setitem(cli.COMMANDS, "demo", "demo_command")
+    return module
+
+
+def test_a_table_entry_adds_a_subcommand(capsys, extra_command):
+    assert main(["demo"]) == 0
+    assert main(["demo", "--fail"]) == 1
+    assert main(["--help"]) == 0
+    assert "a command added by one table entry" in capsys.readouterr().out
+    assert main(["demo", "--frob"]) == 2
+    assert "error: unrecognized arguments: --frob" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("name", list(cli.COMMANDS))
+def test_every_table_entry_is_a_subcommand_of_its_name(capsys, name):
+    assert main([name, "--help"]) == 0
+    assert capsys.readouterr().out.startswith(f"usage: trackforce {name} ")

@@ -117,10 +117,9 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
         declare.set_terrain(spec, p, t.friction, t.shear_modulus, t.motion_resistance)
         if scn.output.sensor is not None:
             declare.set_sensor(spec, p, scn.output.sensor)
-        set_drivetrain(spec, p, vs.drivetrain,
-                       40.0 if vs.sprocket_inertia is None else vs.sprocket_inertia,
-                       2.0e4 if vs.servo_gain is None else vs.servo_gain,
-                       1.5e4 if vs.torque_limit is None else vs.torque_limit)
+        given = {"sprocket_inertia": vs.sprocket_inertia, "servo_gain": vs.servo_gain,
+                 "torque_limit": vs.torque_limit}   # the rest: set_drivetrain's defaults
+        set_drivetrain(spec, p, vs.drivetrain, **{k: v for k, v in given.items() if v is not None})
     except (DeclarationError, ValueError) as e:
         raise _err(scn, "vehicle.model", str(e)) from None
     if scn.timestep is not None:

@@ -48,22 +48,24 @@ class KnotRule:
       horizon: T_h = N dt [s], the longest window.
       delta: (delta_1, delta_2) [m], a knot each time track j has travelled this far.
       dt_max: [s], a knot at least this often.
+      span: (L_1, L_2) = x_lead - x_trail of each track [m].
     """
 
     dt: float
     horizon: float
     delta: tuple[float, float]
     dt_max: float
+    span: tuple[float, float]
 
     @classmethod
     def of(cls, vehicle: Vehicle, options: Options, dt: float, every_sample: bool = False) -> "KnotRule":
         """The package's rule for ``vehicle`` at time step dt [s] (or every sample a knot)."""
         n = history_samples(options.history, dt)
+        span = tuple(lead - trail for lead, trail in (vehicle.contact_span(0), vehicle.contact_span(1)))
         if every_sample:
-            return cls(dt, n * dt, (0.0, 0.0), 0.0)
-        spans = [lead - trail for lead, trail in (vehicle.contact_span(0), vehicle.contact_span(1))]
-        return cls(dt, n * dt, (spans[0] / HISTORY_SPAN_KNOTS, spans[1] / HISTORY_SPAN_KNOTS),
-                   n * dt / HISTORY_TIME_KNOTS)
+            return cls(dt, n * dt, (0.0, 0.0), 0.0, span)
+        return cls(dt, n * dt, (span[0] / HISTORY_SPAN_KNOTS, span[1] / HISTORY_SPAN_KNOTS),
+                   n * dt / HISTORY_TIME_KNOTS, span)
 
     def due(self, knot: Sample, sample: Sample, j: int) -> bool:
         """Whether ``sample`` is track j's next knot after ``knot``."""
@@ -98,13 +100,17 @@ def steady_sample(slip: str, t0: float, tau: float, X: float, Y: float, psi: flo
 def steady_knots(rule: KnotRule, slip: str, t0: float, X, Y, psi, Vx, Vy, omega, Vt) -> tuple[tuple[Sample, ...], ...]:
     """Each track's knots of the steady pre-history before t0 (Decision 3), oldest first, where
     the knot rule puts them at its constant speed: every ``steady_spacing`` steps back from t0,
-    and one at the horizon t0 - T_h."""
+    as far as the horizon t0 - T_h or the first knot more than a span (plus delta_j) of travel
+    back (no window can start before it)."""
     n = round(rule.horizon / rule.dt)
     out = []
     for j in range(2):
         steps = rule.steady_spacing(j, Vt[j])
-        ages = sorted({min(k * steps, n) for k in range(1, n // steps + 2)}, reverse=True)
-        out.append(tuple(steady_sample(slip, t0, -age * rule.dt, X, Y, psi, Vx, Vy, omega, Vt) for age in ages))
+        count = 1
+        while count * steps < n and abs(Vt[j]) * count * steps * rule.dt <= rule.span[j] + rule.delta[j]:
+            count += 1
+        out.append(tuple(steady_sample(slip, t0, -min(k * steps, n) * rule.dt, X, Y, psi, Vx, Vy, omega, Vt)
+                         for k in range(count, 0, -1)))
     return tuple(out)
 
 

@@ -1,6 +1,6 @@
-"""Normal loads under the shoes (MODEL.md section 8): the kernel against Table 1, the naive twin
-(``naive.naive_loads``, np.linalg.solve of the 3x3 system as MODEL.md writes it) and the
-balance checks MODEL.md lists."""
+"""Normal loads under the shoes (MODEL.md section 8): the kernel against Table 1, the reference
+model (``reference.normal_loads``, np.linalg.solve of the 3x3 system as MODEL.md writes it) and
+the balance checks MODEL.md lists."""
 
 from __future__ import annotations
 
@@ -12,21 +12,17 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from conftest import make_paper_vehicle
-from naive import naive_loads
-from trackforce.physics.loads import loads, normal_loads
+from kernels import kernel_loads as kernel
+from trackforce.physics import reference as ref
+from trackforce.physics.loads import normal_loads
 from trackforce.physics.params import Options, Track, pack
 
 TABLE1_LOADS = (9946.8, 13540.6, 14285.7, 15031.8, 11941.1)   # N, front to rear, each track
 TABLE1_T1, TABLE1_TN, TABLE1_PS = 2847.7, 3837.9, 12949.2     # N
 
 
-def kernel(vehicle, ax=0.0, ay=0.0, F=(0.0, 0.0), L_G=0.0):
-    pr, pl, t, lifts = loads(vehicle, ax, ay, F, L_G)
-    return np.concatenate([pr, pl]), np.asarray(t), tuple(int(x) for x in lifts)
-
-
-def naive(vehicle, ax=0.0, ay=0.0, F=(0.0, 0.0), L_G=0.0):
-    r = naive_loads(vehicle, ax, ay, F[0], F[1], L_G)
+def reference(vehicle, ax=0.0, ay=0.0, F=(0.0, 0.0), L_G=0.0):
+    r = ref.normal_loads(vehicle, ax, ay, F, L_G)
     return np.concatenate(r.P), np.asarray(r.T), r.lifts, r
 
 
@@ -42,14 +38,14 @@ def shoe_xy(vehicle):
 def test_table1_at_rest(paper_vehicle):
     v = paper_vehicle
     pk, tk, lk = kernel(v)
-    pn, tn, ln, r = naive(v)
-    # The naive twin reproduces Table 1 at its printed precision ...
+    pn, tn, ln, r = reference(v)
+    # The reference reproduces Table 1 at its printed precision ...
     for j in range(2):
         np.testing.assert_allclose(r.P[j], TABLE1_LOADS, rtol=0, atol=0.05 + 1e-9)
         np.testing.assert_allclose(r.PS[j], TABLE1_PS, rtol=0, atol=0.05)
     assert r.pulls[0] == pytest.approx(TABLE1_T1, abs=0.05) and r.pulls[2] == pytest.approx(TABLE1_T1, abs=0.05)
     assert r.pulls[1] == pytest.approx(TABLE1_TN, abs=0.05) and r.pulls[3] == pytest.approx(TABLE1_TN, abs=0.05)
-    # ... and the kernel matches the naive twin's extra digits far below 1e-6 relative.
+    # ... and the kernel matches the reference's extra digits far below 1e-6 relative.
     np.testing.assert_allclose(pk, pn, rtol=1e-6, atol=0)
     np.testing.assert_allclose(pk, pn, rtol=1e-11, atol=0)
     np.testing.assert_allclose(pk[:5], TABLE1_LOADS, rtol=0, atol=0.05 + 1e-9)
@@ -67,11 +63,11 @@ def test_table1_normal_loads_kernel_direct(paper_vehicle, paper_terrain):
     p, t = np.zeros(10), np.zeros(4)
     lifts = normal_loads(par, 0.0, 0.0, 0.0, 0.0, p, t)
     assert tuple(lifts) == (0, 0)
-    np.testing.assert_allclose(p, np.concatenate(naive(paper_vehicle)[3].P), rtol=1e-12)
+    np.testing.assert_allclose(p, np.concatenate(reference(paper_vehicle)[3].P), rtol=1e-12)
 
 
 # --------------------------------------------------------------------------------------------
-# Kernel against the naive twin
+# Kernel against the reference
 # --------------------------------------------------------------------------------------------
 ACC = st.floats(-15.0, 15.0, allow_nan=False)
 FORCE = st.floats(-40000.0, 40000.0, allow_nan=False)
@@ -79,7 +75,7 @@ FORCE = st.floats(-40000.0, 40000.0, allow_nan=False)
 
 def _compare(v, ax, ay, F, L_G=0.0):
     pk, tk, lk = kernel(v, ax, ay, F, L_G)
-    pn, tn, ln, r = naive(v, ax, ay, F, L_G)
+    pn, tn, ln, r = reference(v, ax, ay, F, L_G)
     scale = v.mass * v.gravity / 10
     np.testing.assert_allclose(pk, pn, rtol=1e-9, atol=1e-9 * scale)
     np.testing.assert_allclose(tk, tn, rtol=1e-12, atol=1e-9)
@@ -91,7 +87,7 @@ def _compare(v, ax, ay, F, L_G=0.0):
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(ax=ACC, ay=ACC, f1=FORCE, f2=FORCE)
-def test_kernel_vs_naive_random(paper_vehicle, ax, ay, f1, f2):
+def test_kernel_vs_reference_random(paper_vehicle, ax, ay, f1, f2):
     _compare(paper_vehicle, ax, ay, (f1, f2))
 
 
@@ -100,7 +96,7 @@ def test_kernel_vs_naive_random(paper_vehicle, ax, ay, f1, f2):
                                (20000.0, 1000.0), (-20000.0, -1000.0),
                                (30000.0, -30000.0), (-1e5, 1e5)])
 @pytest.mark.parametrize("acc", [(0.0, 0.0), (2.0, -3.0), (-4.0, 5.0)])
-def test_kernel_vs_naive_all_tension_branches(paper_vehicle, F, acc):
+def test_kernel_vs_reference_all_tension_branches(paper_vehicle, F, acc):
     v = paper_vehicle
     _compare(v, acc[0], acc[1], F)
     _, tk, _ = kernel(v, acc[0], acc[1], F)
@@ -192,7 +188,7 @@ def test_loads_do_not_depend_on_lever_origin(paper_vehicle, L_G, case):
     p1, t1, l1 = kernel(paper_vehicle, ax, ay, (f1, f2), L_G)
     np.testing.assert_allclose(p1, p0, rtol=1e-10, atol=1e-7)
     assert l1 == l0
-    pn, _, _, _ = naive(paper_vehicle, ax, ay, (f1, f2), L_G)
+    pn, _, _, _ = reference(paper_vehicle, ax, ay, (f1, f2), L_G)
     np.testing.assert_allclose(pn, p0, rtol=1e-10, atol=1e-7)
 
 
@@ -204,7 +200,7 @@ def test_no_pretension_cog_midway_equal_shares(wheel_x):
     p, _, lifts = kernel(v)
     np.testing.assert_allclose(p, v.mass * v.gravity / (2 * n), rtol=1e-12)
     assert lifts == (0, 0)
-    np.testing.assert_allclose(naive(v)[0], v.mass * v.gravity / (2 * n), rtol=1e-12)
+    np.testing.assert_allclose(reference(v)[0], v.mass * v.gravity / (2 * n), rtol=1e-12)
 
 
 def test_unequal_wheel_counts(paper_vehicle):
@@ -224,7 +220,7 @@ def test_liftoff_redistributes_keeping_total_and_pitch_moment(paper_vehicle, ax)
     wheels down, its pitch moment; so sum(P) = m g with wheels lifted."""
     v = paper_vehicle
     pk, _, lk = kernel(v, ax, 0.0)
-    pn, _, ln, r = naive(v, ax, 0.0)
+    pn, _, ln, r = reference(v, ax, 0.0)
     raw = np.concatenate(r.raw)
     assert np.all(pk >= 0.0)
     assert lk == ln and sum(lk) > 0
@@ -252,7 +248,7 @@ def test_liftoff_on_a_single_wheel_and_rollover(paper_vehicle):
     assert pk[4] == pytest.approx(pk[:5].sum()) and pk[9] == pytest.approx(pk[5:].sum())
     assert pk.sum() == pytest.approx(mg, rel=1e-12)
     pk, _, lk = kernel(v, 0.0, 25.0)          # 2.5 g to the left: the left track is unloaded
-    pn, _, ln, _ = naive(v, 0.0, 25.0)
+    pn, _, ln, _ = reference(v, 0.0, 25.0)
     assert lk == ln and lk[1] == 5 and np.all(pk[5:] == 0.0)
     assert pk.sum() == pytest.approx(mg, rel=1e-12)
     np.testing.assert_allclose(pk, pn, rtol=1e-10, atol=1e-6)
@@ -261,14 +257,14 @@ def test_liftoff_on_a_single_wheel_and_rollover(paper_vehicle):
 @settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(ax=st.floats(-60, 60), ay=st.floats(-40, 40), f1=st.floats(-2e5, 2e5), f2=st.floats(-2e5, 2e5),
        wheels=st.integers(2, 7), tp=st.floats(0, 5e4))
-def test_liftoff_kernel_vs_naive_random(paper_vehicle, ax, ay, f1, f2, wheels, tp):
-    """The kernel's active set against the naive twin written from MODEL.md, over accelerations
+def test_liftoff_kernel_vs_reference_random(paper_vehicle, ax, ay, f1, f2, wheels, tp):
+    """The kernel's active set against the reference written from MODEL.md, over accelerations
     and tractive forces far past lift-off, wheel counts and pretensions; sum(P) = m g always."""
     xs = tuple(np.linspace(1.4, -1.3, wheels))
     v = paper_vehicle.replace(pretension=tp, right=Track(-1.12, xs, 21.5, 29.6, "right"),
                               left=Track(1.12, tuple(x + 0.07 for x in xs), 21.5, 29.6, "left"))
     pk, _, lk = kernel(v, ax, ay, (f1, f2))
-    pn, _, ln, _ = naive(v, ax, ay, (f1, f2))
+    pn, _, ln, _ = reference(v, ax, ay, (f1, f2))
     assert lk == ln
     assert np.all(pk >= 0.0)
     scale = v.mass * v.gravity
@@ -284,8 +280,8 @@ def test_load_table_reproduces_the_load_equations(paper_vehicle, paper_terrain, 
     equations themselves give (``affine_loads``) for any accelerations, tension pulls and L_G."""
     from trackforce.physics.loads import affine_loads, load_table
     par = pack(paper_vehicle, paper_terrain, Options(), 1e-3, lever_origin=lg)
-    ref = np.empty(10)
-    affine_loads(par, ax, ay, *v, ref)
+    want = np.empty(10)
+    affine_loads(par, ax, ay, *v, want)
     tab = load_table(par)
     got = tab @ np.array([1.0, ax, ay, *v])
-    np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-9 * float(np.abs(ref).max()))
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-9 * float(np.abs(want).max()))

@@ -22,7 +22,7 @@ from hypothesis import strategies as st
 from scipy.integrate import quad
 
 from conftest import make_paper_vehicle
-from kernels import kernel_simulate
+from kernels import Kernel, kernel_simulate
 from trackforce.physics import reference as ref
 from trackforce.physics.params import Options, Terrain, Track
 
@@ -116,6 +116,19 @@ def test_kernels_match_the_reference_on_random_manoeuvres(kind, slip, wheels, ce
     assert_same_run(model, a, b)
     if kind == "reversal":
         assert any(h.Vt[0] < 0 for h, _ in a)
+
+
+def test_overlapping_shoes_sharing_a_cell_column():
+    """Shoes closer than their length, so two shoes have cells at the same x (0.875 m, 0.625 m):
+    the kernel keeps a column per shoe (the same window, looked up twice) and still matches."""
+    xs = (1.0, 0.75, 0.5, -0.5, -1.0)
+    v = make_paper_vehicle(shoe_length=0.5, right=Track(-1.12, xs, 21.5, 29.6, "right"),
+                           left=Track(1.12, xs, 21.5, 29.6, "left"))
+    model = ref.Model.of(v, Terrain(MU, K, 0.02), Options(slip="paper", slip_speed_eps=0.02, history=0.5), 2e-3)
+    assert Kernel(v, model.terrain, model.options, model.dt).columns == 2 * len(xs) * v.cells[0]
+    track_speeds, speed = profile("reversal", 6)
+    assert_same_run(model, ref.simulate(model, start(speed), track_speeds, 100),
+                    kernel_simulate(model, start(speed), track_speeds, 100))
 
 
 def test_every_sample_history_is_close_to_the_knots():

@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-sys.path.insert(0, os.path.dirname(__file__))   # so tests can `import naive`
+sys.path.insert(0, os.path.dirname(__file__))   # so tests can `import conftest` and the kernels adapter `kernels`
 
 from trackforce.physics.params import Options, Terrain, Track, Vehicle  # noqa: E402
 

@@ -1,6 +1,6 @@
 """The knot history and contact windows (MODEL.md section 5): ``history.window_start`` against a
-plain backward scan over the stored knots (exact) and over every knot the rule makes
-(``naive.naive_knots``, nothing trimmed), the knot rule, the horizon cap (Decision 4), the
+plain backward scan over the stored knots (exact) and the reference model's over every knot its
+rule makes (``reference.KnotRule``, ``reference.contact_window``; nothing trimmed), the knot rule, the horizon cap (Decision 4), the
 steady pre-history (Decision 3), a copied state continuing bit-identically, and the size."""
 
 from __future__ import annotations
@@ -12,7 +12,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from naive import KNOT_TOL, naive_cells, naive_knot_window_start, naive_knots
+from trackforce.physics import reference as ref
+from trackforce.physics.reference.window import steady_knots
 from trackforce.mj.scene import state_doubles
 from trackforce.physics import history as H
 from trackforce.physics import layout as L
@@ -37,7 +38,8 @@ def columns(vehicle, par):
         assert par[off + COL_B] == pytest.approx(xc - trail, abs=1e-15)
         cols.append((j, par[off + COL_A], par[off + COL_B]))
     ky = vehicle.cells[1]
-    want = sorted((c["j"], round(c["xc"], 12)) for c in naive_cells(vehicle))
+    cells = ref.cells(vehicle)
+    want = sorted((int(j), round(float(x), 12)) for j, x in zip(cells.track, cells.xc))
     got = sorted((int(par[int(par[P_OFF_COL]) + COL_STRIDE * c + COL_TRACK]),
                   round(par[int(par[P_OFF_COL]) + COL_STRIDE * c + COL_X], 12))
                  for c in range(int(par[P_NCOL])) for _ in range(ky))
@@ -47,12 +49,15 @@ def columns(vehicle, par):
 
 class Driver:
     """Steps ``history.sync`` with given signals and keeps the independent (test-side) record of
-    every step's time, travel and signals, steady pre-history included."""
+    every step's time and travel, steady pre-history included, and the reference model's knots
+    of that record (``ref_knots``: every knot its rule makes, nothing trimmed; the travels only)."""
 
     def __init__(self, vehicle, terrain, slip="paper", dt=DT, T_h=T_H, capacity=None):
         self.vehicle = vehicle
         self.slip = slip
-        self.par = pack(vehicle, terrain, Options(slip=slip, slip_speed_eps=0.01, history=T_h), dt)
+        options = Options(slip=slip, slip_speed_eps=0.01, history=T_h)
+        self.rule = ref.KnotRule.of(vehicle, options, dt)
+        self.par = pack(vehicle, terrain, options, dt)
         if capacity is not None:
             self.par[P_KNOT_CAP] = capacity
         self.st, self.dq = H.new_state(self.par)
@@ -72,14 +77,28 @@ class Driver:
             assert code == H.SYNC_REBUILT
             self.t = [-a * self.dt for a in range(self.N, 0, -1)] + [0.0]
             self.S = [[v * tau for tau in self.t] for v in (vt1, vt2)]
-            self.v0 = (vt1, vt2)
+            self.ref_knots = [list(k) for k in steady_knots(self.rule, "paper", 0.0, 0, 0, 0, 0, 0, 0, (vt1, vt2))]
         else:
             assert code == H.SYNC_ADVANCED
+            last = self.sample(-1)                      # the step before is over: a knot if the rule says so
+            for j in range(2):
+                if self.rule.due(self.ref_knots[j][-1], last, j):
+                    self.ref_knots[j].append(last)
             self.t.append(t)
             for j, v in enumerate((vt1, vt2)):
                 self.S[j].append(self.S[j][-1] + 0.5 * self.dt * (self.vt[j] + v))
         self.vt = (vt1, vt2)
         return t
+
+    def sample(self, k):
+        """Step k of the record as a reference sample (time and travels; no other signal)."""
+        return ref.Sample(self.t[k], 0.0, 0.0, 0.0, (self.S[0][k], self.S[1][k]))
+
+    def ref_window(self, j, a, b):
+        """tau0 of a cell of track j by the reference's contact_window over every knot of the record."""
+        now = self.sample(-1)
+        knots = ref.within_horizon(tuple(self.ref_knots[j]), now.t, self.rule)
+        return ref.contact_window(knots, now, j, a, b, self.rule.horizon, False).t
 
     def knots(self, j, st=None):
         """Track j's stored knots, oldest first: (times, travels, rows of (t, S, A, B, psi))."""
@@ -142,28 +161,22 @@ def between(drv, p0, p1, f):
     return out
 
 
-def check_against_naive(drv, everything=True):
+def check_against_reference(drv, everything=True):
     """Every column's window: exactly the scan over the stored knots; and (``everything``), to
-    rounding, the scan over every knot the rule makes (nothing trimmed) on the test's own record."""
+    rounding, the reference's over every knot the rule makes (nothing trimmed) on the test's own record."""
     taus, starts = drv.kernel_windows()
     for j in range(2 if everything else 0):
         t_k, s_k, _ = drv.knots(j)
-        delta = drv.par[P_KNOT_DS1 + j]
-        everything = naive_knots(drv.t, drv.S[j], drv.v0[j], delta, drv.par[P_KNOT_DT], drv.N, drv.dt)
         # the stored knots are the newest of the rule's (the trimmed ones are older)
-        np.testing.assert_array_equal(t_k, np.array(drv.t)[everything[len(everything) - len(t_k):]])
-        np.testing.assert_allclose(s_k, np.array(drv.S[j])[everything[len(everything) - len(t_k):]],
-                                   rtol=0, atol=1e-12)
+        kept = drv.ref_knots[j][len(drv.ref_knots[j]) - len(t_k):]
+        np.testing.assert_array_equal(t_k, [k.t for k in kept])
+        np.testing.assert_allclose(s_k, [k.S[j] for k in kept], rtol=0, atol=1e-12)
     for col, (j, a, b) in enumerate(drv.cols):
         tau, want, _ = stored_scan(drv, j, a, b)
         assert taus[col] == tau, (drv.n, col)
         np.testing.assert_array_equal(starts[col][[L.SIG_A, L.SIG_B, L.SIG_PSI, L.SIG_S1 + j]], want[[2, 3, 4, 1]])
         if everything and int(drv.par[P_KNOT_CAP]) >= drv.N + 2:   # nothing dropped for room
-            everything = naive_knots(drv.t, drv.S[j], drv.v0[j], drv.par[P_KNOT_DS1 + j], drv.par[P_KNOT_DT],
-                                     drv.N, drv.dt)
-            tau_b = naive_knot_window_start(np.array(drv.S[j]), np.array(drv.t), everything, drv.S[j][-1], a, b,
-                                            drv.H, drv.dt)[0]
-            assert taus[col] == pytest.approx(tau_b, abs=1e-9), (drv.n, col)
+            assert taus[col] == pytest.approx(drv.ref_window(j, a, b), abs=1e-9), (drv.n, col)
     return taus
 
 
@@ -190,7 +203,7 @@ def run_profile(vehicle, terrain, slip, v1, v2, seed, capacity=None):
         x += drv.dt * (math.cos(psi) * vx - math.sin(psi) * vy)
         y += drv.dt * (math.sin(psi) * vx + math.cos(psi) * vy)
         psi += drv.dt * om
-        check_against_naive(drv, everything=n % 4 == 0)
+        check_against_reference(drv, everything=n % 4 == 0)
         if n % 37 == 5:
             # the hints only speed the search up: any contents give the same windows
             la, sa = drv.kernel_windows()
@@ -263,11 +276,11 @@ def test_knot_rule(paper_vehicle, paper_terrain):
         if t1 <= 0.0:
             continue                                  # the pre-history's knots: steady spacing
         moved = abs(s1 - s0) >= delta
-        assert moved or t1 - t0 >= dt_max - KNOT_TOL * DT
+        assert moved or t1 - t0 >= dt_max - ref.TIME_TOL * DT
         kinds.add(moved)
         for k in range(round(t0 / DT) + 1, round(t1 / DT)):
             t, s = steps[k]
-            assert abs(s - s0) < delta and t - t0 < dt_max - KNOT_TOL * DT
+            assert abs(s - s0) < delta and t - t0 < dt_max - ref.TIME_TOL * DT
     assert kinds == {True, False}                     # both rules made knots
 
 
@@ -302,12 +315,12 @@ def test_horizon_cap_after_stopping(paper_vehicle, paper_terrain):
     for _ in range(20):
         drv.step(1.0, -1.0)
     drv.step(0.0, 0.0)
-    first = drv.n * DT - check_against_naive(drv)
+    first = drv.n * DT - check_against_reference(drv)
     assert np.any(first < 0.5 * drv.H) and np.any(np.isclose(first, drv.H, rtol=0, atol=1e-12))
     for k in range(2, 2 * drv.N, 7):
         for _ in range(7 if k > 2 else 1):
             drv.step(0.0, 0.0)
-        lens = drv.n * DT - check_against_naive(drv)
+        lens = drv.n * DT - check_against_reference(drv)
         np.testing.assert_allclose(lens, np.minimum(first + (drv.n - 20) * DT, drv.H), rtol=0, atol=1e-9)
 
 

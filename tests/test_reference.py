@@ -244,3 +244,15 @@ def test_reference_needs_neither_numba_nor_mujoco():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "[]"
+
+
+def test_evaluate_rejects_a_step_that_is_not_dt():
+    """The memory is one step old: evaluating at another time would integrate the wrong interval."""
+    model = ref.Model.of(make_paper_vehicle(), Terrain(MU, K, 0.0), Options(slip_speed_eps=0.01, history=0.5), 1e-3)
+    hull = start(2.0)
+    _, memory = ref.evaluate(model, None, hull)
+    with pytest.raises(ValueError, match="one step"):
+        ref.evaluate(model, memory, ref.euler_step(ref.Model.of(model.vehicle, model.terrain, model.options, 2e-3),
+                                                   hull, (0.0, 0.0, 0.0), (0.0, 0.0)))
+    with pytest.raises(ValueError, match="dt must be"):
+        ref.Model.of(model.vehicle, model.terrain, model.options, 0.0)

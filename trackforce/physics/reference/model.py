@@ -26,7 +26,7 @@ from .displacement import slip_displacement
 from .kinematics import Cells, body_velocity, cells, ground_vector, slip_velocity
 from .loads import Loads, normal_loads
 from .shear import ShoeForces, motion_resistance, shoe_forces, wrench
-from .window import KnotRule, Sample, contact_window, next_sample, steady_knots, steady_sample, within_horizon
+from .window import TIME_TOL, KnotRule, Sample, contact_window, next_sample, steady_knots, steady_sample, within_horizon
 
 
 @dataclass(frozen=True)
@@ -48,6 +48,8 @@ class Model:
     def of(cls, vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, every_sample: bool = False,
            lever_origin: float = 0.0) -> "Model":
         """The model at time step dt [s]; ``every_sample``: keep every step in the history, not only knots."""
+        if not dt > 0.0:
+            raise ValueError(f"reference.Model.of: dt must be a time step > 0 [s], got {dt!r}")
         v_eps = options.slip_speed_eps
         if v_eps is None:
             v_eps = default_slip_speed_eps(vehicle, terrain, dt)
@@ -123,6 +125,9 @@ def evaluate(model: Model, memory: Memory | None, hull: Hull) -> tuple[Outputs, 
         now = steady_sample(o.slip, hull.t, 0.0, hull.X, hull.Y, hull.psi, Vx, Vy, hull.omega, hull.Vt)
         knots = steady_knots(model.rule, o.slip, hull.t, hull.X, hull.Y, hull.psi, Vx, Vy, hull.omega, hull.Vt)
     else:
+        if abs(hull.t - memory.last.t - model.dt) > TIME_TOL * model.dt:
+            raise ValueError(f"reference.evaluate: hull.t = {hull.t!r} s must be one step (dt = {model.dt:g} s) after "
+                             f"the memory's {memory.last.t!r} s; pass memory=None to start again")
         now = next_sample(o.slip, memory.last, memory.velocity, hull.t, hull.X, hull.Y, hull.psi, (Vx, Vy, *hull.Vt))
         knots = tuple(within_horizon(k, hull.t, model.rule) for k in memory.knots)
     ax, ay, F = load_inputs(model, memory, hull)                                          # section 8, Decision 1
@@ -138,23 +143,33 @@ def evaluate(model: Model, memory: Memory | None, hull: Hull) -> tuple[Outputs, 
         j[cell] = math.hypot(*slip_displacement(o.slip, now, start, jt, c.xc[cell], c.yc[cell]))
     Vsx, Vsy = slip_velocity(Vx, Vy, hull.omega, np.asarray(hull.Vt)[c.track], c.xc, c.yc)
 
-    # Sections 8, 6, 7, 9; with load iterations, the loads again from this step's forces (Decision 1).
-    for iteration in range(1 + o.load_iterations):
-        if iteration:
-            ax, ay, F = body[0] / v.mass, body[1] / v.mass, F_now
-        loads = normal_loads(v, ax, ay, F, model.lever_origin)
-        P = np.concatenate(loads.P)
-        forces = shoe_forces(c, P, j, Vsx, Vsy, model.terrain.friction, model.terrain.shear_modulus, model.v_eps)
-        n1 = v.right.n
-        F_now = (float(forces.Qx[:n1].sum()), float(forces.Qx[n1:].sum()))
-        R = tuple(motion_resistance(model.terrain.motion_resistance, float(np.sum(loads.P[k])), Vx, hull.omega,
-                                    v.tracks[k].y, model.v_eps) for k in range(2))
-        body = wrench(forces.Qx, forces.Qy, forces.Mz, R, (v.right.y, v.left.y))
+    # Sections 8, 6, 7, 9; with load iterations, again from this step's forces (Decision 1).
+    loads, forces, F_now, R, body = loaded_forces(model, ax, ay, F, j, Vsx, Vsy, Vx, hull.omega)
+    for _ in range(o.load_iterations):
+        ax, ay = body[0] / v.mass, body[1] / v.mass
+        loads, forces, F_now, R, body = loaded_forces(model, ax, ay, F_now, j, Vsx, Vsy, Vx, hull.omega)
 
+    P = np.concatenate(loads.P)
     outputs = Outputs(Vx=Vx, Vy=Vy, ax=ax, ay=ay, loads=loads, P=P, tau0=tau0, j=j, Vsx=Vsx, Vsy=Vsy, forces=forces,
                       slip=np.bincount(c.shoe, j, len(P)) / np.bincount(c.shoe, minlength=len(P)), F=F_now, R=R,
                       body=body, world=(*ground_vector(hull.psi, body[0], body[1]), body[2]))
     return outputs, remember(model, knots, now, (Vx, Vy, *hull.Vt), F_now)
+
+
+def loaded_forces(model: Model, ax: float, ay: float, F: tuple[float, float], j, Vsx, Vsy, Vx: float, omega: float):
+    """Sections 8, 6, 7 and 9 for given load inputs: the normal loads at (ax, ay) [m/s^2] and
+    tractive forces F [N], the shoe forces from the cells' slip displacements j [m] and slip
+    velocities (Vsx, Vsy) [m/s], the motion resistances at body-frame Vx [m/s] and omega
+    [rad/s], and the wrench. Returns (loads, forces, (F_1, F_2), (R_1, R_2), (Fx, Fy, Mz))."""
+    v, terrain = model.vehicle, model.terrain
+    loads = normal_loads(v, ax, ay, F, model.lever_origin)
+    forces = shoe_forces(model.cells, np.concatenate(loads.P), j, Vsx, Vsy, terrain.friction, terrain.shear_modulus,
+                         model.v_eps)
+    n1 = v.right.n
+    traction = (float(forces.Qx[:n1].sum()), float(forces.Qx[n1:].sum()))
+    R = tuple(motion_resistance(terrain.motion_resistance, float(loads.P[k].sum()), Vx, omega, v.tracks[k].y,
+                                model.v_eps) for k in range(2))
+    return loads, forces, traction, R, wrench(forces.Qx, forces.Qy, forces.Mz, R, (v.right.y, v.left.y))
 
 
 def load_inputs(model: Model, memory: Memory | None, hull: Hull):

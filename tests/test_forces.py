@@ -234,7 +234,7 @@ def test_properties_random_states(slip, veps, fr, steps):
         assert r["body"][0] == pytest.approx(r["Qx"].sum() + r["R"][0] + r["R"][1], rel=1e-12, abs=1e-9)
         assert abs(r["R"][0]) <= fr * r["P"][:5].sum() * (1 + 1e-12)
         assert r["world"][2] == pytest.approx(r["Mz"].sum() + 1.12 * r["R"][0] - 1.12 * r["R"][1], rel=1e-12, abs=1e-8)
-        assert math.hypot(r["world"][0], r["world"][1]) == pytest.approx(math.hypot(r["body"][0], r["body"][1]), rel=1e-12, abs=1e-9)
+        assert math.hypot(*r["world"][:2]) == pytest.approx(math.hypot(*r["body"][:2]), rel=1e-12, abs=1e-9)
 
 
 def test_large_acceleration_lifts_wheels_and_makes_no_force_there(paper_vehicle):

@@ -1,7 +1,8 @@
 """The knot history and contact windows (MODEL.md section 5): ``history.window_start`` against a
 plain backward scan over the stored knots (exact) and the reference model's over every knot its
-rule makes (``reference.KnotRule``, ``reference.contact_window``; nothing trimmed), the knot rule, the horizon cap (Decision 4), the
-steady pre-history (Decision 3), a copied state continuing bit-identically, and the size."""
+rule makes (``reference.KnotRule``, ``reference.contact_window``; nothing trimmed), the knot
+rule, the horizon cap (Decision 4), the steady pre-history (Decision 3), a copied state
+continuing bit-identically, and the size."""
 
 from __future__ import annotations
 

@@ -53,7 +53,8 @@ def profile(kind: str, seed: int):
         right[2:] = -rng.uniform(0.5, 3.0, 3)
         left = rng.uniform(-1.0, 6.0, 5)
     elif kind == "pivot":
-        right, left = rng.uniform(1.0, 2.0) * np.array([0, 1, 1, 1, 1]), -rng.uniform(1.0, 2.0) * np.array([0, 1, 1, 1, 1])
+        ramp = np.array([0, 1, 1, 1, 1])
+        right, left = rng.uniform(1.0, 2.0) * ramp, -rng.uniform(1.0, 2.0) * ramp
     elif kind == "standstill":                 # at rest, then a creep of one track
         right, left = np.array([0.0, 0.0, 0.0, 0.02, 0.0]), np.zeros(5)
     initial = 0.5 * (right[0] + left[0]) + (rng.uniform(-0.5, 0.5) if kind != "standstill" else 0.0)
@@ -237,7 +238,8 @@ def test_reference_needs_neither_numba_nor_mujoco():
     kernel ``physics.loads``)."""
     code = ("import sys; from trackforce.physics import reference as ref; "
             "from trackforce.physics.params import Options, Terrain, Track, Vehicle; "
-            "v = Vehicle(1000.0, 500.0, 0.5, 0.0, 0.2, 0.1, (1, 1), Track(-0.5, (0.5, -0.5)), Track(0.5, (0.5, -0.5))); "
+            "v = Vehicle(1000.0, 500.0, 0.5, 0.0, 0.2, 0.1, (1, 1), Track(-0.5, (0.5, -0.5)), "
+            "Track(0.5, (0.5, -0.5))); "
             "m = ref.Model.of(v, Terrain(), Options(slip_speed_eps=0.01), 1e-3); "
             "ref.simulate(m, ref.Hull(0, 0, 0, 0, 1.0, 0, 0, (0, 0)), lambda t: (1.0, 1.5), 3); "
             "print(sorted(k for k in ('numba', 'mujoco') if k in sys.modules))")

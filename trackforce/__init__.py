@@ -36,10 +36,13 @@ _LAZY = {
     "Recording": "record",
 }
 
-__all__ = ["Terrain", *_LAZY]
+__all__ = ["Terrain", "sweep", *_LAZY]
 
 
 def __getattr__(name):
+    if name == "sweep":   # the package trackforce.sweep, callable as trackforce.sweep(...)
+        from importlib import import_module
+        return import_module(".sweep", __name__)
     if name not in _LAZY:
         raise AttributeError(f"module 'trackforce' has no attribute {name!r}")
     from importlib import import_module
@@ -47,4 +50,4 @@ def __getattr__(name):
 
 
 def __dir__():
-    return sorted([*globals(), *_LAZY])
+    return sorted([*globals(), "sweep", *_LAZY])

@@ -254,6 +254,9 @@ def _build_parser() -> argparse.ArgumentParser:
                     "every file is good, 2 otherwise.")
     check.add_argument("scenarios", nargs="+", metavar="SCENARIO.toml", help="scenario files")
     check.set_defaults(command=_cmd_check)
+
+    from trackforce.sweep.cli import add_parser as add_sweep_parser
+    add_sweep_parser(sub)
     return parser
 
 

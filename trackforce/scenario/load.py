@@ -230,6 +230,8 @@ def parse_scenario(data: dict, path: str | os.PathLike | None = None) -> Scenari
     r = _Reader(path)
     if not isinstance(data, dict):
         raise r.error(None, f"a scenario must be a table, got {_describe(data)}")
+    if "sweep" in data:
+        raise r.error("sweep", "a sweep file: run it with 'trackforce sweep FILE --out-dir DIR'")
     r.check_keys(data, "")
 
     run = r.table(data, "run")

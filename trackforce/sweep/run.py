@@ -112,8 +112,8 @@ def run_case(task: Task) -> CaseResult:
 
 def _one_line(text: str, scn) -> str:
     """A run's error on one line, without the scenario file's name (the row says which case)."""
-    prefix = f"{scn.path}: "
-    text = text[len(prefix):] if scn.path is not None and text.startswith(prefix) else text
+    prefix = f"{scn.path or scn.name}: "
+    text = text.removeprefix(prefix)
     return " ".join(text.split())
 
 

@@ -173,7 +173,7 @@ def _check_options(backend, workers, each, out_dir, resume, plot, table_format) 
         raise ScenarioError("each, resume and plot write into out_dir: give out_dir too")
     if table_format not in ("numpy", "arrow"):
         raise ScenarioError(f"table_format must be 'numpy' or 'arrow', got {table_format!r}")
-    if Path(out_dir or ".").exists() and not Path(out_dir or ".").is_dir():
+    if out_dir is not None and Path(out_dir).exists() and not Path(out_dir).is_dir():
         raise ScenarioError(f"out_dir {out_dir}: not a folder")
 
 

@@ -1,9 +1,9 @@
 """``summary.png``: chosen metrics against the first swept key, one line per value of the
 second (matplotlib, the optional extra ``trackforce[plot]``).
 
-With three or more swept keys, each combination of the others gets its own file
-``summary-<n>.png`` (titled with those values); in zip mode there is no second key unless
-``plot_by`` names one. The default metrics: steady turning radius, yaw rate and side-slip
+With three or more swept keys in a grid, each combination of the others gets its own file
+``summary-<n>.png`` (titled with those values); in zip mode the keys vary together, so there is
+one plot along the first key (or ``plot_x``), with lines by ``plot_by`` only if named. The default metrics: steady turning radius, yaw rate and side-slip
 when some case turns steadily, the distance when every case comes to rest (a stop), else the
 final position and the peak side-slip.
 """
@@ -59,7 +59,9 @@ def axes_of(sweep: Sweep, plot_x: str | None, plot_by: str | None) -> tuple[str 
     keys = sweep.keys
     x = plot_x or (keys[0] if keys else None)
     rest = [k for k in keys if k != x]
-    by = plot_by if plot_by is not None else (rest[0] if rest and sweep.mode == "grid" else None)
+    if sweep.mode == "zip":   # the keys vary together: one plot along x
+        return x, plot_by, []
+    by = plot_by if plot_by is not None else (rest[0] if rest else None)
     return x, by, [k for k in rest if k != by]
 
 

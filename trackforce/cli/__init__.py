@@ -40,6 +40,7 @@ COMMANDS: dict[str, str] = {
     "run": "trackforce.cli.run",
     "bench": "trackforce.cli.bench",
     "check": "trackforce.cli.check",
+    "sweep": "trackforce.sweep.cli",
 }
 """Subcommand name -> the module that defines it (``add_parser(subparsers)``, ``main(args)``),
 in the order ``--help`` lists them. Its module is imported to build the parser, so it imports

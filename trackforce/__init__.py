@@ -4,7 +4,18 @@ The transient steering model of Ozdemir, Kilic and Unlusoy (ISTVS 2016), on Wong
 shear-displacement theory, applied each step to a planar MuJoCo hull.
 
     trackforce.run("examples/step_steer.toml")       # -> dict of output columns
-    tracks = trackforce.Tracks(model); tracks.apply(data)   # in your own loop
+
+    import mujoco, trackforce
+    spec = mujoco.MjSpec.from_file("my_scene.xml")
+    trackforce.add_vehicle(spec, "paper", prefix="a/")
+    model = spec.compile(); data = mujoco.MjData(model)
+    data.ctrl[:] = 2.0                                 # track speeds [m/s]
+    mujoco.mj_step(model, data, nstep=1000)            # the track forces act inside mj_step
+
+Importing trackforce registers MuJoCo engine plugin ``trackforce.tracks`` (``mj.plugin``) for the
+process: any model that has a vehicle then gets its track forces inside plain ``mj_step``,
+``mj_forward``, ``mujoco.rollout`` and the viewer, and a model saved to XML loads again in any
+process that has imported trackforce first.
 
 The public names are ``__all__``:
 
@@ -17,8 +28,9 @@ The public names are ``__all__``:
   ``trackforce.record``.
 
 The physics parameter types ``Vehicle``, ``Track`` and ``Options`` are in ``trackforce.physics``.
-Everything but ``Terrain`` loads on first use, so ``import trackforce`` (and ``trackforce check``)
-loads neither MuJoCo, numba nor rerun.
+The public names load on first use; ``import trackforce`` loads MuJoCo and the plugin's compiled
+callbacks (numba's cache: about a second), never rerun. With ``NUMBA_DISABLE_JIT=1`` the plugin
+cannot be built: a one-line notice says so and ``trackforce.mj.debug`` steps the kernels instead.
 """
 
 __version__ = "0.1.0"
@@ -37,6 +49,22 @@ _LAZY = {
 }
 
 __all__ = ["Terrain", *_LAZY]
+
+
+def _register_plugin() -> None:
+    """Register the engine plugin; on a MuJoCo whose plugin struct this version does not know,
+    say so in one line (models with vehicles then do not load) rather than fail the import."""
+    import sys
+
+    from .mj import plugin
+
+    try:
+        plugin.register()
+    except RuntimeError as e:
+        sys.stderr.write(f"{e}\n")
+
+
+_register_plugin()
 
 
 def __getattr__(name):

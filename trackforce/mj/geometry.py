@@ -34,3 +34,16 @@ class Geometry:
         return cls(v.right.wheel_x, v.left.wheel_x, v.right.y, v.left.y, v.shoe_length, v.shoe_width,
                    v.cells, v.cog_height, v.sensor, tuple(hull_size), v.mass, v.gravity,
                    wheel_radius, v.sprocket_radius)
+
+
+def vehicle_geometry(model, decl) -> Geometry:
+    """The drawing geometry of a declared vehicle (``declare.read_vehicle``) of a compiled model:
+    the hull's size from its collision box, the road wheels' radius from the first wheel geom."""
+    import mujoco
+
+    prefix = decl.prefix
+    gid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, prefix + "hull_collision")
+    size = None if gid < 0 else tuple(float(v) for v in 2.0 * model.geom_size[gid])
+    wid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, prefix + "wheel_right_1")
+    radius = None if wid < 0 else float(model.geom_size[wid][0])
+    return Geometry.of(decl.vehicle, size, radius)

@@ -6,9 +6,10 @@
 
 ``add_vehicle`` attaches a vehicle's MJCF (hull with its three planar joints, visuals, sites,
 custom fields, actuators) under ``prefix``, placed at ``pos`` [m] and turned by ``yaw_deg``
-without turning its slide joints away from world X and Y, and makes room for its track history
-in ``userdata``. Everything it adds is ordinary MJCF, so a model saved to XML afterwards works
-the same.
+without turning its slide joints away from world X and Y, and gives it the engine plugin
+(``mj.plugin.attach``): the track forces then act inside plain ``mujoco.mj_step``, and the
+track history is the plugin's state. Everything it adds is ordinary MJCF, so a model saved to
+XML afterwards works the same (in a process that has imported trackforce).
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from pathlib import Path
 import mujoco
 
 from ..physics import layout
-from ..physics.params import history_knots
+from ..physics.params import Options, history_knots
 from . import declare
 from .vehicles import builtin_names, vehicle_path
 
@@ -74,7 +75,7 @@ def _saved_exactly(c: float, s: float) -> tuple[float, float]:
     return best[1], best[2]
 
 
-def state_doubles(timestep: float, history: float = 30.0) -> int:
+def state_doubles(timestep: float, history: float = Options.history) -> int:
     """userdata doubles one vehicle's track history takes at this time step [s] and horizon [s]
     (``history.state_size`` of the vehicle's parameters: the layout of ``physics.layout``)."""
     return layout.state_doubles(history_knots(history, timestep))
@@ -145,7 +146,9 @@ def set_drivetrain(spec: mujoco.MjSpec, prefix: str, mode: str, sprocket_inertia
 
 def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0, 0.0), yaw_deg: float = 0.0, *,
                 drivetrain: str = "kinematic", sprocket_inertia: float = 40.0, servo_gain: float = 2.0e4,
-                torque_limit: float | None = 1.5e4, history: float = 30.0) -> str:
+                torque_limit: float | None = 1.5e4, history: float | None = None, slip: str | None = None,
+                slip_speed_eps: float | None = None, load_iterations: int | None = None,
+                plugin: bool = True) -> str:
     """Attach a tracked vehicle to ``spec`` and return its prefix.
 
     Args:
@@ -154,7 +157,10 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
       prefix: prepended to every name of the vehicle ("a/" gives "a/hull", "a/track_right").
       pos: (x, y) of the CoG on the ground [m]. yaw_deg: initial heading [deg], counter-clockwise.
       drivetrain, sprocket_inertia, servo_gain, torque_limit: see ``set_drivetrain``.
-      history: T_h [s] the vehicle's history is sized for (``Tracks(history=...)`` must not exceed it).
+      history, slip, slip_speed_eps, load_iterations: the model's options (``physics.Options``:
+        T_h [s], "paper" or "material", v_eps [m/s], extra load passes; None: the default).
+      plugin: give the vehicle the engine plugin (the default). False: no plugin, but room in
+        ``userdata`` for the history that ``Tracks.apply`` keeps (the debug path, ``mj.debug``).
     """
     if not isinstance(prefix, str):
         raise TypeError(f"add_vehicle: prefix must be a string, got {prefix!r}")
@@ -176,5 +182,12 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
         child.joint("slide_y").axis = [s, c, 0]
     frame = spec.worldbody.add_frame(pos=[float(pos[0]), float(pos[1]), 0.0])
     spec.attach(child, frame=frame, prefix=prefix)
-    spec.nuserdata = int(spec.nuserdata) + state_doubles(float(spec.option.timestep), history)
+    if plugin:
+        from .plugin import attach
+
+        attach(spec, prefix, history=history, slip=slip, slip_speed_eps=slip_speed_eps,
+               load_iterations=load_iterations)
+    else:
+        horizon = Options.history if history is None else history
+        spec.nuserdata = int(spec.nuserdata) + state_doubles(float(spec.option.timestep), horizon)
     return prefix

@@ -1,8 +1,9 @@
 """Running a scenario: build the model, set the initial state, step, collect the outputs.
 
 The scenario's overrides edit the vehicle's MJCF (an ``MjSpec``) before it is compiled, so the
-compiled model stays the single source of truth; ``Tracks`` then reads the vehicle back from it
-and the run steps in one compiled loop (``Tracks.rollout_chunk``), a chunk of rows at a time.
+compiled model stays the single source of truth; the vehicle gets the engine plugin
+(``mj.plugin.attach``) with the scenario's model options, and the run steps with MuJoCo's own
+loop (``mj.stepping.Stepping``: ``mujoco.rollout``), a chunk of rows at a time.
 """
 
 from __future__ import annotations
@@ -13,18 +14,19 @@ import time as _time
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
 
-from ..mj import declare, mujoco_warnings
+from ..mj import declare, mujoco_warnings, plugin
 from ..mj.declare import DeclarationError
-from ..mj.geometry import Geometry
-from ..mj.tracks import Tracks
+from ..mj.geometry import Geometry, vehicle_geometry
+from ..mj.plugin import layout as plugin_layout
 from ..mj.scene import set_drivetrain
+from ..mj.stepping import STOP_MUJOCO_WARNING, STOP_ROLLOVER, Stepping
 from ..mj.vehicles import builtin_names, scene_path
 from ..physics.params import Vehicle
-from ..physics.params import P_VEPS
 from .expect import ColumnStats
 from .spec import DEFAULT_OUTPUT_RATE, InputProfile, Scenario, ScenarioError, output_stride
 
@@ -86,7 +88,7 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
         spec = mujoco.MjSpec.from_file(str(path))
     except Exception as e:  # MuJoCo raises ValueError with the parser's message
         raise _err(scn, "vehicle.model", f"cannot load MJCF {str(path)!r}: {_mujoco_message(e)}") from None
-    prefixes = [n.name[: -len(declare.MARKER)] for n in spec.numerics if n.name.endswith(declare.MARKER)]
+    prefixes = _vehicle_prefixes(spec)
     if len(prefixes) != 1:
         raise _err(scn, "vehicle.model", f"{str(path)!r} must declare exactly one trackforce vehicle "
                    f"(a <numeric name=\"tf_vehicle\">), found {len(prefixes)}")
@@ -148,35 +150,43 @@ def _track_speeds(scn: Scenario, prof: InputProfile, r_s: float) -> np.ndarray:
                                            scale * np.asarray(prof.left, float)]))
 
 
-def prepare(scn: Scenario):
-    """Model, data and Tracks for a scenario, with the initial state set (nothing stepped)."""
-    from .load import check_timestep
+class Prepared(NamedTuple):
+    """A scenario's compiled model and its MjData at the initial state (nothing stepped)."""
+
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    decl: declare.Declared
+    columns: list[str]
+    """The output columns (SCENARIO.md), in the rows' order."""
+
+
+def prepare(scn: Scenario) -> Prepared:
+    """The scenario's model with the vehicle's engine plugin, and its data at the initial state."""
+    from .load import check_expect_columns, check_timestep
 
     spec = build_spec(scn)
     # The step may be the vehicle model's: bound the run length and the history at it before
     # anything is allocated for them.
     check_timestep(scn, float(spec.option.timestep))
-    # Room for the track history in userdata: a first compile tells the size.
-    try:
-        model = spec.compile()
-    except Exception as e:
-        raise _err(scn, "vehicle.model", f"the MJCF does not compile: {_mujoco_message(e)}") from None
+    prefix = _vehicle_prefixes(spec)[0]
     m = scn.model
-    opts = dict(slip=m.slip, slip_speed_eps=m.slip_speed_eps, history=m.history, load_iterations=m.load_iterations)
+    if spec.numeric(prefix + plugin_layout.PAR_SUFFIX) is not None:
+        plugin.detach(spec, prefix)           # a saved scene with the plugin: the scenario's options win
     try:
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            probe = Tracks(model, **opts)
+            warnings.simplefilter("ignore")   # attach packs once to size the state; the run's packing warns
+            plugin.attach(spec, prefix, history=m.history, slip=m.slip, slip_speed_eps=m.slip_speed_eps,
+                          load_iterations=m.load_iterations)
+        model = spec.compile()
     except (DeclarationError, ValueError) as e:
-        raise _err(scn, "vehicle.model", str(e)) from None
-    declare.ensure_userdata(spec, probe.userdata_size)
-    model = spec.compile()
-    tracks = Tracks(model, **opts)
-    data = mujoco.MjData(model)
-    prefix = tracks.prefixes[0]
-    from .load import check_expect_columns
-    check_expect_columns(scn, tracks.columns(prefix))
-    decl = tracks.slots[prefix].decl
+        raise _err(scn, "vehicle.model", _mujoco_message(e)) from None
+    data = mujoco.MjData(model)               # the plugin packs the parameters here (warnings: v_eps)
+    failed = plugin.packing_error(model, prefix)
+    if failed:
+        raise _err(scn, "vehicle.model", failed)
+    decl = declare.read_vehicle(model, prefix)
+    columns = plugin.output_columns(model, prefix)[:-1]
+    check_expect_columns(scn, columns)
     ini = scn.initial
     qx, qy, qyaw = decl.qpos
     dx, dy, dyaw = decl.dof
@@ -197,7 +207,11 @@ def prepare(scn: Scenario):
             v0 = (ini.vx - decl.vehicle.right.y * ini.omega, ini.vx - decl.vehicle.left.y * ini.omega)
         data.qvel[decl.sprockets[0]] = v0[0] / r_s
         data.qvel[decl.sprockets[1]] = v0[1] / r_s
-    return model, data, tracks, prefix
+    return Prepared(model, data, decl, columns)
+
+
+def _vehicle_prefixes(spec: mujoco.MjSpec) -> list[str]:
+    return [n.name[: -len(declare.MARKER)] for n in spec.numerics if n.name.endswith(declare.MARKER)]
 
 
 def run_scenario(scn: Scenario, progress=None, sink=None, keep: bool = True, *, stop=None,
@@ -205,7 +219,9 @@ def run_scenario(scn: Scenario, progress=None, sink=None, keep: bool = True, *, 
     """Run a scenario headless.
 
     Every step goes into ``RunResult.stats`` (what [expect] checks); the output rows, every
-    ``output_stride``-th step and the last, go to ``sink`` and ``columns``.
+    ``output_stride``-th step and the last, go to ``sink`` and ``columns``. The vehicle's engine
+    plugin applies the track forces inside MuJoCo's own steps (``mj.stepping``: ``mujoco.rollout``
+    a chunk of steps at a time, the rows from the plugin's sensor).
 
     Args:
       progress: ``progress(fraction)``, called about every 0.1 s of wall time.
@@ -238,19 +254,14 @@ def _run_scenario(scn, progress, sink, keep, stop, start, notice) -> RunResult:
         timer.daemon = True
         timer.start()
     try:
-        model, data, tracks, prefix = prepare(scn)
-        slot = tracks.slots[prefix]
-        prof = _track_speeds(scn, scn.input, slot.decl.vehicle.sprocket_radius)
-        names = slot.columns
-        buf = np.empty((CHUNK_ROWS + 1, len(names)))
-        # A run of no steps loads (or compiles) the compiled loop before the clock starts.
-        tracks.rollout_chunk(data, prefix, prof, 0, 0, 0, 1, buf, 0)
+        model, data, decl, names = prepare(scn)
+        prof = _track_speeds(scn, scn.input, decl.vehicle.sprocket_radius)
+        stepping = Stepping(model, data, decl.prefix, prof, CHUNK_ROWS)
     finally:
         if timer is not None:
             timer.cancel()
     compile_time = _time.perf_counter() - prep0
-    vehicle = slot.decl.vehicle
-    geometry = tracks.geometry(prefix)
+    geometry = vehicle_geometry(model, decl)
     if start is not None:
         start(geometry)
     dt = float(model.opt.timestep)
@@ -264,12 +275,14 @@ def _run_scenario(scn, progress, sink, keep, stop, start, notice) -> RunResult:
     while n <= n_steps:
         if stop is not None and stop.is_set():
             raise Stopped(f"{scn.path or scn.name}: stopped at t = {n * dt:.6g} s")
-        n1 = min(n + CHUNK_ROWS, n_steps + 1)
-        rows, bad, why = tracks.rollout_chunk(data, prefix, prof, n, n1, n_steps, 1, buf, 0)
-        block = buf[:rows]
+        if n < n_steps:
+            block, bad = stepping.advance(min(CHUNK_ROWS, n_steps - n))
+        else:
+            block, bad = stepping.final_row()      # the last row: the state after the last step
         if bad >= 0:
-            raise DivergedError(f"{scn.path or scn.name}: stopped at t = {bad * dt:.6g} s (step {bad}): "
-                                + _stop_reason(why, model, data, tracks, prefix))
+            raise DivergedError(f"{scn.path or scn.name}: stopped at t = {(n + bad) * dt:.6g} s (step {n + bad}): "
+                                + _stop_reason(stepping, data, names, block, bad))
+        rows = len(block)
         stats.update(names, block)
         step = np.arange(n, n + rows)
         out = block[(step % stride == 0) | (step == n_steps)]
@@ -277,7 +290,7 @@ def _run_scenario(scn, progress, sink, keep, stop, start, notice) -> RunResult:
             sink(names, out)
         if keep:
             kept.append(out.copy())
-        n = n1
+        n += rows
         now = _time.perf_counter()
         if progress is not None and now - last_report > 0.1:
             progress(min(1.0, n / (n_steps + 1)))
@@ -289,25 +302,17 @@ def _run_scenario(scn, progress, sink, keep, stop, start, notice) -> RunResult:
     if keep:
         out = np.concatenate(kept) if kept else np.empty((0, len(names)))
         columns = {name: out[:, k].copy() for k, name in enumerate(names)}
-    return RunResult(scenario=scn, columns=columns, wall_time=wall, vehicle=vehicle,
+    return RunResult(scenario=scn, columns=columns, wall_time=wall, vehicle=decl.vehicle,
                      geometry=geometry, timestep=dt, steps=n_steps, stats=stats,
-                     info={"v_eps": float(slot.par[P_VEPS])}, row_rate=1.0 / (stride * dt),
+                     info={"v_eps": plugin.slip_speed_eps(model, decl.prefix)}, row_rate=1.0 / (stride * dt),
                      compile_time=compile_time)
 
 
-def _stop_reason(why: int, model, data, tracks, prefix: str) -> str:
-    """What stopped a run (``tracks.STOP_*``), the quantity and the likely cause, in a line or two."""
-    from ..mj import tracks as mj_tracks
+def _stop_reason(stepping: Stepping, data, names: list[str], block: np.ndarray, bad: int) -> str:
+    """What stopped a run (``Stepping.stopped``), the quantity and the likely cause, in a line or two."""
     from ..physics import step
 
-    slot = tracks.slots[prefix]
-    diag = tracks.diagnostics(data, prefix)
-    if why == mj_tracks.STOP_ROLLOVER:
-        side = "right" if diag[step.G_LIFT1] == slot.decl.vehicle.right.n else "left"
-        return (f"the vehicle is rolling over: the {side} track has carried no load for "
-                f"{step.ROLLOVER_TIME:g} s (MODEL.md section 8), which this planar model does not cover;\n"
-                f"likely cause: a turn too sharp or too fast for the track width and CoG height")
-    if why == mj_tracks.STOP_MUJOCO_WARNING:
+    if stepping.stopped == STOP_MUJOCO_WARNING:
         kinds = [k for k in range(len(data.warning)) if data.warning[k].number > 0]
         text = "; ".join(mujoco.mju_warningText(k, data.warning[k].lastinfo) for k in kinds) or "a warning"
         w = mujoco.mjtWarning
@@ -319,16 +324,22 @@ def _stop_reason(why: int, model, data, tracks, prefix: str) -> str:
             cause = ("the simulation diverged (a time step too large for this vehicle, or an initial "
                      "state or input beyond physical ranges)")
         return f"MuJoCo warned: {text}\nlikely cause: {cause}"
-    d = slot.decl
-    vx, vy, om = (float(data.qvel[k]) for k in d.dof)
-    qx, qy, qyaw = (float(data.qpos[k]) for k in d.qpos)
-    if not all(math.isfinite(float(diag[k])) for k in (step.G_VT1, step.G_VT2)):
+    # The row of the step that stopped (the rows handed back end before it).
+    row = dict(zip(names, stepping.stopped_row(bad).tolist()))
+    if stepping.stopped == STOP_ROLLOVER:
+        side = "right" if row["liftoff_right"] == stepping.decl.vehicle.right.n else "left"
+        return (f"the vehicle is rolling over: the {side} track has carried no load for "
+                f"{step.ROLLOVER_TIME:g} s (MODEL.md section 8), which this planar model does not cover;\n"
+                f"likely cause: a turn too sharp or too fast for the track width and CoG height")
+    vx, vy, om = row["vx"], row["vy"], row["omega"]
+    qx, qy, qyaw = row["x"], row["y"], row["yaw"]
+    if not all(math.isfinite(row[k]) for k in ("vt_right", "vt_left")):
         return ("the track speeds are NaN or infinite;\nlikely cause: an input (ctrl of the track "
                 "actuators) that is NaN or infinite")
-    if not all(math.isfinite(float(diag[k])) for k in (step.G_FX, step.G_FY, step.G_MZ)):
-        what = "the track forces are NaN or infinite"
-    elif not all(math.isfinite(v) for v in (vx, vy, om, qx, qy, qyaw)):
+    if not all(math.isfinite(v) for v in (vx, vy, om, qx, qy, qyaw)):
         what = "the hull state is NaN or infinite"
+    elif not all(math.isfinite(row[k]) for k in ("force_right", "force_left", "ax", "ay", "omega_dot")):
+        what = "the track forces are NaN or infinite"
     elif math.hypot(vx, vy) > step.DIVERGED_SPEED:
         what = f"the hull speed is {math.hypot(vx, vy):.3g} m/s (> {step.DIVERGED_SPEED:g} m/s)"
     elif abs(om) > step.DIVERGED_YAW_RATE:

@@ -15,9 +15,10 @@ Modules: ``registration`` (``register``), ``declare`` (``attach``, ``without_plu
 ``mjplugin`` (MuJoCo's struct layouts, from the installed package), ``report`` (``status``).
 """
 
-from .declare import attach, output_columns, without_plugin
-from .params import refresh
+from .declare import attach, detach, output_columns, without_plugin
+from .params import packed, packing_error, refresh, slip_speed_eps
 from .registration import register, registered
 from .report import status
 
-__all__ = ["attach", "output_columns", "refresh", "register", "registered", "status", "without_plugin"]
+__all__ = ["attach", "detach", "output_columns", "packed", "packing_error", "refresh", "register", "registered",
+           "slip_speed_eps", "status", "without_plugin"]

@@ -74,6 +74,21 @@ def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = Non
     return prefix + INSTANCE_SUFFIX
 
 
+def detach(spec: mujoco.MjSpec, prefix: str = "") -> None:
+    """Remove what ``attach`` added to the vehicle under ``prefix`` (instance, sensor, force body,
+    ``<p>tf_par``), e.g. to attach it again with other options."""
+    name = prefix + INSTANCE_SUFFIX
+    for sensor in list(spec.sensors):
+        if sensor.type == mujoco.mjtSensor.mjSENS_PLUGIN and sensor.plugin.name == name:
+            spec.delete(sensor)
+    for element in (spec.body(prefix + FORCE_BODY_SUFFIX), spec.numeric(prefix + PAR_SUFFIX)):
+        if element is not None:
+            spec.delete(element)
+    for instance in list(spec.plugins):
+        if instance.name == name:
+            spec.delete(instance)
+
+
 def output_columns(model: mujoco.MjModel, prefix: str = "") -> list[str]:
     """Names of the values of the sensor ``<p>tf_outputs``: ``Tracks.columns``, then "plugin_status"."""
     vehicle = declare.read_vehicle(model, prefix).vehicle

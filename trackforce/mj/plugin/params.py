@@ -23,7 +23,7 @@ import mujoco
 import numpy as np
 
 from ...physics import history, outputs, step
-from ...physics.params import P_N1, P_N2, Options
+from ...physics.params import P_N1, P_N2, P_VEPS, Options
 from ..declare import read_vehicle
 from ..tracks import implicit_integrator, vehicle_parameters
 from ..native import library
@@ -140,3 +140,26 @@ def refresh(model: mujoco.MjModel) -> None:
     ``opt.timestep``, gravity or masses; making an MjData does the same for a model that changed)."""
     for instance in range(model.nplugin):
         _pack(model, instance, model.numeric_data.ctypes.data)
+
+
+def packing_error(model: mujoco.MjModel, prefix: str = "") -> str:
+    """Why the vehicle's parameters could not be packed into ``model`` (e.g. a stability limit
+    that no v_eps meets), or "" once they are (making an MjData packs them)."""
+    name = prefix + INSTANCE_SUFFIX
+    instance = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, name)
+    return errors.get(name) or (errors.get(f"instance {instance}", "") if instance >= 0 else "")
+
+
+def packed(model: mujoco.MjModel, prefix: str = "") -> np.ndarray:
+    """The kernel parameters packed into the vehicle's ``<p>tf_par`` (``physics.params.pack``'s
+    layout; a view, all zeros before an MjData of the model was made)."""
+    k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, prefix + PAR_SUFFIX)
+    if k < 0:
+        raise KeyError(f"the model has no numeric {prefix + PAR_SUFFIX!r} (see trackforce.mj.plugin.attach)")
+    adr = int(model.numeric_adr[k])
+    return model.numeric_data[adr + PAR_HEADER:adr + int(model.numeric_size[k])]
+
+
+def slip_speed_eps(model: mujoco.MjModel, prefix: str = "") -> float:
+    """v_eps [m/s] the vehicle's parameters were packed with (its default: ``Tracks.info``)."""
+    return float(packed(model, prefix)[P_VEPS])

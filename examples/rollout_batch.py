@@ -21,8 +21,8 @@ import mujoco
 import mujoco.rollout
 import numpy as np
 
-from trackforce.mj.plugin import attach, register
-from trackforce.mj.scene import add_vehicle
+import trackforce          # registers the engine plugin
+from trackforce import add_vehicle
 
 HISTORY = 2.0   # [s] T_h: the longest contact window, and the state's size (history / timestep)
 PREFIX = "v/"
@@ -33,8 +33,7 @@ def scene(dt: float) -> mujoco.MjModel:
     spec = mujoco.MjSpec()
     spec.option.timestep = dt
     spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
-    add_vehicle(spec, "paper", prefix=PREFIX, history=HISTORY)
-    attach(spec, PREFIX, history=HISTORY, sensor=False)
+    add_vehicle(spec, "paper", prefix=PREFIX, history=HISTORY, sensor=False)
     spec.add_sensor(name="hull_pos", type=mujoco.mjtSensor.mjSENS_FRAMEPOS, objtype=mujoco.mjtObj.mjOBJ_BODY,
                     objname=PREFIX + "hull")
     return spec.compile()
@@ -87,7 +86,7 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--out", type=Path, default=Path("results/rollout_paths.svg"))
     args = ap.parse_args()
-    if not register():
+    if not trackforce.mj.plugin.registered():
         raise SystemExit("rollout_batch: the engine plugin is not available (NUMBA_DISABLE_JIT is set)")
     model = scene(args.timestep)
     speeds = commands(args.vehicles)

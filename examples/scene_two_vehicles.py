@@ -1,13 +1,18 @@
-"""Two tracked vehicles in a scene with a wall and a free crate, through the drop-in API.
+"""Two tracked vehicles in a scene with a wall and a free crate, stepped by plain mujoco.mj_step.
 
     python examples/scene_two_vehicles.py --duration 12 --rrd two_vehicles.rrd
     python examples/scene_two_vehicles.py --viewer          # with a display: the MuJoCo viewer
+
+``import trackforce`` registers the engine plugin and ``add_vehicle`` gives each vehicle its
+instance, so the track forces act inside ``mujoco.mj_step``: the loop below only sets the track
+speeds (ctrl, before the step) and steps. ``Tracks`` is used to read the outputs.
 
 Vehicle "a/" drives a left-turning arc and shoves the free crate aside; vehicle "b/" drives straight into the
 wall and stops there (the hull's collision box meets the wall through MuJoCo's own contacts;
 the tracks never touch the floor, trackforce replaces that contact). The hull box's bottom is
 0.45 m above the ground, so lower obstacles pass under it. Headless by default; with
-``--viewer`` it runs under ``mujoco.viewer.launch_passive`` (needs a display).
+``--viewer`` it runs under ``mujoco.viewer.launch_passive`` (needs a display), paced to real
+time; a mouse drag on a hull (Ctrl + right button) pushes it on top of the track forces.
 """
 
 from __future__ import annotations
@@ -23,7 +28,7 @@ import trackforce
 
 def build_scene() -> mujoco.MjModel:
     spec = mujoco.MjSpec()
-    spec.option.timestep = 0.001          # set before add_vehicle: the history is sized for it
+    spec.option.timestep = 0.001          # set before add_vehicle: the plugin is sized for it
     spec.worldbody.add_light(pos=[0, 0, 20], dir=[0, 0, -1])
     spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05],
                             rgba=[0.3, 0.32, 0.3, 1])
@@ -75,7 +80,6 @@ def main(argv=None) -> int:
     for n in range(steps + 1):
         for p, (vr, vl) in commands(data.time).items():
             data.ctrl[acts[p][0]], data.ctrl[acts[p][1]] = vr, vl
-        tracks.apply(data)
         if rec is not None and n % log_every == 0:
             rec.append_all(data.time, {p: tracks.outputs(data, p) for p in tracks.prefixes})
             crate_t.append(data.time)
@@ -90,6 +94,9 @@ def main(argv=None) -> int:
             if not viewer.is_running():
                 break
             viewer.sync()
+            ahead = data.time - (time.perf_counter() - wall0)    # real time: wait for the clock
+            if ahead > 0.0:
+                time.sleep(ahead)
     if rec is not None:
         rec.log_box_poses("crate", crate_t, np.array(crate_pos), np.array(crate_quat), half_sizes=[0.75, 0.75, 0.75])
         rec.close()

@@ -13,12 +13,14 @@ import mujoco.rollout
 import numpy as np
 import pytest
 
-from trackforce.mj.plugin import register, status
+from trackforce.mj.plugin import history_state, register, status
+from trackforce.physics import layout
 from trackforce.mj.plugin.declare import attach, output_columns, without_plugin
 from trackforce.mj.plugin.layout import State, Status
 from trackforce.mj.plugin.params import refresh
 from trackforce.mj.scene import add_vehicle
-from trackforce.mj.tracks import Tracks, profile_value
+from trackforce.mj.stepping import profile_value
+from trackforce.mj.tracks import Tracks
 
 HISTORY = 1.0     # [s] a short horizon keeps plugin_state small (7069 doubles for the paper vehicle)
 STEER = (np.array([0.0, 0.5, 1.0, 1.0, 2.0]), np.array([0.0, 3.0, 3.0, 2.0, 2.0]), np.array([0.0, 3.0, 3.0, 4.0, 4.0]))
@@ -37,7 +39,6 @@ def _scene(prefixes=("a/",), drivetrain="kinematic", dt=0.001):
     spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
     for k, p in enumerate(prefixes):
         add_vehicle(spec, "paper", prefix=p, pos=(0.0, 20.0 * k), history=HISTORY, drivetrain=drivetrain)
-        attach(spec, p, history=HISTORY)
     return spec
 
 
@@ -246,7 +247,8 @@ def test_saved_xml_reloads_in_a_new_process_and_steps_the_same(tmp_path):
     mujoco.mj_step(model, data, nstep=700)
     out = _python(f"""
         import mujoco
-        from trackforce.mj.plugin import register, status
+        from trackforce.mj.plugin import history_state, register, status
+from trackforce.physics import layout
         register()
         m = mujoco.MjModel.from_xml_path({str(path)!r})
         d = mujoco.MjData(m)
@@ -289,15 +291,18 @@ def test_without_jit_nothing_is_registered_and_one_line_says_so():
     assert len(res.stderr.strip().splitlines()) == 1 and "NUMBA_DISABLE_JIT" in res.stderr
 
 
-def test_rk4_matches_the_control_callback():
+def test_rk4_commits_the_history_once_per_step_and_agrees_with_euler():
     spec = _scene()
+    euler = spec.compile()
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_RK4
     model = spec.compile()
-    bare = without_plugin(spec).compile()
-    with Tracks(bare, history=HISTORY):        # a Python control callback: every RK4 stage
-        want = _run(bare, mujoco.MjData(bare), 400)
-    got = _run(model, mujoco.MjData(model), 400)
-    assert np.max(np.abs(got - want)) <= 1e-9 and got[-1, 0] > 0.1
+    data = mujoco.MjData(model)
+    got = _run(model, data, 1000)              # compute runs four times per step, commits once
+    st = history_state(model, data, "a/")
+    assert st[layout.S_COUNT] == 1000 and abs(st[layout.S_TIME] - data.time) < 1e-12
+    want = _run(euler, mujoco.MjData(euler), 1000)
+    path = np.sum(np.hypot(*np.diff(want[:, :2], axis=0).T))
+    assert np.max(np.hypot(*(got[:, :2] - want[:, :2]).T)) < 1e-3 * path and path > 1.0
 
 
 def test_forward_and_finite_difference_derivatives_leave_the_run_unchanged():

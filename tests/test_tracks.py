@@ -11,7 +11,9 @@ import pytest
 import trackforce
 from trackforce.mj import declare
 from trackforce.mj.scene import add_vehicle, state_doubles
-from trackforce.mj.tracks import Tracks, profile_value
+from trackforce.mj.plugin import history_state
+from trackforce.mj.stepping import profile_value
+from trackforce.mj.tracks import Tracks
 from trackforce.physics import history
 from trackforce.scenario.runner import run_scenario
 from trackforce.scenario.spec import InputProfile, OutputSpec, Scenario, VehicleSpec
@@ -37,20 +39,12 @@ def _drive(model, data, tracks, prefix, steps, profile=PROFILE):
     for n in range(steps + 1):
         data.ctrl[ar] = profile_value(profile.time, profile.right, data.time)
         data.ctrl[al] = profile_value(profile.time, profile.left, data.time)
-        if not tracks.installed:
+        if not tracks.plugin:
             tracks.apply(data)
         rows.append(tracks.outputs(data, prefix))
         if n < steps:
             mujoco.mj_step(model, data)
     return {k: np.array([r[k] for r in rows]) for k in rows[0]}
-
-
-@pytest.fixture
-def uninstall_all():
-    yield
-    mujoco.set_mjcb_control(None)
-    import trackforce.mj.tracks as t
-    t._INSTALLED = None
 
 
 def test_added_vehicle_matches_trackforce_run():
@@ -84,14 +78,13 @@ def test_two_vehicles_are_independent():
     model = spec.compile()
     data = mujoco.MjData(model)
     tracks = Tracks(model)
-    assert tracks.prefixes == ["a/", "b/"] and tracks.in_userdata
+    assert tracks.prefixes == ["a/", "b/"] and tracks.plugin
     ar, al, br, bl = (model.actuator(n).id for n in ("a/track_right", "a/track_left", "b/track_right", "b/track_left"))
     for n in range(2000):
         t = data.time
         data.ctrl[ar] = profile_value(PROFILE.time, PROFILE.right, t)
         data.ctrl[al] = profile_value(PROFILE.time, PROFILE.left, t)
         data.ctrl[br] = data.ctrl[bl] = 2.0
-        tracks.apply(data)
         mujoco.mj_step(model, data)
     a = tracks.outputs(data, "a/")
     # Vehicle a alone in a scene:
@@ -115,7 +108,6 @@ def test_vehicle_stops_at_a_wall():
     data.ctrl[:] = 4.0
     xs = []
     for _ in range(6000):
-        tracks.apply(data)
         mujoco.mj_step(model, data)
         xs.append(tracks.outputs(data, "a/")["x"])
         assert np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))
@@ -130,7 +122,7 @@ def test_copied_data_continues_identically():
     data = mujoco.MjData(model)
     tracks = Tracks(model)
     _drive(model, data, tracks, "a/", 1500)
-    twin = copy.copy(data)   # mj_copyData: userdata, and so the history, comes along
+    twin = copy.copy(data)   # mj_copyData: plugin_state, and so the history, comes along
     other = mujoco.MjData(model)
     mujoco.mj_copyData(other, model, data)
     runs = [_drive(model, d, tracks, "a/", 1000, profile=PROFILE) for d in (data, twin, other)]
@@ -163,49 +155,33 @@ def test_reset_rebuilds_history():
     data = mujoco.MjData(model)
     tracks = Tracks(model)
     _drive(model, data, tracks, "a/", 300)
-    mujoco.mj_resetData(model, data)   # time back to 0, userdata zeroed
+    mujoco.mj_resetData(model, data)   # time back to 0, plugin_state zeroed
     again = _drive(model, data, tracks, "a/", 300)
     fresh_data = mujoco.MjData(model)
     fresh = _drive(model, fresh_data, Tracks(model), "a/", 300)
     np.testing.assert_array_equal(again["x"], fresh["x"])
+    _drive(model, data, tracks, "a/", 10)
+    assert history_state(model, data, "a/")[history.S_VALID] == 1.0
     tracks.reset(data)
-    assert tracks._bind(data)[0].st[history.S_VALID] == 0.0
+    assert history_state(model, data, "a/")[history.S_VALID] == 0.0
 
 
-def test_rk4_advances_the_history_once_per_step(uninstall_all):
-    spec = _empty_scene(integrator=mujoco.mjtIntegrator.mjINT_RK4)
-    add_vehicle(spec, "paper", prefix="a/")
-    model = spec.compile()
-    data = mujoco.MjData(model)
-    tracks = Tracks(model)
-    tracks.install()
-    data.ctrl[:] = 3.0
-    for _ in range(250):
-        mujoco.mj_step(model, data)
-    st = tracks._bind(data)[0].st
-    assert st[history.S_COUNT] == 250 and abs(st[history.S_TIME] - data.time) < 1e-12
-    out = tracks.outputs(data, "a/")
-    assert 0.0 < out["vx"] <= 3.0 and np.isfinite(out["x"])
-
-
-def test_install_applies_forces_like_apply(uninstall_all):
+def test_apply_is_for_vehicles_without_the_plugin_and_agrees_with_it():
     spec = _empty_scene()
     add_vehicle(spec, "paper", prefix="a/")
     model = spec.compile()
-    manual = _drive(model, mujoco.MjData(model), Tracks(model), "a/", 1000)
-    tracks = Tracks(model)
-    with tracks:
-        assert tracks.installed
-        tracks.install()  # a second install of the same Tracks is a no-op
-        with pytest.raises(RuntimeError, match="another trackforce.Tracks"):
-            Tracks(model).install()
-        viacb = _drive(model, mujoco.MjData(model), tracks, "a/", 1000)
-        # Documented MuJoCo limitation: a Python control callback makes compiles fail.
-        with pytest.raises(Exception):
-            mujoco.MjModel.from_xml_string("<mujoco/>")
-    assert not tracks.installed and mujoco.get_mjcb_control() is None
-    mujoco.MjModel.from_xml_string("<mujoco/>")
-    np.testing.assert_array_equal(manual["x"], viacb["x"])
+    with pytest.raises(RuntimeError, match="would double them"):
+        Tracks(model).apply(mujoco.MjData(model))
+    with pytest.raises(ValueError, match="pass history to add_vehicle"):
+        Tracks(model, history=10.0)
+    plain = _empty_scene()
+    add_vehicle(plain, "paper", prefix="a/", plugin=False)
+    debug = plain.compile()
+    assert debug.nplugin == 0 and debug.nuserdata > 0
+    via_plugin = _drive(model, mujoco.MjData(model), Tracks(model), "a/", 1000)
+    via_apply = _drive(debug, mujoco.MjData(debug), Tracks(debug), "a/", 1000)
+    for k in ("x", "yaw", "qx_right_5", "slip_left_3"):      # the same kernel: rounding apart
+        np.testing.assert_allclose(via_plugin[k], via_apply[k], rtol=1e-12, atol=1e-12, err_msg=k)
 
 
 def test_stiff_servo_converges_to_kinematic():
@@ -252,7 +228,7 @@ def test_bad_input_is_named():
     with pytest.raises(ValueError, match="drivetrain"):
         add_vehicle(_empty_scene(), "paper", drivetrain="diesel")
     with pytest.warns(UserWarning, match="below the stability limit"):
-        Tracks(model, slip_speed_eps=0.001)
+        add_vehicle(_empty_scene(), "paper", prefix="a/", slip_speed_eps=0.001)
     big = _empty_scene(dt=0.01)
     add_vehicle(big, "paper", prefix="a/")
     big_model = big.compile()
@@ -272,7 +248,7 @@ def test_missing_actuator_is_named():
 
 def test_userdata_size_matches_history_layout():
     spec = _empty_scene(dt=0.002)
-    add_vehicle(spec, "paper", prefix="a/", history=10.0)
+    add_vehicle(spec, "paper", prefix="a/", history=10.0, plugin=False)
     model = spec.compile()
     assert model.nuserdata == state_doubles(0.002, 10.0)
     assert Tracks(model, history=10.0).userdata_size == model.nuserdata

@@ -3,9 +3,10 @@
 numba caches a compiled function by its own source file only: a kernel that inlines or calls a
 function from another file keeps its stale machine code when only that other file changes (an
 editable install after a pull, a local edit). Before any kernel is compiled, this drops every
-cached kernel of the package when the package's sources, or the installed MuJoCo version (the
-engine plugin's callbacks compile in MuJoCo's struct offsets), differ from those the cache was
-built from. A read-only installation is left alone (its sources never change).
+cached kernel of the package when the sources of the folders that hold kernels and the
+constants they compile in (``KERNEL_FOLDERS``), or the installed MuJoCo version (the engine plugin's
+callbacks compile in MuJoCo's struct offsets), differ from those the cache was built from. A
+read-only installation is left alone (its sources never change).
 """
 
 from __future__ import annotations
@@ -13,6 +14,12 @@ from __future__ import annotations
 import hashlib
 from importlib import metadata
 from pathlib import Path
+
+
+KERNEL_FOLDERS = ("physics/", "mj/")
+"""Where the kernels, the plugin's callbacks and every constant or offset they compile in live."""
+PLAIN_FOLDERS = ("physics/reference/",)
+"""Plain NumPy inside those folders (no kernels): editing it keeps the cache."""
 
 
 def invalidate_if_stale() -> None:
@@ -24,7 +31,10 @@ def invalidate_if_stale() -> None:
         except metadata.PackageNotFoundError:
             pass
         for path in sorted(root.rglob("*.py")):
-            digest.update(path.relative_to(root).as_posix().encode())
+            rel = path.relative_to(root).as_posix()
+            if not rel.startswith(KERNEL_FOLDERS) or rel.startswith(PLAIN_FOLDERS):
+                continue
+            digest.update(rel.encode())
             digest.update(path.read_bytes())
         stamp = root / "__pycache__" / "numba-sources.sha1"
         if stamp.is_file() and stamp.read_text() == digest.hexdigest():

@@ -2,24 +2,34 @@
 
 Every case runs in ``repeats`` rounds of a slice of ``steps`` steps, each round timing every
 case once (after a warm-up: JIT compilation is not counted), for the Table 1 vehicle with
-2 x 2 cells at 1 ms. The two bare figures are medians over the rounds. Every other figure is
-paired with the bare loop of its kind (``PAIRED``): the bare median times the median over the
-rounds of the case's time over the bare time of the same round. A shared machine changes speed
-by 2x within seconds, and a ratio of two medians taken over different rounds moved by +-0.1
-between runs of one build where the per-round ratios moved by +-0.02; on a machine of steady
-speed the two agree. The plain medians are given too (``<figure>_median``), and the ratios the
-goals are about (``RATIOS``) as medians of the per-round ratios:
+2 x 2 cells at 1 ms, turning (track speeds 5.0 and 5.5 m/s). The two bare figures are medians
+over the rounds. Every other figure is paired with the bare loop of its kind (``PAIRED``): the
+bare median times the median over the rounds of the case's time over the bare time of the same
+round. A shared machine changes speed by 2x within seconds, and a ratio of two medians taken
+over different rounds moved by +-0.1 between runs of one build where the per-round ratios moved
+by +-0.02; on a machine of steady speed the two agree. The plain medians are given too
+(``<figure>_median``), and the ratios the goals are about (``RATIOS``) as medians of the
+per-round ratios. The bare scene is the same scene with the vehicle's engine plugin removed
+(``mj.plugin.without_plugin``):
 
-    bare_python_us             mj_step of the same hull, Python loop
-    bare_compiled_us           mj_step of the same hull, from a numba loop (C library call)
-    python_step_us             Tracks.apply + mj_step, Python loop (paper model)
-    compiled_step_us           the compiled rollout, paper model (what `trackforce run` uses)
-    material_compiled_step_us  the same, material model
+    bare_nstep_us              mujoco.mj_step(m, d, nstep=steps) of the bare scene
+    plugin_nstep_us            the same with the plugin (what `trackforce run` costs per step)
+    material_nstep_us          the same, material slip model
     wheel_workaround_us        the usual MuJoCo workaround, a free hull on 2 x 5 driven wheels
-                               with frictional contact (tools/wheel_workaround), compiled loop
-    batch_speedup_2_threads    throughput of a batch of 8 vehicles on two threads over one (median
-                               of ``repeats`` adjacent pairs of runs of ``steps`` steps each)
-    history_bytes_per_vehicle  track history of one vehicle (userdata state + int32 cache)
+                               with frictional contact (tools/wheel_workaround), mj_step(nstep)
+    bare_python_loop_us        a Python loop calling mujoco.mj_step(m, d) once per step, bare
+    plugin_python_loop_us      the same with the plugin
+    rollout_speedup_2_threads  mujoco.rollout of 16 vehicles from mid-run states for ``steps``
+                               steps (no state recorded), 2 threads over 1: the median of
+                               ``repeats`` adjacent pairs, order alternating
+    state_bytes_per_vehicle    the plugin state of one vehicle (the track history and all it
+                               remembers: what mj_getState(mjSTATE_FULLPHYSICS) carries for it)
+
+Older keys stay as aliases of the nearest figure (``ALIASES``): ``compiled_step_us`` (the
+numba loop calling mj_step, gone: the plugin inside mj_step(nstep) replaced it),
+``python_step_us``, ``bare_compiled_us``, ``bare_python_us``, ``material_compiled_step_us``,
+``batch_speedup_2_threads``, ``history_bytes_per_vehicle`` and the ratios
+``compiled_over_bare``, ``python_over_bare``.
 """
 
 from __future__ import annotations
@@ -28,39 +38,55 @@ import json
 import statistics
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import mujoco
 import numpy as np
-from numba import njit
+from mujoco import rollout as mj_rollout
 
-from .mj import declare
-from .mj.native import call_mj, function_address
-from .mj.tracks import Tracks
+from .mj.plugin import attach, without_plugin
+from .mj.plugin.layout import INSTANCE_SUFFIX
 from .mj.vehicles import scene_path
-from .physics import history
+
+SPEEDS = (5.0, 5.5)
+"""[m/s] right and left track speeds of every timed vehicle (a turn)."""
 
 PAIRED = {  # figure: the bare loop it is timed next to (same kind of loop)
-    "compiled_step_us": "bare_compiled_us",
-    "material_compiled_step_us": "bare_compiled_us",
-    "wheel_workaround_us": "bare_compiled_us",
-    "python_step_us": "bare_python_us",
+    "plugin_nstep_us": "bare_nstep_us",
+    "material_nstep_us": "bare_nstep_us",
+    "wheel_workaround_us": "bare_nstep_us",
+    "plugin_python_loop_us": "bare_python_loop_us",
 }
 
-RATIOS = {  # the goals of issue #6, as ratios of the timings
-    "compiled_over_bare": ("compiled_step_us", "bare_compiled_us"),           # <= 1.5
-    "python_over_bare": ("python_step_us", "bare_python_us"),                 # <= 2.0
-    "material_over_paper": ("material_compiled_step_us", "compiled_step_us"),  # <= 1.5
-    "wheels_over_compiled": ("wheel_workaround_us", "compiled_step_us"),      # >= 4
+RATIOS = {  # the goals of issues #6 and #12, as ratios of the timings
+    "plugin_over_bare_nstep": ("plugin_nstep_us", "bare_nstep_us"),                      # <= 1.3
+    "plugin_over_bare_python_loop": ("plugin_python_loop_us", "bare_python_loop_us"),    # <= 1.3
+    "material_over_paper": ("material_nstep_us", "plugin_nstep_us"),                     # <= 1.5
+    "wheels_over_compiled": ("wheel_workaround_us", "plugin_nstep_us"),                  # >= 4
+}
+
+ALIASES = {  # an older key: the figure it now reports
+    "compiled_step_us": "plugin_nstep_us",
+    "bare_compiled_us": "bare_nstep_us",
+    "material_compiled_step_us": "material_nstep_us",
+    "python_step_us": "plugin_python_loop_us",
+    "bare_python_us": "bare_python_loop_us",
+    "batch_speedup_2_threads": "rollout_speedup_2_threads",
+    "history_bytes_per_vehicle": "state_bytes_per_vehicle",
+    "compiled_over_bare": "plugin_over_bare_nstep",
+    "python_over_bare": "plugin_over_bare_python_loop",
 }
 
 
-def _paper(slip="paper"):
+def paper_scene(slip: str = "paper", plugin: bool = True) -> tuple[mujoco.MjModel, mujoco.MjData]:
+    """The paper vehicle's scene with its engine plugin (or the same scene without it), and an
+    MjData driving at ``SPEEDS``."""
     spec = mujoco.MjSpec.from_file(str(scene_path("paper")))
-    declare.ensure_userdata(spec, Tracks(spec.compile()).userdata_size)
-    model = spec.compile()
-    return model, Tracks(model, slip=slip)
+    attach(spec, "", slip=slip)
+    model = (spec if plugin else without_plugin(spec)).compile()
+    data = mujoco.MjData(model)
+    data.ctrl[:] = SPEEDS
+    return model, data
 
 
 def peer_path() -> Path | None:
@@ -72,17 +98,12 @@ def peer_path() -> Path | None:
     return None
 
 
-@njit(cache=True, nogil=True)
-def _step_loop(fn, m, d, n):
-    for _ in range(n):
-        call_mj(fn, m, d)
-
-
 class _Case:
     """One timed case: its model and data persist, so each slice continues the same run."""
 
     def __init__(self, step_n):
         self.step_n = step_n                 # step_n(n): advance n steps
+        step_n(10)                           # warm-up: the history built, code and data in cache
 
     def us(self, n):
         t0 = time.perf_counter()
@@ -90,108 +111,69 @@ class _Case:
         return (time.perf_counter() - t0) / n * 1e6
 
 
-def bare_python():
-    model, _ = _paper()
-    data = mujoco.MjData(model)
+def nstep(model: mujoco.MjModel, data: mujoco.MjData) -> _Case:
+    return _Case(lambda n: mujoco.mj_step(model, data, nstep=n))
+
+
+def python_loop(model: mujoco.MjModel, data: mujoco.MjData) -> _Case:
+    step = mujoco.mj_step
 
     def step_n(n):
         for _ in range(n):
-            mujoco.mj_step(model, data)
-    return _Case(step_n)
-
-
-def _compiled_loop(model, data):
-    fn = function_address("mj_step")
-    _step_loop(fn, model._address, data._address, 2)
-    return _Case(lambda n: _step_loop(fn, model._address, data._address, n))
-
-
-def bare_compiled():
-    model, _ = _paper()
-    return _compiled_loop(model, mujoco.MjData(model))
-
-
-def python_step(slip="paper"):
-    model, tracks = _paper(slip)
-    data = mujoco.MjData(model)
-    data.ctrl[:] = [5.0, 5.5]
-    apply, step = tracks.apply, mujoco.mj_step
-
-    def step_n(n):
-        for _ in range(n):
-            apply(data)
             step(model, data)
-    step_n(2)
     return _Case(step_n)
 
 
-_PROFILE = np.array([[0.0, 1.0], [0.0, 5.0], [0.0, 5.5]])
-_BIG = 2**62
-
-
-def _rollout(tracks, data, steps, out, n0=0):
-    tracks.rollout_chunk(data, "", _PROFILE, n0, n0 + steps, _BIG, _BIG, out, 0)
-
-
-def compiled_step(slip="paper"):
-    model, tracks = _paper(slip)
-    data = mujoco.MjData(model)
-    out = np.empty((1, len(tracks.columns())))
-    done = [0]
-
-    def step_n(n):
-        _rollout(tracks, data, n, out, done[0])
-        done[0] += n
-    step_n(10)
-    return _Case(step_n)
-
-
-def wheel_workaround():
+def wheel_workaround() -> _Case | None:
     path = peer_path()
     if path is None:
         return None
     model = mujoco.MjModel.from_xml_path(str(path))
     data = mujoco.MjData(model)
     data.ctrl[:] = 5.0
-    return _compiled_loop(model, data)
+    return nstep(model, data)
 
 
 class _Batch:
-    """``vehicles`` independent tracked vehicles, one MjData each, that every timed run advances
-    by ``steps`` steps on one or two threads (one vehicle per task, as ``run_many`` runs one
-    scenario per task); each run continues the same rollouts, so no run pays the build of a
-    history, and the thread pools are made once."""
+    """``mujoco.rollout`` of ``vehicles`` vehicles for ``steps`` steps from the same mid-run
+    states every time (the plugin's state carries the history), on one or two threads, with
+    nothing recorded (``state`` and ``sensordata`` left out: recording a 64 kB state every step
+    would cost more than the step). The rollout objects (and their thread pools) are made once."""
 
-    def __init__(self, vehicles, steps):
-        model, self.tracks = _paper()
-        self.datas = [mujoco.MjData(model) for _ in range(vehicles)]
-        self.out = [np.empty((1, len(self.tracks.columns()))) for _ in range(vehicles)]
-        self.done = [0] * vehicles
+    def __init__(self, vehicles: int, steps: int):
+        model, data = paper_scene()
+        full = mujoco.mjtState.mjSTATE_FULLPHYSICS
+        states = []
+        for k in range(vehicles):           # each vehicle at its own point of the turn
+            mujoco.mj_step(model, data, nstep=50 + 10 * k)
+            state = np.empty(mujoco.mj_stateSize(model, full))
+            mujoco.mj_getState(model, data, state, full)
+            states.append(state)
+        self.models, self.states = [model] * vehicles, np.array(states)
+        self.control = np.tile(np.array(SPEEDS), (vehicles, steps, 1))
+        self.datas = {n: [mujoco.MjData(model) for _ in range(n)] for n in (1, 2)}
+        self.runners = {n: mj_rollout.Rollout(nthread=n) for n in (1, 2)}
         self.steps = steps
-        self.pools = {n: ThreadPoolExecutor(max_workers=n) for n in (1, 2)}
 
-    def _advance(self, k):
-        _rollout(self.tracks, self.datas[k], self.steps, self.out[k], self.done[k])
-        self.done[k] += self.steps
-
-    def seconds(self, threads):
+    def seconds(self, threads: int) -> float:
         t0 = time.perf_counter()
-        list(self.pools[threads].map(self._advance, range(len(self.datas))))
+        self.runners[threads].rollout(self.models, self.datas[threads], self.states, self.control,
+                                      nstep=self.steps, skip_checks=True)   # state=None: not recorded
         return time.perf_counter() - t0
 
-    def close(self):
-        for pool in self.pools.values():
-            pool.shutdown()
+    def close(self) -> None:
+        for runner in self.runners.values():
+            runner.close()
 
 
-def batch_speedup(steps=2000, pairs=25, vehicles=8):
-    """Throughput of ``vehicles`` independent rollouts on two threads over one thread: the median,
-    over ``pairs`` adjacent pairs of runs that each advance every vehicle by ``steps`` steps, of
-    the one-thread time over the two-thread time. The order within a pair alternates, so a
-    steady drift of the machine's speed cancels in the median."""
+def rollout_speedup(steps: int = 2000, pairs: int = 25, vehicles: int = 16) -> float:
+    """Throughput of ``vehicles`` vehicles in one ``mujoco.rollout`` on two threads over one:
+    the median, over ``pairs`` adjacent pairs of runs, of the one-thread time over the
+    two-thread time. The order within a pair alternates, so a steady drift of the machine's
+    speed cancels in the median."""
     batch = _Batch(vehicles, steps)
     try:
-        batch.seconds(2)                    # warm-up: histories built, both pools started
+        batch.seconds(2)                    # warm-up: both pools started
         batch.seconds(1)
         ratios = []
         for k in range(pairs):
@@ -207,10 +189,11 @@ def batch_speedup(steps=2000, pairs=25, vehicles=8):
         batch.close()
 
 
-def history_bytes_per_vehicle():
-    _, tracks = _paper()
-    slot = tracks.slots[""]
-    return 8 * slot.size + 4 * history.cache_size(slot.par)
+def state_bytes_per_vehicle() -> int:
+    """Bytes of plugin state of the paper vehicle (plugin_statenum doubles)."""
+    model, _ = paper_scene()
+    instance = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, INSTANCE_SUFFIX)
+    return 8 * int(model.plugin_statenum[instance])
 
 
 def run(steps=2000, repeats=25):
@@ -220,12 +203,12 @@ def run(steps=2000, repeats=25):
     # ratio of neighbouring slices most of that cancels. Every case continues one run across
     # its slices (the tracked vehicles drive on, turning).
     makers = {
-        "bare_compiled_us": bare_compiled,
-        "compiled_step_us": compiled_step,
-        "material_compiled_step_us": lambda: compiled_step("material"),
+        "bare_nstep_us": lambda: nstep(*paper_scene(plugin=False)),
+        "plugin_nstep_us": lambda: nstep(*paper_scene()),
+        "material_nstep_us": lambda: nstep(*paper_scene("material")),
         "wheel_workaround_us": wheel_workaround,
-        "bare_python_us": bare_python,
-        "python_step_us": python_step,
+        "bare_python_loop_us": lambda: python_loop(*paper_scene(plugin=False)),
+        "plugin_python_loop_us": lambda: python_loop(*paper_scene()),
     }
     cases = {k: f() for k, f in makers.items()}
     samples = {k: [] for k in cases}
@@ -237,29 +220,31 @@ def run(steps=2000, repeats=25):
     for k, ref in PAIRED.items():
         if medians[k] is not None:
             res[k] = medians[ref] * statistics.median(x / y for x, y in zip(samples[k], samples[ref]))
-    res["batch_speedup_2_threads"] = batch_speedup(steps, pairs=repeats)
-    res["history_bytes_per_vehicle"] = history_bytes_per_vehicle()
+    res["rollout_speedup_2_threads"] = rollout_speedup(steps, pairs=repeats)
+    res["state_bytes_per_vehicle"] = state_bytes_per_vehicle()
     # The ratios of the goals, as medians of the per-round ratios.
     for name, (a, b) in RATIOS.items():
         if samples[a][0] is not None and samples[b][0] is not None:
             res[name] = statistics.median(x / y for x, y in zip(samples[a], samples[b]))
     for k in PAIRED:
         res[k + "_median"] = medians[k]
+    for old, new in ALIASES.items():
+        res[old] = res.get(new)
     return res
 
 
 def report(res) -> str:
-    """A readable table with the ratios the goals are about."""
+    """A readable table with the ratios the goals are about (aliases left out)."""
     lines = []
     for k, v in res.items():
+        if k in RATIOS or k in ALIASES:
+            continue
         if v is None:
             lines.append(f"{k:28s} (not available)")
         elif k.endswith("_us") or k.endswith("_us_median"):
             lines.append(f"{k:28s} {v:8.3f} µs/step")
-        elif k == "history_bytes_per_vehicle":
-            lines.append(f"{k:28s} {v / 1e6:8.3f} MB")
-        elif k in RATIOS:
-            continue
+        elif k == "state_bytes_per_vehicle":
+            lines.append(f"{k:28s} {v / 1e3:8.1f} kB")
         else:
             lines.append(f"{k:28s} {v:8.3f}")
 
@@ -269,13 +254,13 @@ def report(res) -> str:
 
     lines.append("")
     lines.append("ratios (medians of the per-round ratios):")
-    lines.append(f"compiled_step / bare_compiled   {r('compiled_over_bare'):.2f}  (goal <= 1.5)")
-    lines.append(f"python_step / bare_python       {r('python_over_bare'):.2f}  (goal <= 2.0)")
-    lines.append(f"material / paper (compiled)     {r('material_over_paper'):.2f}  (goal <= 1.5)")
+    lines.append(f"plugin / bare, mj_step(nstep)   {r('plugin_over_bare_nstep'):.2f}  (goal <= 1.3)")
+    lines.append(f"plugin / bare, Python loop      {r('plugin_over_bare_python_loop'):.2f}  (goal <= 1.3)")
+    lines.append(f"material / paper                {r('material_over_paper'):.2f}  (goal <= 1.5)")
     if res.get("wheels_over_compiled"):
-        lines.append(f"wheel workaround / compiled     {r('wheels_over_compiled'):.2f}  (goal >= 4)")
-    lines.append(f"two threads over one            {res['batch_speedup_2_threads']:.2f}  (goal >= 1.8)")
-    lines.append(f"history per vehicle             {res['history_bytes_per_vehicle'] / 1e3:.1f} kB  (goal <= 64 kB)")
+        lines.append(f"wheel workaround / plugin       {r('wheels_over_compiled'):.2f}  (goal >= 4)")
+    lines.append(f"rollout, two threads over one   {r('rollout_speedup_2_threads'):.2f}  (goal >= 1.8)")
+    lines.append(f"state per vehicle               {r('state_bytes_per_vehicle') / 1e3:.1f} kB  (goal <= 65.5 kB)")
     return "\n".join(lines)
 
 

@@ -148,7 +148,7 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
                 drivetrain: str = "kinematic", sprocket_inertia: float = 40.0, servo_gain: float = 2.0e4,
                 torque_limit: float | None = 1.5e4, history: float | None = None, slip: str | None = None,
                 slip_speed_eps: float | None = None, load_iterations: int | None = None,
-                plugin: bool = True) -> str:
+                plugin: bool = True, sensor: bool = True) -> str:
     """Attach a tracked vehicle to ``spec`` and return its prefix.
 
     Args:
@@ -161,6 +161,9 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
         T_h [s], "paper" or "material", v_eps [m/s], extra load passes; None: the default).
       plugin: give the vehicle the engine plugin (the default). False: no plugin, but room in
         ``userdata`` for the history that ``Tracks.apply`` keeps (the debug path, ``mj.debug``).
+      sensor: with the plugin, add its sensor ``<p>tf_outputs`` (the SCENARIO.md columns in
+        ``sensordata``; ``Tracks.outputs`` and ``trackforce run`` read it). A large
+        ``mujoco.rollout`` batch that records sensordata is lighter without it.
     """
     if not isinstance(prefix, str):
         raise TypeError(f"add_vehicle: prefix must be a string, got {prefix!r}")
@@ -186,7 +189,7 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
         from .plugin import attach
 
         attach(spec, prefix, history=history, slip=slip, slip_speed_eps=slip_speed_eps,
-               load_iterations=load_iterations)
+               load_iterations=load_iterations, sensor=sensor)
     else:
         horizon = Options.history if history is None else history
         spec.nuserdata = int(spec.nuserdata) + state_doubles(float(spec.option.timestep), horizon)

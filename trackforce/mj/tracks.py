@@ -1,27 +1,29 @@
-"""``Tracks``: the track-terrain forces of every tracked vehicle in a compiled MuJoCo model.
+"""``Tracks``: the track-terrain model of every tracked vehicle in a compiled model, from Python.
 
     tracks = Tracks(model)          # finds every vehicle declared in the model
-    tracks.apply(data)              # before each mj_step: writes xfrc_applied of each hull
     tracks.outputs(data, "a/")      # the SCENARIO.md columns of vehicle "a/" now
+    tracks.apply(data)              # a vehicle without the engine plugin: before each mj_step
 
-Each step, for each vehicle, one compiled call (``_apply``) reads the hull's qpos, qvel and qacc
-and the commanded track speeds (ctrl of ``<p>track_right``/``<p>track_left``, m/s), evaluates
-the model (``physics.step.evaluate``) and writes the wrench at the hull's CoM into
-``data.xfrc_applied[hull] = [F_X, F_Y, 0, 0, 0, M_z]`` (world frame, MODEL.md section 9).
+A vehicle added with ``add_vehicle`` has the engine plugin (``mj.plugin``): its forces act
+inside ``mj_step``, its history is the plugin's state, and ``Tracks`` only reads it.
 
-State. The track history of a vehicle is float64 state that lives in ``data.userdata`` when the
-model has room for it (``add_vehicle`` and ``trackforce run`` make room), so ``mj_copyData``,
-``mj_getState``/``mj_setState`` and rollouts carry it; the history advances only when
-``data.time`` has moved on by exactly one time step, and is rebuilt from the current state (the
-steady pre-history of MODEL.md section 5) on any other jump. The history is knots per
-increment of track travel (``physics.history``: 64 kB per vehicle at the defaults); only the
-contact-window search hints (int32, any contents give the same results) are kept per MjData
-outside it. Trackforce owns ``userdata[0:Tracks.userdata_size]``.
+Without the plugin (``add_vehicle(..., plugin=False)``; the debug path ``mj.debug``), each
+step, for each vehicle, one compiled call (``_apply``) reads the hull's qpos and qvel and the
+commanded track speeds (ctrl of ``<p>track_right``/``<p>track_left``, m/s), evaluates the model
+(``physics.step.evaluate``) and writes the wrench at the hull's CoM into
+``data.xfrc_applied[hull] = [F_X, F_Y, 0, 0, 0, M_z]`` (world frame, MODEL.md section 9). The
+track history is then float64 state in ``data.userdata`` when the model has room for it
+(``add_vehicle(plugin=False)`` makes room), so ``mj_copyData`` and ``mj_getState``/
+``mj_setState`` carry it (``mujoco.rollout`` does not restore userdata: use the plugin there);
+the history advances only when ``data.time`` has moved on by exactly one time step, and is
+rebuilt from the current state (the steady pre-history of MODEL.md section 5) on any other jump.
+Only the contact-window search hints (int32, any contents give the same results) are kept per
+MjData outside it. Trackforce owns ``userdata[0:Tracks.userdata_size]``.
 """
 
 from __future__ import annotations
 
-import dataclasses
+import copy
 import math
 import warnings
 import weakref
@@ -32,24 +34,20 @@ import numpy as np
 from numba import njit
 
 from ..physics import history, outputs, step
-from ..physics.params import (P_KNOT_CAP, P_RS, P_VEPS, P_X0, P_Y0, P_YAW0, Options, Terrain, check_stability,
-                              default_slip_speed_eps, pack)
-from .declare import DeclarationError, Declared, drivetrain, find_prefixes, read_vehicle, signature
-from ..physics.ptr import f64_ptr, fptr, i32_ptr, iptr
-from .native import call_mj, function_address
+from ..physics.params import P_KNOT_CAP, P_RS, P_YAW0, Options, Terrain
+from .declare import DeclarationError, Declared, find_prefixes, read_vehicle, signature
+from .geometry import vehicle_geometry
+from .parameters import implicit_integrator, vehicle_parameters
+from .plugin.layout import INSTANCE_SUFFIX, SENSOR_SUFFIX
+from .plugin.params import options_of
+from ..physics.ptr import f64_ptr, i32_ptr
 
 # Layout of the int64 ``io`` array of one vehicle in one MjData.
 IO_QPOS, IO_QVEL, IO_QACC, IO_XFRC, IO_CTRL = range(5)        # addresses of MjData arrays
 IO_QX, IO_QY, IO_QYAW, IO_DX, IO_DY, IO_DYAW, IO_HULL, IO_ACT1, IO_ACT2, IO_NQ, IO_NV, IO_NU, IO_NBODY = range(5, 18)
 IO_QFRC, IO_SPR1, IO_SPR2 = 18, 19, 20   # qfrc_applied address; sprocket dofs (-1: kinematic tracks)
 IO_PAR, IO_ST, IO_DQ, IO_DIAG = 21, 22, 23, 24   # addresses of the vehicle's own arrays
-IO_WARN, IO_NWARN = 25, 26   # address of data.warning[0].number (int32, stride 2) and mjNWARNING
-IO_SIZE = 27
-
-STOP_NONE, STOP_DIVERGED, STOP_ROLLOVER, STOP_MUJOCO_WARNING = range(4)
-"""Why ``rollout`` stopped early: the state or forces diverged (``step.STATUS_DIVERGED``), the
-vehicle rolled over (``step.STATUS_ROLLOVER``), or MuJoCo raised a warning (a bad qpos, qvel or
-qacc makes it reset the data; a full contact or constraint buffer drops forces)."""
+IO_SIZE = 25
 
 
 @njit(cache=True, error_model="numpy")
@@ -109,100 +107,6 @@ def _row(par, diag, io, row, t, r_s):
                       c * vxw + s * vyw, -s * vxw + c * vyw, qvel[io[IO_DYAW]], r_s)
 
 
-@njit(cache=True, error_model="numpy")
-def profile_value(time, values, t):
-    """Piecewise-linear input at t: a repeated time is a step (the later value applies from that
-    instant); the first value holds before the first time, the last after the last."""
-    n = time.shape[0]
-    if t < time[0]:
-        return values[0]
-    lo = 0
-    hi = n - 1
-    if t >= time[hi]:
-        return values[hi]
-    while hi - lo > 1:                       # last index with time <= t
-        mid = (lo + hi) // 2
-        if time[mid] <= t:
-            lo = mid
-        else:
-            hi = mid
-    return values[lo] + (t - time[lo]) * (values[lo + 1] - values[lo]) / (time[lo + 1] - time[lo])
-
-
-@njit(cache=True, error_model="numpy")
-def _finite_state(io):
-    qpos = numba.carray(f64_ptr(io[IO_QPOS]), io[IO_NQ])
-    qvel = numba.carray(f64_ptr(io[IO_QVEL]), io[IO_NV])
-    for a in (io[IO_QX], io[IO_QY], io[IO_QYAW]):
-        if not math.isfinite(qpos[a]):
-            return False
-    for a in (io[IO_DX], io[IO_DY], io[IO_DYAW]):
-        if not math.isfinite(qvel[a]):
-            return False
-    return True
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def warning_count(io):
-    """How many warnings MuJoCo has raised on this MjData so far (all kinds)."""
-    w = i32_ptr(io[IO_WARN])
-    total = 0
-    for k in range(io[IO_NWARN]):
-        total += w[2 * k]
-    return total
-
-
-@njit(cache=True, error_model="numpy", nogil=True)
-def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, prof, t, dt, n0, n1, n_last,
-            stride, out, r0, r_s):
-    """Steps n0 .. n1-1 of a run in one compiled loop, and the final row when n1 == n_last + 1.
-
-    Each step: the input profile ``prof`` (rows: time, right, left [m/s]) is written into the
-    track actuators' ctrl, the forces are applied (``_apply``) and ``mj_step`` runs. Rows whose
-    step index is a multiple of ``stride`` (and the last, n_last) go to ``out[r0:]``.
-    ``t`` is data.time at step n0; it is advanced the way MuJoCo advances it.
-    Returns (rows written, data.time after, the step at which the run stopped early or -1, why:
-    STOP_*). A stopped step's row is not written.
-    """
-    ctrl = numba.carray(f64_ptr(io[IO_CTRL]), max(io[IO_NU], 1))
-    pp, sp, qp, dp = fptr(par), fptr(st), iptr(dq), fptr(diag)   # no reference counting in the loop
-    r = r0
-    n_row = -(-n0 // stride) * stride          # the next step that writes a row (no modulo per step)
-    p_t, p_1, p_2 = prof[0], prof[1], prof[2]  # views made once (each costs reference counting)
-    warned = warning_count(io)
-    for n in range(n0, n1):
-        v1 = profile_value(p_t, p_1, t)
-        v2 = profile_value(p_t, p_2, t)
-        if io[IO_ACT1] >= 0:
-            ctrl[io[IO_ACT1]] = v1
-        if io[IO_ACT2] >= 0:
-            ctrl[io[IO_ACT2]] = v2
-        _apply(pp, sp, qp, dp, io, t, epoch)
-        status = diag[step.G_STATUS]
-        if status == step.STATUS_DIVERGED:
-            return r - r0, t, n, STOP_DIVERGED
-        if status == step.STATUS_ROLLOVER:
-            return r - r0, t, n, STOP_ROLLOVER
-        if n == n_row or n == n_last:
-            _row(pp, dp, io, out[r], n * dt, r_s)
-            r += 1
-            if n == n_row:
-                n_row += stride
-        if n == n_last:
-            call_mj(fn_forward, m_ptr, d_ptr)
-        else:
-            call_mj(fn_step, m_ptr, d_ptr)
-            t = t + dt
-            if warning_count(io) != warned:
-                return r - r0, t, n + 1, STOP_MUJOCO_WARNING
-            if not _finite_state(io):
-                return r - r0, t, n + 1, STOP_DIVERGED
-    return r - r0, t, -1, STOP_NONE
-
-
-_INSTALLED = None   # the Tracks whose callback is installed (MuJoCo's callback is process-global)
-
-
 class _Slot:
     """One vehicle of the model: its declaration, flat parameters and place in userdata."""
 
@@ -248,11 +152,9 @@ class _Bound:
         io[IO_SPR1], io[IO_SPR2] = d.sprockets
         io[IO_PAR], io[IO_ST] = slot.par.ctypes.data, self.st.ctypes.data
         io[IO_DQ], io[IO_DIAG] = self.dq.ctypes.data, self.diag.ctypes.data
-        warn = data.warning.number             # a strided view into mjData's mjWarningStat array
-        io[IO_WARN], io[IO_NWARN] = warn.ctypes.data, warn.shape[0]
         self.io = io
         # Keep the MjData arrays alive as long as their addresses are in use.
-        self._keep = (data.qpos, data.qvel, data.qacc, data.xfrc_applied, data.ctrl, data.qfrc_applied, warn)
+        self._keep = (data.qpos, data.qvel, data.qacc, data.xfrc_applied, data.ctrl, data.qfrc_applied)
 
 
 def _weakrefable(obj) -> bool:
@@ -263,44 +165,15 @@ def _weakrefable(obj) -> bool:
         return False
 
 
-def vehicle_parameters(model: mujoco.MjModel, decl: Declared, terrain: Terrain, options: Options, dt: float,
-                       implicit: bool):
-    """Flat parameters (``physics.params.pack``) of one declared vehicle of ``model`` at time step
-    dt [s], and what was chosen (``Tracks.info``): v_eps is the option's or the default of the
-    vehicle's drivetrain, checked against its stability limit (``physics.params.check_stability``;
-    ``implicit``: MuJoCo integrates the servo implicitly). The one packing of a vehicle, for
-    ``Tracks`` and the engine plugin alike."""
-    name = decl.prefix or "(no prefix)"
-    drive = drivetrain(model, decl)
-    eps = options.slip_speed_eps
-    try:
-        vmin = check_stability(decl.vehicle, terrain, dt, drive.sprocket_inertia, drive.servo_gain, implicit,
-                               user_eps=eps is not None)
-    except ValueError as e:
-        raise ValueError(f"trackforce: vehicle {name}: {e}") from None
-    if eps is None:
-        eps = default_slip_speed_eps(decl.vehicle, terrain, dt, drive.sprocket_inertia, drive.servo_gain, implicit)
-    elif eps < vmin:
-        warnings.warn(f"trackforce: vehicle {name}: slip_speed_eps = {eps:g} m/s is below the stability limit "
-                      f"v_min = {vmin:.4g} m/s at time step {dt:g} s (drivetrain {drive.mode}): expect chatter "
-                      f"or divergence near zero slip; set slip_speed_eps >= {1.5 * vmin:.3g} m/s, leave it unset "
-                      f"for the default, or use a smaller time step", stacklevel=5)
-    par = pack(decl.vehicle, terrain, dataclasses.replace(options, slip_speed_eps=eps), dt,
-               sprocket_inertia=drive.sprocket_inertia)
-    par[P_X0], par[P_Y0] = decl.origin
-    par[P_YAW0] = decl.yaw0
-    info = {"dt": dt, "v_eps": float(par[P_VEPS]), "v_min": vmin, "v_eps_default": options.slip_speed_eps is None,
-            "drivetrain": drive.mode, "sprocket_inertia": drive.sprocket_inertia, "servo_gain": drive.servo_gain}
-    return par, info
-
-
-def implicit_integrator(model: mujoco.MjModel) -> bool:
-    """Whether MuJoCo integrates velocity-dependent actuator forces (the servo) implicitly."""
-    return model.opt.integrator in (mujoco.mjtIntegrator.mjINT_IMPLICIT, mujoco.mjtIntegrator.mjINT_IMPLICITFAST)
-
-
 class Tracks:
-    """Track-terrain forces for every trackforce vehicle in a compiled model.
+    """The track-terrain model of every trackforce vehicle in a compiled model, from Python.
+
+    A vehicle added with ``add_vehicle`` has the engine plugin, which applies its forces inside
+    ``mj_step`` itself; for it, ``Tracks`` reads: ``outputs`` (the SCENARIO.md columns at the
+    current state), ``columns``, ``geometry``, ``info``. Its options are the plugin's (given to
+    ``add_vehicle``), so none may be passed here. A vehicle without the plugin
+    (``add_vehicle(..., plugin=False)``, or ``NUMBA_DISABLE_JIT=1``) gets its forces from
+    ``apply(data)`` before each step (the debug path, ``mj.debug``), its history in ``userdata``.
 
     Args:
       model: the compiled MjModel; every vehicle declared in it (``declare`` module) is found.
@@ -311,6 +184,7 @@ class Tracks:
       history: T_h [s], the longest contact window.
       load_iterations: extra load passes within a step (MODEL.md section 8, Decision 1).
       terrain: a ``Terrain`` for every vehicle; None: each vehicle's ``tf_terrain`` numeric.
+      (Each None: ``physics.Options``' default; for a vehicle with the plugin, its own options.)
 
     Every method that takes an MjData checks, when it first sees that MjData, that it belongs to
     ``model`` or a copy of it (sizes, structure, time step and where each vehicle lives), since
@@ -319,26 +193,36 @@ class Tracks:
     step at the next call (the histories restart), or ValueError says what to do.
     """
 
-    def __init__(self, model: mujoco.MjModel, *, slip: str = "paper", slip_speed_eps: float | None = None,
-                 history: float = 30.0, load_iterations: int = 0, terrain: Terrain | None = None):
+    def __init__(self, model: mujoco.MjModel, *, slip: str | None = None, slip_speed_eps: float | None = None,
+                 history: float | None = None, load_iterations: int | None = None, terrain: Terrain | None = None):
         self.model = model
         prefixes = find_prefixes(model)
         if not prefixes:
             raise DeclarationError("the model has no trackforce vehicle (no <numeric name=\"...tf_vehicle\">)")
-        self.options = Options(slip=slip, slip_speed_eps=slip_speed_eps, history=history,
-                               load_iterations=load_iterations)
+        given = {"slip": slip, "slip_speed_eps": slip_speed_eps, "history": history,
+                 "load_iterations": load_iterations}
+        given = {k: v for k, v in given.items() if v is not None}
+        self._instances = {p: mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, p + INSTANCE_SUFFIX)
+                           for p in prefixes}
+        self._plugin = any(i >= 0 for i in self._instances.values())
+        if self._plugin and (given or terrain is not None):
+            names = ", ".join(sorted(given) + (["terrain"] if terrain is not None else []))
+            raise ValueError(f"Tracks: the model's vehicles have the engine plugin, whose options are the model's: "
+                             f"pass {names} to add_vehicle (or trackforce.mj.plugin.attach), not to Tracks")
+        self.options = Options(**given)
         self._terrain = terrain
         self._decls = [read_vehicle(model, p) for p in prefixes]
         self._bound: dict[int, list[_Bound]] = {}
-        self._callback_fn = None
         self._last_data = None     # apply()'s shortcut for the MjData it saw last
         self._last_ios = None
         self._warned_status: set[str] = set()
-        self._fn_step = function_address("mj_step")
-        self._fn_forward = function_address("mj_forward")
         self.in_userdata = None
         self._opt = model.opt      # held: each model.opt makes a new wrapper (about 1 us)
         self._pack(float(model.opt.timestep))
+
+    def _options(self, decl) -> Options:
+        instance = self._instances[decl.prefix]
+        return self.options if instance < 0 else options_of(self.model, instance)
 
     def _pack(self, dt: float) -> None:
         """Pack every vehicle's parameters for time step dt and lay out their histories."""
@@ -347,10 +231,11 @@ class Tracks:
         implicit = implicit_integrator(self.model)
         for decl in self._decls:
             terr = self._terrain if self._terrain is not None else decl.terrain
-            par, info = vehicle_parameters(self.model, decl, terr, self.options, dt, implicit)
+            par, info = vehicle_parameters(self.model, decl, terr, self._options(decl), dt, implicit)
             slot = _Slot(decl, par, offset, info)
             slots[decl.prefix] = slot
-            offset += slot.size
+            if self._instances[decl.prefix] < 0:
+                offset += slot.size
         if self.in_userdata and offset > self.model.nuserdata:
             raise ValueError(f"trackforce: model.opt.timestep changed from {self._dt:g} s to {dt:g} s after Tracks(model): "
                              f"the track history then needs {offset} doubles of userdata and the model has "
@@ -374,6 +259,12 @@ class Tracks:
 
     # -- what was built ----------------------------------------------------------------------
     @property
+    def plugin(self) -> bool:
+        """Whether the model's vehicles have the engine plugin (their forces act inside mj_step;
+        ``apply`` is then refused)."""
+        return self._plugin
+
+    @property
     def prefixes(self) -> list[str]:
         return list(self.slots)
 
@@ -389,7 +280,7 @@ class Tracks:
                              f"{' (default)' if s.info['v_eps_default'] else ''}" for p, s in self.slots.items())
         return (f"Tracks({len(self.slots)} vehicle{'s' if len(self.slots) != 1 else ''} [{vehicles}], "
                 f"slip={self.options.slip!r}, dt={self._dt:g} s, history={self.options.history:g} s"
-                f"{', installed' if self.installed else ''})")
+                f"{', engine plugin' if self._plugin else ''})")
 
     # -- binding ---------------------------------------------------------------------------
     def _check_data(self, data) -> None:
@@ -443,157 +334,69 @@ class Tracks:
 
     # -- the per-step API --------------------------------------------------------------------
     def apply(self, data: mujoco.MjData) -> None:
-        """Compute the track forces of every vehicle and write them into ``data.xfrc_applied``."""
+        """Compute the track forces of every vehicle and write them into ``data.xfrc_applied``
+        (the hull's row): for a model whose vehicles have no engine plugin (the debug path)."""
+        if self._plugin:
+            raise RuntimeError("Tracks.apply: the model's vehicles have the engine plugin, which applies the track "
+                               "forces inside mj_step (applying them here too would double them); just step the "
+                               "model, or build it with add_vehicle(..., plugin=False) to apply them yourself")
         if data is not self._last_data or self._opt.timestep != self._dt:
             ios = np.ascontiguousarray(np.stack([b.io for b in self._bind(data)]))
             self._last_ios, self._last_data = ios, data
         apply_all(self._last_ios, data.time)
 
     def reset(self, data: mujoco.MjData) -> None:
-        """Forget the history: the next evaluation rebuilds the steady pre-history from the state."""
+        """Forget the history: the next evaluation rebuilds the steady pre-history from the state
+        (for the plugin's vehicles, as ``mj_resetData`` does)."""
+        if self._plugin:
+            self._check_data(data)
+            for instance in self._instances.values():
+                if instance >= 0:
+                    adr, num = self.model.plugin_stateadr[instance], self.model.plugin_statenum[instance]
+                    data.plugin_state[adr:adr + num] = 0.0
+            return
         for b in self._bind(data):
             b.st[history.S_VALID] = 0.0
 
     def outputs(self, data: mujoco.MjData, prefix: str = "") -> dict[str, float]:
         """The SCENARIO.md columns of one vehicle at the current state (row semantics: the forces
-        that are applied over the coming step). Evaluates the model if needed. Warns once per
+        that are applied over the coming step). Evaluates the model if needed (for the plugin's
+        vehicles: ``mj_forward`` of a copy of ``data``, so ``data`` is untouched). Warns once per
         vehicle when its ``status`` column reports a rollover or a non-finite state."""
+        self._follow_timestep()
         i = self._slot_index(prefix)
-        b = self._bind(data)[i]
         s = list(self.slots.values())[i]
-        apply_io(b.io, data.time)
-        row = np.empty(len(s.columns))
-        _row(s.par, b.diag, b.io, row, data.time, s.decl.vehicle.sprocket_radius)
+        if self._instances[prefix] >= 0:
+            row = self._plugin_row(data, prefix, len(s.columns))
+        else:
+            b = self._bind(data)[i]
+            apply_io(b.io, data.time)
+            row = np.empty(len(s.columns))
+            _row(s.par, b.diag, b.io, row, data.time, s.decl.vehicle.sprocket_radius)
         out = dict(zip(s.columns, row.tolist()))
         if "status" in out and out["status"] != 0 and prefix not in self._warned_status:
             self._warned_status.add(prefix)
             warnings.warn(_status_message(prefix, out), stacklevel=2)
         return out
 
+    def _plugin_row(self, data: mujoco.MjData, prefix: str, ncol: int) -> np.ndarray:
+        self._check_data(data)
+        sid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SENSOR, prefix + SENSOR_SUFFIX)
+        if sid < 0:
+            raise ValueError(f"Tracks.outputs: vehicle {prefix or '(no prefix)'} has no plugin sensor "
+                             f"{prefix + SENSOR_SUFFIX!r} (attached with sensor=False)")
+        probe = copy.copy(data)
+        mujoco.mj_forward(self.model, probe)
+        adr = int(self.model.sensor_adr[sid])
+        return probe.sensordata[adr:adr + ncol].copy()
+
     def columns(self, prefix: str = "") -> list[str]:
         return list(self.slots[list(self.slots)[self._slot_index(prefix)]].columns)
 
-    # -- the control callback ------------------------------------------------------------
-    def install(self) -> None:
-        """Apply the forces from MuJoCo's control callback, so plain ``mj_step``, ``mj_forward``,
-        rollouts and the viewer use them. Only one ``Tracks`` can be installed at a time (a
-        second ``install()`` of the same one does nothing; another one is refused).
-
-        Limitation (MuJoCo, see NOTES): while a Python control callback is installed MuJoCo
-        calls it during every model compile too, and the compile fails ("Python exception
-        raised": the binding cannot wrap the compiler's temporary model, before the callback
-        runs). Compile first, or ``uninstall()`` (or leave the ``with`` block) around a compile.
-        The callback applies the forces only to data of this Tracks' model.
-        """
-        global _INSTALLED
-        current = mujoco.get_mjcb_control()
-        if _INSTALLED is self and current is self._callback_fn:
-            return
-        if current is not None:
-            owner = "another trackforce.Tracks" if _INSTALLED is not None else "another control callback"
-            raise RuntimeError(f"trackforce: cannot install: {owner} is installed (mujoco.set_mjcb_control); "
-                               f"uninstall it first")
-        model_address = self.model._address
-
-        def _control(m, d):
-            if m._address == model_address:
-                self.apply(d)
-
-        self._callback_fn = _control
-        mujoco.set_mjcb_control(_control)
-        _INSTALLED = self
-
-    def uninstall(self) -> None:
-        """Remove the control callback installed by ``install`` (no-op if it is not installed)."""
-        global _INSTALLED
-        if _INSTALLED is self:
-            if mujoco.get_mjcb_control() is self._callback_fn:
-                mujoco.set_mjcb_control(None)
-            _INSTALLED = None
-            self._callback_fn = None
-
-    @property
-    def installed(self) -> bool:
-        return _INSTALLED is self
-
-    def __enter__(self):
-        self.install()
-        return self
-
-    def __exit__(self, *exc):
-        self.uninstall()
-
-    # -- the compiled loop -------------------------------------------------------------------
-    def rollout_chunk(self, data, prefix, prof, n0, n1, n_last, stride, out, r0):
-        """Run steps n0..n1-1 of a single-vehicle run compiled (see ``rollout``).
-
-        prof: (3, k) float64, k >= 1, rows time [s] (non-decreasing), right, left (ctrl units).
-        Rows go to ``out[r0:]``: 2-D C-contiguous float64 with ``len(columns(prefix))`` columns and
-        a row for each step n0 <= n < n1 that is a multiple of ``stride`` or is ``n_last``.
-        Returns (rows written, the step at which the run stopped early or -1, why: STOP_*)."""
-        if mujoco.get_mjcb_control() is not None:
-            raise RuntimeError("trackforce: a compiled rollout cannot run while a control callback is "
-                               "installed (mj_step would call it); uninstall it first")
-        if len(self.slots) != 1:
-            raise RuntimeError("trackforce: the compiled rollout drives a model with exactly one vehicle")
-        i = self._slot_index(prefix)
-        b = self._bind(data)[i]
-        s = list(self.slots.values())[i]
-        _check_rollout_arguments(prof, n0, n1, n_last, stride, out, r0, len(s.columns))
-        epoch = 0   # the kernel draws a fresh history tag when it rebuilds
-        rows, t, bad, why = rollout(s.par, b.st, b.dq, b.diag, b.io, epoch, self._fn_step, self._fn_forward,
-                                    self.model._address, data._address, prof, data.time,
-                                    float(self.model.opt.timestep), n0, n1, n_last, stride, out, r0,
-                                    s.decl.vehicle.sprocket_radius)
-        return rows, bad, why
-
     def geometry(self, prefix: str = ""):
         """The drawing geometry of a vehicle (``mj.geometry.Geometry``) for recordings."""
-        from .geometry import Geometry
-
         decl = self.slots[list(self.slots)[self._slot_index(prefix)]].decl
-        gid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, prefix + "hull_collision")
-        size = None if gid < 0 else tuple(float(v) for v in 2.0 * self.model.geom_size[gid])
-        wid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, prefix + "wheel_right_1")
-        radius = None if wid < 0 else float(self.model.geom_size[wid][0])
-        return Geometry.of(decl.vehicle, size, radius)
-
-    def diagnostics(self, data, prefix: str = "") -> np.ndarray:
-        """The raw ``diag`` array of the last evaluation (slots: ``physics.step.G_*``)."""
-        i = self._slot_index(prefix)
-        return self._bind(data)[i].diag
-
-
-def _is_int(v) -> bool:
-    return isinstance(v, (int, np.integer)) and not isinstance(v, bool)
-
-
-def _check_rollout_arguments(prof, n0, n1, n_last, stride, out, r0, ncol) -> None:
-    """``rollout`` writes through raw pointers: refuse what would take it out of its arrays."""
-    for name, v in (("n0", n0), ("n1", n1), ("n_last", n_last), ("stride", stride), ("r0", r0)):
-        if not _is_int(v):
-            raise ValueError(f"rollout_chunk: {name} must be an integer, got {v!r}")
-    if not (0 <= n0 <= n1 <= n_last + 1) or stride < 1 or r0 < 0:
-        raise ValueError(f"rollout_chunk: needs 0 <= n0 <= n1 <= n_last + 1, stride >= 1, r0 >= 0; got n0={n0}, "
-                         f"n1={n1}, n_last={n_last}, stride={stride}, r0={r0}")
-    if not (isinstance(prof, np.ndarray) and prof.dtype == np.float64 and prof.ndim == 2 and prof.shape[0] == 3
-            and prof.shape[1] >= 1 and prof.flags.c_contiguous):
-        shape = getattr(prof, "shape", None)
-        raise ValueError(f"rollout_chunk: prof must be a C-contiguous float64 array of shape (3, k), k >= 1 "
-                         f"(rows: time, right, left), got {type(prof).__name__} of shape {shape}")
-    times = prof[0]
-    if not np.all(np.isfinite(times)) or np.any(np.diff(times) < 0.0):
-        raise ValueError("rollout_chunk: prof[0] (times) must be finite and non-decreasing")
-    if not (isinstance(out, np.ndarray) and out.dtype == np.float64 and out.ndim == 2 and out.flags.c_contiguous
-            and out.shape[1] == ncol):
-        shape = getattr(out, "shape", None)
-        raise ValueError(f"rollout_chunk: out must be a C-contiguous float64 array with {ncol} columns, got "
-                         f"{type(out).__name__} of shape {shape}")
-    rows = (n1 - 1) // stride - (n0 - 1) // stride if n1 > n0 else 0     # multiples of stride in [n0, n1)
-    if n0 <= n_last < n1 and n_last % stride != 0:
-        rows += 1
-    if r0 + rows > out.shape[0]:
-        raise ValueError(f"rollout_chunk: out has {out.shape[0]} rows; steps {n0}..{n1 - 1} write {rows} from row {r0}")
+        return vehicle_geometry(self.model, decl)
 
 
 _STATUS_TEXT = {

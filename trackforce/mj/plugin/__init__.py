@@ -18,7 +18,7 @@ Modules: ``registration`` (``register``), ``declare`` (``attach``, ``without_plu
 from .declare import attach, detach, output_columns, without_plugin
 from .params import packed, packing_error, refresh, slip_speed_eps
 from .registration import register, registered
-from .report import status
+from .report import history_state, status
 
-__all__ = ["attach", "detach", "output_columns", "packed", "packing_error", "refresh", "register", "registered",
+__all__ = ["attach", "detach", "history_state", "output_columns", "packed", "packing_error", "refresh", "register", "registered",
            "slip_speed_eps", "status", "without_plugin"]

@@ -25,7 +25,7 @@ import numpy as np
 from ...physics import history, outputs, step
 from ...physics.params import P_N1, P_N2, P_VEPS, Options
 from ..declare import read_vehicle
-from ..tracks import implicit_integrator, vehicle_parameters
+from ..parameters import implicit_integrator, vehicle_parameters
 from ..native import library
 from .fields import MODEL
 from .layout import FORMAT, FORCE_BODY_SUFFIX, INSTANCE_SUFFIX, PAR_HEADER, PAR_SUFFIX, Config, Par, state_num

@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import mujoco
 
-from .layout import INSTANCE_SUFFIX, PAR_SUFFIX, Par, State, Status
+import numpy as np
+
+from .layout import INSTANCE_SUFFIX, PAR_SUFFIX, STATE_HEADER, Par, State, Status
 from .params import errors
 
 _MEANING = {
@@ -56,3 +58,15 @@ def _skipped_stage(model: mujoco.MjModel, prefix: str) -> str:
         return ("actuation is disabled in <option><flag>, so MuJoCo skips the actuator stage where the track "
                 "forces are computed; enable it")
     return ""
+
+
+def history_state(model: mujoco.MjModel, data: mujoco.MjData, prefix: str = "") -> np.ndarray:
+    """The vehicle's track history (``physics.history``'s state, slots ``physics.layout.S_*``)
+    inside ``data.plugin_state``: a view, for inspection (e.g. ``S_COUNT``, the steps committed)."""
+    instance = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, prefix + INSTANCE_SUFFIX)
+    k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, prefix + PAR_SUFFIX)
+    if instance < 0 or k < 0:
+        raise KeyError(f"the model has no trackforce plugin instance {prefix + INSTANCE_SUFFIX!r}")
+    head = model.numeric_data[model.numeric_adr[k]:]
+    start = int(model.plugin_stateadr[instance]) + STATE_HEADER + int(head[Par.ROW_NUM])
+    return data.plugin_state[start:start + int(head[Par.HISTORY_NUM])]

@@ -1,0 +1,48 @@
+"""A declared vehicle's kernel parameters at a model's time step: the one packing of a vehicle,
+for the engine plugin (``mj.plugin.params``) and ``Tracks`` alike."""
+
+from __future__ import annotations
+
+import dataclasses
+import warnings
+
+import mujoco
+
+from ..physics.params import P_VEPS, P_X0, P_Y0, P_YAW0, Options, Terrain, check_stability, default_slip_speed_eps, pack
+from .declare import Declared, drivetrain
+
+
+def vehicle_parameters(model: mujoco.MjModel, decl: Declared, terrain: Terrain, options: Options, dt: float,
+                       implicit: bool):
+    """Flat parameters (``physics.params.pack``) of one declared vehicle of ``model`` at time step
+    dt [s], and what was chosen (``Tracks.info``): v_eps is the option's or the default of the
+    vehicle's drivetrain, checked against its stability limit (``physics.params.check_stability``;
+    ``implicit``: MuJoCo integrates the servo implicitly). The one packing of a vehicle, for
+    ``Tracks`` and the engine plugin alike."""
+    name = decl.prefix or "(no prefix)"
+    drive = drivetrain(model, decl)
+    eps = options.slip_speed_eps
+    try:
+        vmin = check_stability(decl.vehicle, terrain, dt, drive.sprocket_inertia, drive.servo_gain, implicit,
+                               user_eps=eps is not None)
+    except ValueError as e:
+        raise ValueError(f"trackforce: vehicle {name}: {e}") from None
+    if eps is None:
+        eps = default_slip_speed_eps(decl.vehicle, terrain, dt, drive.sprocket_inertia, drive.servo_gain, implicit)
+    elif eps < vmin:
+        warnings.warn(f"trackforce: vehicle {name}: slip_speed_eps = {eps:g} m/s is below the stability limit "
+                      f"v_min = {vmin:.4g} m/s at time step {dt:g} s (drivetrain {drive.mode}): expect chatter "
+                      f"or divergence near zero slip; set slip_speed_eps >= {1.5 * vmin:.3g} m/s, leave it unset "
+                      f"for the default, or use a smaller time step", stacklevel=5)
+    par = pack(decl.vehicle, terrain, dataclasses.replace(options, slip_speed_eps=eps), dt,
+               sprocket_inertia=drive.sprocket_inertia)
+    par[P_X0], par[P_Y0] = decl.origin
+    par[P_YAW0] = decl.yaw0
+    info = {"dt": dt, "v_eps": float(par[P_VEPS]), "v_min": vmin, "v_eps_default": options.slip_speed_eps is None,
+            "drivetrain": drive.mode, "sprocket_inertia": drive.sprocket_inertia, "servo_gain": drive.servo_gain}
+    return par, info
+
+
+def implicit_integrator(model: mujoco.MjModel) -> bool:
+    """Whether MuJoCo integrates velocity-dependent actuator forces (the servo) implicitly."""
+    return model.opt.integrator in (mujoco.mjtIntegrator.mjINT_IMPLICIT, mujoco.mjtIntegrator.mjINT_IMPLICITFAST)

@@ -104,18 +104,16 @@ def test_set_speeds_writes_each_track(peer):
     assert np.all(data.ctrl[ids["right"]] == 1.5) and np.all(data.ctrl[ids["left"]] == -2.5)
 
 
-def test_compiled_loop_steps_like_mj_step(peer):
-    fn = peer.function_address("mj_step")
+def test_nstep_steps_like_a_python_loop(peer):
     m1, d1 = peer.load()
     m2, d2 = peer.load()
     for m, d in ((m1, d1), (m2, d2)):
         peer.set_speeds(m, d, 2.0, 4.0)
     for _ in range(300):
         mujoco.mj_step(m1, d1)
-    from trackforce.bench import _step_loop
-    _step_loop(fn, m2._address, d2._address, 300)
+    mujoco.mj_step(m2, d2, nstep=300)
     assert d2.time == pytest.approx(d1.time)
     np.testing.assert_array_equal(d2.qpos, d1.qpos)
     np.testing.assert_array_equal(d2.qvel, d1.qvel)
-    assert peer.compiled_step_us(200, quiet=True) > 0.0
+    assert peer.nstep_us(200, quiet=True) > 0.0
     assert peer.step_us(200, quiet=True) > 0.0

@@ -23,11 +23,16 @@ import subprocess
 import sys
 import tempfile
 import time
+import warnings
 from pathlib import Path
+
+import ctypes
 
 import mujoco
 import numpy as np
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.extending import intrinsic
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -40,20 +45,44 @@ def export(rev: str, into: Path, name: str) -> None:
     (into / "trackforce").rename(into / name)
 
 
+@intrinsic
+def call_mj(typingctx, fn, m, d):
+    """Call ``void fn(const mjModel*, mjData*)`` at address ``fn`` with raw pointers m, d (a
+    numba loop around MuJoCo's C step: only this tool needs one)."""
+    sig = types.void(types.intp, types.intp, types.intp)
+
+    def codegen(context, builder, signature, args):
+        i8p = ir.IntType(8).as_pointer()
+        fnty = ir.FunctionType(ir.VoidType(), [i8p, i8p])
+        fptr = builder.inttoptr(args[0], fnty.as_pointer())
+        builder.call(fptr, [builder.inttoptr(args[1], i8p), builder.inttoptr(args[2], i8p)])
+        return context.get_dummy_value()
+
+    return sig, codegen
+
+
+def mj_step_address(native) -> int:
+    """Address of mj_step in the MuJoCo library the package loaded."""
+    return ctypes.cast(native.library().mj_step, ctypes.c_void_p).value
+
+
 def timer(pkg: str, situ: bool):
     """A function slice(n) -> ns per evaluation for package ``pkg``, and its diag array."""
     history = importlib.import_module(pkg + ".physics.history")
     params = importlib.import_module(pkg + ".physics.params")
     step = importlib.import_module(pkg + ".physics.step")
-    bench = importlib.import_module(pkg + ".bench")
     native = importlib.import_module(pkg + ".mj.native")
-    model, tracks = bench._paper()
+    vehicles = importlib.import_module(pkg + ".mj.vehicles")
+    tracks_mod = importlib.import_module(pkg + ".mj.tracks")
+    model = mujoco.MjModel.from_xml_path(str(vehicles.scene_path("paper")))   # the bare scene: no plugin
     data = mujoco.MjData(model)
-    par = tracks.slots[""].par.copy()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")                                      # no userdata: fine here
+        par = tracks_mod.Tracks(model).slots[""].par.copy()
     st, dq = history.new_state(par)
     diag = np.zeros(step.diag_size(par))
-    evaluate, call_mj = step.evaluate, native.call_mj
-    fn = native.function_address("mj_step")
+    evaluate = step.evaluate
+    fn = mj_step_address(native)
     dt = float(par[params.P_DT])
 
     @njit

@@ -2,15 +2,12 @@
 
     python tools/wheel_workaround/peer.py [--steps 20000] [--repeats 5] [--right 3] [--left 3]
 
-prints the µs per step of bare ``mj_step`` on ``wheels.xml`` in a Python loop and in a numba
-loop (each run is printed, then the medians), steady at the given track speeds. From Python (this folder is not a package: put it on ``sys.path`` or load the file)::
+prints the µs per step of bare ``mj_step`` on ``wheels.xml`` in a Python loop and in
+``mj_step(nstep=...)`` (each run is printed, then the medians), steady at the given track speeds. From Python (this folder is not a package: put it on ``sys.path`` or load the file)::
 
     model, data = peer.load()              # compiled, settled on its wheels at zero command
     peer.set_speeds(model, data, 3.0, 3.5) # track (rim) speeds, m/s: right, left
     mujoco.mj_step(model, data)
-
-No ``mjcb_control`` callback may be installed while ``compiled_step_us`` runs: MuJoCo would
-call it from inside the compiled loop's ``mj_step``.
 """
 
 from __future__ import annotations
@@ -23,7 +20,6 @@ import time
 import mujoco
 import numpy as np
 
-from trackforce.mj.native import function_address
 
 XML = os.path.join(os.path.dirname(os.path.abspath(__file__)), "wheels.xml")
 SIDES = ("right", "left")
@@ -96,21 +92,15 @@ def step_us(steps: int = 20000, right: float = 3.0, left: float = 3.0, quiet: bo
     return us
 
 
-def compiled_step_us(steps: int = 20000, right: float = 3.0, left: float = 3.0, quiet: bool = False) -> float:
-    """µs per ``mj_step`` called from a numba loop (trackforce.bench's), in the same state as ``step_us``."""
-    from trackforce.bench import _step_loop
-
-    if mujoco.get_mjcb_control() is not None:
-        raise RuntimeError("wheel peer: uninstall the mjcb_control callback before a compiled loop")
-    fn = function_address("mj_step")
+def nstep_us(steps: int = 20000, right: float = 3.0, left: float = 3.0, quiet: bool = False) -> float:
+    """µs per step of ``mujoco.mj_step(model, data, nstep=steps)`` (MuJoCo's own loop, no Python
+    per step), in the same state as ``step_us``."""
     model, data = _prepared(right, left)
-    warm_m, warm_d = load(settle_s=0.0)                 # JIT (or cache load) outside the timing
-    _step_loop(fn, warm_m._address, warm_d._address, 1)
     t0 = time.perf_counter()
-    _step_loop(fn, model._address, data._address, steps)
+    mujoco.mj_step(model, data, nstep=steps)
     us = (time.perf_counter() - t0) / steps * 1e6
     if not quiet:
-        print(f"wheel peer, compiled loop: {us:7.2f} µs/step  ({steps} steps, right {right}, left {left} m/s)")
+        print(f"wheel peer, mj_step(nstep): {us:7.2f} µs/step  ({steps} steps, right {right}, left {left} m/s)")
     return us
 
 
@@ -122,9 +112,9 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=5)
     a = ap.parse_args()
     py = [step_us(a.steps, a.right, a.left) for _ in range(a.repeats)]
-    nb = [compiled_step_us(a.steps, a.right, a.left) for _ in range(a.repeats)]
+    nb = [nstep_us(a.steps, a.right, a.left) for _ in range(a.repeats)]
     print(f"median of {a.repeats}: Python loop {statistics.median(py):.2f} µs/step, "
-          f"compiled loop {statistics.median(nb):.2f} µs/step")
+          f"mj_step(nstep) {statistics.median(nb):.2f} µs/step")
 
 
 if __name__ == "__main__":

@@ -39,14 +39,14 @@ def main(args: argparse.Namespace) -> int:
             scn = load_scenario(file)
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")
-                model, _, tracks, prefix = runner.prepare(scn)
+                prepared = runner.prepare(scn)
         except ScenarioError as err:
             error(str(err) if err.file else f"{file}: {err}")
             status = EXIT_BAD_INPUT
             continue
         print(f"{file}: ok", flush=True)
         notes = [f"{file}: {str(w.message).removeprefix('trackforce: ')}" for w in caught]
-        notes += output_notes(scn, float(model.opt.timestep), len(tracks.columns(prefix)))
+        notes += output_notes(scn, float(prepared.model.opt.timestep), len(prepared.columns))
         for text in notes:
             note(text)
     return status

@@ -66,8 +66,8 @@ def _checked_timesteps(cases: list[Case]) -> list[float]:
                              case.data.get("run", {}).get("timestep")], sort_keys=True, default=str)
         try:
             if layout not in built:
-                model, _, tracks, prefix = runner.prepare(case.scenario)
-                built[layout] = (float(model.opt.timestep), tracks.columns(prefix))
+                prepared = runner.prepare(case.scenario)
+                built[layout] = (float(prepared.model.opt.timestep), prepared.columns)
             dt, columns = built[layout]
             check_timestep(case.scenario, dt)
             check_expect_columns(case.scenario, columns)

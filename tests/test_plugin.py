@@ -247,9 +247,8 @@ def test_saved_xml_reloads_in_a_new_process_and_steps_the_same(tmp_path):
     mujoco.mj_step(model, data, nstep=700)
     out = _python(f"""
         import mujoco
-        from trackforce.mj.plugin import history_state, register, status
-from trackforce.physics import layout
-        register()
+        import trackforce
+        from trackforce.mj.plugin import status
         m = mujoco.MjModel.from_xml_path({str(path)!r})
         d = mujoco.MjData(m)
         d.ctrl[:] = (2.0, 4.0)

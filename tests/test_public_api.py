@@ -51,12 +51,21 @@ def test_python_dash_m_runs_the_cli(tmp_path):
     assert res.stdout.strip() == f"trackforce {trackforce.__version__}"
 
 
-def test_import_loads_neither_mujoco_numba_rerun_nor_pyarrow(tmp_path):
-    res = python("import sys, trackforce, trackforce.record; "
-                 "print(sorted({m.split('.')[0] for m in sys.modules} & {'mujoco', 'numba', 'rerun', 'pyarrow'}))",
+def test_import_registers_the_plugin_and_loads_no_recording(tmp_path):
+    res = python("import sys, trackforce, trackforce.record; from trackforce.mj import plugin; "
+                 "print(plugin.registered(), sorted({m.split('.')[0] for m in sys.modules} & {'rerun', 'pyarrow'}))",
                  tmp_path)
     assert res.returncode == 0, res.stderr
-    assert res.stdout.strip() == "[]"
+    assert res.stdout.strip() == "True []" and res.stderr == ""
+
+
+def test_without_jit_import_works_and_one_line_says_the_plugin_is_missing(tmp_path):
+    res = subprocess.run([sys.executable, "-c", "import trackforce; print(trackforce.mj.plugin.registered())"],
+                         capture_output=True, text=True, cwd=tmp_path, env=dict(ENV, NUMBA_DISABLE_JIT="1"),
+                         timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.strip() == "False"
+    assert len(res.stderr.strip().splitlines()) == 1 and "NUMBA_DISABLE_JIT" in res.stderr
 
 
 BLOCK_RERUN = """
@@ -78,9 +87,7 @@ DROP_IN = """
     tracks = trackforce.Tracks(model)
     data.ctrl[model.actuator("a/track_right").id] = 1.0
     data.ctrl[model.actuator("a/track_left").id] = 1.0
-    for _ in range(20):
-        tracks.apply(data)
-        mujoco.mj_step(model, data)
+    mujoco.mj_step(model, data, nstep=20)          # the engine plugin applies the track forces
     vx = tracks.outputs(data, "a/")["vx"]
     assert vx > 0.0, vx
     for make in (lambda: trackforce.write_rrd({"t": [0.0]}, sys.argv[1] + "/x.rrd"),

@@ -431,10 +431,11 @@ def test_csv_path_must_be_a_string(tmp_path):
 
 
 # ------------------------------------------------------------------------------------------
-# The `check` path stays light
+# Scenarios and the CLI work without the optional extras
 # ------------------------------------------------------------------------------------------
 
-HEAVY = ("mujoco", "numba", "rerun")
+HEAVY = ("rerun", "pyarrow", "matplotlib", "ray", "scipy")
+"""The optional extras (recording, sweeps' tables and plots, Ray, fitting): imported where used."""
 
 
 LIGHT_MODULES = sorted(str(p.relative_to(ROOT)) for p in [
@@ -453,15 +454,15 @@ def test_module_level_imports_are_light(module):
             names.append(node.module or "")
     for name in names:
         assert not name.startswith(HEAVY), f"{module} imports {name} at module level"
-        assert not name.startswith(("trackforce.mj", "trackforce.record", "trackforce.scenario.runner")), name
+        assert not name.startswith(("trackforce.record", "trackforce.sweep")), name
 
 
-def test_loading_imports_no_heavy_module(tmp_path):
-    """The loader stays light for API users; `check` itself goes on to build the vehicle
-    (MuJoCo, tests/test_check.py)."""
+def test_loading_imports_no_optional_extra(tmp_path):
+    """Loading a scenario needs none of the extras (``import trackforce`` itself loads MuJoCo
+    and the engine plugin's compiled callbacks)."""
     path = write(tmp_path, FULL)
     code = ("import sys; from trackforce.scenario.load import load_scenario; load_scenario(sys.argv[1]); "
-            "heavy = sorted(m for m in sys.modules if m.split('.')[0] in ('mujoco', 'numba', 'rerun')); "
+            f"heavy = sorted(m for m in sys.modules if m.split('.')[0] in {HEAVY!r}); "
             "print(heavy)")
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     out = subprocess.run([sys.executable, "-c", code, str(path)], capture_output=True, text=True,

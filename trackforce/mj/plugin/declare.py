@@ -23,7 +23,8 @@ from __future__ import annotations
 import mujoco
 
 from ...physics import outputs
-from ...physics.params import Options
+from ...physics.layout import state_doubles
+from ...physics.params import Options, history_knots
 from .. import declare
 from .layout import FORCE_BODY_SUFFIX, INSTANCE_SUFFIX, PAR_SUFFIX, PLUGIN_NAME, SENSOR_SUFFIX, Par
 from .params import parameter_block
@@ -97,10 +98,16 @@ def output_columns(model: mujoco.MjModel, prefix: str = "") -> list[str]:
 
 def without_plugin(spec: mujoco.MjSpec) -> mujoco.MjSpec:
     """A copy of ``spec`` with every trackforce plugin instance and its sensor removed (force
-    bodies and ``tf_par`` stay, so the model is otherwise the same): the bare scene for
-    ``Tracks.apply`` and for timing the plugin against."""
+    bodies and ``tf_par`` stay, so the model is otherwise the same), and room in ``userdata``
+    for the histories ``Tracks.apply`` keeps: the bare scene for ``Tracks.apply`` and for timing
+    the plugin against."""
     bare = spec.copy()
     ours = {p.name for p in bare.plugins if p.plugin_name == PLUGIN_NAME}
+    dt = float(bare.option.timestep)
+    for instance in bare.plugins:
+        if instance.name in ours:
+            horizon = float(instance.config.get("history", Options.history))
+            bare.nuserdata = int(bare.nuserdata) + state_doubles(history_knots(horizon, dt))
     for sensor in list(bare.sensors):
         if sensor.type == mujoco.mjtSensor.mjSENS_PLUGIN and sensor.plugin.name in ours:
             bare.delete(sensor)

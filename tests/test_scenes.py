@@ -5,7 +5,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from trackforce.mj import declare
+from trackforce.mj import declare, edit
 from trackforce.mj.tracks import Tracks
 from trackforce.mj.vehicles import builtin_names, mjcf_root
 
@@ -20,7 +20,7 @@ def test_there_is_a_scene_per_vehicle():
 @pytest.mark.parametrize("path", SCENES, ids=lambda p: f"{p.parent.name}/{p.name}")
 def test_scene_steps_without_warnings(path):
     spec = mujoco.MjSpec.from_file(str(path))
-    declare.ensure_userdata(spec, Tracks(spec.compile()).userdata_size)
+    edit.ensure_userdata(spec, Tracks(spec.compile()).userdata_size)
     model = spec.compile()
     data = mujoco.MjData(model)
     tracks = Tracks(model)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import trackforce
-from trackforce.mj import declare
+from trackforce.mj import declare, edit
 from trackforce.mj.scene import add_vehicle, state_doubles
 from trackforce.mj.plugin import history_state
 from trackforce.mj.stepping import profile_value
@@ -308,8 +308,8 @@ def test_light_vehicles_compile_and_run():
     for mass in (200.0, 3000.0, 13200.0, 80000.0):
         for iz in (10.0, 1000.0, 5000.0, 10999.0, 22325.0, 3e5):
             spec = mujoco.MjSpec.from_file(str(path))
-            declare.set_mass(spec, "", mass)
-            declare.set_yaw_inertia(spec, "", iz)
+            edit.set_mass(spec, "", mass)
+            edit.set_yaw_inertia(spec, "", iz)
             v = declare.read_vehicle(spec.compile()).vehicle
             assert v.mass == mass and v.yaw_inertia == pytest.approx(iz, rel=1e-9)
 

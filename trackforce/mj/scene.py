@@ -21,7 +21,7 @@ import mujoco
 
 from ..physics import layout
 from ..physics.params import Options, history_knots
-from . import declare
+from . import declare, edit
 from .vehicles import builtin_names, vehicle_path
 
 DRIVETRAINS = ("kinematic", "servo", "torque")
@@ -106,8 +106,8 @@ def set_drivetrain(spec: mujoco.MjSpec, prefix: str, mode: str, sprocket_inertia
         raise declare.DeclarationError(f"missing body {prefix + 'hull'!r}")
     if spec.joint(prefix + "sprocket_right") is not None:
         raise ValueError(f"vehicle {prefix or '(no prefix)'} already has a drivetrain")
-    r_s = declare.get_numeric(spec, prefix, "tf_sprocket_radius")[0]
-    h = declare.get_numeric(spec, prefix, "tf_cog_height")[0]
+    r_s = edit.get_numeric(spec, prefix, "tf_sprocket_radius")[0]
+    h = edit.get_numeric(spec, prefix, "tf_cog_height")[0]
     hull.mass = hull.mass - 2 * _SPROCKET_MASS
     for side in ("right", "left"):
         first = spec.site(f"{prefix}shoe_{side}_1")

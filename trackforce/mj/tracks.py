@@ -319,7 +319,7 @@ class Tracks:
         if not self.in_userdata and not getattr(self, "_warned_userdata", False):
             warnings.warn(f"trackforce: the model has nuserdata = {self.model.nuserdata} < {self.userdata_size}; the "
                           f"track history is kept outside MjData (copies and restored states will not carry it): "
-                          f"make room with add_vehicle or declare.ensure_userdata", stacklevel=3)
+                          f"make room with add_vehicle(..., plugin=False) or mj.edit.ensure_userdata", stacklevel=3)
             self._warned_userdata = True
         bound = [_Bound(s, self.model, data, self.in_userdata) for s in self.slots.values()]
         self._bound[key] = bound

@@ -21,6 +21,7 @@ from .params import errors, init_instance
 _INIT = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int)
 _KEEP: list = []      # everything MuJoCo points to, alive for the process
 _SLOT: int | None = None
+_NOTICE_GIVEN = False
 
 
 def _init(m_ptr, d_ptr, instance):
@@ -38,16 +39,19 @@ def registered() -> bool:
 
 def register() -> bool:
     """Register ``trackforce.tracks`` with MuJoCo (idempotent). Returns whether it is registered;
-    False, with a one-line notice on stderr, when numba's JIT is disabled (NUMBA_DISABLE_JIT=1:
+    False, with a one-line notice on stderr (once per process), when numba's JIT is disabled (NUMBA_DISABLE_JIT=1:
     the callbacks cannot be compiled, so models that name the plugin cannot be loaded)."""
-    global _SLOT
+    global _SLOT, _NOTICE_GIVEN
     if _SLOT is not None:
         return True
     import numba
 
     if numba.config.DISABLE_JIT:
-        sys.stderr.write("trackforce: NUMBA_DISABLE_JIT is set: the engine plugin trackforce.tracks is not "
-                         "registered (use Tracks.apply before each mj_step)\n")
+        if not _NOTICE_GIVEN:                 # once per process (import trackforce asks first)
+            sys.stderr.write("trackforce: NUMBA_DISABLE_JIT is set: the engine plugin trackforce.tracks is not "
+                             "registered (build vehicles with add_vehicle(..., plugin=False); trackforce.mj.debug "
+                             "steps them)\n")
+            _NOTICE_GIVEN = True
         return False
     from . import callbacks, fields, mjplugin
 

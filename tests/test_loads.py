@@ -16,9 +16,8 @@ from kernels import kernel_loads as kernel
 from trackforce.physics import reference as ref
 from trackforce.physics.loads import normal_loads
 from trackforce.physics.params import Options, Track, pack
+from paper_table1 import TABLE1_LOADS, TABLE1_PS, TABLE1_T1, TABLE1_TN
 
-TABLE1_LOADS = (9946.8, 13540.6, 14285.7, 15031.8, 11941.1)   # N, front to rear, each track
-TABLE1_T1, TABLE1_TN, TABLE1_PS = 2847.7, 3837.9, 12949.2     # N
 
 
 def reference(vehicle, ax=0.0, ay=0.0, F=(0.0, 0.0), L_G=0.0):

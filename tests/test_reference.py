@@ -25,9 +25,9 @@ from conftest import make_paper_vehicle
 from kernels import Kernel, kernel_simulate
 from trackforce.physics import reference as ref
 from trackforce.physics.params import Options, Terrain, Track
+from paper_table1 import TABLE1_LOADS
 
 MU, K = 0.9, 0.075
-TABLE1_LOADS = (9946.8, 13540.6, 14285.7, 15031.8, 11941.1)   # N, front to rear, each track (MODEL.md section 8)
 RTOL = 1e-9
 
 

@@ -8,8 +8,8 @@ import pytest
 
 from trackforce.scenario.runner import run_scenario
 from trackforce.scenario.spec import InitialState, InputProfile, ModelSpec, Scenario, TrackOverrides, VehicleSpec
+from paper_table1 import TABLE1_LOADS
 
-from test_loads import TABLE1_LOADS
 
 RIGHT_X = (1.355, 0.688, 0.022, -0.645, -1.313)
 N = 5

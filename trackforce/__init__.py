@@ -32,6 +32,7 @@ _LAZY = {
     "load_scenario": "scenario.load",
     "run": "scenario.runner",
     "run_scenario": "scenario.runner",
+    "fit": "fit",
     "write_rrd": "record",
     "Recording": "record",
 }

@@ -254,6 +254,8 @@ def _build_parser() -> argparse.ArgumentParser:
                     "every file is good, 2 otherwise.")
     check.add_argument("scenarios", nargs="+", metavar="SCENARIO.toml", help="scenario files")
     check.set_defaults(command=_cmd_check)
+    from trackforce.fit.cli import add_parser as add_fit_parser
+    add_fit_parser(sub)
     return parser
 
 

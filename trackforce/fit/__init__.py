@@ -13,16 +13,29 @@ whole fit and cross-validation), ``cli`` (the subcommand). Needs scipy (``trackf
 the report's picture needs matplotlib.
 
 This package is callable: ``trackforce.fit(...)`` is ``trackforce.fit.fitting.fit(...)``, so the
-function and the package share the name ``trackforce.fit``.
+function and the package share the name ``trackforce.fit``. Importing the package (as the
+command line does to register the subcommand) loads neither MuJoCo nor scipy.
 """
 
 import sys
 import types
 
 from .errors import FitError
-from .fitting import FitResult, Validation, cross_validate, fit
 
 __all__ = ["FitError", "FitResult", "Validation", "cross_validate", "fit"]
+
+
+def fit(*args, **kwargs):
+    """``trackforce.fit.fitting.fit``: see there (imported on first use, with MuJoCo)."""
+    from .fitting import fit as _fit
+    return _fit(*args, **kwargs)
+
+
+def __getattr__(name):
+    if name in ("FitResult", "Validation", "cross_validate"):
+        from . import fitting
+        return getattr(fitting, name)
+    raise AttributeError(f"module 'trackforce.fit' has no attribute {name!r}")
 
 
 class _CallableModule(types.ModuleType):

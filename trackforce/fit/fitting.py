@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..scenario.load import load_scenario, parse_scenario
-from ..scenario.runner import DivergedError, prepare, run_scenario
+from ..scenario.runner import prepare, run_scenario
 from ..scenario.spec import ModelSpec
 from .errors import FitError
 from .free import TIME_OFFSET, FreeParameter, parse_free, parse_sigma
@@ -184,11 +184,9 @@ def _read_table(path: Path) -> dict:
 
 
 def _base_run(data: dict, path: Path):
-    """The scenario as written: its time step, output columns and slip_speed_eps."""
-    try:
-        return run_scenario(parse_scenario(data, path))
-    except DivergedError as err:
-        raise FitError(f"{path}: the scenario as written does not run: {err}") from None
+    """The scenario as written: its time step, output columns and slip_speed_eps (raises
+    DivergedError, exit status 3, when it does not run)."""
+    return run_scenario(parse_scenario(data, path))
 
 
 def _start_value(data: dict, base, key: str) -> float:

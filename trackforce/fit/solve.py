@@ -17,7 +17,6 @@ import numpy as np
 from .errors import FitError
 from .free import TIME_OFFSET, FreeParameter
 from .residuals import Residuals
-from .simulate import Simulator
 
 LOSSES = ("linear", "soft_l1", "huber", "cauchy", "arctan")
 """scipy's losses; all but "linear" are robust (residuals beyond ``loss_scale`` noise units count less)."""
@@ -44,7 +43,7 @@ class _Problem:
     """The residual vector and its Jacobian as functions of the scaled parameters z."""
 
     def __init__(self, free: list[FreeParameter], start: dict[str, float], res: Residuals,
-                 sim: Simulator):
+                 sim):
         self.free, self.res, self.sim = free, res, sim
         self.keys = tuple(p.key for p in free)
         self.scale = np.array([abs(start[p.key]) or (p.high - p.low) / 20.0 for p in free])
@@ -93,11 +92,13 @@ class _Problem:
         return J
 
 
-def solve(free: list[FreeParameter], start: dict[str, float], res: Residuals, sim: Simulator,
+def solve(free: list[FreeParameter], start: dict[str, float], res: Residuals, sim,
           loss: str = "linear", loss_scale: float = 3.0, max_iterations: int = 50) -> Solution:
     """Weighted least squares of the residuals over ``free`` from ``start`` (MODEL.md units)."""
-    from scipy.optimize import least_squares
-
+    try:
+        from scipy.optimize import least_squares
+    except ImportError:
+        raise FitError("trackforce fit needs scipy: pip install 'trackforce[fit]'") from None
     if loss not in LOSSES:
         raise FitError(f"--loss: {loss!r} is not one of {', '.join(LOSSES)}")
     prob = _Problem(free, start, res, sim)

@@ -2,4 +2,5 @@
 
 from .cli import main
 
-raise SystemExit(main())
+if __name__ == "__main__":   # not when multiprocessing's spawn imports it (fit --pool processes)
+    raise SystemExit(main())

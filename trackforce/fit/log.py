@@ -21,6 +21,8 @@ import numpy as np
 from .errors import FitError
 
 TIME_COLUMN = "t"
+TIME_SLACK = 1e-9
+"""Relative rounding allowed on the run's ends when checking log times."""
 
 
 @dataclass(frozen=True)
@@ -122,9 +124,11 @@ def _parse_row(shown: str, names: list[str], row: list[str], line: int) -> list[
 
 
 def _check_times(shown: str, t: np.ndarray, lines: list[int], duration: float) -> None:
-    """Times strictly increasing and within the run, 0 <= t <= duration."""
+    """Times strictly increasing and within the run, 0 <= t <= duration (to rounding: a log
+    written with fewer digits may end a hair after the run's last row)."""
+    slack = TIME_SLACK * max(duration, 1.0)
     for k in range(len(t)):
-        if not 0.0 <= t[k] <= duration:
+        if not -slack <= t[k] <= duration + slack:
             raise FitError(f"{shown}: line {lines[k]}, column {TIME_COLUMN}: {t[k]:g} s is outside "
                            f"the run (0 to {duration:g} s, the scenario's [run] duration)")
         if k and t[k] <= t[k - 1]:

@@ -1,6 +1,7 @@
 """trackforce fit end to end on short manoeuvres (2.5-3 s at the default step): logs made by
 trackforce itself from known terrains, so the model is the truth."""
 
+import json
 import math
 import tomllib
 
@@ -38,9 +39,9 @@ FREE = "terrain.friction,terrain.shear_modulus"
 COLUMNS = ("sensor_x", "sensor_y", "yaw")
 
 
-def _write_log(scenario, path, values, noise=None, seed=0, every=0.05):
+def _write_log(scenario, path, values, noise=None, seed=0, every=0.05, delay=0.0):
     """A log of ``scenario`` run with ``values``: COLUMNS every ``every`` s, with Gaussian
-    ``noise`` [SI] per column if given."""
+    ``noise`` [SI] per column if given, its clock ``delay`` s behind the run's."""
     data = tomllib.loads(scenario.read_text())
     cols = run_scenario(parse_scenario(with_values(data, {**values, "output.rate": 1000.0}),
                                        scenario)).columns
@@ -49,8 +50,8 @@ def _write_log(scenario, path, values, noise=None, seed=0, every=0.05):
     table = {c: cols[c][rows] + (rng.normal(0.0, noise[c], len(cols[c][rows])) if noise else 0.0)
              for c in COLUMNS}
     lines = ["t," + ",".join(COLUMNS)]
-    lines += [",".join(f"{v:.17g}" for v in (t, *(table[c][k] for c in COLUMNS)))
-              for k, t in enumerate(cols["t"][rows])]
+    lines += [",".join(f"{v:.17g}" for v in (t - delay, *(table[c][k] for c in COLUMNS)))
+              for k, t in enumerate(cols["t"][rows]) if t >= delay]
     path.write_text("\n".join(lines) + "\n")
     return path
 
@@ -63,9 +64,17 @@ def case(tmp_path_factory):
     return scenario, _write_log(scenario, d / "exact.csv", TRUTH)
 
 
-def test_recovers_mu_and_k_from_a_noise_free_log(case, tmp_path):
-    scenario, log = case
-    result = trackforce.fit(scenario, log, FREE, out=tmp_path / "fitted" / "s.toml")
+def test_recovers_mu_k_and_the_delay_from_a_noise_free_log(case, tmp_path):
+    """The log's clock runs 30 ms behind the run's; the fit also predicts a straight run on the
+    same ground and writes its report."""
+    scenario, _ = case
+    log = _write_log(scenario, tmp_path / "delayed.csv", TRUTH, delay=0.03)
+    other = tmp_path / "straight.toml"
+    other.write_text(STRAIGHT)
+    other_log = _write_log(other, tmp_path / "straight.csv", TRUTH, every=0.1)
+    result = trackforce.fit(scenario, log, FREE + ",time_offset", out=tmp_path / "fitted" / "s.toml",
+                            report=tmp_path / "report", validate=other, validate_log=other_log)
+    assert result.values["time_offset"] == pytest.approx(0.03, rel=1e-4)
     for k, truth in TRUTH.items():
         assert result.values[k] == pytest.approx(truth, rel=1e-4)
         assert result.start[k] != pytest.approx(truth, rel=0.1)     # it had to move
@@ -78,6 +87,14 @@ def test_recovers_mu_and_k_from_a_noise_free_log(case, tmp_path):
     assert fitted.terrain.shear_modulus == result.values["terrain.shear_modulus"]
     assert fitted.model.slip_speed_eps == 0.01
     assert "fitted from" in (tmp_path / "fitted" / "s.toml").read_text()
+    # the second manoeuvre (straight: its friction shows in sensor_x only) is predicted
+    v = result.validation
+    assert v.rms_before["sensor_x"] > 1e-3
+    assert v.rms_after["sensor_x"] < 1e-3 * v.rms_before["sensor_x"]
+    summary = json.loads((tmp_path / "report" / "fit.json").read_text())
+    assert summary["parameters"]["terrain.friction"]["value"] == result.values["terrain.friction"]
+    assert summary["runs"] == result.runs and set(summary["validation"]["rms_after"]) == set(COLUMNS)
+    assert (tmp_path / "report" / "fit.png").read_bytes()[:4] == b"\x89PNG"
 
 
 def test_noisy_log_gives_the_truth_within_three_standard_errors(case, tmp_path):

@@ -120,9 +120,15 @@ def fit(scenario, log, free, *, sigma=None, loss: str = "linear", loss_scale: fl
     Raises FitError or ScenarioError (bad input: exit status 2 on the command line).
     """
     wall0 = time.perf_counter()
+    _require("scipy", "trackforce fit needs scipy: pip install 'trackforce[fit]'")
+    if report is not None:
+        _require("matplotlib", "--report draws fit.png with matplotlib: pip install matplotlib")
+    if (validate is None) != (validate_log is None):
+        raise FitError("--validate and --validate-log go together: a second scenario and its log")
     path = Path(scenario)
     data = _read_table(path)
     params = parse_free(free)
+    second = None if validate is None else _validation_case(validate, validate_log)
     base = _base_run(data, path)
     measured = read_log(log, list(base.columns), base.scenario.duration)
     sig = parse_sigma(sigma, measured.columns)
@@ -148,10 +154,8 @@ def fit(scenario, log, free, *, sigma=None, loss: str = "linear", loss_scale: fl
         frozen=frozen, warnings=unc.warnings, runs=sim.runs + 1, iterations=sol.iterations,
         status=sol.status, wall_time=0.0, loss=loss, residuals=res, run_before=run_before,
         run_after=sol.run, data=data)
-    if (validate is None) != (validate_log is None):
-        raise FitError("--validate and --validate-log go together: a second scenario and its log")
-    if validate is not None:
-        result.validation = cross_validate(validate, validate_log, result, workers)
+    if second is not None:
+        result.validation = _predict(second, result, workers)
     result.wall_time = time.perf_counter() - wall0
     if out is not None:
         from .fitted_toml import write_fitted
@@ -165,16 +169,33 @@ def fit(scenario, log, free, *, sigma=None, loss: str = "linear", loss_scale: fl
 def cross_validate(scenario, log, result: FitResult, workers: int | None = None) -> Validation:
     """Predict a second recorded manoeuvre (``scenario`` with its ``log``) with its own values
     and with the fitted ones (``time_offset`` belongs to the fitted log and is not applied)."""
+    return _predict(_validation_case(scenario, log), result, workers)
+
+
+def _validation_case(scenario, log):
+    """The second manoeuvre read and checked (before the fit, so bad input stops it early)."""
     path = Path(scenario)
     data = _read_table(path)
     base = _base_run(data, path)
-    measured = read_log(log, list(base.columns), base.scenario.duration)
+    return path, data, base, read_log(log, list(base.columns), base.scenario.duration)
+
+
+def _predict(case, result: FitResult, workers) -> Validation:
+    path, data, base, measured = case
     fitted = {k: v for k, v in result.values.items() if k != TIME_OFFSET}
     sim = Simulator(data, path, measured.columns, {OUTPUT_RATE: 1.0 / base.timestep}, "threads", workers)
     before, after = sim.run_all([{}, fitted])
     res = Residuals.from_log(measured, dict.fromkeys(measured.columns, 1.0), before)  # RMS only
-    return Validation(scenario=str(path), log=str(log), rms_before=res.rms(before),
+    return Validation(scenario=str(path), log=measured.path, rms_before=res.rms(before),
                       rms_after=res.rms(after), residuals=res, run_before=before, run_after=after)
+
+
+def _require(module: str, message: str) -> None:
+    """FitError(message) before any run when an optional package is missing."""
+    import importlib.util
+
+    if importlib.util.find_spec(module) is None:
+        raise FitError(message)
 
 
 def _read_table(path: Path) -> dict:

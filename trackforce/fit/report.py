@@ -1,6 +1,6 @@
 """``--report D``: ``D/fit.json`` (everything the fit found) and ``D/fit.png`` (measured
 against simulated, before and after the fit, and the residuals over time). The picture needs
-matplotlib; without it only fit.json is written and FitError says so."""
+matplotlib (``fit`` checks for it before any run)."""
 
 from __future__ import annotations
 
@@ -26,11 +26,8 @@ def write_report(result, folder) -> None:
             fh.write("\n")
     except OSError as err:
         raise FitError(f"--report: cannot write {folder / 'fit.json'}: {err.strerror or err}") from None
-    try:
-        import matplotlib
-    except ImportError:
-        raise FitError(f"--report: wrote {folder / 'fit.json'}; fit.png needs matplotlib: "
-                       f"pip install matplotlib") from None
+    import matplotlib   # fit() checked that it is there
+
     matplotlib.use("Agg")
     fig = _figure(result)
     try:

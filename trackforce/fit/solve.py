@@ -95,10 +95,7 @@ class _Problem:
 def solve(free: list[FreeParameter], start: dict[str, float], res: Residuals, sim,
           loss: str = "linear", loss_scale: float = 3.0, max_iterations: int = 50) -> Solution:
     """Weighted least squares of the residuals over ``free`` from ``start`` (MODEL.md units)."""
-    try:
-        from scipy.optimize import least_squares
-    except ImportError:
-        raise FitError("trackforce fit needs scipy: pip install 'trackforce[fit]'") from None
+    from scipy.optimize import least_squares   # the extra trackforce[fit]; fit() checked it
     if loss not in LOSSES:
         raise FitError(f"--loss: {loss!r} is not one of {', '.join(LOSSES)}")
     prob = _Problem(free, start, res, sim)

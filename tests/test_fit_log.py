@@ -150,3 +150,15 @@ def test_two_parameters_the_run_cannot_tell_apart_are_flagged():
     J = np.column_stack([J[:, 1], J[:, 1] * 2.0 + 1e-4 * J[:, 0]])
     u = uncertainty(["a", "b"], {"a": 1e6, "b": 1e6}, r, J, {"x": slice(0, len(r))})
     assert any("a and b are not separable" in w for w in u.warnings)
+
+
+def test_trackforce_fit_is_callable_and_importing_it_loads_no_mujoco():
+    import subprocess
+    import sys
+
+    code = ("import sys, trackforce; f = trackforce.fit; import trackforce.fit.cli; "
+            "print(callable(f), callable(trackforce.fit), "
+            "sorted({m.split('.')[0] for m in sys.modules} & {'mujoco', 'numba', 'scipy'}))")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.split() == ["True", "True", "[]"]

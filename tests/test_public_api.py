@@ -15,7 +15,7 @@ ROOT = Path(__file__).resolve().parents[1]
 ENV = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
 
 USER_NAMES = {"Tracks", "add_vehicle", "set_drivetrain", "Terrain", "load_scenario", "run",
-              "run_scenario", "write_rrd", "Recording"}
+              "run_scenario", "write_rrd", "Recording", "fit"}
 
 
 def python(code: str, tmp_path, *args) -> subprocess.CompletedProcess:

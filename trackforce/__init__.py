@@ -14,7 +14,9 @@ The public names are ``__all__``:
   ``run_scenario`` (a ``RunResult`` with columns, statistics and the ``geometry`` a recording
   needs);
 - recordings (the optional extra ``trackforce[rerun]``): ``write_rrd``, ``Recording``; more in
-  ``trackforce.record``.
+  ``trackforce.record``;
+- fitting terrain or vehicle parameters to a recorded run (the extra ``trackforce[fit]``):
+  ``fit`` (the package ``trackforce.fit``, which is itself callable).
 
 The physics parameter types ``Vehicle``, ``Track`` and ``Options`` are in ``trackforce.physics``.
 Everything but ``Terrain`` loads on first use, so ``import trackforce`` (and ``trackforce check``)

@@ -162,3 +162,27 @@ def test_trackforce_fit_is_callable_and_importing_it_loads_no_mujoco():
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
     assert res.stdout.split() == ["True", "True", "[]"]
+
+
+def test_a_trial_step_whose_run_fails_is_rejected_not_fatal(tmp_path):
+    """The optimiser may try values the vehicle cannot run at: that step gets a huge residual
+    (and is counted); a failure at the starting values is still an error."""
+    from trackforce.fit.free import FreeParameter
+    from trackforce.fit.solve import FAILED_RUN_RESIDUAL, _Problem
+
+    t = np.linspace(0.0, 3.0, 31)
+
+    class Sim:
+        def run(self, values):
+            if values["terrain.friction"] < 0.5:
+                raise FitError("the run diverged")
+            return {"t": t, "x": values["terrain.friction"] * t}
+
+    res = Residuals.from_log(_log(tmp_path, "t,x\n1,0.9\n2,1.8\n"), {"x": 0.1}, {"t": t, "x": t})
+    prob = _Problem([FreeParameter("terrain.friction", 0.0, 5.0)], {"terrain.friction": 0.8}, res, Sim())
+    np.testing.assert_allclose(prob.fun(prob.z0), [-1.0, -2.0])
+    np.testing.assert_array_equal(prob.fun(prob.z0 * 0.5), FAILED_RUN_RESIDUAL)
+    assert prob.failed_runs == 1
+    start_fails = _Problem([FreeParameter("terrain.friction", 0.0, 5.0)], {"terrain.friction": 0.4}, res, Sim())
+    with pytest.raises(FitError, match="diverged"):
+        start_fails.fun(start_fails.z0)

@@ -48,7 +48,8 @@ class Validation:
 @dataclass
 class FitResult:
     """What a fit found. Values and standard errors by key in scenario units; ``rms_*`` per
-    measured column [SI]; ``runs`` counts every simulation, ``wall_time`` [s] the whole fit."""
+    measured column [SI]; ``runs`` counts every simulation (``failed_runs`` the trial steps
+    whose run failed and were rejected), ``wall_time`` [s] the whole fit."""
 
     scenario: str
     log: str
@@ -65,6 +66,7 @@ class FitResult:
     frozen: dict[str, float]
     warnings: list[str]
     runs: int
+    failed_runs: int
     iterations: int
     status: str
     wall_time: float
@@ -88,7 +90,8 @@ class FitResult:
                                                      for row in self.correlation.tolist()]},
             "sigma": self.sigma, "effective_samples": self.effective_samples,
             "rms_before": self.rms_before, "rms_after": self.rms_after, "frozen": self.frozen,
-            "warnings": self.warnings, "runs": self.runs, "iterations": self.iterations,
+            "warnings": self.warnings, "runs": self.runs, "failed_runs": self.failed_runs,
+            "iterations": self.iterations,
             "status": self.status, "wall_time": self.wall_time,
         }
         if self.validation is not None:
@@ -151,7 +154,8 @@ def fit(scenario, log, free, *, sigma=None, loss: str = "linear", loss_scale: fl
         std_error=unc.std_error, std_error_white=unc.std_error_white, correlation=unc.correlation,
         effective_samples=unc.effective_samples, sigma=sig,
         rms_before=res.rms(run_before, start.get(TIME_OFFSET, 0.0)), rms_after=res.rms(sol.run, offset),
-        frozen=frozen, warnings=unc.warnings, runs=sim.runs + 1, iterations=sol.iterations,
+        frozen=frozen, warnings=unc.warnings, runs=sim.runs + 1, failed_runs=sol.failed_runs,
+        iterations=sol.iterations,
         status=sol.status, wall_time=0.0, loss=loss, residuals=res, run_before=run_before,
         run_after=sol.run, data=data)
     if second is not None:

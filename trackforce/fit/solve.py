@@ -20,6 +20,9 @@ from .residuals import Residuals
 
 LOSSES = ("linear", "soft_l1", "huber", "cauchy", "arctan")
 """scipy's losses; all but "linear" are robust (residuals beyond ``loss_scale`` noise units count less)."""
+FAILED_RUN_RESIDUAL = 1e6
+"""Residual [noise units] of every sample when a trial step's run fails (diverges, or the
+vehicle model refuses the values): the optimiser rejects the step and shrinks its region."""
 DIFF_STEP = 1e-6
 """Forward-difference step, relative to a parameter's scale: the runs are deterministic to
 rounding, so the step error (about the step) dominates, far below any noise."""
@@ -37,6 +40,8 @@ class Solution:
     run: dict[str, np.ndarray]
     iterations: int
     status: str
+    failed_runs: int = 0
+    """Trial steps whose run failed (rejected by the optimiser)."""
 
 
 class _Problem:
@@ -55,6 +60,7 @@ class _Problem:
                 raise FitError(f"--free: {p.key}: the starting value {start[p.key]:g} is not "
                                f"inside the bounds {p.low:g}:{p.high:g}")
         self._cache: dict[tuple, dict] = {}
+        self.failed_runs = 0
 
     def values(self, z) -> dict[str, float]:
         return {k: float(v) for k, v in zip(self.keys, np.asarray(z) * self.scale)}
@@ -72,7 +78,14 @@ class _Problem:
 
     def fun(self, z) -> np.ndarray:
         values = self.values(z)
-        return self.res.weighted(self.run(values), self._split(values)[1])
+        try:
+            run = self.run(values)
+        except FitError:
+            if np.array_equal(z, self.z0):
+                raise
+            self.failed_runs += 1
+            return np.full(self.res.size, FAILED_RUN_RESIDUAL)
+        return self.res.weighted(run, self._split(values)[1])
 
     def jac(self, z) -> np.ndarray:
         z = np.asarray(z, dtype=float)
@@ -106,4 +119,5 @@ def solve(free: list[FreeParameter], start: dict[str, float], res: Residuals, si
     # loss's weights otherwise: then evaluate it again)
     J = (np.asarray(out.jac) if loss == "linear" else prob.jac(out.x)) / prob.scale
     return Solution(keys=prob.keys, values=values, residual=prob.fun(out.x), jacobian=J,
-                    run=prob.run(values), iterations=int(out.nfev), status=str(out.message))
+                    run=prob.run(values), iterations=int(out.nfev), status=str(out.message),
+                    failed_runs=prob.failed_runs)

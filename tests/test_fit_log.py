@@ -186,3 +186,33 @@ def test_a_trial_step_whose_run_fails_is_rejected_not_fatal(tmp_path):
     start_fails = _Problem([FreeParameter("terrain.friction", 0.0, 5.0)], {"terrain.friction": 0.4}, res, Sim())
     with pytest.raises(FitError, match="diverged"):
         start_fails.fun(start_fails.z0)
+
+
+def test_the_fitted_scenario_keeps_comments_and_re_bases_relative_paths(tmp_path):
+    from types import SimpleNamespace
+
+    from trackforce.fit.fitted_toml import write_fitted
+    from trackforce.scenario.load import load_scenario
+
+    import tomllib
+
+    (tmp_path / "a").mkdir()
+    (tmp_path / "a" / "speeds.csv").write_text("time,right,left\n0,0,0\n1,1,2\n")
+    source = tmp_path / "a" / "s.toml"
+    source.write_text("# my test drive\n[run]\nduration = 1.0\n\n[terrain]\nfriction = 0.9   # paved\n\n"
+                      "[input]\ncsv = \"speeds.csv\"\n")
+    result = SimpleNamespace(
+        values={"terrain.friction": 0.61, "terrain.shear_modulus": 0.04, "time_offset": 0.02},
+        std_error={"terrain.friction": 0.01, "terrain.shear_modulus": math.inf, "time_offset": 0.001},
+        start={"terrain.friction": 0.9, "terrain.shear_modulus": 0.075, "time_offset": 0.0},
+        frozen={"model.slip_speed_eps": 0.01}, data=tomllib.loads(source.read_text()),
+        log="log.csv", rms_before={"yaw": 0.1}, rms_after={"yaw": 0.01})
+    out = tmp_path / "b" / "fitted.toml"
+    write_fitted(result, source, out)
+    text = out.read_text()
+    scn = load_scenario(out)
+    assert scn.terrain.friction == 0.61 and scn.terrain.shear_modulus == 0.04
+    assert scn.model.slip_speed_eps == 0.01
+    np.testing.assert_array_equal(scn.input.left, [0.0, 2.0])      # the csv found from b/
+    assert "# my test drive" in text and "0.04 (not identifiable)" in text
+    assert "#   time_offset = 0.02" in text and "\ntime_offset" not in text   # noted, not a key

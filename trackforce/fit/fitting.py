@@ -153,7 +153,7 @@ def fit(scenario, log, free, *, sigma=None, loss: str = "linear", loss_scale: fl
         scenario=str(path), log=str(log), free=params, start=start, values=sol.values,
         std_error=unc.std_error, std_error_white=unc.std_error_white, correlation=unc.correlation,
         effective_samples=unc.effective_samples, sigma=sig,
-        rms_before=res.rms(run_before, start.get(TIME_OFFSET, 0.0)), rms_after=res.rms(sol.run, offset),
+        rms_before=res.rms(run_before), rms_after=res.rms(sol.run, offset),
         frozen=frozen, warnings=unc.warnings, runs=sim.runs + 1, failed_runs=sol.failed_runs,
         iterations=sol.iterations,
         status=sol.status, wall_time=0.0, loss=loss, residuals=res, run_before=run_before,

@@ -55,8 +55,7 @@ def _figure(result):
         _path_panel(row[0], label, r, before, after)
         for ax, c in zip(row[1:], r.columns):
             ax.plot(r.times[c], r.measured[c], ".", ms=3, color="k", label="measured")
-            ax.plot(r.times[c], r.simulated(before, c, 0.0 if label == "validation" else
-                                            result.start.get(TIME_OFFSET, 0.0)), color="tab:red", label="before")
+            ax.plot(r.times[c], r.simulated(before, c), color="tab:red", label="before")  # offset 0
             ax.plot(r.times[c], r.simulated(after, c, off), color="tab:blue", label="after")
             ax.set(title=f"{label}: {c}", xlabel="t [s]")
             ax.legend(fontsize=7)

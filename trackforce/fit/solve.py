@@ -94,7 +94,7 @@ class _Problem:
         steps = DIFF_STEP * np.maximum(np.abs(z), 1.0)
         steps = np.where(z + steps > self.hi, -steps, steps)
         points = [z + h * e for h, e in zip(steps, np.eye(len(z)))]
-        simulated = [i for i, k in enumerate(self.keys) if k != TIME_OFFSET]
+        simulated = [i for i, p in enumerate(self.free) if p.simulated]
         runs = dict(zip(simulated, self.sim.run_all([self._split(self.values(points[i]))[0]
                                                      for i in simulated]))) if simulated else {}
         J = np.empty((len(f0), len(z)))

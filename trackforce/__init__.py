@@ -25,7 +25,9 @@ The public names are ``__all__``:
   ``run_scenario`` (a ``RunResult`` with columns, statistics and the ``geometry`` a recording
   needs);
 - recordings (the optional extra ``trackforce[rerun]``): ``write_rrd``, ``Recording``; more in
-  ``trackforce.record``.
+  ``trackforce.record``;
+- fitting terrain or vehicle parameters to a recorded run (the extra ``trackforce[fit]``):
+  ``fit`` (the package ``trackforce.fit``, which is itself callable).
 
 The physics parameter types ``Vehicle``, ``Track`` and ``Options`` are in ``trackforce.physics``.
 The public names load on first use; ``import trackforce`` loads MuJoCo and the plugin's compiled
@@ -44,6 +46,7 @@ _LAZY = {
     "load_scenario": "scenario.load",
     "run": "scenario.runner",
     "run_scenario": "scenario.runner",
+    "fit": "fit",
     "write_rrd": "record",
     "Recording": "record",
 }

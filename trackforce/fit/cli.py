@@ -10,9 +10,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-EXIT_OK = 0
-EXIT_BAD_INPUT = 2
-EXIT_NON_FINITE = 3
+from ..cli.console import error
+from ..cli.exits import EXIT_BAD_INPUT, EXIT_NON_FINITE, EXIT_OK
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
@@ -77,10 +76,10 @@ def main(args: argparse.Namespace) -> int:
                      max_iterations=args.max_iterations, validate=args.validate,
                      validate_log=args.validate_log, out=args.out, report=args.report)
     except (FitError, ScenarioError) as err:
-        print(f"trackforce: error: {err}", file=sys.stderr, flush=True)
+        error(str(err))
         return EXIT_BAD_INPUT
     except DivergedError as err:
-        print(f"trackforce: error: {err}", file=sys.stderr, flush=True)
+        error(str(err))
         return EXIT_NON_FINITE
     if not args.quiet:
         print("\n".join(summary_lines(result)), flush=True)

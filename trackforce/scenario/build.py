@@ -126,17 +126,24 @@ def prepare(scn: Scenario) -> Prepared:
     m = scn.model
     if spec.numeric(prefix + plugin_layout.PAR_SUFFIX) is not None:
         plugin.detach(spec, prefix)           # a saved scene with the plugin: the scenario's options win
+    options = dict(history=m.history, slip=m.slip, slip_speed_eps=m.slip_speed_eps,
+                   load_iterations=m.load_iterations)
+    key = _size_key(spec, prefix, options)
+    sizes = _SIZES.get(key)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")   # attach packs once to size the state; the run's packing warns
-            plugin.attach(spec, prefix, history=m.history, slip=m.slip, slip_speed_eps=m.slip_speed_eps,
-                          load_iterations=m.load_iterations)
+            plugin.attach(spec, prefix, sizes=sizes, **options)
+        _SIZES[key] = plugin.plugin_sizes(spec, prefix)
         model = spec.compile()
     except (DeclarationError, ValueError) as e:
         raise _err(scn, "vehicle.model", mujoco_message(e)) from None
     data = mujoco.MjData(model)               # the plugin packs the parameters here (warnings: v_eps)
     failed = plugin.packing_error(model, prefix)
     if failed:
+        if sizes is not None:                 # sized from an earlier vehicle: measure this one
+            _SIZES.pop(key, None)
+            return prepare(scn)
         raise _err(scn, "vehicle.model", failed)
     decl = declare.read_vehicle(model, prefix)
     columns = plugin.output_columns(model, prefix)[:-1]
@@ -162,6 +169,21 @@ def prepare(scn: Scenario) -> Prepared:
         data.qvel[decl.sprockets[0]] = v0[0] / r_s
         data.qvel[decl.sprockets[1]] = v0[1] / r_s
     return Prepared(model, data, decl, columns)
+
+
+_SIZES: dict[tuple, tuple[int, int, int]] = {}
+"""The plugin sizes (``plugin.plugin_sizes``) of the vehicles prepared so far, by ``_size_key``:
+a sweep or a fit prepares one vehicle layout many times, and measuring the sizes costs a
+compile."""
+
+
+def _size_key(spec: mujoco.MjSpec, prefix: str, options: dict) -> tuple:
+    """What the plugin's sizes depend on: the shoes of each track, the cells per shoe, the
+    model options and the time step (a wrong guess is caught: ``prepare`` measures again)."""
+    shoes = tuple(sum(1 for site in spec.sites if site.name.startswith(f"{prefix}shoe_{side}_"))
+                  for side in ("right", "left"))
+    cells = tuple(spec.numeric(prefix + "tf_cells").data)
+    return shoes, cells, tuple(sorted(options.items())), float(spec.option.timestep)
 
 
 def _vehicle_prefixes(spec: mujoco.MjSpec) -> list[str]:

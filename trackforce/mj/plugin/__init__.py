@@ -15,10 +15,10 @@ Modules: ``registration`` (``register``), ``declare`` (``attach``, ``without_plu
 ``mjplugin`` (MuJoCo's struct layouts, from the installed package), ``report`` (``status``).
 """
 
-from .declare import attach, detach, output_columns, without_plugin
+from .declare import attach, detach, output_columns, plugin_sizes, without_plugin
 from .params import packed, packing_error, refresh, slip_speed_eps
 from .registration import register, registered
 from .report import history_state, status
 
-__all__ = ["attach", "detach", "history_state", "output_columns", "packed", "packing_error", "refresh", "register", "registered",
+__all__ = ["attach", "detach", "history_state", "output_columns", "packed", "packing_error", "plugin_sizes", "refresh", "register", "registered",
            "slip_speed_eps", "status", "without_plugin"]

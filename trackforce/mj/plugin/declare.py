@@ -35,12 +35,16 @@ FORCE_BODY_MASS = 1e-9
 
 
 def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = None, slip: str | None = None,
-           slip_speed_eps: float | None = None, load_iterations: int | None = None, sensor: bool = True) -> str:
+           slip_speed_eps: float | None = None, load_iterations: int | None = None, sensor: bool = True,
+           sizes: tuple[int, int, int] | None = None) -> str:
     """Give the vehicle under ``prefix`` (added with ``add_vehicle``) the engine plugin; returns
     the instance name. Keywords are the kernel options (``Tracks``' keywords; None: its default);
     ``history`` [s] sizes the state (plugin_state grows with history / timestep). ``sensor``:
     add the sensor ``<p>tf_outputs`` (``output_columns`` values per step in sensordata; a batch
-    that records sensordata and needs only a few values is lighter without it)."""
+    that records sensordata and needs only a few values is lighter without it). ``sizes``: the
+    ``plugin_sizes`` of an identical vehicle attached before (same shoes, cells, options and time
+    step), which saves the compile that measures them and the checks it makes (a wrong size or
+    an unstable setting is then found when an MjData is made: ``packing_error``)."""
     if spec.numeric(prefix + declare.MARKER) is None:
         raise declare.DeclarationError(f"attach: the spec has no trackforce vehicle with prefix {prefix!r} "
                                        f"(add it with trackforce.add_vehicle first)")
@@ -58,13 +62,15 @@ def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = Non
     body.ipos = [0.0, 0.0, 0.0]
     body.mass = FORCE_BODY_MASS
     body.inertia = [0.0, 0.0, 0.0]
-    # The block's size needs the compiled vehicle; the plugin is not declared yet, so this compile
-    # packs nothing of this vehicle.
-    block = parameter_block(spec.copy().compile(), prefix, options)
-    spec.add_numeric(name=prefix + PAR_SUFFIX, size=block.size)
+    if sizes is None:
+        # The block's size needs the compiled vehicle; the plugin is not declared yet, so this
+        # compile packs nothing of this vehicle.
+        block = parameter_block(spec.copy().compile(), prefix, options)
+        sizes = (block.size, int(block[Par.STATE_NUM]), int(block[Par.ROW_NUM]) + 1)
+    spec.add_numeric(name=prefix + PAR_SUFFIX, size=sizes[0])
     config = {k: str(v) for k, v in given.items() if v is not None}
-    config["nstate"] = str(int(block[Par.STATE_NUM]))
-    config["noutput"] = str(int(block[Par.ROW_NUM]) + 1)
+    config["nstate"] = str(sizes[1])
+    config["noutput"] = str(sizes[2])
     spec.activate_plugin(PLUGIN_NAME)
     instance = spec.add_plugin(name=prefix + INSTANCE_SUFFIX, plugin_name=PLUGIN_NAME, active=True)
     instance.config = config
@@ -73,6 +79,14 @@ def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = Non
         outputs_sensor = spec.add_sensor(name=prefix + SENSOR_SUFFIX, type=mujoco.mjtSensor.mjSENS_PLUGIN)
         outputs_sensor.plugin = instance
     return prefix + INSTANCE_SUFFIX
+
+
+def plugin_sizes(spec: mujoco.MjSpec, prefix: str = "") -> tuple[int, int, int]:
+    """What ``attach`` sized for the vehicle: ``<p>tf_par`` values, plugin_state doubles, sensor
+    values (``attach(..., sizes=...)`` of an identical vehicle takes them)."""
+    instance = next(p for p in spec.plugins if p.name == prefix + INSTANCE_SUFFIX)
+    return (int(spec.numeric(prefix + PAR_SUFFIX).size), int(instance.config["nstate"]),
+            int(instance.config["noutput"]))
 
 
 def detach(spec: mujoco.MjSpec, prefix: str = "") -> None:

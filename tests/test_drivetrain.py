@@ -1,5 +1,5 @@
 """Drivetrains at rest and near zero slip: the coupled stability bound of the default v_eps
-(``physics.params.stability_speed``), its refusals, and a parked torque drivetrain."""
+(``physics.stability.stability_speed``), its refusals, and a parked torque drivetrain."""
 
 import math
 import subprocess
@@ -14,7 +14,8 @@ from trackforce.mj import declare
 from trackforce.mj.scene import add_vehicle
 from trackforce.mj.tracks import Tracks
 from trackforce.mj.vehicles import scene_path
-from trackforce.physics.params import Terrain, shear_damping, stability_speed
+from trackforce.physics.params import Terrain
+from trackforce.physics.stability import shear_damping, stability_speed
 from trackforce.scenario.runner import run_scenario
 from trackforce.scenario.spec import InputProfile, ModelSpec, OutputSpec, Scenario, VehicleSpec
 

@@ -13,9 +13,12 @@ from scipy.integrate import quad
 
 from conftest import make_paper_vehicle
 from naive import naive_cells, naive_loads, simulate
+from trackforce.physics import layout as L
 from trackforce.physics import step as S
 from trackforce.physics.history import new_state
-from trackforce.physics.params import P_NCOL, Options, Terrain, Track, cell_geometry, pack
+from trackforce.physics.layout import P_COL_NUM
+from trackforce.physics.packing import pack
+from trackforce.physics.params import Options, Terrain, Track, cell_geometry
 
 MU, K = 0.9, 0.075
 
@@ -40,7 +43,7 @@ class Kernel:
         self.vehicle, self.dt = vehicle, dt
         self.par = pack(vehicle, terrain, options, dt)
         self.st, self.dq = new_state(self.par)
-        self.diag = np.zeros(S.diag_size(self.par))
+        self.diag = np.zeros(L.diag_size(self.par))
         self.ntot = vehicle.right.n + vehicle.left.n
         self.ncell = len(cell_geometry(vehicle)[0])
 
@@ -51,13 +54,13 @@ class Kernel:
         return self.parse()
 
     def parse(self):
-        d, g, n, nc = self.diag, S.G_SHOE, self.ntot, self.ncell
-        blk = lambda k: d[g + k * n:g + (k + 1) * n].copy()
-        oc = g + 5 * n
-        return dict(P=blk(0), Qx=blk(1), Qy=blk(2), Mz=blk(3), slip=blk(4),
-                    cj=d[oc:oc + nc].copy(), vsx=d[oc + nc:oc + 2 * nc].copy(), vsy=d[oc + 2 * nc:oc + 3 * nc].copy(),
-                    FX=d[S.G_FX], FY=d[S.G_FY], MZ=d[S.G_MZ], FXB=d[S.G_FXB], FYB=d[S.G_FYB],
-                    F1=d[S.G_F1], F2=d[S.G_F2], R1=d[S.G_R1], R2=d[S.G_R2], lifts=(d[S.G_LIFT1], d[S.G_LIFT2]),
+        d, par = self.diag, self.par
+        shoe = lambda b: d[L.shoe_adr(par, b):L.shoe_adr(par, b) + self.ntot].copy()
+        cell = lambda b: d[L.cell_adr(par, b):L.cell_adr(par, b) + self.ncell].copy()
+        return dict(P=shoe(L.SHOE_LOAD), Qx=shoe(L.SHOE_QX), Qy=shoe(L.SHOE_QY), Mz=shoe(L.SHOE_MZ),
+                    slip=shoe(L.SHOE_SLIP), cj=cell(L.CELL_SLIP), vsx=cell(L.CELL_VSX), vsy=cell(L.CELL_VSY),
+                    FX=d[L.G_FX], FY=d[L.G_FY], MZ=d[L.G_MZ], FXB=d[L.G_FXB], FYB=d[L.G_FYB],
+                    F1=d[L.G_F1], F2=d[L.G_F2], R1=d[L.G_R1], R2=d[L.G_R2], lifts=(d[L.G_LIFT1], d[L.G_LIFT2]),
                     diag=d.copy())
 
 
@@ -340,7 +343,7 @@ def test_overlapping_shoes_sharing_a_cell_column():
     terrain = Terrain(MU, K, 0.02)
     options = Options(slip="paper", slip_speed_eps=0.02, history=1.0)
     par = pack(v, terrain, options, 2e-3)
-    assert int(par[P_NCOL]) == 2 * len(xs) * v.cells[0]
+    assert int(par[P_COL_NUM]) == 2 * len(xs) * v.cells[0]
     vt_fn, initial = random_profile(6)
     kr = kernel_simulate(v, terrain, options, 2e-3, 0.25, vt_fn, initial)
     nr = simulate(v, terrain, options, 2e-3, 0.25, vt_fn, initial, material_formula="telescoped")
@@ -401,7 +404,7 @@ def test_large_acceleration_lifts_wheels_and_makes_no_force_there(paper_vehicle)
     k.eval(0.0, 5.0, 0.0, 0.0, 6.0, 6.0)
     # a_x = 25 m/s^2 over the previous step: as a velocity change and as MuJoCo's qacc
     r = k.eval(1e-3, 5.0 + 25.0 * 1e-3, 0.0, 0.0, 6.0, 6.0, axw=25.0)
-    assert r["diag"][S.G_AX] == pytest.approx(25.0, rel=1e-9)
+    assert r["diag"][L.G_AX] == pytest.approx(25.0, rel=1e-9)
     assert r["lifts"][0] > 0 and r["lifts"][1] > 0
     off = r["P"] == 0.0
     assert off[0] and off[5]

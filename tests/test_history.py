@@ -17,9 +17,11 @@ from trackforce.mj.scene import state_doubles
 from trackforce.physics import history as H
 from trackforce.physics import layout as L
 from trackforce.physics import step as S
-from trackforce.physics.params import (COL_A, COL_B, COL_STRIDE, COL_TRACK, COL_X, HISTORY_SPAN_KNOTS,
-                                       HISTORY_TIME_KNOTS, P_KNOT_CAP, P_KNOT_DS1, P_KNOT_DT, P_NCOL, P_NH,
-                                       P_OFF_COL, Options, history_knots, history_samples, pack)
+from trackforce.physics.flat import HISTORY_SPAN_KNOTS, HISTORY_TIME_KNOTS, history_knots, history_samples
+from trackforce.physics.layout import (COL_A, COL_B, COL_SIZE, COL_TRACK, COL_X, P_COL_ADR, P_COL_NUM, P_KNOT_CAP,
+                                       P_KNOT_DS, P_KNOT_DT, P_NH)
+from trackforce.physics.packing import pack
+from trackforce.physics.params import Options
 
 DT = 0.01
 T_H = 1.5          # 150 steps: at 2-4 m/s a track runs beyond its span (3.08 m) within the horizon
@@ -29,8 +31,8 @@ def columns(vehicle, par):
     """(track, a, b) of every column as packed, checked against MODEL.md section 5's distances
     a = x_lead - xc, b = xc - x_trail, one column per shoe and cell centre x holding ky cells."""
     cols = []
-    for c in range(int(par[P_NCOL])):
-        off = int(par[P_OFF_COL]) + COL_STRIDE * c
+    for c in range(int(par[P_COL_NUM])):
+        off = int(par[P_COL_ADR]) + COL_SIZE * c
         j, xc = int(par[off + COL_TRACK]), par[off + COL_X]
         lead, trail = vehicle.contact_span(j)
         assert par[off + COL_A] == pytest.approx(lead - xc, abs=1e-15)
@@ -38,9 +40,9 @@ def columns(vehicle, par):
         cols.append((j, par[off + COL_A], par[off + COL_B]))
     ky = vehicle.cells[1]
     want = sorted((c["j"], round(c["xc"], 12)) for c in naive_cells(vehicle))
-    got = sorted((int(par[int(par[P_OFF_COL]) + COL_STRIDE * c + COL_TRACK]),
-                  round(par[int(par[P_OFF_COL]) + COL_STRIDE * c + COL_X], 12))
-                 for c in range(int(par[P_NCOL])) for _ in range(ky))
+    got = sorted((int(par[int(par[P_COL_ADR]) + COL_SIZE * c + COL_TRACK]),
+                  round(par[int(par[P_COL_ADR]) + COL_SIZE * c + COL_X], 12))
+                 for c in range(int(par[P_COL_NUM])) for _ in range(ky))
     assert got == want
     return cols
 
@@ -148,7 +150,7 @@ def check_against_naive(drv, everything=True):
     taus, starts = drv.kernel_windows()
     for j in range(2 if everything else 0):
         t_k, s_k, _ = drv.knots(j)
-        delta = drv.par[P_KNOT_DS1 + j]
+        delta = drv.par[P_KNOT_DS + j]
         everything = naive_knots(drv.t, drv.S[j], drv.v0[j], delta, drv.par[P_KNOT_DT], drv.N, drv.dt)
         # the stored knots are the newest of the rule's (the trimmed ones are older)
         np.testing.assert_array_equal(t_k, np.array(drv.t)[everything[len(everything) - len(t_k):]])
@@ -159,7 +161,7 @@ def check_against_naive(drv, everything=True):
         assert taus[col] == tau, (drv.n, col)
         np.testing.assert_array_equal(starts[col][[L.SIG_A, L.SIG_B, L.SIG_PSI, L.SIG_S1 + j]], want[[2, 3, 4, 1]])
         if everything and int(drv.par[P_KNOT_CAP]) >= drv.N + 2:   # nothing dropped for room
-            everything = naive_knots(drv.t, drv.S[j], drv.v0[j], drv.par[P_KNOT_DS1 + j], drv.par[P_KNOT_DT],
+            everything = naive_knots(drv.t, drv.S[j], drv.v0[j], drv.par[P_KNOT_DS + j], drv.par[P_KNOT_DT],
                                      drv.N, drv.dt)
             tau_b = naive_knot_window_start(np.array(drv.S[j]), np.array(drv.t), everything, drv.S[j][-1], a, b,
                                             drv.H, drv.dt)[0]
@@ -253,7 +255,7 @@ def test_knot_rule(paper_vehicle, paper_terrain):
     drv = Driver(paper_vehicle, paper_terrain)
     for n in range(len(v)):
         drv.step(float(v[n]), -float(v[n]))
-    delta, dt_max = drv.par[P_KNOT_DS1], drv.par[P_KNOT_DT]
+    delta, dt_max = drv.par[P_KNOT_DS], drv.par[P_KNOT_DT]
     assert delta == pytest.approx(3.082 / HISTORY_SPAN_KNOTS, abs=1e-12)
     assert dt_max == pytest.approx(T_H / HISTORY_TIME_KNOTS, abs=1e-12)
     t_k, s_k, _ = drv.knots(0)
@@ -366,15 +368,15 @@ def test_copied_state_continues_bit_identically(paper_vehicle, paper_terrain):
 
     def run(st, dq, state, n0, n1):
         x, y, psi, vxw, vyw, om = state
-        diag = np.zeros(S.diag_size(par))
+        diag = np.zeros(L.diag_size(par))
         rows = []
         for n in range(n0, n1):
             t = n * 2e-3
             vt1, vt2 = 4.0 * math.sin(0.7 * t) + 1.0, 3.0 - 2.0 * t
             S.evaluate(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, 0)
-            vxw += 2e-3 * diag[S.G_FX] / m
-            vyw += 2e-3 * diag[S.G_FY] / m
-            om += 2e-3 * diag[S.G_MZ] / iz
+            vxw += 2e-3 * diag[L.G_FX] / m
+            vyw += 2e-3 * diag[L.G_FY] / m
+            om += 2e-3 * diag[L.G_MZ] / iz
             x, y, psi = x + 2e-3 * vxw, y + 2e-3 * vyw, psi + 2e-3 * om
             rows.append(diag.copy())
         return np.array(rows), (x, y, psi, vxw, vyw, om)
@@ -406,7 +408,7 @@ def test_state_size_matches_the_arrays(paper_vehicle, paper_terrain):
     par = pack(paper_vehicle, paper_terrain, Options(history=30.0), 1e-3)
     st, dq = H.new_state(par)
     assert st.size == H.state_size(par) == state_doubles(1e-3, 30.0)
-    assert dq.size == H.cache_size(par) == 2 * int(par[P_NCOL])
+    assert dq.size == H.cache_size(par) == 2 * int(par[P_COL_NUM])
     # the blocks tile the state: the last deque ends where the state does
     m = int(par[P_KNOT_CAP])
     assert L.S_HEADER + 2 * L.KNOT_SIZE * m + L.DEQUES * m == st.size

@@ -13,8 +13,10 @@ from hypothesis import strategies as st
 
 from conftest import make_paper_vehicle
 from naive import naive_loads
-from trackforce.physics.loads import loads, normal_loads
-from trackforce.physics.params import Options, Track, pack
+from trackforce.physics.flat import loads
+from trackforce.physics.loads import normal_loads
+from trackforce.physics.packing import pack
+from trackforce.physics.params import Options, Track
 
 TABLE1_LOADS = (9946.8, 13540.6, 14285.7, 15031.8, 11941.1)   # N, front to rear, each track
 TABLE1_T1, TABLE1_TN, TABLE1_PS = 2847.7, 3837.9, 12949.2     # N

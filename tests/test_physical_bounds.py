@@ -76,20 +76,20 @@ def _unloading(steps_unloaded, steps_after, repeat_each=1):
     the left track unloads) for ``steps_unloaded`` steps, then at a constant speed; each instant
     evaluated ``repeat_each`` times (as mj_forward does). Returns (G_UNLOADED, G_STATUS) per step."""
     from conftest import make_paper_vehicle
-    from trackforce.physics import step
+    from trackforce.physics import layout, step
     from trackforce.physics.history import new_state
-    from trackforce.physics.params import Options, Terrain, pack
+    from trackforce.physics import Options, Terrain, pack
 
     dt = 1e-3
     par = pack(make_paper_vehicle(), Terrain(), Options(slip_speed_eps=0.01), dt)
     st, dq = new_state(par)
-    diag = np.zeros(step.diag_size(par))
+    diag = np.zeros(layout.diag_size(par))
     out = []
     for n in range(steps_unloaded + steps_after + 1):
         vy = 15.0 * dt * min(n, steps_unloaded)
         for _ in range(repeat_each):
             step.evaluate(par, st, dq, diag, n * dt, 0.0, 0.0, 0.0, 5.0, vy, 0.0, 5.0, 5.0, 1)
-        out.append((diag[step.G_UNLOADED], diag[step.G_STATUS], diag[step.G_LIFT2]))
+        out.append((diag[layout.G_UNLOADED], diag[layout.G_STATUS], diag[layout.G_LIFT2]))
     return np.array(out)
 
 
@@ -97,7 +97,7 @@ def test_rollover_timer_counts_simulated_time():
     """The loads of step n use the velocity change from step n-1 to n, so the left track is
     unloaded from step 1 on; the status turns to rolling over once that has lasted 0.1 s (100 steps), however
     often each instant is evaluated, and an episode of 50 steps leaves no trace but the counts."""
-    from trackforce.physics import step
+    from trackforce.physics import layout, step
 
     long = _unloading(150, 0, repeat_each=3)
     first = int(np.argmax(long[:, 2] == N))

@@ -12,7 +12,7 @@ import trackforce
 from trackforce.mj import declare
 from trackforce.mj.scene import add_vehicle, state_doubles
 from trackforce.mj.tracks import Tracks, profile_value
-from trackforce.physics import history
+from trackforce.physics import flat, layout
 from trackforce.scenario.runner import run_scenario
 from trackforce.scenario.spec import InputProfile, OutputSpec, Scenario, VehicleSpec
 
@@ -169,7 +169,7 @@ def test_reset_rebuilds_history():
     fresh = _drive(model, fresh_data, Tracks(model), "a/", 300)
     np.testing.assert_array_equal(again["x"], fresh["x"])
     tracks.reset(data)
-    assert tracks._bind(data)[0].st[history.S_VALID] == 0.0
+    assert tracks._bind(data)[0].st[layout.S_VALID] == 0.0
 
 
 def test_rk4_advances_the_history_once_per_step(uninstall_all):
@@ -183,7 +183,7 @@ def test_rk4_advances_the_history_once_per_step(uninstall_all):
     for _ in range(250):
         mujoco.mj_step(model, data)
     st = tracks._bind(data)[0].st
-    assert st[history.S_COUNT] == 250 and abs(st[history.S_TIME] - data.time) < 1e-12
+    assert st[layout.S_COUNT] == 250 and abs(st[layout.S_TIME] - data.time) < 1e-12
     out = tracks.outputs(data, "a/")
     assert 0.0 < out["vx"] <= 3.0 and np.isfinite(out["x"])
 
@@ -313,7 +313,7 @@ def test_timestep_changed_after_tracks_follows_the_new_step():
     for k in ("x", "y", "yaw", "load_right_1", "slip_left_3"):
         np.testing.assert_array_equal(changed[k], fresh[k], err_msg=k)
     # Back to a finer step than the model was built at: the knot history's size does not
-    # depend on the step (params.history_knots), so it fits and follows too.
+    # depend on the step (flat.history_knots), so it fits and follows too.
     tracks_2ms = Tracks(fresh_model)
     fresh_model.opt.timestep = 0.001
     back = _drive(fresh_model, mujoco.MjData(fresh_model), tracks_2ms, "a/", 1000)

@@ -43,7 +43,6 @@ def export(rev: str, into: Path, name: str) -> None:
 def timer(pkg: str, situ: bool):
     """A function slice(n) -> ns per evaluation for package ``pkg``, and its diag array."""
     history = importlib.import_module(pkg + ".physics.history")
-    params = importlib.import_module(pkg + ".physics.params")
     step = importlib.import_module(pkg + ".physics.step")
     bench = importlib.import_module(pkg + ".bench")
     native = importlib.import_module(pkg + ".mj.native")
@@ -51,10 +50,11 @@ def timer(pkg: str, situ: bool):
     data = mujoco.MjData(model)
     par = tracks.slots[""].par.copy()
     st, dq = history.new_state(par)
-    diag = np.zeros(step.diag_size(par))
+    layout = importlib.import_module(pkg + ".physics.layout")
+    diag = np.zeros((layout.diag_size if hasattr(layout, "diag_size") else step.diag_size)(par))
     evaluate, call_mj = step.evaluate, native.call_mj
     fn = native.function_address("mj_step")
-    dt = float(par[params.P_DT])
+    dt = float(tracks.slots[""].info["dt"])
 
     @njit
     def loop(par, st, dq, diag, n, t0, m, d, with_mj):

@@ -31,9 +31,11 @@ import numba
 import numpy as np
 from numba import njit
 
-from ..physics import history, outputs, step
-from ..physics.params import (P_KNOT_CAP, P_RS, P_VEPS, P_X0, P_Y0, P_YAW0, Options, Terrain, check_stability,
-                              default_slip_speed_eps, pack)
+from ..physics import history, layout, outputs, step
+from ..physics.layout import P_KNOT_CAP, P_RS, P_VEPS, P_X0, P_Y0, P_YAW0
+from ..physics.packing import pack
+from ..physics.params import Options, Terrain
+from ..physics.stability import check_stability, default_slip_speed_eps
 from .declare import DeclarationError, Declared, drivetrain, find_prefixes, read_vehicle, signature
 from ..physics.ptr import f64_ptr, fptr, i32_ptr, iptr
 from .native import call_mj, function_address
@@ -87,15 +89,15 @@ def _apply(par, st, dq, diag, io, t, epoch):
     if io[IO_SPR1] >= 0:
         # The ground's tractive force reacts on each sprocket as the torque -r_s F_j.
         qfrc = numba.carray(f64_ptr(io[IO_QFRC]), io[IO_NV])
-        qfrc[io[IO_SPR1]] = -r_s * diag[step.G_F1]
-        qfrc[io[IO_SPR2]] = -r_s * diag[step.G_F2]
+        qfrc[io[IO_SPR1]] = -r_s * diag[layout.G_F1]
+        qfrc[io[IO_SPR2]] = -r_s * diag[layout.G_F2]
     b = 6 * io[IO_HULL]
-    xfrc[b] = diag[step.G_FX]
-    xfrc[b + 1] = diag[step.G_FY]
+    xfrc[b] = diag[layout.G_FX]
+    xfrc[b + 1] = diag[layout.G_FY]
     xfrc[b + 2] = 0.0
     xfrc[b + 3] = 0.0
     xfrc[b + 4] = 0.0
-    xfrc[b + 5] = diag[step.G_MZ]
+    xfrc[b + 5] = diag[layout.G_MZ]
 
 
 @njit(cache=True, error_model="numpy")
@@ -178,7 +180,7 @@ def rollout(par, st, dq, diag, io, epoch, fn_step, fn_forward, m_ptr, d_ptr, pro
         if io[IO_ACT2] >= 0:
             ctrl[io[IO_ACT2]] = v2
         _apply(pp, sp, qp, dp, io, t, epoch)
-        status = diag[step.G_STATUS]
+        status = diag[layout.G_STATUS]
         if status == step.STATUS_DIVERGED:
             return r - r0, t, n, STOP_DIVERGED
         if status == step.STATUS_ROLLOVER:
@@ -224,14 +226,14 @@ class _Bound:
         if in_userdata:
             self.st = data.userdata[slot.offset:slot.offset + slot.size]
             cap = slot.par[P_KNOT_CAP]
-            held = self.st[history.S_KNOT_LO:history.S_KNOT_LO + 2].tolist() + \
-                self.st[history.S_KNOT_NUM:history.S_KNOT_NUM + 2].tolist()
+            held = self.st[layout.S_KNOT_LO:layout.S_KNOT_LO + 2].tolist() + \
+                self.st[layout.S_KNOT_NUM:layout.S_KNOT_NUM + 2].tolist()
             if not all(0.0 <= v <= cap and v == int(v) for v in held):
-                self.st[history.S_VALID] = 0.0     # not a history of this layout (another time step)
+                self.st[layout.S_VALID] = 0.0     # not a history of this layout (another time step)
         else:
             self.st = np.zeros(slot.size)
         self.dq = np.zeros(history.cache_size(slot.par), np.int32)
-        self.diag = np.zeros(step.diag_size(slot.par))
+        self.diag = np.zeros(layout.diag_size(slot.par))
         d = slot.decl
         io = np.zeros(IO_SIZE, np.int64)
         io[IO_QPOS] = data.qpos.ctypes.data
@@ -265,9 +267,9 @@ def _weakrefable(obj) -> bool:
 
 def vehicle_parameters(model: mujoco.MjModel, decl: Declared, terrain: Terrain, options: Options, dt: float,
                        implicit: bool):
-    """Flat parameters (``physics.params.pack``) of one declared vehicle of ``model`` at time step
+    """Flat parameters (``physics.packing.pack``) of one declared vehicle of ``model`` at time step
     dt [s], and what was chosen (``Tracks.info``): v_eps is the option's or the default of the
-    vehicle's drivetrain, checked against its stability limit (``physics.params.check_stability``;
+    vehicle's drivetrain, checked against its stability limit (``physics.stability.check_stability``;
     ``implicit``: MuJoCo integrates the servo implicitly). The one packing of a vehicle, for
     ``Tracks`` and the engine plugin alike."""
     name = decl.prefix or "(no prefix)"
@@ -306,7 +308,7 @@ class Tracks:
       model: the compiled MjModel; every vehicle declared in it (``declare`` module) is found.
       slip: slip-displacement model, "paper" or "material" (MODEL.md section 5).
       slip_speed_eps: v_eps [m/s]; None: max(0.01, 1.5 v_min) for the model's time step and
-        drivetrain (``physics.params.stability_speed``; ``info`` tells the value). A value below
+        drivetrain (``physics.stability.stability_speed``; ``info`` tells the value). A value below
         v_min warns; settings that no v_eps makes stable raise ValueError.
       history: T_h [s], the longest contact window.
       load_iterations: extra load passes within a step (MODEL.md section 8, Decision 1).
@@ -358,7 +360,7 @@ class Tracks:
                              f"(or go back to {self._dt:g} s)")
         for bound in self._bound.values():
             for b in bound:
-                b.st[history.S_VALID] = 0.0      # the histories restart in the new layout
+                b.st[layout.S_VALID] = 0.0      # the histories restart in the new layout
         self._bound.clear()
         self._last_data = self._last_ios = None
         self.slots = slots
@@ -452,7 +454,7 @@ class Tracks:
     def reset(self, data: mujoco.MjData) -> None:
         """Forget the history: the next evaluation rebuilds the steady pre-history from the state."""
         for b in self._bind(data):
-            b.st[history.S_VALID] = 0.0
+            b.st[layout.S_VALID] = 0.0
 
     def outputs(self, data: mujoco.MjData, prefix: str = "") -> dict[str, float]:
         """The SCENARIO.md columns of one vehicle at the current state (row semantics: the forces
@@ -559,7 +561,7 @@ class Tracks:
         return Geometry.of(decl.vehicle, size, radius)
 
     def diagnostics(self, data, prefix: str = "") -> np.ndarray:
-        """The raw ``diag`` array of the last evaluation (slots: ``physics.step.G_*``)."""
+        """The raw ``diag`` array of the last evaluation (slots: ``physics.layout.G_*``)."""
         i = self._slot_index(prefix)
         return self._bind(data)[i].diag
 

@@ -33,7 +33,7 @@ What is kept. A knot can start a window only while it is within one contact span
 from the then current S_j, no earlier knot can ever be a window's start, its successor or the
 cap's (the material there has left the span since, one way or the other), so the oldest knot is
 dropped then, and when the knot after it is older than t - T_h. A track running one way keeps
-about L_j/delta_j knots plus the sparse ones in time; ``params.history_knots`` adds room for
+about L_j/delta_j knots plus the sparse ones in time; ``flat.history_knots`` adds room for
 back-and-forth travel. A ring that is full all the same (travel back and forth of more than
 1.5 spans within T_h) drops its oldest knot: the window is then capped at the oldest knot kept
 rather than at t - T_h. The steady pre-history of Decision 3 fills the rings at a rebuild.
@@ -51,12 +51,11 @@ import math
 import numpy as np
 from numba import njit
 
-from .layout import (DEQUES, K_A, K_B, K_PSI, K_S, K_T, KNOT_SIZE, NSIG, S_COUNT, S_DEQUE_LO, S_DEQUE_NUM,
-                     S_FRESH, S_HEAD, S_HEADCS, S_HEADF, S_HEADU, S_HEADV, S_KNOT_LO, S_KNOT_NUM, S_LAST, S_PREVCS,
-                     S_PREVF, S_PREVU, S_PREVV, S_TIME, S_VALID, SIG_A, SIG_B, SIG_PSI, SIG_S1, deque_adr, knots_adr,
-                     knots_num, state_doubles)
-from .params import (COL_A, COL_B, COL_STRIDE, COL_TRACK, P_DT, P_KNOT_CAP, P_KNOT_DS1, P_KNOT_DT, P_LEAD1,
-                     P_NCOL, P_NH, P_OFF_COL, P_SLIP, P_TRAIL1)
+from .layout import (COL_A, COL_B, COL_SIZE, COL_TRACK, DEQUES, K_A, K_B, K_PSI, K_S, K_T, KNOT_SIZE, NSIG, P_COL_ADR,
+                     P_DT, P_KNOT_CAP, P_KNOT_DS, P_KNOT_DT, P_LEAD, P_NH, P_SLIP, P_TRAIL, S_COUNT, S_DEQUE_LO,
+                     S_DEQUE_NUM, S_FRESH, S_HEAD, S_HEADCS, S_HEADF, S_HEADU, S_HEADV, S_KNOT_LO, S_KNOT_NUM, S_LAST,
+                     S_PREVCS, S_PREVF, S_PREVU, S_PREVV, S_TIME, S_VALID, SIG_A, SIG_B, SIG_PSI, SIG_S1, columns_num,
+                     deque_adr, knots_adr, knots_num, state_doubles)
 
 HINTS = 2
 """Search hints per column in ``dq``: the deque slot to try first on the near (min) and far side."""
@@ -71,7 +70,7 @@ def state_size(par) -> int:
 
 def cache_size(par) -> int:
     """Length of the int32 hint array for parameters ``par``."""
-    return HINTS * int(par[P_NCOL])
+    return HINTS * columns_num(par)
 
 
 def new_state(par):
@@ -88,7 +87,7 @@ def _wrap(k, c):
 @njit(cache=True, error_model="numpy", inline="always")
 def _span(par, j):
     """L_j = x_lead - x_trail of track j [m]."""
-    return par[P_LEAD1 + j] - par[P_TRAIL1 + j]
+    return par[P_LEAD + j] - par[P_TRAIL + j]
 
 
 # ------------------------------------------------------------------------------------------
@@ -151,7 +150,7 @@ def _trim(par, st, j, t, s_now):
     m = knots_num(par)
     kb = knots_adr(par, j)
     t_cut = t - par[P_NH] * par[P_DT] + TIME_TOL * par[P_DT]
-    reach = _span(par, j) + par[P_KNOT_DS1 + j]
+    reach = _span(par, j) + par[P_KNOT_DS + j]
     while st[S_KNOT_NUM + j] >= 2.0:
         k1 = kb + KNOT_SIZE * _wrap(int(st[S_KNOT_LO + j]) + 1, m)
         if st[k1 + K_T] <= t_cut or abs(st[k1 + K_S] - s_now) > reach:
@@ -165,7 +164,7 @@ def _knot_due(par, st, j, t, s):
     """The knot rule: the step at time t with travel s [m] is a knot of track j if the track has
     travelled delta_j since its newest knot, or dt_max has passed since it."""
     k = knots_adr(par, j) + KNOT_SIZE * _newest(st, j, knots_num(par))
-    return abs(s - st[k + K_S]) >= par[P_KNOT_DS1 + j] or t - st[k + K_T] >= par[P_KNOT_DT] - TIME_TOL * par[P_DT]
+    return abs(s - st[k + K_S]) >= par[P_KNOT_DS + j] or t - st[k + K_T] >= par[P_KNOT_DT] - TIME_TOL * par[P_DT]
 
 
 # ------------------------------------------------------------------------------------------
@@ -197,8 +196,8 @@ def _steady_spacing(par, j, v):
     dt = par[P_DT]
     steps = max(1, int(math.ceil(par[P_KNOT_DT] / dt - TIME_TOL)))
     travel = abs(v) * dt
-    if travel * steps > par[P_KNOT_DS1 + j]:          # (so the quotient below fits an integer)
-        steps = max(1, int(math.ceil(par[P_KNOT_DS1 + j] / travel)))
+    if travel * steps > par[P_KNOT_DS + j]:          # (so the quotient below fits an integer)
+        steps = max(1, int(math.ceil(par[P_KNOT_DS + j] / travel)))
     return steps
 
 
@@ -219,7 +218,7 @@ def rebuild(par, st, t, x, y, psi, vx, vy, om, vt1, vt2):
     for j in range(2):
         v = vt1 if j == 0 else vt2
         steps = _steady_spacing(par, j, v)
-        reach = _span(par, j) + par[P_KNOT_DS1 + j]
+        reach = _span(par, j) + par[P_KNOT_DS + j]
         count = 1                          # knots at ages steps, 2 steps, ... (the last at most n)
         while count < m and count * steps < n and abs(v) * count * steps * dt <= reach:
             count += 1
@@ -474,7 +473,7 @@ def window_start(par, st, dq, head, col, out, o=0):
     ``out[o:o + NSIG]`` (an offset, not a slice: slices cost reference counting in the hot loop;
     of the two travels only the column's track's is written). ``head`` holds the signals at t;
     ``dq`` the search hints (updated). Returns tau0 [s]; the window is t - tau0 long."""
-    off = int(par[P_OFF_COL]) + COL_STRIDE * col
+    off = int(par[P_COL_ADR]) + COL_SIZE * col
     j = int(par[off + COL_TRACK])
     m, kb, db0, db1, lo0, n0, lo1, n1, s_min, s_max, oldest, newest = _track(par, st, j)
     return _window(st, dq, head, col, par[off + COL_A], par[off + COL_B], j, m, kb, db0, db1, lo0, n0, lo1, n1,
@@ -489,12 +488,12 @@ def window_starts(par, st, dq, head, out, o):
     t = st[S_TIME]
     horizon = par[P_NH] * par[P_DT]
     ground = int(par[P_SLIP]) != 0          # the material model's signals A, B are X, Y
-    off_col = int(par[P_OFF_COL])
+    off_col = int(par[P_COL_ADR])
     jv = -1
     m = kb = db0 = db1 = lo0 = n0 = lo1 = n1 = oldest = newest = 0
     s_min = s_max = 0.0
-    for col in range(int(par[P_NCOL])):
-        off = off_col + COL_STRIDE * col
+    for col in range(columns_num(par)):
+        off = off_col + COL_SIZE * col
         j = int(par[off + COL_TRACK])
         if j != jv:
             jv = j

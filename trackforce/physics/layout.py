@@ -1,11 +1,31 @@
-"""Named layout of the track history's float64 state (``history``), declared once.
+"""Every flat layout the kernels share, declared once: the parameters ``par``, the outputs and
+scratch ``diag``, and the track history's state.
 
 Every slot is declared here, in order, with its size; offsets are derived by ``Fields`` and never
-typed by hand. The state is one float64 array per vehicle, so it can live wherever MuJoCo keeps
-float64 state (``userdata``, a plugin's ``plugin_state``): integers in it (counts, ring
-positions) are exact integers, far below 2**53.
+typed by hand. All three are float64 arrays, so they can live wherever MuJoCo keeps float64
+(a custom numeric, ``userdata``, a plugin's ``plugin_state``): integers in them (counts, ring
+positions, addresses) are exact integers, far below 2**53, read with the accessors below
+(``wheels_num``, ``cells_num``, ...), which the kernels call once per evaluation. A variable
+block is addressed as MuJoCo addresses its arrays: an ``*_ADR`` slot with its offset and a
+``*_NUM`` slot with its count.
 
-    header         the fixed slots below (S_*)
+par (``packing.pack``)
+    header         the scalar slots P_* (per-track pairs at P_X + j, j = 0 right, 1 left)
+    wheels         wheel x [m] of both tracks, right first: wheels_num(par, 0) + wheels_num(par, 1)
+                   values at P_WHEEL_ADR
+    cells          the GEOM_* blocks of cells_num(par) values each at P_CELL_ADR
+    columns        columns_num(par) rows of COL_SIZE at P_COL_ADR
+    load table     shoes_num(par) rows of LOAD_TERMS at P_LOAD_ADR (``loads.load_table``)
+
+diag (``step.evaluate``)
+    header         the scalar outputs G_*
+    shoes          the SHOE_* blocks of shoes_num(par) values each, at shoe_adr(par, block)
+    cells          the CELL_* blocks of cells_num(par) values each, at cell_adr(par, block)
+    windows        per column the NSIG signals at its window start, at window_adr(par, col)
+    head           the NSIG signals now, at head_adr(par)
+
+history state (``history``)
+    header         the fixed slots S_*
     knots          per track j, knots_num(par) knots of KNOT_SIZE fields at knots_adr(par, j)
     deques         4 deques (min S_1, max S_1, min S_2, max S_2) of knots_num(par) ring
                    positions each, deque d at deque_adr(par, d)
@@ -16,8 +36,6 @@ The signal vectors (the head, the last step, a window start) hold NSIG signals (
 from __future__ import annotations
 
 from numba import njit
-
-from .params import P_KNOT_CAP
 
 
 class Fields:
@@ -32,12 +50,189 @@ class Fields:
         return at
 
 
+# ------------------------------------------------------------------------------------------
+# par: the parameters (MODEL.md symbols; SI units)
+# ------------------------------------------------------------------------------------------
+_par = Fields()
+P_MASS = _par.add()          # m [kg]
+P_IZ = _par.add()            # Iz [kg m^2]
+P_H = _par.add()             # H, CoG height [m]
+P_G = _par.add()             # g [m/s^2]
+P_TP = _par.add()            # Tp, pretension [N]
+P_MU = _par.add()            # mu [-]
+P_K = _par.add()             # K, shear modulus [m]
+P_FR = _par.add()            # f_r [-]
+P_VEPS = _par.add()          # v_eps [m/s]
+P_DT = _par.add()            # time step [s]
+P_PL = _par.add()            # shoe length pl [m]
+P_PW = _par.add()            # shoe width pw [m]
+P_KX = _par.add()            # cells per shoe along x (an integer)
+P_KY = _par.add()            # cells per shoe along y (an integer)
+P_SLIP = _par.add()          # slip model (slip.SLIP_PAPER, slip.SLIP_MATERIAL)
+P_NH = _par.add()            # N, time steps in the horizon T_h (an integer)
+P_ITER = _par.add()          # load iterations within a step (an integer)
+P_Y = _par.add(2)            # y_j of the track centre lines [m]
+P_SIN_APPROACH = _par.add(2)    # sin theta_f of track j (Eqs. 40-41)
+P_SIN_DEPARTURE = _par.add(2)   # sin theta_r of track j (Eqs. 42-43)
+P_LEAD = _par.add(2)         # x_lead of track j [m] (section 5)
+P_TRAIL = _par.add(2)        # x_trail of track j [m]
+P_SENSOR = _par.add(2)       # (x, y) of the sensor point on the hull [m]
+P_LG = _par.add()            # L_G of Eqs. 44-54 [m]
+P_X0 = _par.add()            # ground x of the CoG at qpos = 0 [m] (set by the MuJoCo layer)
+P_Y0 = _par.add()            # ground y of the CoG at qpos = 0 [m] (set by the MuJoCo layer)
+P_YAW0 = _par.add()          # ground yaw of the hull at qpos = 0 [rad] (set by the MuJoCo layer)
+P_RS = _par.add()            # sprocket radius r_s [m]
+P_KNOT_CAP = _par.add()      # knots the history holds per track (pack.history_knots; an integer)
+P_KNOT_DT = _par.add()       # dt_max [s]: a knot at least this often, moving or not
+P_KNOT_DS = _par.add(2)      # delta_j [m]: a knot each time track j has travelled this far
+P_WHEEL_ADR = _par.add()     # offset of the wheel x block
+P_WHEEL_NUM = _par.add(2)    # n_j, loaded shoes (road wheels) of track j
+P_CELL_ADR = _par.add()      # offset of the cell geometry (GEOM_* blocks)
+P_CELL_NUM = _par.add()      # cells of both tracks, (n_1 + n_2) kx ky
+P_COL_ADR = _par.add()       # offset of the column rows (COL_*)
+P_COL_NUM = _par.add()       # columns: the ky cells of a shoe that share xc
+P_LOAD_ADR = _par.add()      # offset of the load table (shoes_num rows of LOAD_TERMS)
+P_HEADER = _par.size
+
+_geom = Fields()
+GEOM_XC = _geom.add()        # xc [m]
+GEOM_YC = _geom.add()        # yc [m]
+GEOM_TRACK = _geom.add()     # the cell's track j (0.0 right, 1.0 left)
+GEOM_BLOCKS = _geom.size
+"""Per-cell geometry, one block of cells_num values each (structure of arrays, so that the
+kernel's per-cell passes read contiguous values and vectorise), in ``params.cell_geometry``
+order: cell cc is cell m = cc % ky of column cc // ky, and of shoe cc // (kx ky) (shoes
+numbered over both tracks, right first)."""
+
+_col = Fields()
+COL_TRACK = _col.add()       # the column's track j
+COL_X = _col.add()           # xc [m]
+COL_A = _col.add()           # a = x_lead - xc [m]
+COL_B = _col.add()           # b = xc - x_trail [m]
+COL_SIZE = _col.size
+"""A column is the ky cells of one shoe that share xc (section 5: they share their contact
+window); cell columns of two overlapping shoes that happen to share xc are two columns."""
+
+_load = Fields()
+LOAD_REST = _load.add()      # the load at rest [N]
+LOAD_AX = _load.add()        # per unit a_x [N s^2/m]
+LOAD_AY = _load.add()        # per unit a_y [N s^2/m]
+LOAD_V = _load.add(4)        # per unit vertical pull V_11, V_n1, V_12, V_n2 [-]
+LOAD_TERMS = _load.size
+"""Columns of a load table row (``loads.load_table``)."""
+
+
+@njit(cache=True, inline="always")
+def wheels_num(par, j):
+    """n_j, the loaded shoes of track j."""
+    return int(par[P_WHEEL_NUM + j])
+
+
+@njit(cache=True, inline="always")
+def shoes_num(par):
+    """n_1 + n_2, the loaded shoes of both tracks."""
+    return int(par[P_WHEEL_NUM]) + int(par[P_WHEEL_NUM + 1])
+
+
+@njit(cache=True, inline="always")
+def cells_num(par):
+    """Cells of both tracks."""
+    return int(par[P_CELL_NUM])
+
+
+@njit(cache=True, inline="always")
+def columns_num(par):
+    """Cell columns of both tracks."""
+    return int(par[P_COL_NUM])
+
+
+
 _sig = Fields()
 SIG_A = _sig.add()       # paper model: integral of body-frame Vx [m]; material model: ground X [m]
 SIG_B = _sig.add()       # paper model: integral of body-frame Vy [m]; material model: ground Y [m]
 SIG_PSI = _sig.add()     # yaw psi [rad], continuous
 SIG_S1 = _sig.add(2)     # track travel S_1, S_2 = integral of Vt_j [m] (SIG_S1 + j)
 NSIG = _sig.size
+
+
+# ------------------------------------------------------------------------------------------
+# diag: the outputs of one evaluation, then its scratch
+# ------------------------------------------------------------------------------------------
+_g = Fields()
+G_FX = _g.add()              # world-frame wrench at the CoG: F_X [N]
+G_FY = _g.add()              # F_Y [N]
+G_MZ = _g.add()              # M_z [N m]
+G_FXB = _g.add()             # body-frame force F_x [N]
+G_FYB = _g.add()             # F_y [N]
+G_F1 = _g.add()              # tractive force F_1 = sum_i Qx_i1 [N]
+G_F2 = _g.add()              # F_2 [N]
+G_R1 = _g.add()              # motion resistance R_1 [N]
+G_R2 = _g.add()              # R_2 [N]
+G_T = _g.add(4)              # tensions T_11, T_n1, T_12, T_n2 [N]
+G_LIFT1 = _g.add()           # shoes of track 1 clamped at zero load
+G_LIFT2 = _g.add()           # the same for track 2
+G_AX = _g.add()              # body-frame acceleration the loads used [m/s^2]
+G_AY = _g.add()
+G_VX = _g.add()              # body-frame velocity [m/s]
+G_VY = _g.add()
+G_SYNC = _g.add()            # what history.sync did (SYNC_*)
+G_VT1 = _g.add()             # track speeds used [m/s]
+G_VT2 = _g.add()
+G_STATUS = _g.add()          # step.STATUS_* of this evaluation
+G_UNLOADED = _g.add()        # how long a track has carried no load [s] (Decision 2)
+G_HEADER = _g.size
+
+_shoe = Fields()
+SHOE_LOAD = _shoe.add()      # P_ij [N] (outputs: the SCENARIO.md columns' order)
+SHOE_QX = _shoe.add()        # Qx_ij [N]
+SHOE_QY = _shoe.add()        # Qy_ij [N]
+SHOE_MZ = _shoe.add()        # Mz_ij [N m]
+SHOE_SLIP = _shoe.add()      # mean slip displacement of its cells [m]
+SHOE_UX = _shoe.add()        # scratch: sum of its cells' unit forces ux [s/m * m/s = -]
+SHOE_UY = _shoe.add()        # scratch: the same for uy
+SHOE_UMZ = _shoe.add()       # scratch: the same for the unit moments xc uy - yc ux [m]
+SHOE_BLOCKS = _shoe.size
+
+_cell = Fields()
+CELL_SLIP = _cell.add()      # slip displacement j = |(jx, jy)| [m] (outputs first)
+CELL_VSX = _cell.add()       # slip velocity Vsx [m/s]
+CELL_VSY = _cell.add()       # Vsy [m/s]
+CELL_JX = _cell.add()        # scratch: slip displacement vector jx [m]
+CELL_JY = _cell.add()        # scratch: jy [m]
+CELL_UX = _cell.add()        # scratch: unit force ux = -w Vsx (the force is mu P_cell times it)
+CELL_UY = _cell.add()        # scratch: uy = -w Vsy
+CELL_UMZ = _cell.add()       # scratch: unit moment xc uy - yc ux [m]
+CELL_BLOCKS = _cell.size
+
+
+@njit(cache=True, inline="always")
+def shoe_adr(par, block):
+    """Offset in diag of the SHOE_* ``block`` (shoes_num values: right track front to rear, then left)."""
+    return G_HEADER + block * shoes_num(par)
+
+
+@njit(cache=True, inline="always")
+def cell_adr(par, block):
+    """Offset in diag of the CELL_* ``block`` (cells_num values, ``params.cell_geometry`` order)."""
+    return G_HEADER + SHOE_BLOCKS * shoes_num(par) + block * cells_num(par)
+
+
+@njit(cache=True, inline="always")
+def window_adr(par, col):
+    """Offset in diag of the NSIG signals at the window start of column ``col``."""
+    return cell_adr(par, CELL_BLOCKS) + NSIG * col
+
+
+@njit(cache=True, inline="always")
+def head_adr(par):
+    """Offset in diag of the NSIG signals now (the head)."""
+    return window_adr(par, columns_num(par))
+
+
+def diag_size(par) -> int:
+    """Length of the ``diag`` array for parameters ``par``."""
+    return head_adr(par) + NSIG
+
 
 _knot = Fields()
 K_T = _knot.add()        # time of the knot [s]
@@ -72,7 +267,7 @@ DEQUES = 4               # deque d = 2 j + side: side 0 the suffix minima of S_j
 
 
 def state_doubles(knots: int) -> int:
-    """Length of the state for ``knots`` knots per track (``params.history_knots``)."""
+    """Length of the state for ``knots`` knots per track (``pack.history_knots``)."""
     return S_HEADER + 2 * KNOT_SIZE * knots + DEQUES * knots
 
 

@@ -15,7 +15,7 @@ track. So sum(P) = m g always. (The clamp alone, which the paper implies, made s
 m g and let a locked-track stop decelerate at 1.19 mu g.) With n_j wheels on track j, n_j
 replaces n in Eqs. 19, 23 and the 3x3 system.
 
-The equations are affine in (a_x, a_y) and the tension pulls, so ``pack`` tabulates them once
+The equations are affine in (a_x, a_y) and the tension pulls, so packing tabulates them once
 (``load_table`` over ``affine_loads``, which keeps them as written) and the kernel
 ``normal_loads`` applies the table: 7 multiply-adds per shoe instead of the 3x3 elimination.
 """
@@ -25,8 +25,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .params import (LOAD_TERMS, P_G, P_H, P_LG, P_MASS, P_N1, P_N2, P_OFF_LOAD, P_OFF_WX, P_SINF1, P_SINF2, P_SINR1,
-                     P_SINR2, P_TP, P_Y1, P_Y2, Vehicle, pack, Terrain, Options)
+from .layout import (LOAD_AX, LOAD_AY, LOAD_REST, LOAD_TERMS, LOAD_V, P_G, P_H, P_LG, P_LOAD_ADR, P_MASS, P_SIN_APPROACH, P_SIN_DEPARTURE, P_TP,
+                     P_WHEEL_ADR, P_Y, shoes_num, wheels_num)
 
 
 @njit(cache=True, error_model="numpy")
@@ -53,9 +53,9 @@ def affine_loads(par, ax, ay, v11, vn1, v12, vn2, p_out):
     tabulates them once (``load_table``) and the kernel (``normal_loads``) applies the table.
     """
     m, g, h, lg = par[P_MASS], par[P_G], par[P_H], par[P_LG]
-    n1, n2 = int(par[P_N1]), int(par[P_N2])
-    off = int(par[P_OFF_WX])
-    l1, l2 = -par[P_Y1], par[P_Y2]
+    n1, n2 = wheels_num(par, 0), wheels_num(par, 1)
+    off = int(par[P_WHEEL_ADR])
+    l1, l2 = -par[P_Y], par[P_Y + 1]
     b = l1 + l2
     mg = m * g
     ntot = n1 + n2
@@ -116,21 +116,21 @@ def affine_loads(par, ax, ay, v11, vn1, v12, vn2, p_out):
 
 
 def load_table(par: np.ndarray) -> np.ndarray:
-    """The affine map of ``affine_loads`` as a (n1 + n2, LOAD_TERMS) table: column 0 the loads
-    at rest, column k the load per unit of input k (a_x, a_y, V_11, V_n1, V_12, V_n2).
+    """The affine map of ``affine_loads`` as a (n1 + n2, LOAD_TERMS) table (columns LOAD_*):
+    the loads at rest, then the load per unit of each input (a_x, a_y, V_11, V_n1, V_12, V_n2).
 
     Each column is a difference at a large input (2^20), so its rounding error is ~1e-16 of
     the column itself, not of the loads at rest."""
-    ntot = int(par[P_N1]) + int(par[P_N2])
+    ntot = shoes_num(par)
     table = np.empty((ntot, LOAD_TERMS))
     p0 = np.empty(ntot)
     affine_loads(par, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, p0)
-    table[:, 0] = p0
+    table[:, LOAD_REST] = p0
     s = 2.0**20
     p = np.empty(ntot)
-    for k in range(1, LOAD_TERMS):
-        u = [0.0] * (LOAD_TERMS - 1)
-        u[k - 1] = s
+    for k in range(LOAD_AX, LOAD_TERMS):           # the inputs in affine_loads' argument order
+        u = [0.0] * (LOAD_TERMS - LOAD_AX)
+        u[k - LOAD_AX] = s
         affine_loads(par, *u, p)
         table[:, k] = (p - p0) / s
     return table
@@ -222,7 +222,7 @@ def normal_loads(par, ax, ay, f1, f2, p_out, t_out):
     Decision 2) and the track tensions it used.
 
     Args:
-      par: flat parameters (``params.pack``), with the load table of ``load_table``.
+      par: flat parameters (``packing.pack``), with the load table of ``load_table``.
       ax, ay: body-frame acceleration of the CoG [m/s^2] (the previous step's).
       f1, f2: tractive force of the right and left track [N] (the previous step's).
       p_out: (n1 + n2,) out: loads, right track front to rear then left track, all >= 0,
@@ -232,21 +232,21 @@ def normal_loads(par, ax, ay, f1, f2, p_out, t_out):
       (liftoff_right, liftoff_left): how many wheels of each track are lifted; n_j when track j
       carries nothing (its total was <= 0: the vehicle is rolling over onto the other track).
     """
-    n1, n2 = int(par[P_N1]), int(par[P_N2])
+    n1, n2 = wheels_num(par, 0), wheels_num(par, 1)
     tp = par[P_TP]
     # Eqs. 28-43: tensions and their vertical pulls on the first and last wheels.
     t11, tn1 = track_tensions(tp, f1)
     t12, tn2 = track_tensions(tp, f2)
     t_out[0], t_out[1], t_out[2], t_out[3] = t11, tn1, t12, tn2
-    v11, vn1 = t11 * par[P_SINF1], tn1 * par[P_SINR1]
-    v12, vn2 = t12 * par[P_SINF2], tn2 * par[P_SINR2]
+    v11, vn1 = t11 * par[P_SIN_APPROACH], tn1 * par[P_SIN_DEPARTURE]
+    v12, vn2 = t12 * par[P_SIN_APPROACH + 1], tn2 * par[P_SIN_DEPARTURE + 1]
     # Eqs. 18-27, 44-54 through their table (``affine_loads``).
-    tab = int(par[P_OFF_LOAD])
+    tab = int(par[P_LOAD_ADR])
     total1 = total2 = 0.0
     for i in range(n1 + n2):
         r = tab + LOAD_TERMS * i
-        p = (par[r] + par[r + 1] * ax + par[r + 2] * ay
-             + par[r + 3] * v11 + par[r + 4] * vn1 + par[r + 5] * v12 + par[r + 6] * vn2)
+        p = (par[r + LOAD_REST] + par[r + LOAD_AX] * ax + par[r + LOAD_AY] * ay + par[r + LOAD_V] * v11
+             + par[r + LOAD_V + 1] * vn1 + par[r + LOAD_V + 2] * v12 + par[r + LOAD_V + 3] * vn2)
         p_out[i] = p
         if i < n1:
             total1 += p
@@ -257,7 +257,7 @@ def normal_loads(par, ax, ay, f1, f2, p_out, t_out):
             p_out[i] = 0.0
         return n1, n2
     # Decision 2: a track whose total is <= 0 hands it to the other track (rolling over).
-    ow = int(par[P_OFF_WX])
+    ow = int(par[P_WHEEL_ADR])
     if total1 <= 0.0:
         for i in range(n1):
             p_out[i] = 0.0
@@ -271,24 +271,3 @@ def normal_loads(par, ax, ay, f1, f2, p_out, t_out):
             p_out[i] += total2 / n1
         return liftoff(p_out, par, ow, 0, n1), n2
     return liftoff(p_out, par, ow, 0, n1), liftoff(p_out, par, ow, n1, n2)
-
-
-def loads(vehicle: Vehicle, ax: float = 0.0, ay: float = 0.0, forces=(0.0, 0.0), lever_origin: float = 0.0):
-    """Shoe loads [N] and tensions for a vehicle: the Python face of ``normal_loads``.
-
-    Returns (P_right, P_left, tensions, liftoffs) with P_* front to rear and tensions
-    (T_11, T_n1, T_12, T_n2) [N].
-    """
-    par = pack(vehicle, Terrain(), Options(slip_speed_eps=0.0), 1e-3, lever_origin)
-    n1 = vehicle.right.n
-    p = np.zeros(n1 + vehicle.left.n)
-    t = np.zeros(4)
-    lifts = normal_loads(par, float(ax), float(ay), float(forces[0]), float(forces[1]), p, t)
-    return p[:n1].copy(), p[n1:].copy(), t, lifts
-
-
-def static_cell_loads(vehicle: Vehicle) -> np.ndarray:
-    """Load of each cell at rest [N], in ``params.cell_geometry`` order (MODEL.md section 6)."""
-    pr, pl, _, _ = loads(vehicle)
-    per = vehicle.cells[0] * vehicle.cells[1]
-    return np.repeat(np.concatenate([pr, pl]), per) / per

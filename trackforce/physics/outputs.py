@@ -14,8 +14,8 @@ import math
 
 from numba import njit
 
-from .params import P_IZ, P_MASS, P_N1, P_N2, P_SX, P_SY, P_X0, P_Y0
-from .step import G_F1, G_F2, G_FXB, G_FYB, G_LIFT1, G_LIFT2, G_MZ, G_R1, G_R2, G_SHOE, G_STATUS, G_T, G_VT1, G_VT2
+from .layout import (G_F1, G_F2, G_FXB, G_FYB, G_LIFT1, G_LIFT2, G_MZ, G_R1, G_R2, G_STATUS, G_T, G_VT1, G_VT2, P_IZ,
+                     P_MASS, P_SENSOR, P_X0, P_Y0, SHOE_LOAD, SHOE_MZ, SHOE_QX, SHOE_QY, SHOE_SLIP, shoe_adr, shoes_num)
 
 BASE_COLUMNS = ("t", "x", "y", "yaw", "vx", "vy", "omega", "ax", "ay", "omega_dot", "speed", "beta", "kappa",
                 "vt_right", "vt_left", "force_right", "force_left",
@@ -43,8 +43,7 @@ def column_count(n_right: int, n_left: int) -> int:
 @njit(cache=True, error_model="numpy")
 def write_row(par, diag, row, t, x, y, psi, vx, vy, om, r_s):
     """Fill ``row`` (``column_names`` order) from the state at t and the evaluation in ``diag``."""
-    n1, n2 = int(par[P_N1]), int(par[P_N2])
-    ntot = n1 + n2
+    ntot = shoes_num(par)
     m, iz = par[P_MASS], par[P_IZ]
     ax = diag[G_FXB] / m
     ay = diag[G_FYB] / m
@@ -67,19 +66,22 @@ def write_row(par, diag, row, t, x, y, psi, vx, vy, om, r_s):
     for i in range(4):
         row[k] = diag[G_T + i]
         k += 1
+    loads = shoe_adr(par, SHOE_LOAD)
     for i in range(ntot):
-        row[k] = diag[G_SHOE + i]
+        row[k] = diag[loads + i]
         k += 1
-    row[k] = x + c * par[P_SX] - s * par[P_SY]
-    row[k + 1] = y + s * par[P_SX] + c * par[P_SY]
+    sx, sy = par[P_SENSOR], par[P_SENSOR + 1]
+    row[k] = x + c * sx - s * sy
+    row[k + 1] = y + s * sx + c * sy
     row[k + 2] = diag[G_R1]
     row[k + 3] = diag[G_R2]
     row[k + 4] = diag[G_LIFT1]
     row[k + 5] = diag[G_LIFT2]
     k += 6
-    for q in range(1, 5):
+    for block in (SHOE_QX, SHOE_QY, SHOE_MZ, SHOE_SLIP):
+        o = shoe_adr(par, block)
         for i in range(ntot):
-            row[k] = diag[G_SHOE + q * ntot + i]
+            row[k] = diag[o + i]
             k += 1
     row[k] = r_s * diag[G_F1]
     row[k + 1] = r_s * diag[G_F2]

@@ -18,9 +18,10 @@ Decision (section 7): R_j opposes the ground speed u of the track line, not its 
 from __future__ import annotations
 
 import math
+import struct
 
 from llvmlite import ir
-from numba import njit, types
+from numba import config, njit, types
 from numba.extending import intrinsic
 
 
@@ -38,7 +39,7 @@ _C0, _C1, _C2, _C3, _C4, _C5, _C6, _C7, _C8, _C9, _C10, _C11, _C12, _C13 = _C
 
 
 @intrinsic
-def _f64_bits(typingctx, bits):
+def _f64_bits_intrinsic(typingctx, bits):
     """The float64 whose bit pattern is the int64 ``bits``."""
     sig = types.float64(types.int64)
 
@@ -46,6 +47,14 @@ def _f64_bits(typingctx, bits):
         return builder.bitcast(args[0], ir.DoubleType())
 
     return sig, codegen
+
+
+def _f64_bits_python(bits):
+    """The float64 whose bit pattern is the int64 ``bits`` (plain Python: the JIT is disabled)."""
+    return struct.unpack("<d", struct.pack("<q", bits))[0]
+
+
+_f64_bits = _f64_bits_python if config.DISABLE_JIT else _f64_bits_intrinsic
 
 
 @njit(cache=True, error_model="numpy", inline="always")

@@ -27,7 +27,7 @@ import math
 
 from numba import njit
 
-from .history import SIG_A, SIG_B, SIG_PSI, SIG_S1
+from .layout import SIG_A, SIG_B, SIG_PSI, SIG_S1
 
 SLIP_PAPER, SLIP_MATERIAL = 0, 1
 

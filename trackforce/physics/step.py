@@ -7,12 +7,12 @@ the slip displacement of every cell (section 5), the cell shear forces (section 
 resistance (section 7), and the wrench on the hull at the CoG (section 9, Eqs. 66-68). All
 inputs and outputs are SI; frames as MODEL.md section 1.
 
-Outputs go into ``diag``, a flat float64 array whose slots are the ``G_*`` constants below:
-the world-frame wrench to write into ``xfrc_applied`` (G_FX, G_FY, G_MZ), the body-frame force,
-track forces F_j, resistances R_j, tensions, lift-off counts, the accelerations the loads used,
-then per shoe (right track front to rear, then left) P, Qx, Qy, Mz and the mean slip
-displacement, then per cell the slip displacement and slip velocity; after the per-column
-blocks (signals at each window start) and the head, per-cell and per-shoe scratch.
+Outputs go into ``diag``, a flat float64 array laid out in ``layout``: the world-frame wrench to
+write into ``xfrc_applied`` (G_FX, G_FY, G_MZ), the body-frame force, track forces F_j,
+resistances R_j, tensions, lift-off counts, the accelerations the loads used; then per shoe
+(right track front to rear, then left) P, Qx, Qy, Mz and the mean slip displacement (SHOE_*),
+per cell the slip displacement and slip velocity (CELL_*), each beside its own named scratch
+blocks; then the signals at each column's window start and now (the head).
 """
 
 from __future__ import annotations
@@ -22,28 +22,17 @@ import math
 from numba import njit
 
 from .history import SYNC_INTERMEDIATE, sync, window_starts
-from .layout import NSIG, S_FRESH, S_HEADA, S_HEADCS, S_HEADF, S_HEADU, S_PREVCS, S_PREVF, S_PREVU, S_PREVV
+from .layout import (CELL_JX, CELL_JY, CELL_SLIP, CELL_UMZ, CELL_UX, CELL_UY, CELL_VSX, CELL_VSY, COL_SIZE, COL_TRACK,
+                     G_AX, G_AY, G_F1, G_F2, G_FX, G_FXB, G_FY, G_FYB, G_LIFT1, G_LIFT2, G_MZ, G_R1, G_R2, G_STATUS,
+                     G_SYNC, G_T, G_UNLOADED, G_VT1, G_VT2, G_VX, G_VY, GEOM_TRACK, GEOM_XC, GEOM_YC, P_CELL_ADR,
+                     P_COL_ADR, P_DT, P_FR, P_ITER, P_K, P_KX, P_KY, P_MASS, P_MU, P_SLIP, P_VEPS, P_Y, S_FRESH,
+                     S_HEADA, S_HEADCS, S_HEADF, S_HEADU, S_PREVCS, S_PREVF, S_PREVU, S_PREVV, SHOE_LOAD, SHOE_MZ,
+                     SHOE_QX, SHOE_QY, SHOE_SLIP, SHOE_UMZ, SHOE_UX, SHOE_UY, cell_adr, cells_num, head_adr, shoe_adr,
+                     shoes_num, window_adr, wheels_num)
 from .loads import normal_loads
-from .params import (CELL_TRACK, CELL_X, CELL_Y, COL_STRIDE, COL_TRACK, P_DT, P_FR, P_ITER, P_K, P_KX, P_KY,
-                     P_MASS, P_MU, P_N1, P_N2, P_NCELL, P_NCOL, P_OFF_CELL, P_OFF_COL, P_SLIP, P_VEPS, P_Y1, P_Y2)
 from .ptr import fptr, fptr_at, iptr
 from .shear import motion_resistance, shear_weight, slip_speed
 from .slip import SLIP_MATERIAL, displacement_coefficients, slip_velocity
-
-G_FX, G_FY, G_MZ = 0, 1, 2            # world-frame wrench at the CoG [N, N, N m]
-G_FXB, G_FYB = 3, 4                   # body-frame force [N]
-G_F1, G_F2 = 5, 6                     # tractive force F_j = sum_i Qx_ij [N]
-G_R1, G_R2 = 7, 8                     # motion resistance R_j [N]
-G_T = 9                               # T_11, T_n1, T_12, T_n2 [N] (4 slots)
-G_LIFT1, G_LIFT2 = 13, 14             # shoes clamped at zero load
-G_AX, G_AY = 15, 16                   # body-frame acceleration the loads used [m/s^2]
-G_VX, G_VY = 17, 18                   # body-frame velocity [m/s]
-G_SYNC = 19                           # what history.sync did (SYNC_*)
-G_VT1, G_VT2 = 20, 21                 # track speeds used [m/s]
-G_STATUS = 22                         # STATUS_* of this evaluation
-G_UNLOADED = 23                       # how long a track has carried no load [s] (Decision 2)
-G_SHOE = 24                           # then 5 blocks of ntot: P, Qx, Qy, Mz, mean slip
-COLBLK = NSIG                         # per column scratch: the signals at tau0
 
 STATUS_OK, STATUS_ROLLOVER, STATUS_DIVERGED = 0, 1, 2
 """What an evaluation reports in G_STATUS: 0 ok; 1 a track has carried no load for
@@ -63,59 +52,55 @@ DIVERGED_POSITION = 1.0e9
 (its slip displacements are differences of positions)."""
 
 
-def diag_size(par) -> int:
-    """Length of the ``diag`` array for parameters ``par``."""
-    ntot = int(par[P_N1]) + int(par[P_N2])
-    return G_SHOE + 8 * ntot + 6 * int(par[P_NCELL]) + COLBLK * int(par[P_NCOL]) + NSIG
-
-
 @njit(cache=True, error_model="numpy", inline="always")
-def _unit_shoe_sums(par, diag, off_p, ou, ous):
+def _unit_shoe_sums(par, diag, ntot, ncell):
     """Per shoe, the sums over its cells of the unit forces (ux, uy) = -w (Vsx, Vsy) and unit
-    moments xc uy - yc ux at ``ou`` (three blocks of ncell), into three blocks of ntot at
-    ``ous``, and the mean slip displacement into diag's shoe block. A cell's force is mu P_cell
-    times its unit force and P_cell is the same for the kx ky cells of a shoe (contiguous), so
-    these sums are all the loads need: they do not depend on the loads (section 6)."""
-    ncell = int(par[P_NCELL])
-    ntot = int(par[P_N1]) + int(par[P_N2])
+    moments xc uy - yc ux (the CELL_UX, CELL_UY, CELL_UMZ blocks) into SHOE_UX, SHOE_UY,
+    SHOE_UMZ, and the mean slip displacement into SHOE_SLIP. A cell's force is mu P_cell times
+    its unit force and P_cell is the same for the kx ky cells of a shoe (contiguous), so these
+    sums are all the loads need: they do not depend on the loads (section 6)."""
     nper = int(par[P_KX]) * int(par[P_KY])
-    ocj = off_p + 5 * ntot
+    oj, oux, ouy, oum = (cell_adr(par, CELL_SLIP), cell_adr(par, CELL_UX), cell_adr(par, CELL_UY),
+                         cell_adr(par, CELL_UMZ))
+    oslip, osx, osy, osm = (shoe_adr(par, SHOE_SLIP), shoe_adr(par, SHOE_UX), shoe_adr(par, SHOE_UY),
+                            shoe_adr(par, SHOE_UMZ))
     for shoe in range(ntot):
         sj = sx = sy = sm = 0.0
         for cc in range(shoe * nper, shoe * nper + nper):
-            sj += diag[ocj + cc]
-            sx += diag[ou + cc]
-            sy += diag[ou + ncell + cc]
-            sm += diag[ou + 2 * ncell + cc]
-        diag[off_p + 4 * ntot + shoe] = sj / nper
-        diag[ous + shoe] = sx
-        diag[ous + ntot + shoe] = sy
-        diag[ous + 2 * ntot + shoe] = sm
+            sj += diag[oj + cc]
+            sx += diag[oux + cc]
+            sy += diag[ouy + cc]
+            sm += diag[oum + cc]
+        diag[oslip + shoe] = sj / nper
+        diag[osx + shoe] = sx
+        diag[osy + shoe] = sy
+        diag[osm + shoe] = sm
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _shear_pass(par, diag, off_p, ous, vx, om):
-    """Shoe forces and moments from the shoe loads in diag and the unit sums at ``ous``
-    (``_unit_shoe_sums``): Q_ij = mu P_ij / (kx ky) times the shoe's sum (Eqs. 55-64); then
-    the track sums and resistances (``_track_sums``). Returns the body-frame (Fx, Fy, Mz)."""
-    ntot = int(par[P_N1]) + int(par[P_N2])
+def _shear_pass(par, diag, n1, ntot, vx, om):
+    """Shoe forces and moments from the shoe loads (SHOE_LOAD) and the unit sums
+    (``_unit_shoe_sums``): Q_ij = mu P_ij / (kx ky) times the shoe's sum (Eqs. 55-64); then the
+    track sums and resistances (``_track_sums``). Returns the body-frame (Fx, Fy, Mz)."""
     scale = par[P_MU] / (int(par[P_KX]) * int(par[P_KY]))
+    op, oqx, oqy, omz = (shoe_adr(par, SHOE_LOAD), shoe_adr(par, SHOE_QX), shoe_adr(par, SHOE_QY),
+                         shoe_adr(par, SHOE_MZ))
+    osx, osy, osm = shoe_adr(par, SHOE_UX), shoe_adr(par, SHOE_UY), shoe_adr(par, SHOE_UMZ)
     for shoe in range(ntot):
-        load = diag[off_p + shoe]
+        load = diag[op + shoe]
         k = scale * load if load > 0.0 else 0.0             # a lifted shoe makes no force
-        diag[off_p + ntot + shoe] = k * diag[ous + shoe]
-        diag[off_p + 2 * ntot + shoe] = k * diag[ous + ntot + shoe]
-        diag[off_p + 3 * ntot + shoe] = k * diag[ous + 2 * ntot + shoe]
-    return _track_sums(par, diag, off_p, vx, om)
+        diag[oqx + shoe] = k * diag[osx + shoe]
+        diag[oqy + shoe] = k * diag[osy + shoe]
+        diag[omz + shoe] = k * diag[osm + shoe]
+    return _track_sums(par, diag, n1, ntot, vx, om)
 
 
 @njit(cache=True, error_model="numpy")
-def _track_sums(par, diag, off_p, vx, om):
+def _track_sums(par, diag, n1, ntot, vx, om):
     """Track forces F_j, resistances R_j (section 7) and the body-frame wrench (Eqs. 66-68)
     from the shoe sums in diag."""
-    n1 = int(par[P_N1])
-    ntot = n1 + int(par[P_N2])
-    oqx, oqy, omz = off_p + ntot, off_p + 2 * ntot, off_p + 3 * ntot
+    op, oqx, oqy, omz = (shoe_adr(par, SHOE_LOAD), shoe_adr(par, SHOE_QX), shoe_adr(par, SHOE_QY),
+                         shoe_adr(par, SHOE_MZ))
     veps = par[P_VEPS]
     fyb = 0.0
     mzb = 0.0
@@ -128,11 +113,11 @@ def _track_sums(par, diag, off_p, vx, om):
         mzb += diag[omz + i]
         if i < n1:
             f1 += diag[oqx + i]
-            load1 += diag[off_p + i]
+            load1 += diag[op + i]
         else:
             f2 += diag[oqx + i]
-            load2 += diag[off_p + i]
-    y1, y2 = par[P_Y1], par[P_Y2]
+            load2 += diag[op + i]
+    y1, y2 = par[P_Y], par[P_Y + 1]
     r1 = motion_resistance(par[P_FR], load1, vx, om, y1, veps)
     r2 = motion_resistance(par[P_FR], load2, vx, om, y2, veps)
     fxb = f1 + f2 + r1 + r2                                   # Eq. 66
@@ -159,21 +144,16 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
     same results). ``epoch`` is not used any more (the history needs no cache to validate); it
     stays so that callers keep working.
 
-    Writes everything into ``diag`` (``G_*`` slots); returns nothing.
+    Writes everything into ``diag`` (``layout``: G_*, SHOE_*, CELL_* and the signals); returns
+    nothing.
     """
     c, s = math.cos(psi), math.sin(psi)
     vx = c * vxw + s * vyw                                    # body-frame velocity (Eqs. 1-9)
     vy = -s * vxw + c * vyw
-    ncell = int(par[P_NCELL])
-    ncol = int(par[P_NCOL])
-    n1 = int(par[P_N1])
-    ntot = n1 + int(par[P_N2])
-    off_p = G_SHOE
-    ocj = off_p + 5 * ntot
-    ocx, ocy = ocj + ncell, ocj + 2 * ncell
-    ocol = ocj + 3 * ncell
-    ohead = ocol + COLBLK * ncol
-    head = fptr_at(diag, ohead)
+    ncell = cells_num(par)
+    n1 = wheels_num(par, 0)
+    ntot = shoes_num(par)
+    head = fptr_at(diag, head_adr(par))
     code = sync(par, st, head, t, x, y, psi, vx, vy, om, vt1, vt2)
 
     # Loads' inputs: the previous step's acceleration and tractive forces (section 8, Decision 1).
@@ -205,16 +185,15 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
     # Contact windows (section 5) and each cell's slip displacement vector from its column's
     # coefficients; independent of the loads.
     model = int(par[P_SLIP])
-    window_starts(par, st, dq, head, diag, ocol)
+    window_starts(par, st, dq, head, diag, window_adr(par, 0))
     ch, sh = 1.0, 0.0                                        # only the material model uses them
     if model == SLIP_MATERIAL:
         ch, sh = st[S_HEADCS], st[S_HEADCS + 1]
-    off_cell = int(par[P_OFF_CELL])
-    oxc, oyc, otr = off_cell + CELL_X * ncell, off_cell + CELL_Y * ncell, off_cell + CELL_TRACK * ncell
-    off_col = int(par[P_OFF_COL])
+    geom = int(par[P_CELL_ADR])
+    oxc, oyc, otr = geom + GEOM_XC * ncell, geom + GEOM_YC * ncell, geom + GEOM_TRACK * ncell
+    col_adr = int(par[P_COL_ADR])
     ky = int(par[P_KY])
-    ow = ohead + NSIG                                        # scratch: jx, then j/K, then ux
-    oden = ow + ncell                                        # scratch: jy, then |Vs|_reg, then uy
+    ojx, ojy = cell_adr(par, CELL_JX), cell_adr(par, CELL_JY)
     col = -1
     mc = ky - 1
     u = v = p = q = 0.0
@@ -223,16 +202,16 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
         if mc == ky:                                         # the next column (one loop over the
             mc = 0                                           # cells: no short inner loops)
             col += 1
-            j = int(par[off_col + COL_STRIDE * col + COL_TRACK])
-            u, v, p, q = displacement_coefficients(model, head, ch, sh, diag, ocol + COLBLK * col, j)
+            j = int(par[col_adr + COL_SIZE * col + COL_TRACK])
+            u, v, p, q = displacement_coefficients(model, head, ch, sh, diag, window_adr(par, col), j)
         xc, yc = par[oxc + cc], par[oyc + cc]
-        diag[ow + cc] = u + xc * p - yc * q
-        diag[oden + cc] = v + xc * q + yc * p
+        diag[ojx + cc] = u + xc * p - yc * q
+        diag[ojy + cc] = v + xc * q + yc * p
 
     # Loads (section 8) from the previous step's acceleration and tractive forces.
     m = par[P_MASS]
     tens = fptr_at(diag, G_T)
-    loads_view = fptr_at(diag, off_p)
+    loads_view = fptr_at(diag, shoe_adr(par, SHOE_LOAD))
     lift1, lift2 = normal_loads(par, ax, ay, f1, f2, loads_view, tens)
 
     # Every cell: slip displacement and velocity (sections 4-5), then its unit force -w Vs with
@@ -242,34 +221,32 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, epoch):
     # cell's sqrt, exp and division. Only the per-shoe scaling by the loads is left after.
     veps = par[P_VEPS]
     inv_k = 1.0 / par[P_K]
+    oj, ovx, ovy = cell_adr(par, CELL_SLIP), cell_adr(par, CELL_VSX), cell_adr(par, CELL_VSY)
     for cc in range(ncell):
         xc, yc = par[oxc + cc], par[oyc + cc]
-        jx, jy = diag[ow + cc], diag[oden + cc]
+        jx, jy = diag[ojx + cc], diag[ojy + cc]
         vsx, vsy = slip_velocity(vx, vy, om, vt2 if par[otr + cc] != 0.0 else vt1, xc, yc)
-        disp = math.sqrt(jx * jx + jy * jy)
-        diag[ocj + cc] = disp
-        diag[ocx + cc] = vsx
-        diag[ocy + cc] = vsy
-        diag[ow + cc] = disp * inv_k
-        diag[oden + cc] = slip_speed(vsx, vsy, veps)
-    ouy, omu = oden, oden + ncell                             # scratch: unit forces and moment
+        diag[oj + cc] = math.sqrt(jx * jx + jy * jy)
+        diag[ovx + cc] = vsx
+        diag[ovy + cc] = vsy
+    oux, ouy, oum = cell_adr(par, CELL_UX), cell_adr(par, CELL_UY), cell_adr(par, CELL_UMZ)
     for cc in range(ncell):
-        w = shear_weight(diag[ow + cc], diag[oden + cc])
-        ux = -w * diag[ocx + cc]
-        uy = -w * diag[ocy + cc]
-        diag[ow + cc] = ux
+        vsx, vsy = diag[ovx + cc], diag[ovy + cc]
+        w = shear_weight(diag[oj + cc] * inv_k, slip_speed(vsx, vsy, veps))
+        ux = -w * vsx
+        uy = -w * vsy
+        diag[oux + cc] = ux
         diag[ouy + cc] = uy
-        diag[omu + cc] = par[oxc + cc] * uy - par[oyc + cc] * ux
-    ous = omu + ncell                                         # scratch: their sums per shoe
-    _unit_shoe_sums(par, diag, off_p, ow, ous)
-    fxb, fyb, mzb = _shear_pass(par, diag, off_p, ous, vx, om)
+        diag[oum + cc] = par[oxc + cc] * uy - par[oyc + cc] * ux
+    _unit_shoe_sums(par, diag, ntot, ncell)
+    fxb, fyb, mzb = _shear_pass(par, diag, n1, ntot, vx, om)
 
     # Optionally iterate loads and shear to consistency within the step (Decision 1, option).
     for it in range(int(par[P_ITER])):
         ax = fxb / m
         ay = fyb / m
         lift1, lift2 = normal_loads(par, ax, ay, diag[G_F1], diag[G_F2], loads_view, tens)
-        fxb, fyb, mzb = _shear_pass(par, diag, off_p, ous, vx, om)
+        fxb, fyb, mzb = _shear_pass(par, diag, n1, ntot, vx, om)
 
     diag[G_LIFT1] = lift1
     diag[G_LIFT2] = lift2

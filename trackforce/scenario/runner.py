@@ -24,7 +24,7 @@ from ..mj.tracks import Tracks
 from ..mj.scene import set_drivetrain
 from ..mj.vehicles import builtin_names, scene_path
 from ..physics.params import Vehicle
-from ..physics.params import P_VEPS
+from ..physics.layout import P_VEPS
 from .expect import ColumnStats
 from .spec import DEFAULT_OUTPUT_RATE, InputProfile, Scenario, ScenarioError, output_stride
 
@@ -298,12 +298,12 @@ def _run_scenario(scn, progress, sink, keep, stop, start, notice) -> RunResult:
 def _stop_reason(why: int, model, data, tracks, prefix: str) -> str:
     """What stopped a run (``tracks.STOP_*``), the quantity and the likely cause, in a line or two."""
     from ..mj import tracks as mj_tracks
-    from ..physics import step
+    from ..physics import layout, step
 
     slot = tracks.slots[prefix]
     diag = tracks.diagnostics(data, prefix)
     if why == mj_tracks.STOP_ROLLOVER:
-        side = "right" if diag[step.G_LIFT1] == slot.decl.vehicle.right.n else "left"
+        side = "right" if diag[layout.G_LIFT1] == slot.decl.vehicle.right.n else "left"
         return (f"the vehicle is rolling over: the {side} track has carried no load for "
                 f"{step.ROLLOVER_TIME:g} s (MODEL.md section 8), which this planar model does not cover;\n"
                 f"likely cause: a turn too sharp or too fast for the track width and CoG height")
@@ -322,10 +322,10 @@ def _stop_reason(why: int, model, data, tracks, prefix: str) -> str:
     d = slot.decl
     vx, vy, om = (float(data.qvel[k]) for k in d.dof)
     qx, qy, qyaw = (float(data.qpos[k]) for k in d.qpos)
-    if not all(math.isfinite(float(diag[k])) for k in (step.G_VT1, step.G_VT2)):
+    if not all(math.isfinite(float(diag[k])) for k in (layout.G_VT1, layout.G_VT2)):
         return ("the track speeds are NaN or infinite;\nlikely cause: an input (ctrl of the track "
                 "actuators) that is NaN or infinite")
-    if not all(math.isfinite(float(diag[k])) for k in (step.G_FX, step.G_FY, step.G_MZ)):
+    if not all(math.isfinite(float(diag[k])) for k in (layout.G_FX, layout.G_FY, layout.G_MZ)):
         what = "the track forces are NaN or infinite"
     elif not all(math.isfinite(v) for v in (vx, vy, om, qx, qy, qyaw)):
         what = "the hull state is NaN or infinite"

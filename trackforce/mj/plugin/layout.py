@@ -4,7 +4,7 @@ Three blocks, each declared once as a tuple of names from which the slot numbers
 
 * ``Par``: the header of the model's custom numeric ``<p>tf_par`` (float64): the signature of
   the model the parameters were packed for, the vehicle's addresses in that model, the sizes of
-  the plugin state and scratch; the packed kernel parameters (``physics.params.pack``) follow.
+  the plugin state and scratch; the packed kernel parameters (``physics.packing.pack``) follow.
 * ``State``: the head of the instance's ``plugin_state`` (float64): status and bookkeeping; then
   the outputs of the last evaluation (the SCENARIO.md row of ``physics.outputs.write_row``, which
   the plugin's sensor reports), the track history (``history.state_size`` doubles) and its int32

@@ -1,6 +1,6 @@
 """The vehicle's parameters stored in the model: packing ``<p>tf_par`` from a compiled model.
 
-The plugin's compute callback has no Python, so the kernel parameters (``physics.params.pack``
+The plugin's compute callback has no Python, so the kernel parameters (``physics.packing.pack``
 of the vehicle that ``mj.declare.read_vehicle`` reads) are packed here, in Python, and stored in
 the model itself, in the custom numeric ``<p>tf_par`` that ``attach`` declares: a ``layout.Par``
 header (the signature of the model they were packed for, the vehicle's addresses, the sizes of
@@ -22,8 +22,9 @@ import threading
 import mujoco
 import numpy as np
 
-from ...physics import history, outputs, step
-from ...physics.params import P_N1, P_N2, Options
+from ...physics import history, layout, outputs
+from ...physics.layout import wheels_num
+from ...physics.params import Options
 from ..declare import read_vehicle
 from ..tracks import implicit_integrator, vehicle_parameters
 from ..native import library
@@ -57,7 +58,7 @@ def options_of(model: mujoco.MjModel, instance: int) -> Options:
 
 def parameter_block(model: mujoco.MjModel, prefix: str, options: Options, instance: int = -1) -> np.ndarray:
     """The contents of ``<p>tf_par`` for the vehicle under ``prefix`` of a compiled model: the
-    ``layout.Par`` header, then ``physics.params.pack`` as ``Tracks`` packs it. ``instance``: the
+    ``layout.Par`` header, then ``physics.packing.pack`` as ``Tracks`` packs it. ``instance``: the
     vehicle's plugin instance (-1 before it is declared)."""
     decl = read_vehicle(model, prefix)
     dt = float(model.opt.timestep)
@@ -76,10 +77,10 @@ def parameter_block(model: mujoco.MjModel, prefix: str, options: Options, instan
     head[[Par.DX, Par.DY, Par.DYAW]] = decl.dof
     head[[Par.ACT_RIGHT, Par.ACT_LEFT]] = decl.actuators
     head[[Par.SPROCKET_RIGHT, Par.SPROCKET_LEFT]] = decl.sprockets
-    head[Par.ROW_NUM] = outputs.column_count(int(par[P_N1]), int(par[P_N2]))
+    head[Par.ROW_NUM] = outputs.column_count(wheels_num(par, 0), wheels_num(par, 1))
     head[Par.HISTORY_NUM] = history.state_size(par)
     head[Par.CACHE_NUM] = history.cache_size(par)
-    head[Par.DIAG_NUM] = step.diag_size(par)
+    head[Par.DIAG_NUM] = layout.diag_size(par)
     head[Par.SENSED] = instance >= 0 and bool(np.any(model.sensor_plugin == instance))
     head[Par.STATE_NUM] = state_num(int(head[Par.ROW_NUM]), history.state_size(par), history.cache_size(par))
     return np.concatenate([head, par])

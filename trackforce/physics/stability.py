@@ -1,0 +1,124 @@
+"""The time-step stability bound of the track forces and the default v_eps (MODEL.md section 6).
+
+Near zero slip the regularised shear force is a damper C1 / v_eps, and MuJoCo applies it
+explicitly, so each time step has a smallest stable v_eps (``stability_speed``); the default
+v_eps follows it (``default_slip_speed_eps``) and ``check_stability`` refuses settings no v_eps
+makes stable.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .flat import static_cell_loads
+from .params import Terrain, Vehicle, cell_geometry, positive
+
+
+def shear_damping(vehicle: Vehicle, terrain: Terrain, sprocket_inertia: float | None = None):
+    """Mass matrix M and near-zero-slip damping C1 of the planar vehicle (``stability_speed``).
+
+    Generalised velocities qdot = (vx, vy, omega) [m/s, m/s, rad/s], and with a drivetrain also
+    (vt_1, vt_2) [m/s]. M = diag(m, m, Iz[, I_s/r_s^2, I_s/r_s^2]) [kg, kg m^2]. At zero slip
+    each cell's regularised force (section 6) is the damper -(mu P_c / v_eps) Vs_c with
+    Vs_c = J_c qdot (section 4: rows (1, 0, -yc, -[j=1], -[j=2]) and (0, 1, xc, 0, 0)), and the
+    motion resistance (section 7) the damper -(f_r P_j / v_eps)(vx - y_j omega); the track's
+    reaction -F_j acts on vt_j through the sprocket (section 9a). Both are symmetric:
+    C1 = sum_c mu P_c J_c^T J_c + sum_j f_r P_j a_j^T a_j, so the damping is C1 / v_eps [N s/m].
+    P_c are the static cell loads.
+    """
+    track, _, xc, yc = cell_geometry(vehicle)
+    pc = static_cell_loads(vehicle)
+    driven = sprocket_inertia is not None
+    n = 5 if driven else 3
+    m = np.diag([vehicle.mass, vehicle.mass, vehicle.yaw_inertia] +
+                ([sprocket_inertia / vehicle.sprocket_radius**2] * 2 if driven else []))
+    c1 = np.zeros((n, n))
+    for j, tr in enumerate(vehicle.tracks):
+        on = track == j
+        jx = np.zeros((int(on.sum()), n))          # d Vsx_c / d qdot
+        jx[:, 0], jx[:, 2] = 1.0, -yc[on]
+        jy = np.zeros_like(jx)                     # d Vsy_c / d qdot
+        jy[:, 1], jy[:, 2] = 1.0, xc[on]
+        a = np.zeros(n)                            # d (vx - y_j omega) / d qdot
+        a[0], a[2] = 1.0, -tr.y
+        if driven:
+            jx[:, 3 + j] = -1.0
+        w = terrain.friction * pc[on]
+        c1 += jx.T @ (w[:, None] * jx) + jy.T @ (w[:, None] * jy)
+        c1 += terrain.motion_resistance * float(pc[on].sum()) * np.outer(a, a)
+    return m, c1
+
+
+def stability_speed(vehicle: Vehicle, terrain: Terrain, dt: float, sprocket_inertia: float | None = None,
+                    servo_gain: float = 0.0, servo_implicit: bool = False) -> float:
+    """v_min [m/s]: the smallest v_eps an explicit step of dt keeps stable near zero slip
+    (``math.inf`` when no v_eps can: the servo alone is unstable, ``servo_stable``).
+
+    MODEL.md section 6 bounds translation and yaw separately; this is the bound of the coupled
+    system, which goes beyond it. Near zero slip the track forces are the damper C1 / v_eps
+    (``shear_damping``); a velocity servo (``set_drivetrain``: joint torque
+    (servo_gain / r_s)(ctrl - r_s omega_s)) adds the damper K = servo_gain / r_s^2 [N s/m] on
+    each vt_j, whose "mass" is I_s / r_s^2. MuJoCo applies xfrc_applied and qfrc_applied
+    explicitly, so one step maps qdot to (1 - dt M^-1 (K + C1/v_eps)) qdot (Euler; RK4's real
+    stability interval is longer, so the bound is safe for it): stable iff
+    lambda_max(M^-1 (K + C1/v_eps)) dt < 2, i.e. iff D - C1/v_eps is positive definite with
+    D = (2/dt) M - K. With the implicit integrators the servo's velocity derivative is implicit,
+    the step is (M + dt K)^-1 (M - dt C1/v_eps), and D = (2/dt) M + K. So D must be positive
+    definite (for the explicit servo: servo_gain dt / I_s < 2), and then
+    v_min = lambda_max(D^-1/2 C1 D^-1/2), the largest generalised eigenvalue of (C1, D):
+    lambda_max falls monotonically as v_eps grows. Without a drivetrain (or for a torque
+    drivetrain, K = 0) this reduces to (dt/2) lambda_max(M^-1 C1), which is MODEL.md's
+    (mu dt/2) max(g, sum P_c r_c^2 / Iz) when the translation and yaw modes do not couple.
+    """
+    dt = positive("timestep", "dt", dt)
+    m, c1 = shear_damping(vehicle, terrain, sprocket_inertia)
+    d = (2.0 / dt) * m
+    if sprocket_inertia is not None:
+        k = servo_gain / vehicle.sprocket_radius**2
+        d[3, 3] += k if servo_implicit else -k
+        d[4, 4] += k if servo_implicit else -k
+    if not servo_stable(sprocket_inertia, servo_gain, dt, servo_implicit):
+        return math.inf
+    s = 1.0 / np.sqrt(np.diag(d))                 # D is diagonal: D^-1/2 C1 D^-1/2 is symmetric
+    return float(np.linalg.eigvalsh(s[:, None] * c1 * s[None, :])[-1])
+
+
+def servo_stable(sprocket_inertia: float | None, servo_gain: float, dt: float, servo_implicit: bool = False) -> bool:
+    """Whether the sprocket with its velocity servo alone is stable under MuJoCo's step:
+    servo_gain dt / I_s < 2 when the servo is explicit (Euler, RK4), always when implicit."""
+    return sprocket_inertia is None or servo_implicit or servo_gain * dt / sprocket_inertia < 2.0
+
+
+V_MIN_LIMIT = 0.5
+"""[m/s] the largest v_min a default v_eps follows. Beyond it the regularised shear force
+(section 6) would be smeared over slip speeds that manoeuvres reach (a pivot turn slips at about
+1 m/s), so ``check_stability`` asks for a smaller time step instead."""
+
+
+def check_stability(vehicle: Vehicle, terrain: Terrain, dt: float, sprocket_inertia: float | None = None,
+                    servo_gain: float = 0.0, servo_implicit: bool = False, user_eps: bool = False) -> float:
+    """v_min of ``stability_speed``, or ValueError naming the setting to change: when the servo
+    alone is unstable (no v_eps helps), or, for a default v_eps (``user_eps`` False), when v_min
+    exceeds ``V_MIN_LIMIT``."""
+    if not servo_stable(sprocket_inertia, servo_gain, dt, servo_implicit):
+        raise ValueError(f"the servo drivetrain is unstable at time step {dt:g} s: servo_gain*dt/sprocket_inertia = "
+                         f"{servo_gain:g}*{dt:g}/{sprocket_inertia:g} = {servo_gain * dt / sprocket_inertia:.3g} >= 2 "
+                         f"(MuJoCo's Euler and RK4 steps apply the servo explicitly); use a smaller timestep, a "
+                         f"larger sprocket_inertia or a smaller servo_gain (or the implicitfast integrator)")
+    vmin = stability_speed(vehicle, terrain, dt, sprocket_inertia, servo_gain, servo_implicit)
+    if not user_eps and vmin > V_MIN_LIMIT:
+        knobs = "a smaller timestep"
+        if sprocket_inertia is not None:
+            knobs += ", a larger sprocket_inertia" + (" or a smaller servo_gain" if servo_gain > 0 else "")
+        raise ValueError(f"at time step {dt:g} s the track forces need slip_speed_eps >= {vmin:.3g} m/s to stay stable, "
+                         f"beyond the {V_MIN_LIMIT:g} m/s a slip model can smear and still be friction; use {knobs}")
+    return vmin
+
+
+def default_slip_speed_eps(vehicle: Vehicle, terrain: Terrain, dt: float, sprocket_inertia: float | None = None,
+                           servo_gain: float = 0.0, servo_implicit: bool = False) -> float:
+    """The default v_eps = max(0.01 m/s, 1.5 v_min) for time step dt (MODEL.md section 6;
+    v_min of ``stability_speed``)."""
+    return max(0.01, 1.5 * stability_speed(vehicle, terrain, dt, sprocket_inertia, servo_gain, servo_implicit))

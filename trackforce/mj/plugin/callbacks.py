@@ -31,8 +31,8 @@ import math
 
 from numba import cfunc, njit, types
 
-from ...physics import layout, outputs, step
-from ...physics.layout import P_RS, P_YAW0
+from ...physics import outputs, step
+from ...physics.layout import G_F1, G_F2, G_FX, G_FY, G_MZ, G_STATUS, G_VX, G_VY, P_RS, P_YAW0
 from ...physics.ptr import address, f64_ptr, i32_ptr
 from . import fields, mjplugin
 from .fields import DATA, MODEL, OPTION
@@ -186,9 +186,9 @@ def _evaluate(m, d, p, st, par):
     step.evaluate_p(par, hist, cache, diag, t, x, y, psi, qvel[int(p[Par.DX])], qvel[int(p[Par.DY])], om,
                     vt1, vt2, _EPOCH)
     if p[Par.SENSED] != 0.0:
-        outputs.write_row(par, diag, row, t, x, y, psi, diag[layout.G_VX], diag[layout.G_VY], om, r_s)
-    kernel = diag[layout.G_STATUS]
-    fx, fy, mz, f1, f2 = diag[layout.G_FX], diag[layout.G_FY], diag[layout.G_MZ], diag[layout.G_F1], diag[layout.G_F2]
+        outputs.write_row(par, diag, row, t, x, y, psi, diag[G_VX], diag[G_VY], om, r_s)
+    kernel = diag[G_STATUS]
+    fx, fy, mz, f1, f2 = diag[G_FX], diag[G_FY], diag[G_MZ], diag[G_F1], diag[G_F2]
     mj_freeStack(d)
     if kernel == step.STATUS_DIVERGED or not (math.isfinite(fx) and math.isfinite(fy) and math.isfinite(mz)):
         _clear_force(d, p)

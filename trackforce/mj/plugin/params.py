@@ -22,8 +22,8 @@ import threading
 import mujoco
 import numpy as np
 
-from ...physics import history, layout, outputs
-from ...physics.layout import wheels_num
+from ...physics import history, outputs
+from ...physics.layout import diag_size, wheels_num
 from ...physics.params import Options
 from ..declare import read_vehicle
 from ..tracks import implicit_integrator, vehicle_parameters
@@ -80,7 +80,7 @@ def parameter_block(model: mujoco.MjModel, prefix: str, options: Options, instan
     head[Par.ROW_NUM] = outputs.column_count(wheels_num(par, 0), wheels_num(par, 1))
     head[Par.HISTORY_NUM] = history.state_size(par)
     head[Par.CACHE_NUM] = history.cache_size(par)
-    head[Par.DIAG_NUM] = layout.diag_size(par)
+    head[Par.DIAG_NUM] = diag_size(par)
     head[Par.SENSED] = instance >= 0 and bool(np.any(model.sensor_plugin == instance))
     head[Par.STATE_NUM] = state_num(int(head[Par.ROW_NUM]), history.state_size(par), history.cache_size(par))
     return np.concatenate([head, par])

@@ -5,7 +5,8 @@ Every slot is declared here, in order, with its size; offsets are derived by ``F
 typed by hand. All three are float64 arrays, so they can live wherever MuJoCo keeps float64
 (a custom numeric, ``userdata``, a plugin's ``plugin_state``): integers in them (counts, ring
 positions, addresses) are exact integers, far below 2**53, read with the accessors below
-(``wheels_num``, ``cells_num``, ...), which the kernels call once per evaluation. A variable
+(``wheels_num``, ``cells_num``, ...; ``step.evaluate_p`` reads the sizes once and passes them
+on to its per-shoe passes), as MuJoCo keeps integers in its float64 state. A variable
 block is addressed as MuJoCo addresses its arrays: an ``*_ADR`` slot with its offset and a
 ``*_NUM`` slot with its count.
 
@@ -82,7 +83,7 @@ P_X0 = _par.add()            # ground x of the CoG at qpos = 0 [m] (set by the M
 P_Y0 = _par.add()            # ground y of the CoG at qpos = 0 [m] (set by the MuJoCo layer)
 P_YAW0 = _par.add()          # ground yaw of the hull at qpos = 0 [rad] (set by the MuJoCo layer)
 P_RS = _par.add()            # sprocket radius r_s [m]
-P_KNOT_CAP = _par.add()      # knots the history holds per track (pack.history_knots; an integer)
+P_KNOT_CAP = _par.add()      # knots the history holds per track (flat.history_knots; an integer)
 P_KNOT_DT = _par.add()       # dt_max [s]: a knot at least this often, moving or not
 P_KNOT_DS = _par.add(2)      # delta_j [m]: a knot each time track j has travelled this far
 P_WHEEL_ADR = _par.add()     # offset of the wheel x block
@@ -188,7 +189,7 @@ SHOE_QX = _shoe.add()        # Qx_ij [N]
 SHOE_QY = _shoe.add()        # Qy_ij [N]
 SHOE_MZ = _shoe.add()        # Mz_ij [N m]
 SHOE_SLIP = _shoe.add()      # mean slip displacement of its cells [m]
-SHOE_UX = _shoe.add()        # scratch: sum of its cells' unit forces ux [s/m * m/s = -]
+SHOE_UX = _shoe.add()        # scratch: sum of its cells' unit forces ux [-]
 SHOE_UY = _shoe.add()        # scratch: the same for uy
 SHOE_UMZ = _shoe.add()       # scratch: the same for the unit moments xc uy - yc ux [m]
 SHOE_BLOCKS = _shoe.size
@@ -267,7 +268,7 @@ DEQUES = 4               # deque d = 2 j + side: side 0 the suffix minima of S_j
 
 
 def state_doubles(knots: int) -> int:
-    """Length of the state for ``knots`` knots per track (``pack.history_knots``)."""
+    """Length of the state for ``knots`` knots per track (``flat.history_knots``)."""
     return S_HEADER + 2 * KNOT_SIZE * knots + DEQUES * knots
 
 

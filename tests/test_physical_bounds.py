@@ -97,7 +97,7 @@ def test_rollover_timer_counts_simulated_time():
     """The loads of step n use the velocity change from step n-1 to n, so the left track is
     unloaded from step 1 on; the status turns to rolling over once that has lasted 0.1 s (100 steps), however
     often each instant is evaluated, and an episode of 50 steps leaves no trace but the counts."""
-    from trackforce.physics import layout, step
+    from trackforce.physics import step
 
     long = _unloading(150, 0, repeat_each=3)
     first = int(np.argmax(long[:, 2] == N))

@@ -12,7 +12,7 @@ import trackforce
 from trackforce.mj import declare
 from trackforce.mj.scene import add_vehicle, state_doubles
 from trackforce.mj.tracks import Tracks, profile_value
-from trackforce.physics import flat, layout
+from trackforce.physics import layout
 from trackforce.scenario.runner import run_scenario
 from trackforce.scenario.spec import InputProfile, OutputSpec, Scenario, VehicleSpec
 

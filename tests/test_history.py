@@ -17,11 +17,10 @@ from trackforce.mj.scene import state_doubles
 from trackforce.physics import history as H
 from trackforce.physics import layout as L
 from trackforce.physics import step as S
-from trackforce.physics.flat import HISTORY_SPAN_KNOTS, HISTORY_TIME_KNOTS, history_knots, history_samples
 from trackforce.physics.layout import (COL_A, COL_B, COL_SIZE, COL_TRACK, COL_X, P_COL_ADR, P_COL_NUM, P_KNOT_CAP,
                                        P_KNOT_DS, P_KNOT_DT, P_NH)
 from trackforce.physics.packing import pack
-from trackforce.physics.params import Options
+from trackforce.physics.params import HISTORY_SPAN_KNOTS, HISTORY_TIME_KNOTS, Options, history_knots, history_samples
 
 DT = 0.01
 T_H = 1.5          # 150 steps: at 2-4 m/s a track runs beyond its span (3.08 m) within the horizon

@@ -313,7 +313,7 @@ def test_timestep_changed_after_tracks_follows_the_new_step():
     for k in ("x", "y", "yaw", "load_right_1", "slip_left_3"):
         np.testing.assert_array_equal(changed[k], fresh[k], err_msg=k)
     # Back to a finer step than the model was built at: the knot history's size does not
-    # depend on the step (flat.history_knots), so it fits and follows too.
+    # depend on the step (params.history_knots), so it fits and follows too.
     tracks_2ms = Tracks(fresh_model)
     fresh_model.opt.timestep = 0.001
     back = _drive(fresh_model, mujoco.MjData(fresh_model), tracks_2ms, "a/", 1000)

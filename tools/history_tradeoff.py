@@ -6,9 +6,9 @@
 Every examples/*.toml runs with both slip models, once with the revision ``--base`` (exported
 with ``git archive`` into a temporary directory and run in a subprocess: the per-step history
 that the knots replace) and once per knot setting with this tree. A setting is the knot
-increment delta (as knots per contact span, ``flat.HISTORY_SPAN_KNOTS``; the table gives
+increment delta (as knots per contact span, ``params.HISTORY_SPAN_KNOTS``; the table gives
 delta for the Table 1 vehicle, span 3.082 m) and dt_max (as knots per horizon,
-``flat.HISTORY_TIME_KNOTS``); the tool sets those module defaults before each run, which is
+``params.HISTORY_TIME_KNOTS``); the tool sets those module defaults before each run, which is
 what sizes the state (``history_knots``). Columns:
 
 - state [B]: the float64 state of one vehicle at T_h = 30 s and dt = 1 ms (8 x
@@ -62,7 +62,7 @@ def runs(tree: Path, dest: Path) -> dict[str, np.ndarray]:
 
 def this_tree(span_knots: int, time_knots: int, dest: Path) -> tuple[dict[str, np.ndarray], int]:
     """``runs`` of this tree with one knot setting, and its state bytes at the defaults."""
-    code = (f"import trackforce.physics.flat as p; p.HISTORY_SPAN_KNOTS = {span_knots}; "
+    code = (f"import trackforce.physics.params as p; p.HISTORY_SPAN_KNOTS = {span_knots}; "
             f"p.HISTORY_TIME_KNOTS = {time_knots}\n" + _RUN.format(tools=str(ROOT / "tools"), dest=str(dest)))
     code += ("\nfrom trackforce.mj.scene import state_doubles\n"
              f"open({str(dest) + '.size'!r}, 'w').write(str(8 * state_doubles(0.001, 30.0)))\n")

@@ -19,7 +19,7 @@ from pathlib import Path
 import mujoco
 
 from ..physics import layout
-from ..physics.flat import history_knots
+from ..physics.params import history_knots
 from . import declare
 from .vehicles import builtin_names, vehicle_path
 

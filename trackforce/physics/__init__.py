@@ -1,8 +1,8 @@
 """The physics core: numpy and numba only (no mujoco, no rerun).
 
-params     frozen dataclasses (Vehicle, Track, Terrain, Options)
+params     frozen dataclasses (Vehicle, Track, Terrain, Options); the history's sizes
 layout     the flat layouts the kernels share (parameters, outputs and scratch, history state)
-flat       the flat parameters filled from the dataclasses; the history's sizes
+flat       the flat parameters filled from the dataclasses
 stability  the time-step stability bound and the default v_eps (section 6)
 packing    ``pack``: the flat parameters with the options' or the default v_eps
 loads      normal loads under the shoes (MODEL.md section 8)

@@ -1,5 +1,5 @@
 """The flat float64 parameters ``par`` the kernels read, filled from the dataclasses (layout:
-``layout``), and the history's sizes; the Python face of the load kernel on a vehicle.
+``layout``); the Python face of the load kernel on a vehicle.
 
 ``packing.pack`` is the public entry (it resolves the default v_eps, ``stability``); this module
 takes v_eps as given, so that the static loads the stability bound needs can be packed below it.
@@ -17,33 +17,8 @@ from .layout import (COL_A, COL_B, COL_SIZE, COL_TRACK, COL_X, GEOM_BLOCKS, GEOM
                      P_MASS, P_MU, P_NH, P_PL, P_PW, P_RS, P_SENSOR, P_SIN_APPROACH, P_SIN_DEPARTURE, P_SLIP,
                      P_TP, P_TRAIL, P_VEPS, P_WHEEL_ADR, P_WHEEL_NUM, P_Y)
 from .loads import load_table, normal_loads
-from .params import SLIP_MODELS, Options, Terrain, Vehicle, cell_geometry, positive
-
-HISTORY_SPAN_KNOTS = 300
-"""Knots per contact span: the history stores a knot each time track j has travelled
-delta_j = (x_lead - x_trail)/300 since its last knot (1.03 cm for Table 1; MODEL.md section 5,
-Decision 5). The trade-off of this choice is measured by tools/history_tradeoff.py."""
-HISTORY_TIME_KNOTS = 120
-"""Knots per horizon at standstill: a knot also when dt_max = N·dt/120 has passed since the
-last one (0.25 s at T_h = 30 s), for the T_h cap and slow creep."""
-HISTORY_SPARE = 0.5
-"""Room for back-and-forth travel, as a share of the span's knots (see ``history_knots``)."""
-
-
-def history_samples(history: float, dt: float) -> int:
-    """Time steps in the horizon, N = floor(T_h/dt): the window is never longer than N·dt <= T_h
-    (MODEL.md section 5, Decision 4; a T_h within 1e-9 of a multiple of dt counts as one)."""
-    return max(2, int(math.floor(history / dt + 1e-9)))
-
-
-def history_knots(history: float, dt: float) -> int:
-    """Knots the history holds per track: a contact span's worth (HISTORY_SPAN_KNOTS, plus the
-    knot beyond each end and HISTORY_SPARE for travel back and forth), the sparse ones in time
-    over the horizon (HISTORY_TIME_KNOTS), and never more than the N + 2 that N steps can make.
-    It depends on neither the vehicle nor (beyond that last bound) the time step."""
-    per_span = HISTORY_SPAN_KNOTS + math.ceil(HISTORY_SPARE * HISTORY_SPAN_KNOTS) + 4
-    return min(history_samples(history, dt) + 2, per_span + HISTORY_TIME_KNOTS + 2)
-
+from .params import (SLIP_MODELS, Options, Terrain, Vehicle, cell_geometry, history_knots, history_samples, knot_interval,
+                     knot_travel, positive)
 
 def flat_parameters(vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, slip_speed_eps: float,
                     lever_origin: float = 0.0) -> np.ndarray:
@@ -70,14 +45,14 @@ def flat_parameters(vehicle: Vehicle, terrain: Terrain, options: Options, dt: fl
     par[P_SLIP] = SLIP_MODELS.index(options.slip)
     par[P_NH] = history_samples(options.history, dt)
     par[P_KNOT_CAP] = history_knots(options.history, dt)
-    par[P_KNOT_DT] = par[P_NH] * dt / HISTORY_TIME_KNOTS
+    par[P_KNOT_DT] = knot_interval(options.history, dt)
     par[P_ITER] = options.load_iterations
     for j, tr in enumerate(vehicle.tracks):
         par[P_Y + j] = tr.y
         par[P_SIN_APPROACH + j] = math.sin(math.radians(tr.approach_deg))
         par[P_SIN_DEPARTURE + j] = math.sin(math.radians(tr.departure_deg))
         par[P_LEAD + j], par[P_TRAIL + j] = vehicle.contact_span(j)
-        par[P_KNOT_DS + j] = (par[P_LEAD + j] - par[P_TRAIL + j]) / HISTORY_SPAN_KNOTS
+        par[P_KNOT_DS + j] = knot_travel(vehicle, j)
         par[P_WHEEL_NUM + j] = tr.n
     par[P_SENSOR], par[P_SENSOR + 1] = vehicle.sensor
     par[P_LG] = lever_origin

@@ -83,7 +83,7 @@ P_X0 = _par.add()            # ground x of the CoG at qpos = 0 [m] (set by the M
 P_Y0 = _par.add()            # ground y of the CoG at qpos = 0 [m] (set by the MuJoCo layer)
 P_YAW0 = _par.add()          # ground yaw of the hull at qpos = 0 [rad] (set by the MuJoCo layer)
 P_RS = _par.add()            # sprocket radius r_s [m]
-P_KNOT_CAP = _par.add()      # knots the history holds per track (flat.history_knots; an integer)
+P_KNOT_CAP = _par.add()      # knots the history holds per track (params.history_knots; an integer)
 P_KNOT_DT = _par.add()       # dt_max [s]: a knot at least this often, moving or not
 P_KNOT_DS = _par.add(2)      # delta_j [m]: a knot each time track j has travelled this far
 P_WHEEL_ADR = _par.add()     # offset of the wheel x block
@@ -268,7 +268,7 @@ DEQUES = 4               # deque d = 2 j + side: side 0 the suffix minima of S_j
 
 
 def state_doubles(knots: int) -> int:
-    """Length of the state for ``knots`` knots per track (``flat.history_knots``)."""
+    """Length of the state for ``knots`` knots per track (``params.history_knots``)."""
     return S_HEADER + 2 * KNOT_SIZE * knots + DEQUES * knots
 
 

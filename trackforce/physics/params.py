@@ -1,4 +1,4 @@
-"""Parameters of the track-terrain model as frozen dataclasses.
+"""Parameters of the track-terrain model as frozen dataclasses, and the history's sizes.
 
 Units are SI throughout: m, s, kg, N, rad (angles given in degrees say so in their name).
 Frames (MODEL.md section 1): vehicle frame x forward, y left, z up, origin at the CoG. Track 1
@@ -7,7 +7,8 @@ is the RIGHT track (y < 0), track 2 the LEFT track (y > 0).
 Each dataclass validates itself on construction and raises ``ValueError`` naming the field, so
 a bad value is caught where it enters (a scenario, an MJCF file, a user's script), never inside a
 kernel. ``packing.pack`` turns them into the one flat float64 array the kernels read (its layout:
-``layout``); ``stability`` holds the time-step bound and the default v_eps.
+``layout``); ``stability`` holds the time-step bound and the default v_eps. The history's
+resolution (knots per contact span, per horizon) and the sizes it gives are at the end.
 """
 
 from __future__ import annotations
@@ -225,3 +226,43 @@ def cell_geometry(vehicle: Vehicle):
                     xc.append(xw + xp[k])
                     yc.append(tr.y + yp[m])
     return (np.array(track, np.int64), np.array(shoe, np.int64), np.array(xc), np.array(yc))
+
+
+HISTORY_SPAN_KNOTS = 300
+"""Knots per contact span: the history stores a knot each time track j has travelled
+delta_j = (x_lead - x_trail)/300 since its last knot (1.03 cm for Table 1; MODEL.md section 5,
+Decision 5). The trade-off of this choice is measured by tools/history_tradeoff.py."""
+HISTORY_TIME_KNOTS = 120
+"""Knots per horizon at standstill: a knot also when dt_max = N·dt/120 has passed since the
+last one (0.25 s at T_h = 30 s), for the T_h cap and slow creep."""
+HISTORY_SPARE = 0.5
+"""Room for back-and-forth travel, as a share of the span's knots (see ``history_knots``)."""
+
+
+def history_samples(history: float, dt: float) -> int:
+    """Time steps in the horizon, N = floor(T_h/dt): the window is never longer than N·dt <= T_h
+    (MODEL.md section 5, Decision 4; a T_h within 1e-9 of a multiple of dt counts as one)."""
+    return max(2, int(math.floor(history / dt + 1e-9)))
+
+
+def history_knots(history: float, dt: float) -> int:
+    """Knots the history holds per track: a contact span's worth (HISTORY_SPAN_KNOTS, plus the
+    knot beyond each end and HISTORY_SPARE for travel back and forth), the sparse ones in time
+    over the horizon (HISTORY_TIME_KNOTS), and never more than the N + 2 that N steps can make.
+    It depends on neither the vehicle nor (beyond that last bound) the time step."""
+    per_span = HISTORY_SPAN_KNOTS + math.ceil(HISTORY_SPARE * HISTORY_SPAN_KNOTS) + 4
+    return min(history_samples(history, dt) + 2, per_span + HISTORY_TIME_KNOTS + 2)
+
+
+
+
+def knot_travel(vehicle: Vehicle, j: int) -> float:
+    """delta_j [m]: track j stores a knot each time it has travelled this far since its last one
+    (its contact span over HISTORY_SPAN_KNOTS; MODEL.md section 5, Decision 5)."""
+    lead, trail = vehicle.contact_span(j)
+    return (lead - trail) / HISTORY_SPAN_KNOTS
+
+
+def knot_interval(history: float, dt: float) -> float:
+    """dt_max [s]: a knot at least this often, moving or not (N dt over HISTORY_TIME_KNOTS)."""
+    return history_samples(history, dt) * dt / HISTORY_TIME_KNOTS

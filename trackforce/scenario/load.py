@@ -264,7 +264,7 @@ def check_timestep(scn: Scenario, dt: float) -> None:
     The bounds that tie keys to the step: dt itself (BOUNDS["run.timestep"]), the run's
     round(duration/dt) steps (at most STEP_LIMIT) and [output] rate (at most the step rate). The
     history's memory needs no bound: it holds knots per increment of track travel and sparse
-    ones in time (``physics.history``), at most ``physics.flat.history_knots`` per track whatever
+    ones in time (``physics.history``), at most ``params.history_knots`` per track whatever
     the horizon and the step (64 kB per vehicle at the defaults). ``load_scenario`` calls it when the file sets [run] timestep;
     otherwise the step is the vehicle model's, and the caller passes it once the model is read
     and before anything is allocated for it (``runner.build_spec(scn).option.timestep``).

@@ -1,5 +1,5 @@
 """The one place tests call the fast kernels (``physics.step.evaluate``, ``physics.loads.loads``)
-and read their outputs by slot (``step.G_*``): the kernels' layouts are addressed only here.
+and read their outputs by slot (``physics.layout``): the kernels' layouts are addressed only here.
 
 ``Kernel.eval`` takes the reference model's named inputs (``reference.Hull``) and returns the
 kernel's outputs under the reference's names, so a test compares the two field by field.
@@ -11,11 +11,14 @@ import math
 
 import numpy as np
 
+from trackforce.physics import layout as L
 from trackforce.physics import reference as ref
 from trackforce.physics import step as S
+from trackforce.physics.flat import loads as _kernel_loads
 from trackforce.physics.history import new_state
-from trackforce.physics.loads import loads as _kernel_loads
-from trackforce.physics.params import P_NCOL, Options, Terrain, Vehicle, cell_geometry, pack
+from trackforce.physics.layout import P_COL_NUM
+from trackforce.physics.packing import pack
+from trackforce.physics.params import Options, Terrain, Vehicle, cell_geometry
 
 
 class Kernel:
@@ -25,14 +28,14 @@ class Kernel:
         self.vehicle, self.dt = vehicle, dt
         self.par = pack(vehicle, terrain, options, dt)
         self.st, self.dq = new_state(self.par)
-        self.diag = np.zeros(S.diag_size(self.par))
+        self.diag = np.zeros(L.diag_size(self.par))
         self.ntot = vehicle.right.n + vehicle.left.n
         self.ncell = len(cell_geometry(vehicle)[0])
 
     @property
     def columns(self) -> int:
         """Cell columns the kernel searches a window for (the ky cells of a shoe sharing xc)."""
-        return int(self.par[P_NCOL])
+        return int(self.par[P_COL_NUM])
 
     def evaluate(self, hull: ref.Hull) -> dict:
         """The kernel at ``hull``: a dict with the reference's output names (``reference.Outputs``)."""
@@ -46,15 +49,22 @@ class Kernel:
         return self.evaluate(ref.Hull(t, x, y, psi, c * vx - s * vy, s * vx + c * vy, om, (vt1, vt2)))
 
     def outputs(self) -> dict:
-        d, g, n, nc = self.diag, S.G_SHOE, self.ntot, self.ncell
-        blk = lambda k: d[g + k * n:g + (k + 1) * n].copy()
-        oc = g + 5 * n
-        return dict(P=blk(0), Qx=blk(1), Qy=blk(2), Mz=blk(3), slip=blk(4),
-                    j=d[oc:oc + nc].copy(), Vsx=d[oc + nc:oc + 2 * nc].copy(), Vsy=d[oc + 2 * nc:oc + 3 * nc].copy(),
-                    world=(d[S.G_FX], d[S.G_FY], d[S.G_MZ]), body=(d[S.G_FXB], d[S.G_FYB], d[S.G_MZ]),
-                    F=(d[S.G_F1], d[S.G_F2]), R=(d[S.G_R1], d[S.G_R2]), T=tuple(d[S.G_T:S.G_T + 4]),
-                    lifts=(int(d[S.G_LIFT1]), int(d[S.G_LIFT2])), ax=d[S.G_AX], ay=d[S.G_AY],
-                    Vx=d[S.G_VX], Vy=d[S.G_VY], diag=d.copy())
+        d, par, n, nc = self.diag, self.par, self.ntot, self.ncell
+
+        def shoes(block):
+            a = L.shoe_adr(par, block)
+            return d[a:a + n].copy()
+
+        def cells(block):
+            a = L.cell_adr(par, block)
+            return d[a:a + nc].copy()
+
+        return dict(P=shoes(L.SHOE_LOAD), Qx=shoes(L.SHOE_QX), Qy=shoes(L.SHOE_QY), Mz=shoes(L.SHOE_MZ),
+                    slip=shoes(L.SHOE_SLIP), j=cells(L.CELL_SLIP), Vsx=cells(L.CELL_VSX), Vsy=cells(L.CELL_VSY),
+                    world=(d[L.G_FX], d[L.G_FY], d[L.G_MZ]), body=(d[L.G_FXB], d[L.G_FYB], d[L.G_MZ]),
+                    F=(d[L.G_F1], d[L.G_F2]), R=(d[L.G_R1], d[L.G_R2]), T=tuple(d[L.G_T:L.G_T + 4]),
+                    lifts=(int(d[L.G_LIFT1]), int(d[L.G_LIFT2])), ax=d[L.G_AX], ay=d[L.G_AY],
+                    Vx=d[L.G_VX], Vy=d[L.G_VY], diag=d.copy())
 
 
 def kernel_simulate(model: ref.Model, hull: ref.Hull, track_speeds, steps: int) -> list[tuple[ref.Hull, dict]]:

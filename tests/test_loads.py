@@ -15,7 +15,8 @@ from conftest import make_paper_vehicle
 from kernels import kernel_loads as kernel
 from trackforce.physics import reference as ref
 from trackforce.physics.loads import normal_loads
-from trackforce.physics.params import Options, Track, pack
+from trackforce.physics.packing import pack
+from trackforce.physics.params import Options, Track
 from paper_table1 import TABLE1_LOADS, TABLE1_PS, TABLE1_T1, TABLE1_TN
 
 

@@ -15,7 +15,7 @@ import pytest
 
 from trackforce.mj.plugin import history_state, register, status
 from trackforce.physics import layout
-from trackforce.mj.plugin.declare import attach, output_columns, without_plugin
+from trackforce.mj.plugin.declare import output_columns, without_plugin
 from trackforce.mj.plugin.layout import State, Status
 from trackforce.mj.plugin.params import refresh
 from trackforce.mj.scene import add_vehicle

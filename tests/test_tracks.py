@@ -14,7 +14,7 @@ from trackforce.mj.scene import add_vehicle, state_doubles
 from trackforce.mj.plugin import history_state
 from trackforce.mj.stepping import profile_value
 from trackforce.mj.tracks import Tracks
-from trackforce.physics import history
+from trackforce.physics import layout
 from trackforce.scenario.runner import run_scenario
 from trackforce.scenario.spec import InputProfile, OutputSpec, Scenario, VehicleSpec
 
@@ -161,9 +161,9 @@ def test_reset_rebuilds_history():
     fresh = _drive(model, fresh_data, Tracks(model), "a/", 300)
     np.testing.assert_array_equal(again["x"], fresh["x"])
     _drive(model, data, tracks, "a/", 10)
-    assert history_state(model, data, "a/")[history.S_VALID] == 1.0
+    assert history_state(model, data, "a/")[layout.S_VALID] == 1.0
     tracks.reset(data)
-    assert history_state(model, data, "a/")[history.S_VALID] == 0.0
+    assert history_state(model, data, "a/")[layout.S_VALID] == 0.0
 
 
 def test_apply_is_for_vehicles_without_the_plugin_and_agrees_with_it():

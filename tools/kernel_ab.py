@@ -69,7 +69,6 @@ def mj_step_address(native) -> int:
 def timer(pkg: str, situ: bool):
     """A function slice(n) -> ns per evaluation for package ``pkg``, and its diag array."""
     history = importlib.import_module(pkg + ".physics.history")
-    params = importlib.import_module(pkg + ".physics.params")
     step = importlib.import_module(pkg + ".physics.step")
     native = importlib.import_module(pkg + ".mj.native")
     vehicles = importlib.import_module(pkg + ".mj.vehicles")
@@ -78,12 +77,14 @@ def timer(pkg: str, situ: bool):
     data = mujoco.MjData(model)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")                                      # no userdata: fine here
-        par = tracks_mod.Tracks(model).slots[""].par.copy()
+        tracks = tracks_mod.Tracks(model)
+    par = tracks.slots[""].par.copy()
     st, dq = history.new_state(par)
-    diag = np.zeros(step.diag_size(par))
+    layout = importlib.import_module(pkg + ".physics.layout")
+    diag = np.zeros((layout.diag_size if hasattr(layout, "diag_size") else step.diag_size)(par))
     evaluate = step.evaluate
     fn = mj_step_address(native)
-    dt = float(par[params.P_DT])
+    dt = float(tracks.slots[""].info["dt"])
 
     @njit
     def loop(par, st, dq, diag, n, t0, m, d, with_mj):

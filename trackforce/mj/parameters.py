@@ -8,7 +8,10 @@ import warnings
 
 import mujoco
 
-from ..physics.params import P_VEPS, P_X0, P_Y0, P_YAW0, Options, Terrain, check_stability, default_slip_speed_eps, pack
+from ..physics.layout import P_VEPS, P_X0, P_Y0, P_YAW0
+from ..physics.packing import pack
+from ..physics.params import Options, Terrain
+from ..physics.stability import check_stability, default_slip_speed_eps
 from .declare import Declared, drivetrain
 
 

@@ -33,8 +33,9 @@ import numba
 import numpy as np
 from numba import njit
 
-from ..physics import history, outputs, step
-from ..physics.params import P_KNOT_CAP, P_RS, P_YAW0, Options, Terrain
+from ..physics import history, layout, outputs, step
+from ..physics.layout import P_KNOT_CAP, P_RS, P_YAW0
+from ..physics.params import Options, Terrain
 from .declare import DeclarationError, Declared, find_prefixes, read_vehicle, signature
 from .geometry import vehicle_geometry
 from .parameters import implicit_integrator, vehicle_parameters
@@ -85,15 +86,15 @@ def _apply(par, st, dq, diag, io, t, epoch):
     if io[IO_SPR1] >= 0:
         # The ground's tractive force reacts on each sprocket as the torque -r_s F_j.
         qfrc = numba.carray(f64_ptr(io[IO_QFRC]), io[IO_NV])
-        qfrc[io[IO_SPR1]] = -r_s * diag[step.G_F1]
-        qfrc[io[IO_SPR2]] = -r_s * diag[step.G_F2]
+        qfrc[io[IO_SPR1]] = -r_s * diag[layout.G_F1]
+        qfrc[io[IO_SPR2]] = -r_s * diag[layout.G_F2]
     b = 6 * io[IO_HULL]
-    xfrc[b] = diag[step.G_FX]
-    xfrc[b + 1] = diag[step.G_FY]
+    xfrc[b] = diag[layout.G_FX]
+    xfrc[b + 1] = diag[layout.G_FY]
     xfrc[b + 2] = 0.0
     xfrc[b + 3] = 0.0
     xfrc[b + 4] = 0.0
-    xfrc[b + 5] = diag[step.G_MZ]
+    xfrc[b + 5] = diag[layout.G_MZ]
 
 
 @njit(cache=True, error_model="numpy")
@@ -128,14 +129,14 @@ class _Bound:
         if in_userdata:
             self.st = data.userdata[slot.offset:slot.offset + slot.size]
             cap = slot.par[P_KNOT_CAP]
-            held = self.st[history.S_KNOT_LO:history.S_KNOT_LO + 2].tolist() + \
-                self.st[history.S_KNOT_NUM:history.S_KNOT_NUM + 2].tolist()
+            held = self.st[layout.S_KNOT_LO:layout.S_KNOT_LO + 2].tolist() + \
+                self.st[layout.S_KNOT_NUM:layout.S_KNOT_NUM + 2].tolist()
             if not all(0.0 <= v <= cap and v == int(v) for v in held):
-                self.st[history.S_VALID] = 0.0     # not a history of this layout (another time step)
+                self.st[layout.S_VALID] = 0.0     # not a history of this layout (another time step)
         else:
             self.st = np.zeros(slot.size)
         self.dq = np.zeros(history.cache_size(slot.par), np.int32)
-        self.diag = np.zeros(step.diag_size(slot.par))
+        self.diag = np.zeros(layout.diag_size(slot.par))
         d = slot.decl
         io = np.zeros(IO_SIZE, np.int64)
         io[IO_QPOS] = data.qpos.ctypes.data
@@ -179,7 +180,7 @@ class Tracks:
       model: the compiled MjModel; every vehicle declared in it (``declare`` module) is found.
       slip: slip-displacement model, "paper" or "material" (MODEL.md section 5).
       slip_speed_eps: v_eps [m/s]; None: max(0.01, 1.5 v_min) for the model's time step and
-        drivetrain (``physics.params.stability_speed``; ``info`` tells the value). A value below
+        drivetrain (``physics.stability.stability_speed``; ``info`` tells the value). A value below
         v_min warns; settings that no v_eps makes stable raise ValueError.
       history: T_h [s], the longest contact window.
       load_iterations: extra load passes within a step (MODEL.md section 8, Decision 1).
@@ -243,7 +244,7 @@ class Tracks:
                              f"(or go back to {self._dt:g} s)")
         for bound in self._bound.values():
             for b in bound:
-                b.st[history.S_VALID] = 0.0      # the histories restart in the new layout
+                b.st[layout.S_VALID] = 0.0      # the histories restart in the new layout
         self._bound.clear()
         self._last_data = self._last_ios = None
         self.slots = slots
@@ -356,7 +357,7 @@ class Tracks:
                     data.plugin_state[adr:adr + num] = 0.0
             return
         for b in self._bind(data):
-            b.st[history.S_VALID] = 0.0
+            b.st[layout.S_VALID] = 0.0
 
     def outputs(self, data: mujoco.MjData, prefix: str = "") -> dict[str, float]:
         """The SCENARIO.md columns of one vehicle at the current state (row semantics: the forces

@@ -21,7 +21,8 @@ from typing import Callable
 
 import numpy as np
 
-from ..params import Options, Terrain, Vehicle, default_slip_speed_eps
+from ..params import Options, Terrain, Vehicle
+from ..stability import default_slip_speed_eps
 from .displacement import slip_displacement
 from .kinematics import Cells, body_velocity, cells, ground_vector, slip_velocity
 from .loads import Loads, normal_loads

@@ -134,12 +134,11 @@ def test_unstable_servo_is_refused_naming_what_to_change():
 def test_a_default_eps_beyond_the_limit_is_refused():
     spec = mujoco.MjSpec()
     spec.option.timestep = 0.1
-    add_vehicle(spec, "paper", prefix="a/", history=1.0)
-    model = spec.compile()
     with pytest.raises(ValueError, match=r"vehicle a/: at time step 0.1 s the track forces need slip_speed_eps "
                                          r">= .* use a smaller timestep"):
-        Tracks(model, history=1.0)
-    Tracks(model, history=1.0, slip_speed_eps=1.0)    # the user's own v_eps above v_min is kept
+        add_vehicle(spec, "paper", prefix="a/", history=1.0)
+    add_vehicle(spec, "paper", prefix="a/", history=1.0, slip_speed_eps=1.0)   # the user's own v_eps is kept
+    assert Tracks(spec.compile()).info["a/"]["v_eps"] == 1.0
 
 
 def test_trackforce_run_refuses_an_unstable_servo(tmp_path):
@@ -165,9 +164,7 @@ def test_parked_torque_drivetrain_stays_parked():
     tracks = Tracks(model)
     spr = [model.joint(f"a/sprocket_{side}").qposadr[0] for side in ("right", "left")]
     data.ctrl[:] = 0.0
-    for _ in range(30000):
-        tracks.apply(data)
-        mujoco.mj_step(model, data)
+    mujoco.mj_step(model, data, nstep=30000)
     out = tracks.outputs(data, "a/")
     assert math.hypot(out["x"], out["y"]) < 1e-3
     assert np.all(np.abs(data.qpos[spr]) * 0.25 < 1e-4)      # the tracks moved by less than 0.1 mm

@@ -152,13 +152,13 @@ def test_two_parameters_the_run_cannot_tell_apart_are_flagged():
     assert any("a and b are not separable" in w for w in u.warnings)
 
 
-def test_trackforce_fit_is_callable_and_importing_it_loads_no_mujoco():
+def test_trackforce_fit_is_callable_and_importing_it_loads_no_optimiser():
     import subprocess
     import sys
 
     code = ("import sys, trackforce; f = trackforce.fit; import trackforce.fit.cli; "
             "print(callable(f), callable(trackforce.fit), "
-            "sorted({m.split('.')[0] for m in sys.modules} & {'mujoco', 'numba', 'scipy'}))")
+            "sorted(m for m in sys.modules if m.startswith(('scipy.optimize', 'matplotlib'))))")
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
     assert res.stdout.split() == ["True", "True", "[]"]

@@ -30,10 +30,10 @@ from trackforce.mj.tracks import Tracks
 spec = mujoco.MjSpec()
 spec.option.timestep = 2e-3
 spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
-add_vehicle(spec, "paper", prefix="a/", history=2.0)
+add_vehicle(spec, "paper", prefix="a/", history=2.0, plugin=False)
 model = spec.compile()
 data = mujoco.MjData(model)
-tracks = Tracks(model, history=2.0)
+tracks = Tracks(model)
 right, left = model.actuator("a/track_right").id, model.actuator("a/track_left").id
 data.qvel[model.joint("a/slide_x").dofadr[0]] = 3.0
 for n in range(100):                       # 0.2 s: straight at 3 m/s, then a step steer at 0.04 s
@@ -80,9 +80,9 @@ def _scene(integrator=None):
     if integrator is not None:
         spec.option.integrator = integrator
     spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
-    add_vehicle(spec, "paper", prefix="a/", history=2.0)
+    add_vehicle(spec, "paper", prefix="a/", history=2.0, plugin=False)
     model = spec.compile()
-    return model, mujoco.MjData(model), Tracks(model, history=2.0)
+    return model, mujoco.MjData(model), Tracks(model)
 
 
 def test_debug_step_is_apply_then_mj_step():

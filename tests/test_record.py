@@ -492,7 +492,6 @@ def test_scene_recording_of_two_mujoco_vehicles(tmp_path):
             for p, (vr, vl) in speeds.items():
                 data.ctrl[model.actuator(p + "track_right").id] = vr * min(1.0, data.time)
                 data.ctrl[model.actuator(p + "track_left").id] = vl * min(1.0, data.time)
-            tracks.apply(data)
             rows = {p: tracks.outputs(data, p) for p in tracks.prefixes}
             rec.append_all(data.time, rows)
             for p in speeds:
@@ -508,9 +507,9 @@ def test_scene_recording_of_two_mujoco_vehicles(tmp_path):
     assert abs(trans[0][0][1] - 30.0) < 1e-9
 
 
-def test_importing_record_imports_neither_mujoco_nor_numba():
+def test_importing_record_imports_no_rerun():
     code = ("import sys, trackforce.record; "
-            "bad = [m for m in ('mujoco', 'numba', 'rerun') if m in sys.modules]; "
+            "bad = [m for m in ('rerun', 'pyarrow') if m in sys.modules]; "
             "assert not bad, bad")
     root = Path(__file__).resolve().parents[1]
     subprocess.run([sys.executable, "-c", code], check=True, cwd=root, timeout=60)

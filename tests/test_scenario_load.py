@@ -434,8 +434,9 @@ def test_csv_path_must_be_a_string(tmp_path):
 # Scenarios and the CLI work without the optional extras
 # ------------------------------------------------------------------------------------------
 
-HEAVY = ("rerun", "pyarrow", "matplotlib", "ray", "scipy")
-"""The optional extras (recording, sweeps' tables and plots, Ray, fitting): imported where used."""
+HEAVY = ("rerun", "pyarrow", "matplotlib", "ray", "scipy.optimize")
+"""The optional extras (recording, sweeps' tables and plots, Ray, fitting): imported where used
+(numba itself loads a little of scipy when it is installed)."""
 
 
 LIGHT_MODULES = sorted(str(p.relative_to(ROOT)) for p in [

@@ -12,7 +12,7 @@ written into ``xfrc_applied`` between them, as one ``tracks.apply`` then ``mj_st
 it with ``NUMBA_DISABLE_JIT=1`` and the kernels are plain Python (``physics.ptr``): a
 breakpoint in ``physics/step.py`` stops there, and the numbers are the compiled ones. The
 engine plugin cannot run then (its callbacks are compiled C functions), so this path steps a
-vehicle declared without it (``add_vehicle``, not ``plugin.attach``).
+vehicle declared without it (``add_vehicle(..., plugin=False)``).
 """
 
 from __future__ import annotations

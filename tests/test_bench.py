@@ -4,18 +4,23 @@ import json
 
 from trackforce.cli import main
 
-KEYS = {"bare_python_us", "bare_compiled_us", "python_step_us", "compiled_step_us", "material_compiled_step_us",
-        "wheel_workaround_us", "batch_speedup_2_threads", "history_bytes_per_vehicle"}
+from trackforce.bench import ALIASES
+
+KEYS = {"bare_nstep_us", "plugin_nstep_us", "bare_python_loop_us", "plugin_python_loop_us", "material_nstep_us",
+        "wheel_workaround_us", "rollout_speedup_2_threads", "state_bytes_per_vehicle"}
 
 
-def test_bench_json_has_every_figure(capsys):
+def test_bench_json_has_every_figure_and_the_old_keys_as_aliases(capsys):
     assert main(["bench", "--json", "--steps", "500", "--repeats", "1"]) == 0
     captured = capsys.readouterr()
     res = json.loads(captured.out)   # stdout is the JSON object alone; the table went to stderr
-    assert "history per vehicle" in captured.err
+    assert "state per vehicle" in captured.err and "compiled_step_us" not in captured.err
     assert KEYS <= set(res)
     assert all(v is not None and v > 0 for k, v in res.items() if k in KEYS)
-    assert res["history_bytes_per_vehicle"] < 2_000_000
+    assert {"compiled_step_us", "python_step_us", "bare_compiled_us", "bare_python_us", "batch_speedup_2_threads",
+            "history_bytes_per_vehicle", "compiled_over_bare"} <= set(ALIASES)
+    assert all(res[old] == res[new] for old, new in ALIASES.items())
+    assert res["state_bytes_per_vehicle"] <= 65_536
 
 
 def test_bench_rejects_bad_arguments(capsys):

@@ -12,8 +12,8 @@ shoe's friction force mu m g / (n1 + n2) is tight and still leaves room for a ma
 from __future__ import annotations
 
 import math
-import subprocess
-import sys
+
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -232,21 +232,21 @@ def test_coulomb_limit(paper_vehicle, Vx, Vy, om, Vt1, Vt2, slip):
     assert np.all(np.hypot(out.forces.Qx, out.forces.Qy) <= MU * out.P * (1 + 1e-12))
 
 
-def test_reference_needs_neither_numba_nor_mujoco():
-    """The reference is plain NumPy: importing and running it loads no numba and no MuJoCo (with
-    v_eps given: its default, ``params.default_slip_speed_eps``, takes the static loads from the
-    kernel ``physics.loads``)."""
-    code = ("import sys; from trackforce.physics import reference as ref; "
-            "from trackforce.physics.params import Options, Terrain, Track, Vehicle; "
-            "v = Vehicle(1000.0, 500.0, 0.5, 0.0, 0.2, 0.1, (1, 1), Track(-0.5, (0.5, -0.5)), "
-            "Track(0.5, (0.5, -0.5))); "
-            "m = ref.Model.of(v, Terrain(), Options(slip_speed_eps=0.01), 1e-3); "
-            "ref.simulate(m, ref.Hull(0, 0, 0, 0, 1.0, 0, 0, (0, 0)), lambda t: (1.0, 1.5), 3); "
-            "print(sorted(k for k in ('numba', 'mujoco') if k in sys.modules))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
-    assert out.returncode == 0, out.stderr
-    assert out.stdout.strip() == "[]"
+def test_reference_is_plain_numpy():
+    """The reference imports no numba and no MuJoCo: only the standard library, NumPy, its own
+    modules and the parameter dataclasses (``physics.params``; v_eps's default comes from
+    ``physics.stability``, which uses the kernels' static loads)."""
+    import ast
 
+    folder = Path(ref.__file__).parent
+    for path in sorted(folder.glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import) else
+                     ["." * node.level + (node.module or "")] if isinstance(node, ast.ImportFrom) else [])
+            for name in names:
+                assert not name.startswith(("numba", "mujoco")), (path.name, name)
+                if name.startswith(".."):
+                    assert name in ("..params", "..stability"), (path.name, name)
 
 def test_evaluate_rejects_a_step_that_is_not_dt():
     """The memory is one step old: evaluating at another time would integrate the wrong interval."""

@@ -144,6 +144,21 @@ def set_drivetrain(spec: mujoco.MjSpec, prefix: str, mode: str, sprocket_inertia
                 act.forcerange = [-torque_limit, torque_limit]
 
 
+def _plugin_sizes(vehicle: mujoco.MjSpec, scene: mujoco.MjSpec, prefix: str, options: dict) -> tuple[int, int, int]:
+    """The engine plugin's sizes for the vehicle (``plugin.plugin_sizes``), measured on the
+    vehicle alone with the scene's time step, gravity and integrator: it checks the vehicle's
+    stability limits (ValueError) before the scene is changed, and compiles the vehicle rather
+    than the whole scene."""
+    from .plugin import attach, plugin_sizes
+
+    probe = mujoco.MjSpec()
+    for name in ("timestep", "gravity", "integrator"):
+        setattr(probe.option, name, getattr(scene.option, name))
+    probe.attach(vehicle.copy(), frame=probe.worldbody.add_frame(), prefix=prefix)
+    attach(probe, prefix, **options)
+    return plugin_sizes(probe, prefix)
+
+
 def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0, 0.0), yaw_deg: float = 0.0, *,
                 drivetrain: str = "kinematic", sprocket_inertia: float = 40.0, servo_gain: float = 2.0e4,
                 torque_limit: float | None = 1.5e4, history: float | None = None, slip: str | None = None,
@@ -183,13 +198,15 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
         c, s = _saved_exactly(math.cos(turned), math.sin(turned))
         child.joint("slide_x").axis = [c, -s, 0]
         child.joint("slide_y").axis = [s, c, 0]
+    options = dict(history=history, slip=slip, slip_speed_eps=slip_speed_eps, load_iterations=load_iterations)
+    if plugin:
+        sizes = _plugin_sizes(child, spec, prefix, options)        # raises before the scene changes
     frame = spec.worldbody.add_frame(pos=[float(pos[0]), float(pos[1]), 0.0])
     spec.attach(child, frame=frame, prefix=prefix)
     if plugin:
         from .plugin import attach
 
-        attach(spec, prefix, history=history, slip=slip, slip_speed_eps=slip_speed_eps,
-               load_iterations=load_iterations, sensor=sensor)
+        attach(spec, prefix, sensor=sensor, sizes=sizes, **options)
     else:
         horizon = Options.history if history is None else history
         spec.nuserdata = int(spec.nuserdata) + state_doubles(float(spec.option.timestep), horizon)

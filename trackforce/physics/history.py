@@ -35,7 +35,7 @@ cap's (the material there has left the span since, one way or the other), so the
 dropped then, and when the knot after it is older than t - T_h. A track running one way keeps
 about L_j/delta_j knots plus the sparse ones in time; ``params.history_knots`` adds room for
 back-and-forth travel. A ring that is full all the same (travel back and forth of more than
-1.5 spans within T_h) drops its oldest knot: the window is then capped at the oldest knot kept
+1.48 spans within T_h) drops its oldest knot: the window is then capped at the oldest knot kept
 rather than at t - T_h. The steady pre-history of Decision 3 fills the rings at a rebuild.
 
 Everything the next step depends on is the float64 state ``st`` (layout: ``layout``; it can

@@ -235,8 +235,10 @@ Decision 5). The trade-off of this choice is measured by tools/history_tradeoff.
 HISTORY_TIME_KNOTS = 120
 """Knots per horizon at standstill: a knot also when dt_max = N·dt/120 has passed since the
 last one (0.25 s at T_h = 30 s), for the T_h cap and slow creep."""
-HISTORY_SPARE = 0.5
-"""Room for back-and-forth travel, as a share of the span's knots (see ``history_knots``)."""
+HISTORY_SPARE = 0.48
+"""Room for back-and-forth travel, as a share of the span's knots (see ``history_knots``): with
+the engine plugin's own slots (its status, the sensor's row, the search hints) a vehicle's state
+is then 65 040 bytes, within MuJoCo-state budget of 64 kB (65 536 B) of issue 12."""
 
 
 def history_samples(history: float, dt: float) -> int:

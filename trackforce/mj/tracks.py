@@ -24,89 +24,20 @@ MjData outside it. Trackforce owns ``userdata[0:Tracks.userdata_size]``.
 from __future__ import annotations
 
 import copy
-import math
 import warnings
 import weakref
 
 import mujoco
-import numba
 import numpy as np
-from numba import njit
 
-from ..physics import history, layout, outputs, step
-from ..physics.layout import P_KNOT_CAP, P_RS, P_YAW0
+from ..physics import history, layout, outputs
 from ..physics.params import Options, Terrain
+from .binding import Bound, apply_all, apply_io, weakrefable, write_row_io
 from .declare import DeclarationError, Declared, find_prefixes, read_vehicle, signature
 from .geometry import vehicle_geometry
 from .parameters import implicit_integrator, vehicle_parameters
 from .plugin.layout import INSTANCE_SUFFIX, SENSOR_SUFFIX
 from .plugin.params import options_of
-from ..physics.ptr import f64_ptr, i32_ptr
-
-# Layout of the int64 ``io`` array of one vehicle in one MjData.
-IO_QPOS, IO_QVEL, IO_QACC, IO_XFRC, IO_CTRL = range(5)        # addresses of MjData arrays
-IO_QX, IO_QY, IO_QYAW, IO_DX, IO_DY, IO_DYAW, IO_HULL, IO_ACT1, IO_ACT2, IO_NQ, IO_NV, IO_NU, IO_NBODY = range(5, 18)
-IO_QFRC, IO_SPR1, IO_SPR2 = 18, 19, 20   # qfrc_applied address; sprocket dofs (-1: kinematic tracks)
-IO_PAR, IO_ST, IO_DQ, IO_DIAG = 21, 22, 23, 24   # addresses of the vehicle's own arrays
-IO_SIZE = 25
-
-
-@njit(cache=True, error_model="numpy")
-def apply_io(io, t):
-    """``_apply`` for one vehicle in one MjData, everything addressed through ``io`` (one array
-    to pass from Python: numba charges per array argument)."""
-    _apply(f64_ptr(io[IO_PAR]), f64_ptr(io[IO_ST]), i32_ptr(io[IO_DQ]), f64_ptr(io[IO_DIAG]), io, t, 0)
-
-
-@njit(cache=True, error_model="numpy")
-def apply_all(ios, t):
-    """``apply_io`` for every vehicle of one MjData: rows of ``ios``, one numba call in all."""
-    for k in range(ios.shape[0]):
-        apply_io(ios[k], t)
-
-
-@njit(cache=True, error_model="numpy")
-def _apply(par, st, dq, diag, io, t, epoch):
-    """Evaluate one vehicle in one MjData (addresses in ``io``) and write its xfrc_applied."""
-    qpos = numba.carray(f64_ptr(io[IO_QPOS]), io[IO_NQ])
-    qvel = numba.carray(f64_ptr(io[IO_QVEL]), io[IO_NV])
-    xfrc = numba.carray(f64_ptr(io[IO_XFRC]), 6 * io[IO_NBODY])
-    ctrl = numba.carray(f64_ptr(io[IO_CTRL]), max(io[IO_NU], 1))
-    dx, dy, dyaw = io[IO_DX], io[IO_DY], io[IO_DYAW]
-    r_s = par[P_RS]
-    if io[IO_SPR1] >= 0:
-        # Drivetrain (MODEL.md section 9a): the track speed is r_s times the sprocket's speed.
-        vt1 = r_s * qvel[io[IO_SPR1]]
-        vt2 = r_s * qvel[io[IO_SPR2]]
-    else:
-        vt1 = ctrl[io[IO_ACT1]]
-        vt2 = ctrl[io[IO_ACT2]]
-    step.evaluate_p(par, st, dq, diag, t, qpos[io[IO_QX]], qpos[io[IO_QY]], qpos[io[IO_QYAW]] + par[P_YAW0],
-                  qvel[dx], qvel[dy], qvel[dyaw], vt1, vt2, epoch)
-    if io[IO_SPR1] >= 0:
-        # The ground's tractive force reacts on each sprocket as the torque -r_s F_j.
-        qfrc = numba.carray(f64_ptr(io[IO_QFRC]), io[IO_NV])
-        qfrc[io[IO_SPR1]] = -r_s * diag[layout.G_F1]
-        qfrc[io[IO_SPR2]] = -r_s * diag[layout.G_F2]
-    b = 6 * io[IO_HULL]
-    xfrc[b] = diag[layout.G_FX]
-    xfrc[b + 1] = diag[layout.G_FY]
-    xfrc[b + 2] = 0.0
-    xfrc[b + 3] = 0.0
-    xfrc[b + 4] = 0.0
-    xfrc[b + 5] = diag[layout.G_MZ]
-
-
-@njit(cache=True, error_model="numpy")
-def _row(par, diag, io, row, t, r_s):
-    qpos = numba.carray(f64_ptr(io[IO_QPOS]), io[IO_NQ])
-    qvel = numba.carray(f64_ptr(io[IO_QVEL]), io[IO_NV])
-    psi = qpos[io[IO_QYAW]] + par[P_YAW0]
-    c, s = math.cos(psi), math.sin(psi)
-    vxw, vyw = qvel[io[IO_DX]], qvel[io[IO_DY]]
-    outputs.write_row(par, diag, row, t, qpos[io[IO_QX]], qpos[io[IO_QY]], psi,
-                      c * vxw + s * vyw, -s * vxw + c * vyw, qvel[io[IO_DYAW]], r_s)
-
 
 class _Slot:
     """One vehicle of the model: its declaration, flat parameters and place in userdata."""
@@ -119,51 +50,6 @@ class _Slot:
         self.columns = outputs.column_names(decl.vehicle.right.n, decl.vehicle.left.n)
         self.info = info
         self.signature = (decl.hull, decl.qpos, decl.dof, decl.actuators, decl.sprockets)
-
-
-class _Bound:
-    """Arrays of one vehicle bound to one MjData (the per-data cache)."""
-
-    def __init__(self, slot: _Slot, model, data, in_userdata: bool):
-        self.data_ref = weakref.ref(data) if _weakrefable(data) else (lambda d=data: d)
-        if in_userdata:
-            self.st = data.userdata[slot.offset:slot.offset + slot.size]
-            cap = slot.par[P_KNOT_CAP]
-            held = self.st[layout.S_KNOT_LO:layout.S_KNOT_LO + 2].tolist() + \
-                self.st[layout.S_KNOT_NUM:layout.S_KNOT_NUM + 2].tolist()
-            if not all(0.0 <= v <= cap and v == int(v) for v in held):
-                self.st[layout.S_VALID] = 0.0     # not a history of this layout (another time step)
-        else:
-            self.st = np.zeros(slot.size)
-        self.dq = np.zeros(history.cache_size(slot.par), np.int32)
-        self.diag = np.zeros(layout.diag_size(slot.par))
-        d = slot.decl
-        io = np.zeros(IO_SIZE, np.int64)
-        io[IO_QPOS] = data.qpos.ctypes.data
-        io[IO_QVEL] = data.qvel.ctypes.data
-        io[IO_QACC] = data.qacc.ctypes.data
-        io[IO_XFRC] = data.xfrc_applied.ctypes.data
-        io[IO_CTRL] = data.ctrl.ctypes.data if model.nu else data.qpos.ctypes.data
-        io[IO_QX], io[IO_QY], io[IO_QYAW] = d.qpos
-        io[IO_DX], io[IO_DY], io[IO_DYAW] = d.dof
-        io[IO_HULL] = d.hull
-        io[IO_ACT1], io[IO_ACT2] = d.actuators
-        io[IO_NQ], io[IO_NV], io[IO_NU], io[IO_NBODY] = model.nq, model.nv, model.nu, model.nbody
-        io[IO_QFRC] = data.qfrc_applied.ctypes.data
-        io[IO_SPR1], io[IO_SPR2] = d.sprockets
-        io[IO_PAR], io[IO_ST] = slot.par.ctypes.data, self.st.ctypes.data
-        io[IO_DQ], io[IO_DIAG] = self.dq.ctypes.data, self.diag.ctypes.data
-        self.io = io
-        # Keep the MjData arrays alive as long as their addresses are in use.
-        self._keep = (data.qpos, data.qvel, data.qacc, data.xfrc_applied, data.ctrl, data.qfrc_applied)
-
-
-def _weakrefable(obj) -> bool:
-    try:
-        weakref.ref(obj)
-        return True
-    except TypeError:
-        return False
 
 
 class Tracks:
@@ -213,7 +99,7 @@ class Tracks:
         self.options = Options(**given)
         self._terrain = terrain
         self._decls = [read_vehicle(model, p) for p in prefixes]
-        self._bound: dict[int, list[_Bound]] = {}
+        self._bound: dict[int, list[Bound]] = {}
         self._last_data = None     # apply()'s shortcut for the MjData it saw last
         self._last_ios = None
         self._warned_status: set[str] = set()
@@ -310,7 +196,7 @@ class Tracks:
                 raise ValueError(f"trackforce: this MjData belongs to another model (vehicle {p or '(no prefix)'} "
                                  f"has other bodies, joints or actuators): build Tracks(model) for that model")
 
-    def _bind(self, data: mujoco.MjData) -> list[_Bound]:
+    def _bind(self, data: mujoco.MjData) -> list[Bound]:
         self._follow_timestep()
         key = id(data)
         bound = self._bound.get(key)
@@ -322,9 +208,9 @@ class Tracks:
                           f"track history is kept outside MjData (copies and restored states will not carry it): "
                           f"make room with add_vehicle(..., plugin=False) or mj.edit.ensure_userdata", stacklevel=3)
             self._warned_userdata = True
-        bound = [_Bound(s, self.model, data, self.in_userdata) for s in self.slots.values()]
+        bound = [Bound(s, self.model, data, self.in_userdata) for s in self.slots.values()]
         self._bound[key] = bound
-        if _weakrefable(data):
+        if weakrefable(data):
             weakref.finalize(data, self._bound.pop, key, None)
         return bound
 
@@ -373,7 +259,7 @@ class Tracks:
             b = self._bind(data)[i]
             apply_io(b.io, data.time)
             row = np.empty(len(s.columns))
-            _row(s.par, b.diag, b.io, row, data.time, s.decl.vehicle.sprocket_radius)
+            write_row_io(s.par, b.diag, b.io, row, data.time, s.decl.vehicle.sprocket_radius)
         out = dict(zip(s.columns, row.tolist()))
         if "status" in out and out["status"] != 0 and prefix not in self._warned_status:
             self._warned_status.add(prefix)

@@ -223,13 +223,15 @@ def compute_instance(m, d, instance, capability):
     st[State.NUMERIC] = k
     p = f64_ptr(pointer_at(m, _M_NUMDATA) + 8 * int_elem(m, _M_NUMADR, k))
     size = int_elem(m, _M_NUMSIZE, k)
+    packed = size > PAR_HEADER and p[Par.FORMAT] == FORMAT
+    if packed:
+        stage = mjplugin.PLUGIN_PASSIVE if p[Par.SPROCKET_RIGHT] >= 0 else mjplugin.PLUGIN_ACTUATOR
+        if capability != stage:
+            return                          # the vehicle's other force stage does the checks
     if not parameters_fit(m, p, size):
         st[State.STATUS] = Status.STALE_PARAMETERS
-        if size > PAR_HEADER and p[Par.FORMAT] == FORMAT and p[Par.NBODY] == size_at(m, _M_NBODY):
+        if packed and p[Par.NBODY] == size_at(m, _M_NBODY):
             _clear_force(d, p)              # the same bodies: the force body's row, no one else's
-        return
-    stage = mjplugin.PLUGIN_PASSIVE if p[Par.SPROCKET_RIGHT] >= 0 else mjplugin.PLUGIN_ACTUATOR
-    if capability != stage:
         return
     if nstate < p[Par.STATE_NUM]:
         st[State.STATUS] = Status.STATE_TOO_SMALL

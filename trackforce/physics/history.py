@@ -24,7 +24,10 @@ the latest knot with S_j below S_j(t) - a or above S_j(t) + b, then tau0 where S
 between that knot and the next one (or the head), crosses the threshold, every signal
 interpolated there with the same fraction. The latest knot below a threshold is always a
 *suffix minimum* of S_j (every later knot is larger), so a monotone deque of suffix minima
-and one of suffix maxima per track answer it by bisection, O(1) amortised to maintain per knot.
+and one of suffix maxima per track answer it by a search (a gallop from a hint, then bisection),
+O(1) amortised to maintain per knot. One fast path answers the usual case from the knot ring
+without the search: the knot found last step, or the one after it, when every knot since is in
+the deque (``_run_knot``; tests check it against the search on every step).
 Without a crossing after t - T_h the window starts at t - T_h, the signals interpolated in time
 between the knots around it (Decision 4).
 
@@ -59,7 +62,8 @@ from .params import (COL_A, COL_B, COL_STRIDE, COL_TRACK, P_DT, P_KNOT_CAP, P_KN
                      P_NCOL, P_NH, P_OFF_COL, P_SLIP, P_TRAIL1)
 
 HINTS = 2
-"""Search hints per column in ``dq``: the deque slot to try first on the near (min) and far side."""
+"""Search hints per column in ``dq``: the ring position of the knot found last step, on the near
+(min) and far side."""
 TIME_TOL = 1e-6
 """Times within TIME_TOL dt count as equal (the time MuJoCo accumulates is a sum of steps)."""
 
@@ -335,29 +339,22 @@ def _key(st, kb, db, dlo, i, m, sign):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _last_below(st, kb, db, dlo, size, m, sign, kt, hint):
-    """Last logical index i of a deque whose key sign*S_j is < kt (keys increase with i), given
-    that the front's is (the caller checks that once per track: ``_track``).
+    """The search: the last logical index i of a deque whose key sign*S_j is < kt (keys increase
+    with i), given that the front's is (the caller checks that once per track: ``_track``).
 
-    Gallops from ``hint`` (a logical index; any value is correct, a good one is fast)."""
+    Gallops from ``hint`` (a logical index; any value is correct, a good one is fast), then
+    bisects."""
     i = hint
     if i < 0 or i >= size:
         i = size - 1
+    step = 1
     if _key(st, kb, db, dlo, i, m, sign) < kt:
-        # The usual cases: the hint itself (the window started after the same knot last step)
-        # or the one after it (the track has travelled on past a knot since).
-        if i + 1 == size or _key(st, kb, db, dlo, i + 1, m, sign) >= kt:
-            return i
-        i += 1
-        if i + 1 == size or _key(st, kb, db, dlo, i + 1, m, sign) >= kt:
-            return i
-        step = 1                            # the answer is further on: gallop towards the newest end
-        while i + step < size and _key(st, kb, db, dlo, i + step, m, sign) < kt:
+        while i + step < size and _key(st, kb, db, dlo, i + step, m, sign) < kt:   # towards the newest
             i += step
             step *= 2
         lo_i, hi = i, min(i + step, size)   # key at lo_i is < kt; at hi >= kt (or hi == size)
     else:
-        step = 1                            # the answer is before i: gallop towards the oldest end
-        hi = i                              # key at hi is >= kt
+        hi = i                              # key at hi is >= kt: gallop towards the oldest
         while hi - step > 0 and _key(st, kb, db, dlo, hi - step, m, sign) >= kt:
             hi -= step
             step *= 2
@@ -369,6 +366,32 @@ def _last_below(st, kb, db, dlo, size, m, sign, kt, hint):
         else:
             hi = mid
     return lo_i
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _run_knot(st, kb, db, dlo, size, m, sign, kt, pos, age):
+    """The fast path: the search's answer read off the knot ring, or -1 (ask the search).
+
+    If the deque's last age + 1 entries are the ring positions pos, pos + 1, ..., the newest
+    (checked at one entry: positions strictly increase in age along a deque, so the entry age
+    places from the back is pos only then), every knot from pos on is in the deque, so their
+    keys sign*S_j strictly increase; the latest knot with key < kt is then pos if the next
+    knot's key is >= kt (or pos is the newest), pos + 1 if the one after that's is: the usual
+    cases, since the answer moves on by at most a knot per step in steady travel. Two loads that
+    do not depend on each other (the deque entry, the knot), where the search reads a deque
+    entry and then its knot."""
+    if age >= size or int(st[db + _wrap(dlo + size - 1 - age, m)]) != pos:
+        return -1
+    if sign * st[kb + KNOT_SIZE * pos + K_S] >= kt:
+        return -1                                           # the answer is before pos
+    for _ in range(2):
+        if age == 0:
+            return pos
+        nxt = _wrap(pos + 1, m)
+        if sign * st[kb + KNOT_SIZE * nxt + K_S] >= kt:
+            return pos
+        pos, age = nxt, age - 1
+    return -1
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -402,22 +425,26 @@ def _interpolate(st, head, kb, pos, newest, j, f, m, t_now, ground, out, o):
 @njit(cache=True, error_model="numpy", inline="always")
 def _side(st, dq, hslot, kb, db, dlo, size, m, newest, sign, thr, front):
     """The latest knot of track j beyond ``thr`` on one side (sign 1: S_j < thr, the suffix
-    minima's deque; -1: S_j > thr, the maxima's), by ``_last_below`` from the column's hint in
-    dq[hslot] (updated); returns (its age in knots before the newest, its ring position), or
-    (m, 0) if there is none. ``front``: S_j at the deque's front, the ring's extreme."""
+    minima's deque; -1: S_j > thr, the maxima's): by the fast path ``_run_knot`` from the
+    column's hint in dq[hslot] (the ring position found last step; updated), else by the search
+    ``_last_below`` from where that knot would be in the deque. Returns (its age in knots before
+    the newest, its ring position), or (m, 0) if there is none. ``front``: S_j at the deque's
+    front, the ring's extreme."""
     if sign * front >= sign * thr:
         return m, 0                        # the usual answer on the side the track is not moving to
-    hint = dq[hslot] - dlo                 # the hint is a deque slot: its logical index
-    if hint < 0:
-        hint += m
-    i = _last_below(st, kb, db, dlo, size, m, sign, sign * thr, hint)
-    if i < 0:
-        return m, 0
-    slot = _wrap(dlo + i, m)
-    pos = int(st[db + slot])
-    dq[hslot] = slot                        # next step the answer is this knot or one of the next
-    age = newest - pos
-    return (age + m if age < 0 else age), pos
+    kt = sign * thr
+    pos = dq[hslot]
+    age = m                                # (a hint outside the ring: no fast path, search from the back)
+    if 0 <= pos < m:
+        age = newest - pos
+        if age < 0:
+            age += m
+    ans = _run_knot(st, kb, db, dlo, size, m, sign, kt, pos, age)
+    if ans < 0:
+        ans = int(st[db + _wrap(dlo + _last_below(st, kb, db, dlo, size, m, sign, kt, size - 1 - age), m)])
+    dq[hslot] = ans                        # next step the answer is this knot or one of the next
+    age = newest - ans
+    return (age + m if age < 0 else age), ans
 
 
 @njit(cache=True, error_model="numpy", inline="always")

@@ -167,6 +167,27 @@ def check_against_naive(drv, everything=True):
     return taus
 
 
+def check_fast_path(drv):
+    """The fast path alone, with the hints as the last step left them, against the plain scan
+    over the stored knots: where it answers, it names the latest knot below S_j(t) - a (above
+    S_j(t) + b), on either side of every column. Returns (the sides it answered, the sides with
+    a knot beyond the threshold); the search answers the others (``check_against_naive``)."""
+    m = int(drv.par[P_KNOT_CAP])
+    stored = [drv.knots(j)[1] for j in range(2)]
+    out = np.empty(2, np.int64)
+    answered = beyond_any = 0
+    for col, (j, a, b) in enumerate(drv.cols):
+        H.fast_path_knots(drv.par, drv.st, drv.dq, drv.head, col, out)
+        s_now = drv.head[L.SIG_S1 + j]
+        for side, beyond in enumerate((stored[j] < s_now - a, stored[j] > s_now + b)):
+            beyond_any += bool(beyond.any())
+            if out[side] >= 0:
+                latest = np.flatnonzero(beyond)[-1]
+                assert out[side] == (int(drv.st[L.S_KNOT_LO + j]) + latest) % m, (drv.n, col, side)
+                answered += 1
+    return answered, beyond_any
+
+
 def piecewise(segments, n):
     """Track-speed samples from (value, length) segments, linear ramps of 3 steps between them."""
     out = []
@@ -187,6 +208,7 @@ def run_profile(vehicle, terrain, slip, v1, v2, seed, capacity=None):
     for n in range(len(v1)):
         vx, vy, om = rng.normal(0, 2), rng.normal(0, 0.3), rng.normal(0, 0.3)
         drv.step(float(v1[n]), float(v2[n]), x, y, psi, vx, vy, om)
+        check_fast_path(drv)
         x += drv.dt * (math.cos(psi) * vx - math.sin(psi) * vy)
         y += drv.dt * (math.sin(psi) * vx + math.cos(psi) * vy)
         psi += drv.dt * om
@@ -220,6 +242,22 @@ def test_window_start_matches_backward_scan(paper_vehicle, paper_terrain, slip, 
     if name == "acceleration":    # the span trim was exercised: knots within the horizon were dropped
         for j in range(2):
             assert drv.t[-1] - drv.knots(j)[0][0] < drv.H - 10 * DT
+
+
+@pytest.mark.parametrize("dt", [DT, 1e-3])
+def test_fast_path_answers_steady_travel(paper_vehicle, paper_terrain, dt):
+    """In steady travel (one track forwards, one backwards, a knot every step or every few) the
+    fast path answers every column side with a knot beyond its threshold on every step once the
+    hints are set (the other sides' windows are the horizon), and names the same knot as the
+    plain scan (``check_fast_path``)."""
+    drv = Driver(paper_vehicle, paper_terrain, dt=dt)
+    for n in range(60):
+        drv.step(2.5, -1.5)
+        answered, beyond = check_fast_path(drv)
+        assert beyond >= len(drv.cols) // 2
+        if n >= 2:
+            assert answered == beyond, n
+        check_against_naive(drv, everything=False)
 
 
 def test_full_ring_caps_at_its_oldest_knot(paper_vehicle, paper_terrain):

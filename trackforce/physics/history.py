@@ -26,8 +26,8 @@ interpolated there with the same fraction. The latest knot below a threshold is 
 *suffix minimum* of S_j (every later knot is larger), so a monotone deque of suffix minima
 and one of suffix maxima per track answer it by a search (a gallop from a hint, then bisection),
 O(1) amortised to maintain per knot. One fast path answers the usual case from the knot ring
-without the search: the knot found last step, or the one after it, when every knot since is in
-the deque (``_run_knot``; tests check it against the search on every step).
+without the search: a knot of about the age of last step's answer, when every knot since is in
+the deque (``_run_knot``; tests check it against a plain scan on every step).
 Without a crossing after t - T_h the window starts at t - T_h, the signals interpolated in time
 between the knots around it (Decision 4).
 
@@ -62,8 +62,8 @@ from .params import (COL_A, COL_B, COL_STRIDE, COL_TRACK, P_DT, P_KNOT_CAP, P_KN
                      P_NCOL, P_NH, P_OFF_COL, P_SLIP, P_TRAIL1)
 
 HINTS = 2
-"""Search hints per column in ``dq``: the ring position of the knot found last step, on the near
-(min) and far side."""
+"""Search hints per column in ``dq``: the age (knots before the newest) of the knot found last
+step, on the near (min) and far side."""
 TIME_TOL = 1e-6
 """Times within TIME_TOL dt count as equal (the time MuJoCo accumulates is a sum of steps)."""
 
@@ -369,29 +369,33 @@ def _last_below(st, kb, db, dlo, size, m, sign, kt, hint):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _run_knot(st, kb, db, dlo, size, m, sign, kt, pos, age):
+def _run_knot(st, kb, db, dlo, size, m, newest, sign, kt, age):
     """The fast path: the search's answer read off the knot ring, or -1 (ask the search).
 
-    If the deque's last age + 1 entries are the ring positions pos, pos + 1, ..., the newest
-    (checked at one entry: positions strictly increase in age along a deque, so the entry age
-    places from the back is pos only then), every knot from pos on is in the deque, so their
-    keys sign*S_j strictly increase; the latest knot with key < kt is then pos if the next
-    knot's key is >= kt (or pos is the newest), pos + 1 if the one after that's is: the usual
-    cases, since the answer moves on by at most a knot per step in steady travel. Two loads that
-    do not depend on each other (the deque entry, the knot), where the search reads a deque
-    entry and then its knot."""
-    if age >= size or int(st[db + _wrap(dlo + size - 1 - age, m)]) != pos:
+    ``age``: the answer's age (in knots before the newest) last step. In steady travel the
+    answer and the newest knot move on together, so the age changes by at most one: the
+    candidates are the knots of ages age + 1, age, age - 1 (those in the deque). If the deque's
+    last top + 1 entries are the ring's last top + 1 knots, top the oldest candidate's age
+    (checked at one entry: ring positions strictly increase in age along a deque, so the entry
+    top places from the back is the knot of age top only then), the keys sign*S_j strictly
+    increase from that knot to the newest, and the latest knot with key < kt is the candidate
+    whose key is < kt and whose next one's is >= kt. Loads that do not depend on each other
+    (one deque entry, a few adjacent knots), where the search reads a deque entry and then its
+    knot."""
+    if age < 0:
         return -1
-    if sign * st[kb + KNOT_SIZE * pos + K_S] >= kt:
-        return -1                                           # the answer is before pos
-    for _ in range(2):
-        if age == 0:
-            return pos
+    top = min(age + 1, size - 1)           # (the deque's front: the oldest knot that can answer)
+    pos = _wrap(newest - top + m, m)
+    if int(st[db + _wrap(dlo + size - 1 - top, m)]) != pos or sign * st[kb + KNOT_SIZE * pos + K_S] >= kt:
+        return -1                          # not a run of every knot since, or the answer is older
+    for a in range(top, age - 2, -1):      # pos: the candidate of age a, its key < kt
+        if a == 0:
+            return pos                     # the newest
         nxt = _wrap(pos + 1, m)
         if sign * st[kb + KNOT_SIZE * nxt + K_S] >= kt:
             return pos
-        pos, age = nxt, age - 1
-    return -1
+        pos = nxt
+    return -1                              # the answer is newer still
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -426,25 +430,22 @@ def _interpolate(st, head, kb, pos, newest, j, f, m, t_now, ground, out, o):
 def _side(st, dq, hslot, kb, db, dlo, size, m, newest, sign, thr, front):
     """The latest knot of track j beyond ``thr`` on one side (sign 1: S_j < thr, the suffix
     minima's deque; -1: S_j > thr, the maxima's): by the fast path ``_run_knot`` from the
-    column's hint in dq[hslot] (the ring position found last step; updated), else by the search
-    ``_last_below`` from where that knot would be in the deque. Returns (its age in knots before
-    the newest, its ring position), or (m, 0) if there is none. ``front``: S_j at the deque's
-    front, the ring's extreme."""
+    column's hint in dq[hslot] (the age of the knot found last step; updated), else by the
+    search ``_last_below`` from where a knot of that age would be in the deque. Returns (its age
+    in knots before the newest, its ring position), or (m, 0) if there is none. ``front``: S_j
+    at the deque's front, the ring's extreme."""
     if sign * front >= sign * thr:
         return m, 0                        # the usual answer on the side the track is not moving to
     kt = sign * thr
-    pos = dq[hslot]
-    age = m                                # (a hint outside the ring: no fast path, search from the back)
-    if 0 <= pos < m:
-        age = newest - pos
-        if age < 0:
-            age += m
-    ans = _run_knot(st, kb, db, dlo, size, m, sign, kt, pos, age)
-    if ans < 0:
-        ans = int(st[db + _wrap(dlo + _last_below(st, kb, db, dlo, size, m, sign, kt, size - 1 - age), m)])
-    dq[hslot] = ans                        # next step the answer is this knot or one of the next
-    age = newest - ans
-    return (age + m if age < 0 else age), ans
+    age = dq[hslot]
+    pos = _run_knot(st, kb, db, dlo, size, m, newest, sign, kt, age)
+    if pos < 0:                            # the search, from where the knot of that age would be
+        pos = int(st[db + _wrap(dlo + _last_below(st, kb, db, dlo, size, m, sign, kt, size - 1 - age), m)])
+    age = newest - pos
+    if age < 0:
+        age += m
+    dq[hslot] = age                        # next step the answer is about as many knots old
+    return age, pos
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -528,3 +529,17 @@ def window_starts(par, st, dq, head, out, o):
             m, kb, db0, db1, lo0, n0, lo1, n1, s_min, s_max, oldest, newest = _track(par, st, j)
         _window(st, dq, head, col, par[off + COL_A], par[off + COL_B], j, m, kb, db0, db1, lo0, n0, lo1, n1,
                 s_min, s_max, oldest, newest, t, horizon, ground, out, o + NSIG * col)
+
+
+@njit(cache=True, error_model="numpy")
+def fast_path_knots(par, st, dq, head, col, out):
+    """What the fast path alone (``_run_knot``) answers for column ``col`` with the hints ``dq``
+    (not updated): the ring positions of the latest knot below S_j(t) - a and of the latest
+    above S_j(t) + b into out[0], out[1], -1 where it leaves the answer to the search. For
+    checking the fast path against the search and a plain scan (tests)."""
+    off = int(par[P_OFF_COL]) + COL_STRIDE * col
+    j = int(par[off + COL_TRACK])
+    m, kb, db0, db1, lo0, n0, lo1, n1, _, _, _, newest = _track(par, st, j)
+    s_now = head[SIG_S1 + j]
+    out[0] = _run_knot(st, kb, db0, lo0, n0, m, newest, 1.0, s_now - par[off + COL_A], dq[HINTS * col])
+    out[1] = _run_knot(st, kb, db1, lo1, n1, m, newest, -1.0, -(s_now + par[off + COL_B]), dq[HINTS * col + 1])

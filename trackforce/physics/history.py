@@ -24,7 +24,10 @@ the latest knot with S_j below S_j(t) - a or above S_j(t) + b, then tau0 where S
 between that knot and the next one (or the head), crosses the threshold, every signal
 interpolated there with the same fraction. The latest knot below a threshold is always a
 *suffix minimum* of S_j (every later knot is larger), so a monotone deque of suffix minima
-and one of suffix maxima per track answer it by bisection, O(1) amortised to maintain per knot.
+and one of suffix maxima per track answer it by a search (a gallop from a hint, then bisection),
+O(1) amortised to maintain per knot. One fast path answers the usual case from the knot ring
+without the search: a knot of about the age of last step's answer, when every knot since is in
+the deque (``_run_knot``; tests check it against a plain scan on every step).
 Without a crossing after t - T_h the window starts at t - T_h, the signals interpolated in time
 between the knots around it (Decision 4).
 
@@ -58,7 +61,8 @@ from .layout import (COL_A, COL_B, COL_SIZE, COL_TRACK, DEQUES, K_A, K_B, K_PSI,
                      deque_adr, knots_adr, knots_num, state_doubles)
 
 HINTS = 2
-"""Search hints per column in ``dq``: the deque slot to try first on the near (min) and far side."""
+"""Search hints per column in ``dq``: the age (knots before the newest) of the knot found last
+step, on the near (min) and far side."""
 TIME_TOL = 1e-6
 """Times within TIME_TOL dt count as equal (the time MuJoCo accumulates is a sum of steps)."""
 
@@ -334,29 +338,22 @@ def _key(st, kb, db, dlo, i, m, sign):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _last_below(st, kb, db, dlo, size, m, sign, kt, hint):
-    """Last logical index i of a deque whose key sign*S_j is < kt (keys increase with i), given
-    that the front's is (the caller checks that once per track: ``_track``).
+    """The search: the last logical index i of a deque whose key sign*S_j is < kt (keys increase
+    with i), given that the front's is (the caller checks that once per track: ``_track``).
 
-    Gallops from ``hint`` (a logical index; any value is correct, a good one is fast)."""
+    Gallops from ``hint`` (a logical index; any value is correct, a good one is fast), then
+    bisects."""
     i = hint
     if i < 0 or i >= size:
         i = size - 1
+    step = 1
     if _key(st, kb, db, dlo, i, m, sign) < kt:
-        # The usual cases: the hint itself (the window started after the same knot last step)
-        # or the one after it (the track has travelled on past a knot since).
-        if i + 1 == size or _key(st, kb, db, dlo, i + 1, m, sign) >= kt:
-            return i
-        i += 1
-        if i + 1 == size or _key(st, kb, db, dlo, i + 1, m, sign) >= kt:
-            return i
-        step = 1                            # the answer is further on: gallop towards the newest end
-        while i + step < size and _key(st, kb, db, dlo, i + step, m, sign) < kt:
+        while i + step < size and _key(st, kb, db, dlo, i + step, m, sign) < kt:   # towards the newest
             i += step
             step *= 2
         lo_i, hi = i, min(i + step, size)   # key at lo_i is < kt; at hi >= kt (or hi == size)
     else:
-        step = 1                            # the answer is before i: gallop towards the oldest end
-        hi = i                              # key at hi is >= kt
+        hi = i                              # key at hi is >= kt: gallop towards the oldest
         while hi - step > 0 and _key(st, kb, db, dlo, hi - step, m, sign) >= kt:
             hi -= step
             step *= 2
@@ -368,6 +365,36 @@ def _last_below(st, kb, db, dlo, size, m, sign, kt, hint):
         else:
             hi = mid
     return lo_i
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _run_knot(st, kb, db, dlo, size, m, newest, sign, kt, age):
+    """The fast path: the search's answer read off the knot ring, or -1 (ask the search).
+
+    ``age``: the answer's age (in knots before the newest) last step. In steady travel the
+    answer and the newest knot move on together, so the age changes by at most one: the
+    candidates are the knots of ages age + 1, age, age - 1 (those in the deque). If the deque's
+    last top + 1 entries are the ring's last top + 1 knots, top the oldest candidate's age
+    (checked at one entry: ring positions strictly increase in age along a deque, so the entry
+    top places from the back is the knot of age top only then), the keys sign*S_j strictly
+    increase from that knot to the newest, and the latest knot with key < kt is the candidate
+    whose key is < kt and whose next one's is >= kt. Loads that do not depend on each other
+    (one deque entry, a few adjacent knots), where the search reads a deque entry and then its
+    knot."""
+    if age < 0:
+        return -1
+    top = min(age + 1, size - 1)           # (the deque's front: the oldest knot that can answer)
+    pos = _wrap(newest - top + m, m)
+    if int(st[db + _wrap(dlo + size - 1 - top, m)]) != pos or sign * st[kb + KNOT_SIZE * pos + K_S] >= kt:
+        return -1                          # not a run of every knot since, or the answer is older
+    for a in range(top, age - 2, -1):      # pos: the candidate of age a, its key < kt
+        if a == 0:
+            return pos                     # the newest
+        nxt = _wrap(pos + 1, m)
+        if sign * st[kb + KNOT_SIZE * nxt + K_S] >= kt:
+            return pos
+        pos = nxt
+    return -1                              # the answer is newer still
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -401,22 +428,23 @@ def _interpolate(st, head, kb, pos, newest, j, f, m, t_now, ground, out, o):
 @njit(cache=True, error_model="numpy", inline="always")
 def _side(st, dq, hslot, kb, db, dlo, size, m, newest, sign, thr, front):
     """The latest knot of track j beyond ``thr`` on one side (sign 1: S_j < thr, the suffix
-    minima's deque; -1: S_j > thr, the maxima's), by ``_last_below`` from the column's hint in
-    dq[hslot] (updated); returns (its age in knots before the newest, its ring position), or
-    (m, 0) if there is none. ``front``: S_j at the deque's front, the ring's extreme."""
+    minima's deque; -1: S_j > thr, the maxima's): by the fast path ``_run_knot`` from the
+    column's hint in dq[hslot] (the age of the knot found last step; updated), else by the
+    search ``_last_below`` from where a knot of that age would be in the deque. Returns (its age
+    in knots before the newest, its ring position), or (m, 0) if there is none. ``front``: S_j
+    at the deque's front, the ring's extreme."""
     if sign * front >= sign * thr:
         return m, 0                        # the usual answer on the side the track is not moving to
-    hint = dq[hslot] - dlo                 # the hint is a deque slot: its logical index
-    if hint < 0:
-        hint += m
-    i = _last_below(st, kb, db, dlo, size, m, sign, sign * thr, hint)
-    if i < 0:
-        return m, 0
-    slot = _wrap(dlo + i, m)
-    pos = int(st[db + slot])
-    dq[hslot] = slot                        # next step the answer is this knot or one of the next
+    kt = sign * thr
+    age = dq[hslot]
+    pos = _run_knot(st, kb, db, dlo, size, m, newest, sign, kt, age)
+    if pos < 0:                            # the search, from where the knot of that age would be
+        pos = int(st[db + _wrap(dlo + _last_below(st, kb, db, dlo, size, m, sign, kt, size - 1 - age), m)])
     age = newest - pos
-    return (age + m if age < 0 else age), pos
+    if age < 0:
+        age += m
+    dq[hslot] = age                        # next step the answer is about as many knots old
+    return age, pos
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -500,3 +528,17 @@ def window_starts(par, st, dq, head, out, o):
             m, kb, db0, db1, lo0, n0, lo1, n1, s_min, s_max, oldest, newest = _track(par, st, j)
         _window(st, dq, head, col, par[off + COL_A], par[off + COL_B], j, m, kb, db0, db1, lo0, n0, lo1, n1,
                 s_min, s_max, oldest, newest, t, horizon, ground, out, o + NSIG * col)
+
+
+@njit(cache=True, error_model="numpy")
+def fast_path_knots(par, st, dq, head, col, out):
+    """What the fast path alone (``_run_knot``) answers for column ``col`` with the hints ``dq``
+    (not updated): the ring positions of the latest knot below S_j(t) - a and of the latest
+    above S_j(t) + b into out[0], out[1], -1 where it leaves the answer to the search. For
+    checking the fast path against the search and a plain scan (tests)."""
+    off = int(par[P_OFF_COL]) + COL_STRIDE * col
+    j = int(par[off + COL_TRACK])
+    m, kb, db0, db1, lo0, n0, lo1, n1, _, _, _, newest = _track(par, st, j)
+    s_now = head[SIG_S1 + j]
+    out[0] = _run_knot(st, kb, db0, lo0, n0, m, newest, 1.0, s_now - par[off + COL_A], dq[HINTS * col])
+    out[1] = _run_knot(st, kb, db1, lo1, n1, m, newest, -1.0, -(s_now + par[off + COL_B]), dq[HINTS * col + 1])

@@ -272,7 +272,7 @@ def test_fast_path_answers_steady_travel(paper_vehicle, paper_terrain, dt):
         assert beyond >= len(drv.cols) // 2
         if n >= 2:
             assert answered == beyond, n
-        check_against_naive(drv, everything=False)
+        check_against_reference(drv, everything=False)
 
 
 def test_full_ring_caps_at_its_oldest_knot(paper_vehicle, paper_terrain):

@@ -536,7 +536,7 @@ def fast_path_knots(par, st, dq, head, col, out):
     (not updated): the ring positions of the latest knot below S_j(t) - a and of the latest
     above S_j(t) + b into out[0], out[1], -1 where it leaves the answer to the search. For
     checking the fast path against the search and a plain scan (tests)."""
-    off = int(par[P_OFF_COL]) + COL_STRIDE * col
+    off = int(par[P_COL_ADR]) + COL_SIZE * col
     j = int(par[off + COL_TRACK])
     m, kb, db0, db1, lo0, n0, lo1, n1, _, _, _, newest = _track(par, st, j)
     s_now = head[SIG_S1 + j]

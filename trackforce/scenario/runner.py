@@ -118,6 +118,7 @@ def _run_scenario(scn, progress, sink, keep, stop, start, notice) -> RunResult:
     n_steps = max(1, int(round(scn.duration / dt)))
     stride = output_stride(DEFAULT_OUTPUT_RATE if scn.output.rate is None else scn.output.rate, dt)
     kept = []
+    t_col = names.index("t")
     stats = ColumnStats()
     wall0 = _time.perf_counter()
     last_report = wall0
@@ -133,8 +134,9 @@ def _run_scenario(scn, progress, sink, keep, stop, start, notice) -> RunResult:
             raise DivergedError(f"{scn.path or scn.name}: stopped at t = {(n + bad) * dt:.6g} s (step {n + bad}): "
                                 + stop_reason(stepping, data, names, block, bad))
         rows = len(block)
-        stats.update(names, block)
         step = np.arange(n, n + rows)
+        block[:, t_col] = step * dt           # t_n = n dt exactly (data.time adds dt step by step)
+        stats.update(names, block)
         out = block[(step % stride == 0) | (step == n_steps)]
         if sink is not None and len(out):
             sink(names, out)

@@ -1,4 +1,4 @@
-"""The knot history and contact windows (MODEL.md section 5): ``history.window_start`` against a
+"""The knot history and contact windows (MODEL.md section 5): ``window.window_start`` against a
 plain backward scan over the stored knots (exact) and the reference model's over every knot its
 rule makes (``reference.KnotRule``, ``reference.contact_window``; nothing trimmed), the knot
 rule, the horizon cap (Decision 4), the steady pre-history (Decision 3), a copied state
@@ -17,6 +17,7 @@ from trackforce.physics import reference as ref
 from trackforce.physics.reference.window import steady_knots
 from trackforce.mj.scene import state_doubles
 from trackforce.physics import history as H
+from trackforce.physics import window as W
 from trackforce.physics import layout as L
 from trackforce.physics import step as S
 from trackforce.physics.layout import (COL_A, COL_B, COL_SIZE, COL_TRACK, COL_X, P_COL_ADR, P_COL_NUM, P_KNOT_CAP,
@@ -116,11 +117,11 @@ class Driver:
         st = self.st if st is None else st
         dq = self.dq if dq is None else dq
         every = np.empty(L.NSIG * len(self.cols))
-        H.window_starts(self.par, st, dq.copy(), self.head, every, 0)
+        W.window_starts(self.par, st, dq.copy(), self.head, every, 0)
         taus, starts = [], []
         for col in range(len(self.cols)):
             out = np.zeros(L.NSIG)
-            taus.append(H.window_start(self.par, st, dq, self.head, col, out))
+            taus.append(W.window_start(self.par, st, dq, self.head, col, out))
             starts.append(out)
         for col, (j, _, _) in enumerate(self.cols):
             keep = [L.SIG_A, L.SIG_B, L.SIG_PSI, L.SIG_S1 + j]
@@ -192,7 +193,7 @@ def check_fast_path(drv):
     out = np.empty(2, np.int64)
     answered = beyond_any = 0
     for col, (j, a, b) in enumerate(drv.cols):
-        H.fast_path_knots(drv.par, drv.st, drv.dq, drv.head, col, out)
+        W.fast_path_knots(drv.par, drv.st, drv.dq, drv.head, col, out)
         s_now = drv.head[L.SIG_S1 + j]
         for side, beyond in enumerate((stored[j] < s_now - a, stored[j] > s_now + b)):
             beyond_any += bool(beyond.any())

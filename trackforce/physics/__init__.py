@@ -6,7 +6,8 @@ flat       the flat parameters filled from the dataclasses
 stability  the time-step stability bound and the default v_eps (section 6)
 packing    ``pack``: the flat parameters with the options' or the default v_eps
 loads      normal loads under the shoes (MODEL.md section 8)
-history    track-travel history and contact windows (section 5)
+history    track-travel history: the knots (section 5)
+window     contact windows over the knots (section 5)
 slip       slip velocities and slip displacements (sections 4-5)
 shear      shear stress, cell forces, motion resistance (sections 6-7)
 step       one force evaluation: kinematics -> loads -> slip -> shear -> wrench

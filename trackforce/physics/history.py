@@ -1,4 +1,4 @@
-"""Track-travel history and contact windows: MODEL.md section 5 (Eqs. 13-17).
+"""Track-travel history: MODEL.md section 5 (Eqs. 13-17), what the contact windows are found in.
 
 The slip displacement of a cell integrates over the time its piece of track has been on the
 ground. Everything it needs reduces to a few running signals (``layout.SIG_*``),
@@ -17,19 +17,7 @@ the *head*, the signals at the current time, which is rebuilt (not committed) wh
 evaluates the same instant again (``mj_forward``, RK4's last stage) and committed when time has
 moved on by exactly one step, and the last committed step (the trapezoid's previous sample).
 
-Contact window (section 5): the material now at xc entered the contact span [x_trail, x_lead]
-at tau0, the latest time at which S_j(t) - S_j(tau) > a = x_lead - xc or < -b, b = xc - x_trail,
-never earlier than t - T_h (Decision 4; T_h = N dt). It is found exactly among what is stored:
-the latest knot with S_j below S_j(t) - a or above S_j(t) + b, then tau0 where S_j, linear
-between that knot and the next one (or the head), crosses the threshold, every signal
-interpolated there with the same fraction. The latest knot below a threshold is always a
-*suffix minimum* of S_j (every later knot is larger), so a monotone deque of suffix minima
-and one of suffix maxima per track answer it by a search (a gallop from a hint, then bisection),
-O(1) amortised to maintain per knot. One fast path answers the usual case from the knot ring
-without the search: a knot of about the age of last step's answer, when every knot since is in
-the deque (``_run_knot``; tests check it against a plain scan on every step).
-Without a crossing after t - T_h the window starts at t - T_h, the signals interpolated in time
-between the knots around it (Decision 4).
+The contact windows over these knots are found in ``window``.
 
 What is kept. A knot can start a window only while it is within one contact span of travel
 (L_j = x_lead - x_trail) of the present: once a later knot has been more than L_j (+ delta_j)
@@ -54,15 +42,13 @@ import math
 import numpy as np
 from numba import njit
 
-from .layout import (COL_A, COL_B, COL_SIZE, COL_TRACK, DEQUES, K_A, K_B, K_PSI, K_S, K_T, KNOT_SIZE, NSIG, P_COL_ADR,
-                     P_DT, P_KNOT_CAP, P_KNOT_DS, P_KNOT_DT, P_LEAD, P_NH, P_SLIP, P_TRAIL, S_COUNT, S_DEQUE_LO,
-                     S_DEQUE_NUM, S_FRESH, S_HEAD, S_HEADCS, S_HEADF, S_HEADU, S_HEADV, S_KNOT_LO, S_KNOT_NUM, S_LAST,
-                     S_PREVCS, S_PREVF, S_PREVU, S_PREVV, S_TIME, S_VALID, SIG_A, SIG_B, SIG_PSI, SIG_S1, columns_num,
-                     deque_adr, knots_adr, knots_num, state_doubles)
+from .layout import (DEQUES, K_A, K_B, K_PSI, K_S, K_T, KNOT_SIZE, NSIG, P_DT, P_KNOT_CAP, P_KNOT_DS, P_KNOT_DT,
+                     P_LEAD, P_NH, P_SLIP, P_TRAIL, S_COUNT, S_DEQUE_LO, S_DEQUE_NUM, S_FRESH, S_HEAD, S_HEADCS,
+                     S_HEADF, S_HEADU, S_HEADV, S_KNOT_LO, S_KNOT_NUM, S_LAST, S_PREVCS, S_PREVF, S_PREVU, S_PREVV,
+                     S_TIME, S_VALID, SIG_A, SIG_B, SIG_PSI, SIG_S1, deque_adr, knots_adr, knots_num,
+                     state_doubles, wrap)
+from .window import cache_size
 
-HINTS = 2
-"""Search hints per column in ``dq``: the age (knots before the newest) of the knot found last
-step, on the near (min) and far side."""
 TIME_TOL = 1e-6
 """Times within TIME_TOL dt count as equal (the time MuJoCo accumulates is a sum of steps)."""
 
@@ -72,20 +58,9 @@ def state_size(par) -> int:
     return state_doubles(int(par[P_KNOT_CAP]))
 
 
-def cache_size(par) -> int:
-    """Length of the int32 hint array for parameters ``par``."""
-    return HINTS * columns_num(par)
-
-
 def new_state(par):
     """Fresh (invalid, to be rebuilt) state and hint arrays for ``par``."""
     return np.zeros(state_size(par)), np.zeros(cache_size(par), np.int32)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _wrap(k, c):
-    """k mod c for 0 <= k < 2c (a conditional subtraction: an integer modulo costs tens of cycles)."""
-    return k - c if k >= c else k
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -100,7 +75,7 @@ def _span(par, j):
 @njit(cache=True, error_model="numpy", inline="always")
 def _newest(st, j, m):
     """Ring position of track j's newest knot."""
-    return _wrap(int(st[S_KNOT_LO + j]) + int(st[S_KNOT_NUM + j]) - 1, m)
+    return wrap(int(st[S_KNOT_LO + j]) + int(st[S_KNOT_NUM + j]) - 1, m)
 
 
 @njit(cache=True, error_model="numpy")
@@ -112,9 +87,9 @@ def _drop_oldest(par, st, j):
         db = deque_adr(par, d)
         dlo = int(st[S_DEQUE_LO + d])
         if st[S_DEQUE_NUM + d] > 0.0 and int(st[db + dlo]) == lo:
-            st[S_DEQUE_LO + d] = _wrap(dlo + 1, m)
+            st[S_DEQUE_LO + d] = wrap(dlo + 1, m)
             st[S_DEQUE_NUM + d] -= 1.0
-    st[S_KNOT_LO + j] = _wrap(lo + 1, m)
+    st[S_KNOT_LO + j] = wrap(lo + 1, m)
     st[S_KNOT_NUM + j] -= 1.0
 
 
@@ -126,7 +101,7 @@ def _add_knot(par, st, j, t, sig, o):
     if int(st[S_KNOT_NUM + j]) == m:
         _drop_oldest(par, st, j)
     kb = knots_adr(par, j)
-    pos = _wrap(int(st[S_KNOT_LO + j]) + int(st[S_KNOT_NUM + j]), m)
+    pos = wrap(int(st[S_KNOT_LO + j]) + int(st[S_KNOT_NUM + j]), m)
     k = kb + KNOT_SIZE * pos
     s = sig[o + SIG_S1 + j]
     st[k + K_T] = t
@@ -141,9 +116,9 @@ def _add_knot(par, st, j, t, sig, o):
         db = deque_adr(par, d)
         dlo = int(st[S_DEQUE_LO + d])
         dn = int(st[S_DEQUE_NUM + d])
-        while dn > 0 and sign * st[kb + KNOT_SIZE * int(st[db + _wrap(dlo + dn - 1, m)]) + K_S] >= sign * s:
+        while dn > 0 and sign * st[kb + KNOT_SIZE * int(st[db + wrap(dlo + dn - 1, m)]) + K_S] >= sign * s:
             dn -= 1
-        st[db + _wrap(dlo + dn, m)] = pos
+        st[db + wrap(dlo + dn, m)] = pos
         st[S_DEQUE_NUM + d] = dn + 1
 
 
@@ -156,7 +131,7 @@ def _trim(par, st, j, t, s_now):
     t_cut = t - par[P_NH] * par[P_DT] + TIME_TOL * par[P_DT]
     reach = _span(par, j) + par[P_KNOT_DS + j]
     while st[S_KNOT_NUM + j] >= 2.0:
-        k1 = kb + KNOT_SIZE * _wrap(int(st[S_KNOT_LO + j]) + 1, m)
+        k1 = kb + KNOT_SIZE * wrap(int(st[S_KNOT_LO + j]) + 1, m)
         if st[k1 + K_T] <= t_cut or abs(st[k1 + K_S] - s_now) > reach:
             _drop_oldest(par, st, j)
         else:
@@ -325,220 +300,3 @@ def sync(par, st, head, t, x, y, psi, vx, vy, om, vt1, vt2):
         st[S_HEAD + k] = head[k]
     st[S_HEADV], st[S_HEADV + 1], st[S_HEADV + 2], st[S_HEADV + 3] = vx, vy, vt1, vt2
     return code
-
-
-# ------------------------------------------------------------------------------------------
-# The contact-window search
-# ------------------------------------------------------------------------------------------
-@njit(cache=True, error_model="numpy", inline="always")
-def _key(st, kb, db, dlo, i, m, sign):
-    """sign * S_j of the knot in slot dlo + i of a deque (keys increase along a deque)."""
-    return sign * st[kb + KNOT_SIZE * int(st[db + _wrap(dlo + i, m)]) + K_S]
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _last_below(st, kb, db, dlo, size, m, sign, kt, hint):
-    """The search: the last logical index i of a deque whose key sign*S_j is < kt (keys increase
-    with i), given that the front's is (the caller checks that once per track: ``_track``).
-
-    Gallops from ``hint`` (a logical index; any value is correct, a good one is fast), then
-    bisects."""
-    i = hint
-    if i < 0 or i >= size:
-        i = size - 1
-    step = 1
-    if _key(st, kb, db, dlo, i, m, sign) < kt:
-        while i + step < size and _key(st, kb, db, dlo, i + step, m, sign) < kt:   # towards the newest
-            i += step
-            step *= 2
-        lo_i, hi = i, min(i + step, size)   # key at lo_i is < kt; at hi >= kt (or hi == size)
-    else:
-        hi = i                              # key at hi is >= kt: gallop towards the oldest
-        while hi - step > 0 and _key(st, kb, db, dlo, hi - step, m, sign) >= kt:
-            hi -= step
-            step *= 2
-        lo_i = max(hi - step, 0)            # key at lo_i is < kt (the front's is)
-    while hi - lo_i > 1:
-        mid = (lo_i + hi) // 2
-        if _key(st, kb, db, dlo, mid, m, sign) < kt:
-            lo_i = mid
-        else:
-            hi = mid
-    return lo_i
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _run_knot(st, kb, db, dlo, size, m, newest, sign, kt, age):
-    """The fast path: the search's answer read off the knot ring, or -1 (ask the search).
-
-    ``age``: the answer's age (in knots before the newest) last step. In steady travel the
-    answer and the newest knot move on together, so the age changes by at most one: the
-    candidates are the knots of ages age + 1, age, age - 1 (those in the deque). If the deque's
-    last top + 1 entries are the ring's last top + 1 knots, top the oldest candidate's age
-    (checked at one entry: ring positions strictly increase in age along a deque, so the entry
-    top places from the back is the knot of age top only then), the keys sign*S_j strictly
-    increase from that knot to the newest, and the latest knot with key < kt is the candidate
-    whose key is < kt and whose next one's is >= kt. Loads that do not depend on each other
-    (one deque entry, a few adjacent knots), where the search reads a deque entry and then its
-    knot."""
-    if age < 0:
-        return -1
-    top = min(age + 1, size - 1)           # (the deque's front: the oldest knot that can answer)
-    pos = _wrap(newest - top + m, m)
-    if int(st[db + _wrap(dlo + size - 1 - top, m)]) != pos or sign * st[kb + KNOT_SIZE * pos + K_S] >= kt:
-        return -1                          # not a run of every knot since, or the answer is older
-    for a in range(top, age - 2, -1):      # pos: the candidate of age a, its key < kt
-        if a == 0:
-            return pos                     # the newest
-        nxt = _wrap(pos + 1, m)
-        if sign * st[kb + KNOT_SIZE * nxt + K_S] >= kt:
-            return pos
-        pos = nxt
-    return -1                              # the answer is newer still
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _interpolate(st, head, kb, pos, newest, j, f, m, t_now, ground, out, o):
-    """Signals the fraction f (clamped to [0, 1]) of the way from track j's knot at ring position
-    ``pos`` to the next knot (the head, at t_now, after the newest), into out[o:o + NSIG] (S_j
-    only of the two travels); returns their time [s].
-
-    Every signal is linear between knots, except a ground position (``ground``: the material
-    model's X, Y), which follows the arc that a hull at constant body-frame velocity turning by
-    dpsi traces: the chord turned by -(1 - f) dpsi/2, to second order in dpsi (a chord's error
-    in a turn of radius R is delta^2/(8 R): with knots 1 cm apart, a few µm against mm of slip).
-    Everything is read before anything is written (the compiler cannot tell the arrays apart)."""
-    f = min(max(f, 0.0), 1.0)
-    k0 = kb + KNOT_SIZE * pos
-    t0, s0, a0, b0, p0 = st[k0 + K_T], st[k0 + K_S], st[k0 + K_A], st[k0 + K_B], st[k0 + K_PSI]
-    if pos == newest:
-        t1, s1, a1, b1, p1 = t_now, head[SIG_S1 + j], head[SIG_A], head[SIG_B], head[SIG_PSI]
-    else:
-        k1 = kb + KNOT_SIZE * _wrap(pos + 1, m)
-        t1, s1, a1, b1, p1 = st[k1 + K_T], st[k1 + K_S], st[k1 + K_A], st[k1 + K_B], st[k1 + K_PSI]
-    da, db, dp = a1 - a0, b1 - b0, p1 - p0
-    c = -0.5 * f * (1.0 - f) * dp if ground else 0.0
-    out[o + SIG_A] = a0 + f * da - c * db
-    out[o + SIG_B] = b0 + f * db + c * da
-    out[o + SIG_PSI] = p0 + f * dp
-    out[o + SIG_S1 + j] = s0 + f * (s1 - s0)
-    return t0 + f * (t1 - t0)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _side(st, dq, hslot, kb, db, dlo, size, m, newest, sign, thr, front):
-    """The latest knot of track j beyond ``thr`` on one side (sign 1: S_j < thr, the suffix
-    minima's deque; -1: S_j > thr, the maxima's): by the fast path ``_run_knot`` from the
-    column's hint in dq[hslot] (the age of the knot found last step; updated), else by the
-    search ``_last_below`` from where a knot of that age would be in the deque. Returns (its age
-    in knots before the newest, its ring position), or (m, 0) if there is none. ``front``: S_j
-    at the deque's front, the ring's extreme."""
-    if sign * front >= sign * thr:
-        return m, 0                        # the usual answer on the side the track is not moving to
-    kt = sign * thr
-    age = dq[hslot]
-    pos = _run_knot(st, kb, db, dlo, size, m, newest, sign, kt, age)
-    if pos < 0:                            # the search, from where the knot of that age would be
-        pos = int(st[db + _wrap(dlo + _last_below(st, kb, db, dlo, size, m, sign, kt, size - 1 - age), m)])
-    age = newest - pos
-    if age < 0:
-        age += m
-    dq[hslot] = age                        # next step the answer is about as many knots old
-    return age, pos
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _window(st, dq, head, col, a, b, j, m, kb, db0, db1, lo0, n0, lo1, n1, s_min, s_max, oldest, newest, t,
-            horizon, ground, out, o):
-    """The contact-window search of one column (the one search; MODEL.md section 5): the latest
-    knot of its track j beyond either threshold, S_j(t) - a or S_j(t) + b, then the crossing
-    between it and the next; no crossing after t - T_h: the horizon (Decision 4). Signals at tau0
-    into out[o:o + NSIG]; returns tau0 [s]. What all columns of a track share comes in as
-    arguments (``_track``): read once per track, not reloaded after each store."""
-    s_now = head[SIG_S1 + j]
-    thr_lo = s_now - a
-    thr_hi = s_now + b
-    age0, pos0 = _side(st, dq, HINTS * col, kb, db0, lo0, n0, m, newest, 1.0, thr_lo, s_min)
-    age1, pos1 = _side(st, dq, HINTS * col + 1, kb, db1, lo1, n1, m, newest, -1.0, thr_hi, s_max)
-    if age0 < m or age1 < m:
-        pos, thr = (pos0, thr_lo) if age0 < age1 else (pos1, thr_hi)
-        k0 = kb + KNOT_SIZE * pos
-        s0 = st[k0 + K_S]
-        s1 = s_now if pos == newest else st[kb + KNOT_SIZE * _wrap(pos + 1, m) + K_S]
-        tau0 = _interpolate(st, head, kb, pos, newest, j, (thr - s0) / (s1 - s0), m, t, ground, out, o)
-        if tau0 >= t - horizon:
-            return tau0
-    # No exit after t - T_h: the window is the horizon (Decision 4), or reaches the oldest knot.
-    k0 = kb + KNOT_SIZE * oldest
-    t0 = st[k0 + K_T]
-    f = 0.0
-    if t0 < t - horizon:
-        t1 = t if oldest == newest else st[kb + KNOT_SIZE * _wrap(oldest + 1, m) + K_T]
-        f = (t - horizon - t0) / (t1 - t0)
-    return _interpolate(st, head, kb, oldest, newest, j, f, m, t, ground, out, o)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _track(par, st, j):
-    """What every column of track j looks at: (m, its knot ring's offset, its two deques'
-    offsets, fronts and sizes, the smallest and largest S_j in the ring (the deques' front
-    knots), the oldest and newest knots' ring positions). A ring always holds a knot."""
-    m = knots_num(par)
-    lo = int(st[S_KNOT_LO + j])
-    newest = _wrap(lo + int(st[S_KNOT_NUM + j]) - 1, m)
-    kb = knots_adr(par, j)
-    db0, db1 = deque_adr(par, 2 * j), deque_adr(par, 2 * j + 1)
-    lo0, lo1 = int(st[S_DEQUE_LO + 2 * j]), int(st[S_DEQUE_LO + 2 * j + 1])
-    s_min = st[kb + KNOT_SIZE * int(st[db0 + lo0]) + K_S]
-    s_max = st[kb + KNOT_SIZE * int(st[db1 + lo1]) + K_S]
-    return (m, kb, db0, db1, lo0, int(st[S_DEQUE_NUM + 2 * j]), lo1, int(st[S_DEQUE_NUM + 2 * j + 1]),
-            s_min, s_max, lo, newest)
-
-
-@njit(cache=True, error_model="numpy")
-def window_start(par, st, dq, head, col, out, o=0):
-    """Signals at tau0, the start of the contact window of column ``col``, into
-    ``out[o:o + NSIG]`` (an offset, not a slice: slices cost reference counting in the hot loop;
-    of the two travels only the column's track's is written). ``head`` holds the signals at t;
-    ``dq`` the search hints (updated). Returns tau0 [s]; the window is t - tau0 long."""
-    off = int(par[P_COL_ADR]) + COL_SIZE * col
-    j = int(par[off + COL_TRACK])
-    m, kb, db0, db1, lo0, n0, lo1, n1, s_min, s_max, oldest, newest = _track(par, st, j)
-    return _window(st, dq, head, col, par[off + COL_A], par[off + COL_B], j, m, kb, db0, db1, lo0, n0, lo1, n1,
-                   s_min, s_max, oldest, newest, st[S_TIME], par[P_NH] * par[P_DT], int(par[P_SLIP]) != 0, out, o)
-
-
-@njit(cache=True, error_model="numpy")
-def window_starts(par, st, dq, head, out, o):
-    """``window_start`` of every column, column ``col`` into ``out[o + NSIG*col:][:NSIG]``.
-
-    The columns come track by track, so what all columns of a track look at is read once."""
-    t = st[S_TIME]
-    horizon = par[P_NH] * par[P_DT]
-    ground = int(par[P_SLIP]) != 0          # the material model's signals A, B are X, Y
-    off_col = int(par[P_COL_ADR])
-    jv = -1
-    m = kb = db0 = db1 = lo0 = n0 = lo1 = n1 = oldest = newest = 0
-    s_min = s_max = 0.0
-    for col in range(columns_num(par)):
-        off = off_col + COL_SIZE * col
-        j = int(par[off + COL_TRACK])
-        if j != jv:
-            jv = j
-            m, kb, db0, db1, lo0, n0, lo1, n1, s_min, s_max, oldest, newest = _track(par, st, j)
-        _window(st, dq, head, col, par[off + COL_A], par[off + COL_B], j, m, kb, db0, db1, lo0, n0, lo1, n1,
-                s_min, s_max, oldest, newest, t, horizon, ground, out, o + NSIG * col)
-
-
-@njit(cache=True, error_model="numpy")
-def fast_path_knots(par, st, dq, head, col, out):
-    """What the fast path alone (``_run_knot``) answers for column ``col`` with the hints ``dq``
-    (not updated): the ring positions of the latest knot below S_j(t) - a and of the latest
-    above S_j(t) + b into out[0], out[1], -1 where it leaves the answer to the search. For
-    checking the fast path against the search and a plain scan (tests)."""
-    off = int(par[P_COL_ADR]) + COL_SIZE * col
-    j = int(par[off + COL_TRACK])
-    m, kb, db0, db1, lo0, n0, lo1, n1, _, _, _, newest = _track(par, st, j)
-    s_now = head[SIG_S1 + j]
-    out[0] = _run_knot(st, kb, db0, lo0, n0, m, newest, 1.0, s_now - par[off + COL_A], dq[HINTS * col])
-    out[1] = _run_knot(st, kb, db1, lo1, n1, m, newest, -1.0, -(s_now + par[off + COL_B]), dq[HINTS * col + 1])

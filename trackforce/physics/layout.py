@@ -289,3 +289,10 @@ def deque_adr(par, d):
     """Offset of deque d's ring of knots_num slots (each a ring position of track d // 2)."""
     m = int(par[P_KNOT_CAP])
     return S_HEADER + 2 * KNOT_SIZE * m + d * m
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def wrap(k, c):
+    """k mod c for 0 <= k < 2c: a ring position (a conditional subtraction: an integer modulo
+    costs tens of cycles)."""
+    return k - c if k >= c else k

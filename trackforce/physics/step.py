@@ -21,7 +21,8 @@ import math
 
 from numba import njit
 
-from .history import SYNC_INTERMEDIATE, sync, window_starts
+from .history import SYNC_INTERMEDIATE, sync
+from .window import window_starts
 from .layout import (CELL_JX, CELL_JY, CELL_SLIP, CELL_UMZ, CELL_UX, CELL_UY, CELL_VSX, CELL_VSY, COL_SIZE, COL_TRACK,
                      G_AX, G_AY, G_F1, G_F2, G_FX, G_FXB, G_FY, G_FYB, G_LIFT1, G_LIFT2, G_MZ, G_R1, G_R2, G_STATUS,
                      G_SYNC, G_T, G_UNLOADED, G_VT1, G_VT2, G_VX, G_VY, GEOM_TRACK, GEOM_XC, GEOM_YC, P_CELL_ADR,

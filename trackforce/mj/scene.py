@@ -15,13 +15,14 @@ XML afterwards works the same (in a process that has imported trackforce).
 from __future__ import annotations
 
 import math
+import warnings
 from pathlib import Path
 
 import mujoco
 
 from ..physics import layout
 from ..physics.params import Options, history_knots
-from . import declare, edit
+from . import declare, edit, mujoco_warnings
 from .vehicles import builtin_names, vehicle_path
 
 DRIVETRAINS = ("kinematic", "servo", "torque")
@@ -154,7 +155,9 @@ def _plugin_sizes(vehicle: mujoco.MjSpec, scene: mujoco.MjSpec, prefix: str, opt
     probe = mujoco.MjSpec()
     for name in ("timestep", "gravity", "integrator"):
         setattr(probe.option, name, getattr(scene.option, name))
-    probe.attach(vehicle.copy(), frame=probe.worldbody.add_frame(), prefix=prefix)
+    with warnings.catch_warnings(), mujoco_warnings.recording():
+        warnings.simplefilter("ignore")        # MuJoCo's empty-prefix note: the real attach gives it
+        probe.attach(vehicle.copy(), frame=probe.worldbody.add_frame(), prefix=prefix)
     attach(probe, prefix, **options)
     return plugin_sizes(probe, prefix)
 
@@ -202,7 +205,8 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
     if plugin:
         sizes = _plugin_sizes(child, spec, prefix, options)        # raises before the scene changes
     frame = spec.worldbody.add_frame(pos=[float(pos[0]), float(pos[1]), 0.0])
-    spec.attach(child, frame=frame, prefix=prefix)
+    with mujoco_warnings.recording():          # MuJoCo's notes as Python warnings only: no MUJOCO_LOG.TXT
+        spec.attach(child, frame=frame, prefix=prefix)
     if plugin:
         from .plugin import attach
 

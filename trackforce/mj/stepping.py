@@ -18,8 +18,8 @@ import numpy as np
 from mujoco import rollout as mj_rollout
 from numba import njit
 
-from .declare import read_vehicle
-from .plugin.declare import output_columns
+from ..physics import outputs
+from .declare import Declared, read_vehicle
 from .plugin.layout import SENSOR_SUFFIX, Status
 
 STOP_NONE, STOP_DIVERGED, STOP_ROLLOVER, STOP_MUJOCO_WARNING = range(4)
@@ -62,7 +62,8 @@ def fill_controls(prof, t, dt, act_right, act_left, out):
 
 
 def _warnings(data: mujoco.MjData) -> np.ndarray:
-    return np.array([w.number for w in data.warning], dtype=np.int64)
+    """How many warnings of each kind MuJoCo has raised on ``data`` (a copy)."""
+    return np.array(data.warning.number, dtype=np.int64)
 
 
 class Stepping:
@@ -74,16 +75,18 @@ class Stepping:
       prof: (3, k) float64, rows time [s] (non-decreasing), right, left, in the track actuators'
         ctrl units.
       chunk: steps per ``mujoco.rollout`` call (the buffers' size).
+      decl: the vehicle as ``declare.read_vehicle`` reads it from ``model``, if the caller has it.
     """
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, prefix: str, prof: np.ndarray, chunk: int):
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, prefix: str, prof: np.ndarray, chunk: int,
+                 decl: Declared | None = None):
         sid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, prefix + SENSOR_SUFFIX)
         if sid < 0:
             raise ValueError(f"the vehicle {prefix or '(no prefix)'} has no plugin sensor {prefix + SENSOR_SUFFIX!r} "
                              f"(add it with trackforce.add_vehicle or trackforce.mj.plugin.attach)")
         self.model, self.data, self.prefix = model, data, prefix
-        self.decl = read_vehicle(model, prefix)
-        self.columns = output_columns(model, prefix)[:-1]
+        self.decl = read_vehicle(model, prefix) if decl is None else decl
+        self.columns = outputs.column_names(self.decl.vehicle.right.n, self.decl.vehicle.left.n)
         self._adr = int(model.sensor_adr[sid])
         self._ncol = len(self.columns)
         self._status = self._adr + self._ncol             # the plugin's Status, after the row

@@ -7,7 +7,10 @@ model stays the single source of truth for mass properties and geometry.
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import math
+import threading
 import warnings
 from pathlib import Path
 from typing import NamedTuple
@@ -20,22 +23,30 @@ from ..mj.declare import DeclarationError
 from ..mj.plugin import layout as plugin_layout
 from ..mj.scene import set_drivetrain
 from ..mj.vehicles import builtin_names, scene_path
-from .spec import InputProfile, Scenario, ScenarioError
+from ..physics import outputs
+from .spec import InputProfile, Scenario, ScenarioError, TerrainSpec
 
 
 def _err(scn: Scenario, key: str, msg: str) -> ScenarioError:
     return ScenarioError(msg, file=scn.path, key=key)
 
 
+def _model_path(scn: Scenario) -> Path:
+    """The MJCF file of the scenario's vehicle: a built-in scene, or a path (relative to the
+    scenario file's folder)."""
+    vs = scn.vehicle
+    if vs.model in builtin_names():
+        return scene_path(vs.model)
+    path = Path(vs.model)
+    if scn.path is not None and not path.is_absolute():
+        path = Path(scn.path).parent / path
+    return path
+
+
 def build_spec(scn: Scenario) -> mujoco.MjSpec:
     """The scenario's model as an MjSpec, with every [vehicle] and [terrain] override applied."""
     vs = scn.vehicle
-    if vs.model in builtin_names():
-        path = scene_path(vs.model)
-    else:
-        path = Path(vs.model)
-        if scn.path is not None and not path.is_absolute():
-            path = Path(scn.path).parent / path
+    path = _model_path(scn)
     if not path.is_file():
         raise _err(scn, "vehicle.model", f"no built-in vehicle or MJCF file {vs.model!r} "
                    f"(built-in: {', '.join(builtin_names())})")
@@ -116,37 +127,12 @@ class Prepared(NamedTuple):
 
 def prepare(scn: Scenario) -> Prepared:
     """The scenario's model with the vehicle's engine plugin, and its data at the initial state."""
-    from .load import check_expect_columns, check_timestep
+    from .load import check_expect_columns
 
-    spec = build_spec(scn)
-    # The step may be the vehicle model's: bound the run length and the history at it before
-    # anything is allocated for them.
-    check_timestep(scn, float(spec.option.timestep))
-    prefix = _vehicle_prefixes(spec)[0]
-    m = scn.model
-    if spec.numeric(prefix + plugin_layout.PAR_SUFFIX) is not None:
-        plugin.detach(spec, prefix)           # a saved scene with the plugin: the scenario's options win
-    options = dict(history=m.history, slip=m.slip, slip_speed_eps=m.slip_speed_eps,
-                   load_iterations=m.load_iterations)
-    key = _size_key(spec, prefix, options)
-    sizes = _SIZES.get(key)
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")   # attach packs once to size the state; the run's packing warns
-            plugin.attach(spec, prefix, sizes=sizes, **options)
-        _SIZES[key] = plugin.plugin_sizes(spec, prefix)
-        model = spec.compile()
-    except (DeclarationError, ValueError) as e:
-        raise _err(scn, "vehicle.model", mujoco_message(e)) from None
-    data = mujoco.MjData(model)               # the plugin packs the parameters here (warnings: v_eps)
-    failed = plugin.packing_error(model, prefix)
-    if failed:
-        if sizes is not None:                 # sized from an earlier vehicle: measure this one
-            _SIZES.pop(key, None)
-            return prepare(scn)
-        raise _err(scn, "vehicle.model", failed)
+    model, prefix = _compiled(scn)
+    data = mujoco.MjData(model)               # packed in _compiled: the plugin's init finds them fit
     decl = declare.read_vehicle(model, prefix)
-    columns = plugin.output_columns(model, prefix)[:-1]
+    columns = outputs.column_names(decl.vehicle.right.n, decl.vehicle.left.n)
     check_expect_columns(scn, columns)
     ini = scn.initial
     qx, qy, qyaw = decl.qpos
@@ -169,6 +155,97 @@ def prepare(scn: Scenario) -> Prepared:
         data.qvel[decl.sprockets[0]] = v0[0] / r_s
         data.qvel[decl.sprockets[1]] = v0[1] / r_s
     return Prepared(model, data, decl, columns)
+
+
+def _compiled(scn: Scenario) -> tuple[mujoco.MjModel, str]:
+    """The scenario's compiled model (a copy of one compiled before for a scenario that differs
+    only in what the compiled model holds as values: the terrain; the initial state, input, run
+    length and expectations do not enter the model), with the scenario's terrain written into the
+    vehicle's ``tf_terrain`` and the plugin's parameters packed for it; and the vehicle's prefix.
+    A sweep or a fit compiles once per vehicle layout (MuJoCo's compile is most of a short run's
+    cost; issue 16)."""
+    from .load import check_timestep
+
+    key = _model_key(scn)
+    with _MODELS_LOCK:
+        hit = _MODELS.get(key)
+    if hit is None:
+        spec = build_spec(dataclasses.replace(scn, terrain=TerrainSpec()))
+        # The step may be the vehicle model's: bound the run length and the history at it before
+        # anything is allocated for them.
+        check_timestep(scn, float(spec.option.timestep))
+        hit = _compile(scn, spec)
+        with _MODELS_LOCK:
+            _MODELS[key] = hit
+            while len(_MODELS) > MODEL_CACHE:
+                _MODELS.pop(next(iter(_MODELS)))
+    else:
+        check_timestep(scn, float(hit[0].opt.timestep))
+    compiled, prefix = hit
+    model = copy.copy(compiled)               # mj_copyModel: each run its own model
+    t = scn.terrain
+    terrain = model.numeric(prefix + "tf_terrain").data
+    for k, v in enumerate((t.friction, t.shear_modulus, t.motion_resistance)):
+        if v is not None:
+            terrain[k] = float(v)
+    try:
+        plugin.params.pack(model, prefix)     # the parameters for this terrain
+    except ValueError as e:
+        raise _err(scn, "vehicle.model", str(e)) from None
+    return model, prefix
+
+
+def _compile(scn: Scenario, spec: mujoco.MjSpec) -> tuple[mujoco.MjModel, str]:
+    """``spec`` with the vehicle's engine plugin (the scenario's model options), compiled. The
+    plugin's sizes are those of a vehicle of the same layout compiled before (``_SIZES``) when
+    there is one; a wrong guess is measured again."""
+    prefix = _vehicle_prefixes(spec)[0]
+    m = scn.model
+    if spec.numeric(prefix + plugin_layout.PAR_SUFFIX) is not None:
+        plugin.detach(spec, prefix)           # a saved scene with the plugin: the scenario's options win
+    options = dict(history=m.history, slip=m.slip, slip_speed_eps=m.slip_speed_eps,
+                   load_iterations=m.load_iterations)
+    size_key = _size_key(spec, prefix, options)
+    sizes = _SIZES.get(size_key)
+    target = spec if sizes is None else spec.copy()   # a guess keeps ``spec`` for a second try
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")   # attach packs once to size the state; the run's packing warns
+            plugin.attach(target, prefix, sizes=sizes, **options)
+        model = target.compile()
+    except (DeclarationError, ValueError) as e:
+        raise _err(scn, "vehicle.model", mujoco_message(e)) from None
+    if sizes is not None:
+        try:
+            plugin.params.pack(model, prefix)
+        except ValueError as e:               # the scenario's own terrain decides the rest (_compiled)
+            if "the vehicle needs" in str(e):
+                _SIZES.pop(size_key, None)
+                return _compile(scn, spec)
+    _SIZES[size_key] = plugin.plugin_sizes(target, prefix)
+    return model, prefix
+
+
+def _model_key(scn: Scenario) -> tuple:
+    """What a compiled model of the scenario depends on: everything but the terrain (written into
+    the compiled model), the initial state, the input, the run length and the expectations; with
+    the vehicle file's time of change, so an edited file is compiled again."""
+    path = _model_path(scn)
+    stamp = path.stat().st_mtime_ns if path.is_file() else None
+    return (str(path), stamp, scn.vehicle, scn.model, scn.timestep, scn.output.sensor)
+
+
+MODEL_CACHE = 8
+"""Compiled models kept (``_compiled``), the oldest dropped first."""
+
+
+def clear_model_cache() -> None:
+    """Forget the compiled models and plugin sizes kept for later runs (the next run compiles)."""
+    with _MODELS_LOCK:
+        _MODELS.clear()
+        _SIZES.clear()
+_MODELS: dict[tuple, tuple[mujoco.MjModel, str]] = {}
+_MODELS_LOCK = threading.Lock()
 
 
 _SIZES: dict[tuple, tuple[int, int, int]] = {}

@@ -32,16 +32,23 @@ class ColumnStats:
         if len(chunk) == 0:
             return
         t = chunk[:, names.index("t")] if "t" in names else None
-        for j, name in enumerate(names):
-            col = chunk[:, j]
-            nan = np.isnan(col)
-            for kind, pick, better in (("max", np.argmax, np.greater), ("min", np.argmin, np.less)):
-                i = int(np.argmax(nan)) if nan.any() else int(pick(col))
-                v = float(col[i])
-                old = getattr(self, kind).get(name)
+        nan = np.isnan(chunk)
+        has_nan = nan.any(axis=0)
+        first_nan = np.argmax(nan, axis=0)            # a column's first NaN is its worst of both
+        picks = {"max": np.where(has_nan, first_nan, np.argmax(np.where(nan, -np.inf, chunk), axis=0)),
+                 "min": np.where(has_nan, first_nan, np.argmin(np.where(nan, np.inf, chunk), axis=0))}
+        last = chunk[-1]
+        for kind, better in (("max", np.greater), ("min", np.less)):
+            rows = picks[kind]
+            values = chunk[rows, np.arange(chunk.shape[1])]
+            seen = getattr(self, kind)
+            for j, name in enumerate(names):
+                v = float(values[j])
+                old = seen.get(name)
                 if old is None or (not np.isnan(old[0]) and (np.isnan(v) or better(v, old[0]))):
-                    getattr(self, kind)[name] = (v, None if t is None else float(t[i]))
-            self.last[name] = float(col[-1])
+                    seen[name] = (v, None if t is None else float(t[rows[j]]))
+        for j, name in enumerate(names):
+            self.last[name] = float(last[j])
         self.rows += len(chunk)
 
     @classmethod

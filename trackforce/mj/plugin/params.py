@@ -91,29 +91,47 @@ def instance_name(model: mujoco.MjModel, instance: int) -> str:
     return model.names[start:model.names.index(b"\0", start)].decode()
 
 
+def _block(model: mujoco.MjModel, instance: int, prefix: str) -> tuple[int, np.ndarray]:
+    """The numeric ``<p>tf_par`` of the instance and its contents packed from ``model``;
+    ValueError (DeclarationError, a bad config value, a size that does not fit) says why not."""
+    k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, prefix + PAR_SUFFIX)
+    if k < 0:
+        raise ValueError(f"no <numeric name=\"{prefix + PAR_SUFFIX}\"> (declare the vehicle with "
+                         f"trackforce.mj.plugin.attach)")
+    block = parameter_block(model, prefix, options_of(model, instance), instance)
+    size = int(model.numeric_size[k])
+    if block.size != size:
+        raise ValueError(f"numeric {prefix + PAR_SUFFIX} has {size} values, the vehicle needs {block.size} "
+                         f"(the vehicle changed after attach: attach it again)")
+    return k, block
+
+
 def _pack(model: mujoco.MjModel, instance: int, numeric_data: int) -> None:
     """Pack the instance's parameters from ``model`` into the numeric data at ``numeric_data``
-    (the address of the numeric_data array of the model to write: ``model`` or its original)."""
+    (the address of the numeric_data array of the model to write: ``model`` or its original);
+    why it could not is kept in ``errors``."""
     name = instance_name(model, instance)
     if not name.endswith(INSTANCE_SUFFIX):
         return
-    prefix = name[:-len(INSTANCE_SUFFIX)]
-    k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, prefix + PAR_SUFFIX)
-    if k < 0:
-        errors[name] = f"no <numeric name=\"{prefix + PAR_SUFFIX}\"> (declare the vehicle with trackforce.mj.plugin.attach)"
-        return
     try:
-        block = parameter_block(model, prefix, options_of(model, instance), instance)
-    except ValueError as e:            # DeclarationError, a bad config value
+        k, block = _block(model, instance, name[:-len(INSTANCE_SUFFIX)])
+    except ValueError as e:
         errors[name] = str(e)
         return
-    size = int(model.numeric_size[k])
-    if block.size != size:
-        errors[name] = (f"numeric {prefix + PAR_SUFFIX} has {size} values, the vehicle needs {block.size} "
-                        f"(the vehicle changed after attach: attach it again)")
-        return
-    ctypes.memmove(numeric_data + 8 * int(model.numeric_adr[k]), block.ctypes.data, 8 * size)
+    ctypes.memmove(numeric_data + 8 * int(model.numeric_adr[k]), block.ctypes.data, 8 * block.size)
     errors.pop(name, None)
+
+
+def pack(model: mujoco.MjModel, prefix: str = "") -> None:
+    """Pack the vehicle's parameters into ``model`` now (e.g. after writing its ``tf_terrain``);
+    raises ValueError saying why they cannot be (``refresh`` records that instead, for
+    ``status``). Thread-safe for distinct models: nothing global is read or written."""
+    instance = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, prefix + INSTANCE_SUFFIX)
+    if instance < 0:
+        raise ValueError(f"the model has no trackforce plugin instance {prefix + INSTANCE_SUFFIX!r}")
+    k, block = _block(model, instance, prefix)
+    adr = int(model.numeric_adr[k])
+    model.numeric_data[adr:adr + block.size] = block
 
 
 def init_instance(m_ptr: int, instance: int) -> None:

@@ -208,20 +208,20 @@ def _compile(scn: Scenario, spec: mujoco.MjSpec) -> tuple[mujoco.MjModel, str]:
     size_key = _size_key(spec, prefix, options)
     sizes = _SIZES.get(size_key)
     target = spec if sizes is None else spec.copy()   # a guess keeps ``spec`` for a second try
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")   # attach packs once to size the state; the run's packing warns
-            plugin.attach(target, prefix, sizes=sizes, **options)
-        model = target.compile()
-    except (DeclarationError, ValueError) as e:
-        raise _err(scn, "vehicle.model", mujoco_message(e)) from None
-    if sizes is not None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")       # packed here for the file's terrain: the run's packing warns
         try:
-            plugin.params.pack(model, prefix)
-        except ValueError as e:               # the scenario's own terrain decides the rest (_compiled)
-            if "the vehicle needs" in str(e):
-                _SIZES.pop(size_key, None)
-                return _compile(scn, spec)
+            plugin.attach(target, prefix, sizes=sizes, **options)
+            model = target.compile()
+        except (DeclarationError, ValueError) as e:
+            raise _err(scn, "vehicle.model", mujoco_message(e)) from None
+        if sizes is not None:
+            try:
+                plugin.params.pack(model, prefix)
+            except ValueError as e:           # the scenario's own terrain decides the rest (_compiled)
+                if "the vehicle needs" in str(e):
+                    _SIZES.pop(size_key, None)
+                    return _compile(scn, spec)
     _SIZES[size_key] = plugin.plugin_sizes(target, prefix)
     return model, prefix
 

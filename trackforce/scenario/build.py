@@ -189,7 +189,7 @@ def _compiled(scn: Scenario) -> tuple[mujoco.MjModel, str]:
         if v is not None:
             terrain[k] = float(v)
     try:
-        plugin.params.pack(model, prefix)     # the parameters for this terrain
+        plugin.pack(model, prefix)     # the parameters for this terrain
     except ValueError as e:
         raise _err(scn, "vehicle.model", str(e)) from None
     return model, prefix
@@ -217,7 +217,7 @@ def _compile(scn: Scenario, spec: mujoco.MjSpec) -> tuple[mujoco.MjModel, str]:
             raise _err(scn, "vehicle.model", mujoco_message(e)) from None
         if sizes is not None:
             try:
-                plugin.params.pack(model, prefix)
+                plugin.pack(model, prefix)
             except ValueError as e:           # the scenario's own terrain decides the rest (_compiled)
                 if "the vehicle needs" in str(e):
                     _SIZES.pop(size_key, None)

@@ -1,24 +1,23 @@
 """trackforce as a MuJoCo engine plugin: the track forces inside ``mj_step`` itself.
 
+    import trackforce                       # registers the plugin (plugin.register, idempotent)
     from trackforce.mj import plugin
-    plugin.register()                       # once per process (idempotent)
-    trackforce.add_vehicle(spec, "paper", prefix="a/")
-    plugin.attach(spec, "a/")               # the vehicle now steps with plain mujoco.mj_step
+    trackforce.add_vehicle(spec, "paper", prefix="a/")   # calls plugin.attach(spec, "a/", ...)
     model = spec.compile(); data = mujoco.MjData(model)
     data.ctrl[:] = 3.0                      # track speeds [m/s]: set before mj_step
     mujoco.mj_step(model, data, nstep=1000)
     plugin.status(model, data, "a/")        # "a/tf_plugin: OK: ok"
 
 Modules: ``registration`` (``register``), ``declare`` (``attach``, ``without_plugin``,
-``output_columns``), ``params`` (the parameters stored in the model; ``refresh``), ``callbacks``
+``output_columns``), ``params`` (the parameters stored in the model; ``pack``, ``refresh``), ``callbacks``
 (the compiled callbacks), ``layout`` (named slots shared by all of them), ``fields`` and
 ``mjplugin`` (MuJoCo's struct layouts, from the installed package), ``report`` (``status``).
 """
 
 from .declare import attach, detach, output_columns, plugin_sizes, without_plugin
-from .params import packed, packing_error, refresh, slip_speed_eps
+from .params import pack, packed, refresh, slip_speed_eps
 from .registration import register, registered
 from .report import history_state, status
 
-__all__ = ["attach", "detach", "history_state", "output_columns", "packed", "packing_error", "plugin_sizes", "refresh", "register", "registered",
+__all__ = ["attach", "detach", "history_state", "output_columns", "pack", "packed", "plugin_sizes", "refresh", "register", "registered",
            "slip_speed_eps", "status", "without_plugin"]

@@ -44,7 +44,8 @@ def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = Non
     that records sensordata and needs only a few values is lighter without it). ``sizes``: the
     ``plugin_sizes`` of an identical vehicle attached before (same shoes, cells, options and time
     step), which saves the compile that measures them and the checks it makes (a wrong size or
-    an unstable setting is then found when an MjData is made: ``packing_error``)."""
+    an unstable setting is then found when the parameters are packed: ``pack`` raises, ``status``
+    says it)."""
     if spec.numeric(prefix + declare.MARKER) is None:
         raise declare.DeclarationError(f"attach: the spec has no trackforce vehicle with prefix {prefix!r} "
                                        f"(add it with trackforce.add_vehicle first)")

@@ -161,14 +161,6 @@ def refresh(model: mujoco.MjModel) -> None:
         _pack(model, instance, model.numeric_data.ctypes.data)
 
 
-def packing_error(model: mujoco.MjModel, prefix: str = "") -> str:
-    """Why the vehicle's parameters could not be packed into ``model`` (e.g. a stability limit
-    that no v_eps meets), or "" once they are (making an MjData packs them)."""
-    name = prefix + INSTANCE_SUFFIX
-    instance = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, name)
-    return errors.get(name) or (errors.get(f"instance {instance}", "") if instance >= 0 else "")
-
-
 def packed(model: mujoco.MjModel, prefix: str = "") -> np.ndarray:
     """The kernel parameters packed into the vehicle's ``<p>tf_par`` (``physics.params.pack``'s
     layout; a view, all zeros before an MjData of the model was made)."""

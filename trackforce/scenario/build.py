@@ -229,10 +229,11 @@ def _compile(scn: Scenario, spec: mujoco.MjSpec) -> tuple[mujoco.MjModel, str]:
 def _model_key(scn: Scenario) -> tuple:
     """What a compiled model of the scenario depends on: everything but the terrain (written into
     the compiled model), the initial state, the input, the run length and the expectations; with
-    the vehicle file's time of change, so an edited file is compiled again."""
+    the vehicle file's time of change, so an edited file is compiled again (as text: a scenario
+    built in code may hold lists; ``repr`` writes floats exactly)."""
     path = _model_path(scn)
     stamp = path.stat().st_mtime_ns if path.is_file() else None
-    return (str(path), stamp, scn.vehicle, scn.model, scn.timestep, scn.output.sensor)
+    return (str(path), stamp, repr(scn.vehicle), repr(scn.model), repr(scn.timestep), repr(scn.output.sensor))
 
 
 MODEL_CACHE = 8

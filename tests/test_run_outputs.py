@@ -134,3 +134,18 @@ def test_csv_columns_are_the_recordings_plots_value_for_value(tmp_path, capsys):
         order = np.argsort(ns, kind="stable")
         np.testing.assert_array_equal(ns[order], expected_ns)
         np.testing.assert_array_equal(values[order], csv[name])
+
+
+def test_a_scene_that_skips_the_plugins_stage_is_bad_input(tmp_path, capsys):
+    """A scene whose <option><flag> disables actuation never calls the kinematic tracks' stage:
+    the run stops with exit 2 saying so, not with an internal error or a vehicle without force."""
+    scene = (ROOT / "mjcf" / "paper" / "scene.xml").read_text()
+    scene = scene.replace('<include file="paper.xml"/>', f'<include file="{ROOT / "mjcf" / "paper" / "paper.xml"}"/>')
+    scene = scene.replace('integrator="Euler"/>', 'integrator="Euler"><flag actuation="disable"/></option>')
+    assert 'actuation="disable"' in scene
+    (tmp_path / "flagged.xml").write_text(scene)
+    path = scenario(tmp_path, '[vehicle]\nmodel = "flagged.xml"\n')
+    assert main(["run", str(path), "--out-dir", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert "[vehicle] model: the engine plugin applied no force" in err and "actuation is disabled" in err
+    assert len(err.strip().splitlines()) == 1 and not (tmp_path / "out" / "s.csv").exists()

@@ -30,6 +30,11 @@ drops forces)."""
 _FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
 
+class PluginInactive(RuntimeError):
+    """The vehicle's engine plugin applied no force (its ``status`` says why: a force stage the
+    model's flags disable, parameters that do not fit the model, too small a state)."""
+
+
 @njit(cache=True, error_model="numpy")
 def profile_value(time, values, t):
     """Piecewise-linear input at t: a repeated time is a step (the later value applies from that
@@ -154,10 +159,9 @@ class Stepping:
         elif code == Status.DIVERGED or sens[k, self._kernel] != 0.0:
             self.stopped = STOP_DIVERGED
         else:
-            from .plugin.report import status   # a model the plugin cannot serve: a bug, say what
+            from .plugin.report import status   # a model the plugin cannot serve: say why
 
-            raise RuntimeError(f"trackforce: the engine plugin applied no force: "
-                               f"{status(self.model, self.data, self.prefix)}")
+            raise PluginInactive(f"the engine plugin applied no force: {status(self.model, self.data, self.prefix)}")
         return k
 
     def _replay_to_warning(self, ctrl: np.ndarray, warned: np.ndarray) -> int:

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..mj import mujoco_warnings, plugin
 from ..mj.geometry import Geometry, vehicle_geometry
-from ..mj.stepping import Stepping
+from ..mj.stepping import PluginInactive, Stepping
 from ..physics.params import Vehicle
 from .build import Prepared, build_spec, prepare, track_speeds
 from .expect import ColumnStats
@@ -126,10 +126,13 @@ def _run_scenario(scn, progress, sink, keep, stop, start, notice) -> RunResult:
     while n <= n_steps:
         if stop is not None and stop.is_set():
             raise Stopped(f"{scn.path or scn.name}: stopped at t = {n * dt:.6g} s")
-        if n < n_steps:
-            block, bad = stepping.advance(min(CHUNK_ROWS, n_steps - n))
-        else:
-            block, bad = stepping.final_row()      # the last row: the state after the last step
+        try:
+            if n < n_steps:
+                block, bad = stepping.advance(min(CHUNK_ROWS, n_steps - n))
+            else:
+                block, bad = stepping.final_row()      # the last row: the state after the last step
+        except PluginInactive as e:                    # e.g. the model's <option><flag> skip its stage
+            raise ScenarioError(str(e), file=scn.path, key="vehicle.model") from None
         if bad >= 0:
             raise DivergedError(f"{scn.path or scn.name}: stopped at t = {(n + bad) * dt:.6g} s (step {n + bad}): "
                                 + stop_reason(stepping, data, names, block, bad))

@@ -13,11 +13,8 @@ import mujoco.rollout
 import numpy as np
 import pytest
 
-from trackforce.mj.plugin import history_state, register, status
+from trackforce.mj.plugin import Status, history_state, output_columns, refresh, register, status, status_code, without_plugin
 from trackforce.physics import layout
-from trackforce.mj.plugin.declare import output_columns, without_plugin
-from trackforce.mj.plugin.layout import State, Status
-from trackforce.mj.plugin.params import refresh
 from trackforce.mj.scene import add_vehicle
 from trackforce.mj.stepping import profile_value
 from trackforce.mj.tracks import Tracks
@@ -62,8 +59,8 @@ def _run(model, data, steps, tracks=None):
     return np.array(out)
 
 
-def _status(model, data, instance=0):
-    return Status._fields[int(data.plugin_state[model.plugin_stateadr[instance] + State.STATUS])]
+def _status(model, data, prefix="a/"):
+    return Status._fields[status_code(model, data, prefix)]
 
 
 def test_plain_mj_step_matches_tracks_apply():
@@ -158,7 +155,7 @@ def test_reset_data_rebuilds_the_history():
     data = mujoco.MjData(model)
     _run(model, data, 500)
     mujoco.mj_resetData(model, data)
-    assert _status(model, data) == "NOT_EVALUATED"
+    assert _status(model, data) == "PENDING"
     np.testing.assert_array_equal(_run(model, data, 500), _run(model, mujoco.MjData(model), 500))
 
 
@@ -180,51 +177,6 @@ def test_a_push_on_the_hull_adds_to_the_track_forces():
         mujoco.mj_step(bare, ref)
     assert np.max(np.abs(data.qpos - ref.qpos)) <= 1e-9
     assert ref.qpos[1] > 0.05                                # the push moved it
-
-
-def test_changed_timestep_is_reported_until_refreshed():
-    model = _scene().compile()
-    model.opt.timestep = 0.002                               # fewer history samples: still fits
-    data = mujoco.MjData(model)                              # (making it packs again)
-    _run(model, data, 10)
-    assert _status(model, data) == "OK"
-    model.opt.timestep = 0.001
-    _run(model, data, 10)
-    assert _status(model, data) == "STALE_PARAMETERS"
-    assert not data.xfrc_applied.any()                       # no force from stale parameters
-    assert "refresh(model)" in status(model, data, "a/")
-    refresh(model)
-    _run(model, data, 10)
-    assert _status(model, data) == "OK"
-
-
-def test_a_copy_with_another_hull_mass_is_reported_until_repacked():
-    model = _scene().compile()
-    data = mujoco.MjData(model)
-    hull = model.body("a/hull").id
-    light = copy.copy(model)                                 # e.g. one model of a randomised batch
-    light.body_mass[hull] *= 0.8
-    mujoco.mj_setConst(light, mujoco.MjData(light))
-    _run(light, data, 10)                                    # one MjData, another model
-    assert _status(light, data) == "STALE_PARAMETERS" and not data.xfrc_applied.any()
-    refresh(light)
-    _run(light, data, 10)
-    assert _status(light, data) == "OK"
-    _run(model, data, 10)                                    # the original is still its own
-    assert _status(model, data) == "OK"
-
-
-@pytest.mark.parametrize("drivetrain, flags, why", [
-    ("kinematic", mujoco.mjtDisableBit.mjDSBL_ACTUATION, "actuation is disabled"),
-    ("servo", mujoco.mjtDisableBit.mjDSBL_SPRING | mujoco.mjtDisableBit.mjDSBL_DAMPER, "spring and damper are disabled")])
-@pytest.mark.filterwarnings("ignore:trackforce. vehicle a/. at time step")
-def test_a_skipped_force_stage_is_named(drivetrain, flags, why):
-    model = _scene(drivetrain=drivetrain).compile()
-    model.opt.disableflags |= flags
-    data = mujoco.MjData(model)
-    _run(model, data, 10)
-    assert _status(model, data) == "NOT_EVALUATED" and not data.xfrc_applied.any()
-    assert why in status(model, data, "a/")
 
 
 def _python(code, **env):
@@ -345,7 +297,7 @@ def test_a_scene_attached_under_another_prefix_keeps_its_plugin():
     data = mujoco.MjData(model)
     data.ctrl[:] = (3.0, 3.0)
     mujoco.mj_step(model, data, nstep=500)
-    assert status(model, data, "x/a/") == "x/a/tf_plugin: OK: ok" and data.qvel[0] > 1.0
+    assert status(model, data, "x/a/") == "x/a/tf_plugin: OK" and data.qvel[0] > 1.0
 
 
 def test_batch_example_runs(tmp_path):

@@ -156,7 +156,8 @@ def _run_all(args, scenarios, targets) -> int:
         results = _simulate(args, scenarios, targets)
     if not args.quiet:
         for message in dict.fromkeys(mujoco_messages):
-            note(f"MuJoCo: {message}")
+            if not message.startswith("trackforce: "):   # the plugin's own refusal: the run's error says it
+                note(f"MuJoCo: {message}")
     return _report(args, scenarios, targets, results)
 
 

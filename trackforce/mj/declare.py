@@ -7,7 +7,8 @@ rear) at the loaded shoe centres with half-sizes (pl/2, pw/2, -); an optional si
 ``<p>sensor``; actuators ``<p>track_right``, ``<p>track_left`` whose ctrl is the commanded
 track speed [m/s]; and custom numerics (units in ``NUMERICS``). ``<p>`` is the attachment
 prefix ("" for a vehicle included directly). The compiled model is the single source of truth:
-mass and yaw inertia come from the hull's subtree, gravity from ``opt.gravity``.
+mass and yaw inertia come from the hull's subtree (``body_mass``, ``body_inertia``: no
+``mj_setConst`` needed after editing them), gravity from ``opt.gravity``.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import mujoco
 import numpy as np
 
 from ..physics.params import Terrain, Track, Vehicle
+from .probe import probe_data
 
 MARKER = "tf_vehicle"
 AXIS_TOLERANCE = 1e-5
@@ -39,6 +41,23 @@ NUMERICS = {
 
 class DeclarationError(ValueError):
     """The MJCF model lacks, or has a bad, trackforce declaration (the message names it)."""
+
+
+class GravityError(DeclarationError):
+    """The model's gravity does not point down (-z): a planar hull, which keeps its height on
+    its three planar joints, can neither leave the ground nor feel a slope, so no track force
+    computed for it would be right."""
+
+
+def check_gravity(model: mujoco.MjModel, prefix: str = "") -> float:
+    """g [m/s^2], the magnitude of the model's gravity, which must point straight down (-z);
+    GravityError otherwise, naming ``opt.gravity`` and the vehicle."""
+    gx, gy, gz = (float(v) for v in model.opt.gravity)
+    if gx != 0.0 or gy != 0.0 or not gz < 0.0:
+        raise GravityError(f"trackforce: vehicle {prefix or '(no prefix)'}: opt.gravity = ({gx:g}, {gy:g}, {gz:g}) "
+                           f"m/s^2 does not point down (-z): a planar hull can neither leave the ground nor feel a "
+                           f"slope, so it gets no track force; set gravity to (0, 0, -g)")
+    return -gz
 
 
 @dataclass(frozen=True)
@@ -78,8 +97,30 @@ def _numeric(model, prefix, name):
     if data.size != size:
         raise DeclarationError(f"numeric {prefix + name} must have {size} value(s), has {data.size}")
     if not np.all(np.isfinite(data)):
-        raise DeclarationError(f"numeric {prefix + name} must be finite")
+        raise DeclarationError(f"numeric {prefix + name} = {_values(data)} must be finite")
     return data
+
+
+def _values(data) -> str:
+    return "[" + ", ".join(f"{v:g}" for v in data) + "]" if len(data) != 1 else f"{data[0]:g}"
+
+
+def subtree(model: mujoco.MjModel, body: int) -> list[int]:
+    """Ids of the bodies of ``body``'s subtree, itself included (none for the world or -1)."""
+    out = []
+    for b in range(model.nbody):
+        a = b
+        while a != 0 and a != body:
+            a = model.body_parentid[a]
+        if a == body and body > 0:
+            out.append(b)
+    return out
+
+
+def subtree_mass(model: mujoco.MjModel, body: int) -> float:
+    """m [kg] of the body's subtree, summed from ``body_mass`` (so an edited mass counts without
+    ``mujoco.mj_setConst``, which updates ``body_subtreemass``)."""
+    return float(sum(model.body_mass[b] for b in subtree(model, body)))
 
 
 def _id(model, objtype, name, what):
@@ -93,12 +134,7 @@ def yaw_inertia(model: mujoco.MjModel, data: mujoco.MjData, body: int) -> float:
     """Iz [kg m^2] of the body's subtree about the vertical axis through the body's CoM."""
     c = data.xipos[body]
     total = 0.0
-    for b in range(model.nbody):
-        a = b
-        while a != 0 and a != body:
-            a = model.body_parentid[a]
-        if a != body:
-            continue
+    for b in subtree(model, body):
         r = data.ximat[b].reshape(3, 3)
         inertia = r @ np.diag(model.body_inertia[b]) @ r.T
         d = data.xipos[b] - c
@@ -151,7 +187,8 @@ def drivetrain(model: mujoco.MjModel, decl: "Declared") -> Drivetrain:
 
 def read_vehicle(model: mujoco.MjModel, prefix: str = "") -> Declared:
     """The vehicle declared under ``prefix`` in a compiled model; raises DeclarationError."""
-    data = mujoco.MjData(model)
+    data = probe_data(model)                 # kinematics only: nothing packed
+
     mujoco.mj_kinematics(model, data)
     mujoco.mj_comPos(model, data)
     hull = _id(model, mujoco.mjtObj.mjOBJ_BODY, prefix + "hull", "body")
@@ -208,21 +245,26 @@ def read_vehicle(model: mujoco.MjModel, prefix: str = "") -> Declared:
         sensor = (float(p[0]), float(p[1]))
     cells = _numeric(model, prefix, "tf_cells")
     terr = _numeric(model, prefix, "tf_terrain")
+    g = check_gravity(model, prefix)
     try:
         vehicle = Vehicle(
-            mass=float(model.body_subtreemass[hull]),
+            mass=subtree_mass(model, hull),
             yaw_inertia=yaw_inertia(model, data, hull),
             cog_height=float(_numeric(model, prefix, "tf_cog_height")[0]),
             pretension=float(_numeric(model, prefix, "tf_pretension")[0]),
             shoe_length=2.0 * hl, shoe_width=2.0 * hw,
             cells=(int(round(cells[0])), int(round(cells[1]))),
             right=tracks[0], left=tracks[1],
-            gravity=float(np.linalg.norm(model.opt.gravity)),
+            gravity=g,
             sensor=sensor,
             sprocket_radius=float(_numeric(model, prefix, "tf_sprocket_radius")[0]))
-        terrain = Terrain(friction=float(terr[0]), shear_modulus=float(terr[1]), motion_resistance=float(terr[2]))
     except ValueError as e:
         raise DeclarationError(f"vehicle {prefix or '(no prefix)'}: {e}") from None
+    try:
+        terrain = Terrain(friction=float(terr[0]), shear_modulus=float(terr[1]), motion_resistance=float(terr[2]))
+    except ValueError as e:
+        raise DeclarationError(f"vehicle {prefix or '(no prefix)'}: numeric {prefix}tf_terrain = {_values(terr)} "
+                               f"(mu, K, f_r): {e}") from None
     acts = tuple(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{prefix}track_{n}") for n in ("right", "left"))
     for a, n in zip(acts, ("right", "left")):
         if a < 0:

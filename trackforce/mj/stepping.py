@@ -95,7 +95,6 @@ class Stepping:
         self._adr = int(model.sensor_adr[sid])
         self._ncol = len(self.columns)
         self._status = self._adr + self._ncol             # the plugin's Status, after the row
-        self._kernel = self._adr + self.columns.index("status")
         self._acts = self.decl.actuators
         self._prof = np.ascontiguousarray(prof, dtype=np.float64)
         self._dt = float(model.opt.timestep)
@@ -156,7 +155,7 @@ class Stepping:
         code = int(plugin[k])
         if code == Status.ROLLOVER:
             self.stopped = STOP_ROLLOVER
-        elif code == Status.DIVERGED or sens[k, self._kernel] != 0.0:
+        elif code == Status.DIVERGED:
             self.stopped = STOP_DIVERGED
         else:
             from .plugin.report import status   # a model the plugin cannot serve: say why

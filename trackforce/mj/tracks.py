@@ -23,7 +23,6 @@ MjData outside it. Trackforce owns ``userdata[0:Tracks.userdata_size]``.
 
 from __future__ import annotations
 
-import copy
 import warnings
 import weakref
 
@@ -36,8 +35,10 @@ from .binding import Bound, apply_all, apply_io, weakrefable, write_row_io
 from .declare import DeclarationError, Declared, find_prefixes, read_vehicle, signature
 from .geometry import vehicle_geometry
 from .parameters import implicit_integrator, vehicle_parameters
-from .plugin.layout import INSTANCE_SUFFIX, SENSOR_SUFFIX
+from .plugin.layout import INSTANCE_SUFFIX, REFUSALS, SENSOR_SUFFIX
+from .plugin.report import status
 from .plugin.params import options_of
+from .probe import probe_copy
 
 class _Slot:
     """One vehicle of the model: its declaration, flat parameters and place in userdata."""
@@ -263,7 +264,11 @@ class Tracks:
         out = dict(zip(s.columns, row.tolist()))
         if "status" in out and out["status"] != 0 and prefix not in self._warned_status:
             self._warned_status.add(prefix)
-            warnings.warn(_status_message(prefix, out), stacklevel=2)
+            if out["status"] in REFUSALS:           # the plugin applies no force: the model says why
+                warnings.warn(f"trackforce: vehicle {prefix or '(no prefix)'}: {status(self.model, self._probe, prefix)} "
+                              f"(warned once per vehicle)", stacklevel=2)
+            else:
+                warnings.warn(_status_message(prefix, out), stacklevel=2)
         return out
 
     def _plugin_row(self, data: mujoco.MjData, prefix: str, ncol: int) -> np.ndarray:
@@ -272,7 +277,7 @@ class Tracks:
         if sid < 0:
             raise ValueError(f"Tracks.outputs: vehicle {prefix or '(no prefix)'} has no plugin sensor "
                              f"{prefix + SENSOR_SUFFIX!r} (attached with sensor=False)")
-        probe = copy.copy(data)
+        probe = self._probe = probe_copy(data)   # a reader: packs nothing (the data's own status stands)
         mujoco.mj_forward(self.model, probe)
         adr = int(self.model.sensor_adr[sid])
         return probe.sensordata[adr:adr + ncol].copy()

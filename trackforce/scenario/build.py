@@ -256,12 +256,14 @@ compile."""
 
 
 def _size_key(spec: mujoco.MjSpec, prefix: str, options: dict) -> tuple:
-    """What the plugin's sizes depend on: the shoes of each track, the cells per shoe, the
-    model options and the time step (a wrong guess is caught: ``prepare`` measures again)."""
+    """What the plugin's sizes depend on: the shoes of each track, the cells per shoe, whether
+    it has sprockets (their bodies and joints are in the watch list), the model options and the
+    time step (a wrong guess is caught: ``prepare`` measures again)."""
     shoes = tuple(sum(1 for site in spec.sites if site.name.startswith(f"{prefix}shoe_{side}_"))
                   for side in ("right", "left"))
     cells = tuple(spec.numeric(prefix + "tf_cells").data)
-    return shoes, cells, tuple(sorted(options.items())), float(spec.option.timestep)
+    sprockets = spec.joint(prefix + "sprocket_right") is not None
+    return shoes, cells, sprockets, tuple(sorted(options.items())), float(spec.option.timestep)
 
 
 def _vehicle_prefixes(spec: mujoco.MjSpec) -> list[str]:

@@ -6,18 +6,26 @@
     model = spec.compile(); data = mujoco.MjData(model)
     data.ctrl[:] = 3.0                      # track speeds [m/s]: set before mj_step
     mujoco.mj_step(model, data, nstep=1000)
-    plugin.status(model, data, "a/")        # "a/tf_plugin: OK: ok"
+    plugin.status(model, data, "a/")        # "a/tf_plugin: OK"
 
 Modules: ``registration`` (``register``), ``declare`` (``attach``, ``without_plugin``,
 ``output_columns``), ``params`` (the parameters stored in the model; ``pack``, ``refresh``), ``callbacks``
-(the compiled callbacks), ``layout`` (named slots shared by all of them), ``fields`` and
-``mjplugin`` (MuJoCo's struct layouts, from the installed package), ``report`` (``status``).
+(the compiled callbacks), ``checks`` (theirs: may the vehicle get a force?), ``layout`` (named slots shared by all of them), ``fields`` and
+``mjplugin`` (MuJoCo's struct layouts, from the installed package), ``watch`` (what the packed
+parameters depend on in the model), ``report`` (``status``, ``status_code``).
+
+A vehicle's status is one number everywhere (``Status``: the sensor's last value, the row's
+``status`` column, ``status_code``): 0 OK, 1 ROLLOVER, 2 DIVERGED, 3 PENDING, and from 4 on the
+refusals, in which the model keeps the vehicle from any force (each also one line in MuJoCo's
+log, once per model): UNPACKED, STALE (the model changed after packing: ``refresh`` or a new
+MjData packs it again), INVALID, GRAVITY, UNDERSIZED, NOSTACK, SKIPPED.
 """
 
 from .declare import attach, detach, output_columns, plugin_sizes, without_plugin
+from .layout import Status
 from .params import pack, packed, refresh, slip_speed_eps
 from .registration import register, registered
-from .report import history_state, status
+from .report import history_state, status, status_code
 
-__all__ = ["attach", "detach", "history_state", "output_columns", "pack", "packed", "plugin_sizes", "refresh", "register", "registered",
-           "slip_speed_eps", "status", "without_plugin"]
+__all__ = ["Status", "attach", "detach", "history_state", "output_columns", "pack", "packed", "plugin_sizes", "refresh",
+           "register", "registered", "slip_speed_eps", "status", "status_code", "without_plugin"]

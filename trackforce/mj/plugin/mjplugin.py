@@ -24,6 +24,11 @@ REQUIRED = ("name", "nattribute", "attributes", "capabilityflags", "needstage", 
 PLUGIN_ACTUATOR = 1 << 0  # mjtPluginCapabilityBit.mjPLUGIN_ACTUATOR
 PLUGIN_SENSOR = 1 << 1    # mjtPluginCapabilityBit.mjPLUGIN_SENSOR
 PLUGIN_PASSIVE = 1 << 2   # mjtPluginCapabilityBit.mjPLUGIN_PASSIVE
+DSBL_SPRING = int(mujoco.mjtDisableBit.mjDSBL_SPRING)
+DSBL_DAMPER = int(mujoco.mjtDisableBit.mjDSBL_DAMPER)
+DSBL_ACTUATION = int(mujoco.mjtDisableBit.mjDSBL_ACTUATION)
+"""The ``opt.disableflags`` bits that skip the plugin's force stages (passive: both spring and
+damper; actuator: actuation)."""
 
 _SCALARS = {"int": ctypes.c_int, "const char*": ctypes.c_char_p}
 

@@ -8,8 +8,9 @@ no process address is baked into numba's cache.
 
 from __future__ import annotations
 
-from llvmlite import binding
+from llvmlite import binding, ir
 from numba import njit, types
+from numba.core import cgutils
 from numba.extending import intrinsic
 
 from ...physics.ptr import f64_ptr, i32_ptr, pointer_intrinsic
@@ -32,6 +33,27 @@ def void_address(typingctx, p):
         return builder.ptrtoint(args[0], context.get_value_type(types.intp))
 
     return sig, codegen
+
+
+@intrinsic(prefer_literal=True)
+def log_warning(typingctx, name, text):
+    """``mju_warning("trackforce: %s: %s", name, text)``: MuJoCo's own warning (its log, or the
+    handler the user set), ``name`` the address of a C string, ``text`` a string literal (both
+    constants live in the compiled module: nothing of this process is baked into the cache)."""
+    if not isinstance(text, types.StringLiteral):
+        return None
+    message = text.literal_value
+
+    def codegen(context, builder, signature, args):
+        char_p = ir.IntType(8).as_pointer()
+        function = cgutils.get_or_insert_function(
+            builder.module, ir.FunctionType(ir.VoidType(), [char_p], var_arg=True), "mju_warning")
+        builder.call(function, [context.insert_const_string(builder.module, "trackforce: %s: %s"),
+                                builder.inttoptr(args[0], char_p),
+                                context.insert_const_string(builder.module, message)])
+        return context.get_dummy_value()
+
+    return types.void(types.intp, text), codegen
 
 
 i64_ptr = pointer_intrinsic(types.int64, "i64_ptr")

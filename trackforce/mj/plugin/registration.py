@@ -16,7 +16,7 @@ import mujoco
 
 from ..native import library
 from .layout import PLUGIN_NAME, Config
-from .params import errors, init_instance
+from .params import init_instance
 
 _INIT = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int)
 _KEEP: list = []      # everything MuJoCo points to, alive for the process
@@ -27,9 +27,9 @@ _NOTICE_GIVEN = False
 def _init(m_ptr, d_ptr, instance):
     """``init``: must return 0 (MuJoCo turns -1 into mju_error) and must not raise (ctypes would print)."""
     try:
-        init_instance(m_ptr, instance)
-    except Exception as e:       # noqa: BLE001 - reported by status(), never raised into MuJoCo
-        errors[f"instance {instance}"] = f"{type(e).__name__}: {e}"
+        init_instance(m_ptr, instance)   # a model it cannot pack from gets a refusal (status says why)
+    except Exception:            # noqa: BLE001 - never raised into MuJoCo: the block is left as it was,
+        pass                     # which compute refuses (UNPACKED, STALE) and status() explains
     return 0
 
 

@@ -1,0 +1,235 @@
+"""Whether the engine plugin may apply a vehicle's force, compiled (no Python, no GIL).
+
+``compute`` (``callbacks``) asks, at every evaluation: where the vehicle's parameters are in the
+model it is given (``find_parameters``, the numeric ``<p>tf_par``), whether they were packed for
+that model as it is now (``parameters_fit``: the ``layout.Par`` signature and the watch list of
+``layout.WATCHED``, compared bit for bit, so an edit of the compiled model is seen at the next
+step), and whether the model's flags skip the vehicle's force stage (``stage_skipped``). When
+the answer is no, ``refuse`` applies no force: the status, the force body's row cleared, and
+one line in MuJoCo's own log (``mju_warning``) once per model.
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+from ...physics.ptr import address, f64_ptr, i32_ptr
+from . import fields, mjplugin
+from .fields import DATA, MODEL, OPTION
+from .layout import FORMAT, INSTANCE_SUFFIX, PAR_HEADER, PAR_SUFFIX, WATCH_SPAN, WATCHED, Par, State, Status
+from .raw import i64_ptr, int_elem, log_warning, pointer_at, size_at, u8_ptr
+
+fields.require("mjModel", {"nq": "mjtSize", "nv": "mjtSize", "nu": "mjtSize", "nbody": "mjtSize",
+                           "nnumeric": "mjtSize", "numeric_adr": "int*", "numeric_size": "int*",
+                           "numeric_data": "mjtNum*", "name_numericadr": "int*", "name_pluginadr": "int*",
+                           "names": "char*", "opt": "mjOption", "buffer": "void*", "nbuffer": "mjtSize",
+                           **{name: "mjtNum*" for name, _, _ in WATCHED}, **{count: "mjtSize" for _, count, _ in WATCHED}})
+fields.require("mjOption", {"timestep": "mjtNum", "integrator": "int", "disableflags": "int"})
+fields.require("mjData", {"xfrc_applied": "mjtNum*"})
+
+_M_NQ, _M_NV, _M_NU, _M_NBODY, _M_NNUMERIC = (MODEL[k] for k in ("nq", "nv", "nu", "nbody", "nnumeric"))
+_M_NSITE, _M_NNUMERICDATA = MODEL["nsite"], MODEL["nnumericdata"]
+_M_NUMADR, _M_NUMSIZE, _M_NUMDATA = MODEL["numeric_adr"], MODEL["numeric_size"], MODEL["numeric_data"]
+_M_NAMES, _M_NAME_NUMERIC, _M_NAME_PLUGIN = MODEL["names"], MODEL["name_numericadr"], MODEL["name_pluginadr"]
+_M_BUFFER, _M_NBUFFER = MODEL["buffer"], MODEL["nbuffer"]
+_M_TIMESTEP = MODEL["opt"] + OPTION["timestep"]
+_M_GRAVITY = MODEL["opt"] + OPTION["gravity"]
+_M_INTEGRATOR = MODEL["opt"] + OPTION["integrator"]
+_M_DISABLE = MODEL["opt"] + OPTION["disableflags"]
+_D_XFRC = DATA["xfrc_applied"]
+
+_SUFFIX = tuple(INSTANCE_SUFFIX.encode())
+_PAR = tuple(PAR_SUFFIX.encode())
+
+
+@njit(cache=True, inline="always")
+def _ends_with(s, n, suffix):
+    """Whether the n chars at ``s`` end with ``suffix`` (a tuple of bytes)."""
+    k = len(suffix)
+    if n < k:
+        return False
+    for i in range(k):
+        if s[n - k + i] != suffix[i]:
+            return False
+    return True
+
+
+@njit(cache=True)
+def _strlen(s):
+    n = 0
+    while s[n] != 0:
+        n += 1
+    return n
+
+
+@njit(cache=True)
+def _is_par_of(m, k, inst, plen):
+    """Whether numeric k is named <p>tf_par for the prefix: the plen first chars at ``inst``."""
+    nm = u8_ptr(pointer_at(m, _M_NAMES) + int_elem(m, _M_NAME_NUMERIC, k))
+    for i in range(plen):
+        if nm[i] != inst[i]:
+            return False
+    for i in range(len(_PAR)):
+        if nm[plen + i] != _PAR[i]:
+            return False
+    return nm[plen + len(_PAR)] == 0
+
+
+@njit(cache=True)
+def find_parameters(m, instance, hint):
+    """Id of the numeric <p>tf_par of plugin instance <p>tf_plugin, or -1; ``hint`` is tried first."""
+    inst = u8_ptr(pointer_at(m, _M_NAMES) + int_elem(m, _M_NAME_PLUGIN, instance))
+    n = _strlen(inst)
+    if not _ends_with(inst, n, _SUFFIX):
+        return -1
+    plen = n - len(_SUFFIX)
+    nnum = size_at(m, _M_NNUMERIC)
+    if 0 <= hint < nnum and _is_par_of(m, hint, inst, plen):
+        return hint
+    for k in range(nnum):
+        if _is_par_of(m, k, inst, plen):
+            return k
+    return -1
+
+
+@njit(cache=True)
+def _watched_unchanged(m, p, size):
+    """Whether every value of the block's watch list (``layout.WATCHED``) is, bit for bit, what
+    the model holds now (NaN included: a refused NaN stays refused, it does not turn stale).
+    The spans are byte offsets into the model's buffer (one block of memory for all its arrays),
+    checked against its size once; no branch per value or span, so the loops vectorise."""
+    table = int(p[Par.WATCH_ADR])
+    nspan = int(p[Par.WATCH_NUM])
+    n = table + WATCH_SPAN * nspan
+    if nspan == 0:
+        return True                             # nothing watched (a refusal too large to list)
+    if table < PAR_HEADER or nspan < 0 or n + p[Par.WATCH_VALUES] > size or p[Par.WATCH_END] > size_at(m, _M_NBUFFER):
+        return False
+    buffer = pointer_at(m, _M_BUFFER)
+    differ = 0
+    for s in range(nspan):
+        span = table + WATCH_SPAN * s
+        now = i64_ptr(buffer + int(p[span + 1]))
+        kept = i64_ptr(address(p) + 8 * n)
+        count = int(p[span + 2])
+        for i in range(count):
+            differ |= now[i] ^ kept[i]
+        n += count
+    return differ == 0
+
+
+@njit(cache=True)
+def parameters_fit(m, p, size):
+    """Whether the tf_par block at ``p`` (``size`` doubles) was packed (or refused) for model
+    ``m`` as it is now: its ``Par`` signature (time step, gravity, integrator, the model's sizes)
+    and its watch list (the terrain, masses, geometry the packing read)."""
+    if size <= PAR_HEADER or p[Par.FORMAT] != FORMAT:
+        return False
+    g = f64_ptr(m + _M_GRAVITY)
+    hull = int(p[Par.HULL])
+    nbody = size_at(m, _M_NBODY)
+    return (p[Par.TIMESTEP] == f64_ptr(m + _M_TIMESTEP)[0] and p[Par.GX] == g[0] and p[Par.GY] == g[1]
+            and p[Par.GZ] == g[2] and p[Par.INTEGRATOR] == i32_ptr(m + _M_INTEGRATOR)[0]
+            and p[Par.NQ] == size_at(m, _M_NQ) and p[Par.NV] == size_at(m, _M_NV)
+            and p[Par.NU] == size_at(m, _M_NU) and p[Par.NBODY] == nbody and 0 <= hull < nbody
+            and p[Par.NSITE] == size_at(m, _M_NSITE) and p[Par.NNUMERICDATA] == size_at(m, _M_NNUMERICDATA)
+            and _watched_unchanged(m, p, size))
+
+
+@njit(cache=True)
+def stage_skipped(m, stage):
+    """Whether the model's ``<option><flag>`` make MuJoCo skip the force stage ``stage``
+    (ACTUATOR: actuation disabled; PASSIVE: both spring and damper disabled)."""
+    flags = i32_ptr(m + _M_DISABLE)[0]
+    if stage == mjplugin.PLUGIN_ACTUATOR:
+        return (flags & mjplugin.DSBL_ACTUATION) != 0
+    both = mjplugin.DSBL_SPRING | mjplugin.DSBL_DAMPER
+    return (flags & both) == both
+
+
+@njit(cache=True)
+def stage_of(p):
+    """The force stage of the vehicle of block ``p``: PASSIVE for a drivetrain, else ACTUATOR."""
+    return mjplugin.PLUGIN_PASSIVE if p[Par.SPROCKET_RIGHT] >= 0 else mjplugin.PLUGIN_ACTUATOR
+
+
+@njit(cache=True)
+def log_refusal(name, code):
+    """One line in MuJoCo's log (``mju_warning``) saying why the vehicle gets no force."""
+    if code == Status.UNPACKED:
+        log_warning(name, "no parameters for this vehicle in the model (its numeric tf_par is missing or was "
+                          "never packed): no track force")
+    elif code == Status.STALE:
+        log_warning(name, "the model changed after the vehicle's parameters were packed (time step, gravity, "
+                          "integrator, a mass, the terrain or the geometry): no track force until "
+                          "trackforce.mj.plugin.refresh(model) or a new MjData packs them again")
+    elif code == Status.INVALID:
+        log_warning(name, "the vehicle's parameters cannot be packed from the model (a value out of range): no "
+                          "track force; trackforce.mj.plugin.status(model, data, prefix) names it")
+    elif code == Status.GRAVITY:
+        log_warning(name, "gravity does not point down (-z): a planar hull can neither leave the ground nor "
+                          "feel a slope, so it gets no track force")
+    elif code == Status.UNDERSIZED:
+        log_warning(name, "plugin_state is smaller than the parameters need (a smaller time step or a longer "
+                          "history than attach sized it for): no track force")
+    elif code == Status.NOSTACK:
+        log_warning(name, "the mjData stack has no room for the scratch: no track force; raise <size memory=...>")
+    elif code == Status.SKIPPED:
+        log_warning(name, "the model's <option><flag> skip the stage where its track forces are computed "
+                          "(actuation, or both spring and damper, disabled): no track force")
+
+
+@njit(cache=True)
+def refuse(m, d, instance, st, p, code):
+    """No force for the instance, for the reason ``code``: its status, its force body's row
+    cleared (when the block still names this model's bodies), and MuJoCo's log told once per
+    model (``Par.WARNED``; in the state when the model has no block)."""
+    st[State.STATUS] = code
+    name = pointer_at(m, _M_NAMES) + int_elem(m, _M_NAME_PLUGIN, instance)
+    if address(p) == 0:
+        forced = int(st[State.FORCED]) - 1       # no block to name the force body: the row last written
+        if 0 <= forced < size_at(m, _M_NBODY):
+            clear_row(d, forced)
+        if st[State.WARNED] != code:
+            st[State.WARNED] = code
+            log_refusal(name, code)
+        return
+    if p[Par.NBODY] == size_at(m, _M_NBODY) and 0 <= p[Par.BODY] < p[Par.NBODY]:
+        clear_force(d, p)
+    if p[Par.WARNED] != code:
+        p[Par.WARNED] = code             # the model's own block: a flag, the same from any thread
+        log_refusal(name, code)
+
+
+@njit(cache=True)
+def clear_row(d, body):
+    """Zero the ``xfrc_applied`` row of ``body``."""
+    xfrc = f64_ptr(pointer_at(d, _D_XFRC) + 48 * body)
+    for k in range(6):
+        xfrc[k] = 0.0
+
+
+@njit(cache=True)
+def clear_force(d, p):
+    """Zero the ``xfrc_applied`` row of the force body of block ``p``."""
+    clear_row(d, int(p[Par.BODY]))
+
+
+@njit(cache=True)
+def block_of(m, st, instance):
+    """The address and size of the instance's <p>tf_par block (0, 0 if it has none)."""
+    k = find_parameters(m, instance, int(st[State.NUMERIC]))
+    if k < 0:
+        return 0, 0
+    st[State.NUMERIC] = k
+    return pointer_at(m, _M_NUMDATA) + 8 * int_elem(m, _M_NUMADR, k), int_elem(m, _M_NUMSIZE, k)
+
+
+@njit(cache=True)
+def parameters_fit_numeric(m, instance):
+    """Whether the instance's <p>tf_par exists and was packed for model ``m`` (from Python: init)."""
+    k = find_parameters(m, instance, -1)
+    if k < 0:
+        return False
+    p = f64_ptr(pointer_at(m, _M_NUMDATA) + 8 * int_elem(m, _M_NUMADR, k))
+    return parameters_fit(m, p, int_elem(m, _M_NUMSIZE, k))

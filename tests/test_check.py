@@ -86,7 +86,7 @@ def test_library_warnings_become_one_line_notes(tmp_path, capsys):
 
 
 def _scene_with_step(folder: Path, dt: float) -> Path:
-    scene = (ROOT / "mjcf" / "paper" / "scene.xml").read_text()
+    scene = (ROOT / "mjcf" / "paper" / "scene_bare.xml").read_text()
     scene = scene.replace('<include file="paper.xml"/>',
                           f'<include file="{ROOT / "mjcf" / "paper" / "paper.xml"}"/>')
     assert 'timestep="0.001"' in scene

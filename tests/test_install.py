@@ -22,6 +22,7 @@ def test_wheel_runs_a_builtin_vehicle(tmp_path):
     import zipfile
     names = zipfile.ZipFile(wheels[0]).namelist()
     assert "trackforce/mjcf/paper/paper.xml" in names and "trackforce/mjcf/paper/scene.xml" in names
+    assert "trackforce/mjcf/paper/scene_bare.xml" in names
     meta = zipfile.ZipFile(wheels[0]).read(next(n for n in names if n.endswith(".dist-info/METADATA"))).decode()
     requires = [line.split(":", 1)[1].strip() for line in meta.splitlines() if line.startswith("Requires-Dist:")]
     rerun = [r for r in requires if r.startswith("rerun-sdk")]

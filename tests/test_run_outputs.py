@@ -139,7 +139,7 @@ def test_csv_columns_are_the_recordings_plots_value_for_value(tmp_path, capsys):
 def test_a_scene_that_skips_the_plugins_stage_is_bad_input(tmp_path, capsys):
     """A scene whose <option><flag> disables actuation never calls the kinematic tracks' stage:
     the run stops with exit 2 saying so, not with an internal error or a vehicle without force."""
-    scene = (ROOT / "mjcf" / "paper" / "scene.xml").read_text()
+    scene = (ROOT / "mjcf" / "paper" / "scene_bare.xml").read_text()
     scene = scene.replace('<include file="paper.xml"/>', f'<include file="{ROOT / "mjcf" / "paper" / "paper.xml"}"/>')
     scene = scene.replace('integrator="Euler"/>', 'integrator="Euler"><flag actuation="disable"/></option>')
     assert 'actuation="disable"' in scene

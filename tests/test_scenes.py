@@ -1,13 +1,17 @@
 """Menagerie-style: every shipped scene compiles, steps with trackforce forces, and MuJoCo
-raises no warning."""
+raises no warning; the working scene (with the plugin) is the one tools/make_scenes.py writes."""
+
+import subprocess
+import sys
 
 import mujoco
 import numpy as np
 import pytest
 
 from trackforce.mj import declare, edit
+from trackforce.mj.plugin import register, status
 from trackforce.mj.tracks import Tracks
-from trackforce.mj.vehicles import builtin_names, mjcf_root
+from trackforce.mj.vehicles import bare_scene_path, builtin_names, mjcf_root, scene_path, scene_xml
 
 SCENES = sorted(mjcf_root().glob("*/scene*.xml"))
 
@@ -17,20 +21,47 @@ def test_there_is_a_scene_per_vehicle():
     assert {p.parent.name for p in SCENES} >= set(builtin_names())
 
 
-@pytest.mark.parametrize("path", SCENES, ids=lambda p: f"{p.parent.name}/{p.name}")
-def test_scene_steps_without_warnings(path):
-    spec = mujoco.MjSpec.from_file(str(path))
-    edit.ensure_userdata(spec, Tracks(spec.compile()).userdata_size)
-    model = spec.compile()
-    data = mujoco.MjData(model)
-    tracks = Tracks(model)
+def _step(model, data, tracks=None, steps=500):
     data.ctrl[:] = 2.0
-    for _ in range(500):
-        tracks.apply(data)
+    for _ in range(steps):
+        if tracks is not None:
+            tracks.apply(data)
         mujoco.mj_step(model, data)
     assert all(w.number == 0 for w in data.warning), [(i, w.number) for i, w in enumerate(data.warning)]
     assert np.all(np.isfinite(data.qpos)) and data.qpos[0] > 0.5
     assert data.ncon == 0  # the hull rides above the floor
+
+
+@pytest.mark.parametrize("name", builtin_names())
+def test_shipped_scene_steps_with_the_plugin_as_it_is(name):
+    assert register()
+    model = mujoco.MjModel.from_xml_path(str(scene_path(name)))
+    data = mujoco.MjData(model)
+    _step(model, data)
+    assert status(model, data) == "tf_plugin: OK"
+
+
+@pytest.mark.parametrize("name", builtin_names())
+def test_bare_scene_steps_with_tracks_apply(name):
+    spec = mujoco.MjSpec.from_file(str(bare_scene_path(name)))
+    edit.ensure_userdata(spec, Tracks(spec.compile()).userdata_size)
+    model = spec.compile()
+    _step(model, mujoco.MjData(model), Tracks(model))
+
+
+@pytest.mark.parametrize("name", builtin_names())
+def test_shipped_scene_is_current(name):
+    """tools/make_scenes.py writes it: run it after changing the vehicle or the bare scene."""
+    assert register()
+    assert scene_path(name).read_text() == scene_xml(name)
+
+
+def test_shipped_scene_without_the_plugin_is_refused_by_mujoco_naming_it():
+    code = ("import mujoco\ntry:\n    mujoco.MjModel.from_xml_path(%r)\nexcept ValueError as e:\n    print(e)\n"
+            % str(scene_path("paper")))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120).stdout
+    assert "plugin trackforce.tracks not found" in out
+    assert "trackforce.mj.plugin.register()" in scene_path("paper").read_text()
 
 
 def test_vehicle_file_has_no_option():
@@ -42,7 +73,7 @@ def test_vehicle_file_has_no_option():
 
 
 def test_declaration_is_read_from_the_model():
-    model = mujoco.MjModel.from_xml_path(str(mjcf_root() / "paper" / "scene.xml"))
+    model = mujoco.MjModel.from_xml_path(str(mjcf_root() / "paper" / "scene_bare.xml"))
     d = declare.read_vehicle(model)
     v = d.vehicle
     assert v.mass == 13200.0 and abs(v.yaw_inertia - 22325.0) < 1e-9

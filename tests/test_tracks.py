@@ -240,7 +240,7 @@ def test_bad_input_is_named():
 
 
 def test_missing_actuator_is_named():
-    spec = mujoco.MjSpec.from_file(str(trackforce.mj.vehicles.scene_path("paper")))
+    spec = mujoco.MjSpec.from_file(str(trackforce.mj.vehicles.bare_scene_path("paper")))
     spec.delete(spec.actuator("track_left"))
     with pytest.raises(declare.DeclarationError, match="track_left"):
         Tracks(spec.compile())
@@ -304,7 +304,7 @@ def test_light_vehicles_compile_and_run():
     # Issue 14 item 7: Ixx, Iyy of the paper hull were kept, and Iz < 11 000 kg m^2 was invalid.
     r = run_scenario(Scenario(duration=1.0, input=PROFILE, vehicle=VehicleSpec(mass=3000.0, yaw_inertia=5000.0)))
     assert r.vehicle.yaw_inertia == pytest.approx(5000.0, rel=1e-6) and r.columns["vx"][-1] > 1.0
-    path = trackforce.mj.vehicles.scene_path("paper")
+    path = trackforce.mj.vehicles.bare_scene_path("paper")
     for mass in (200.0, 3000.0, 13200.0, 80000.0):
         for iz in (10.0, 1000.0, 5000.0, 10999.0, 22325.0, 3e5):
             spec = mujoco.MjSpec.from_file(str(path))

@@ -73,7 +73,7 @@ def timer(pkg: str, situ: bool):
     native = importlib.import_module(pkg + ".mj.native")
     vehicles = importlib.import_module(pkg + ".mj.vehicles")
     tracks_mod = importlib.import_module(pkg + ".mj.tracks")
-    model = mujoco.MjModel.from_xml_path(str(vehicles.scene_path("paper")))   # the bare scene: no plugin
+    model = mujoco.MjModel.from_xml_path(str(getattr(vehicles, "bare_scene_path", vehicles.scene_path)("paper")))  # no plugin
     data = mujoco.MjData(model)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")                                      # no userdata: fine here

@@ -46,7 +46,7 @@ from mujoco import rollout as mj_rollout
 
 from .mj.plugin import attach, without_plugin
 from .mj.plugin.layout import INSTANCE_SUFFIX
-from .mj.vehicles import scene_path
+from .mj.vehicles import bare_scene_path
 
 SPEEDS = (5.0, 5.5)
 """[m/s] right and left track speeds of every timed vehicle (a turn)."""
@@ -81,7 +81,7 @@ ALIASES = {  # an older key: the figure it now reports
 def paper_scene(slip: str = "paper", plugin: bool = True) -> tuple[mujoco.MjModel, mujoco.MjData]:
     """The paper vehicle's scene with its engine plugin (or the same scene without it), and an
     MjData driving at ``SPEEDS``."""
-    spec = mujoco.MjSpec.from_file(str(scene_path("paper")))
+    spec = mujoco.MjSpec.from_file(str(bare_scene_path("paper")))
     attach(spec, "", slip=slip)
     model = (spec if plugin else without_plugin(spec)).compile()
     data = mujoco.MjData(model)

@@ -22,7 +22,7 @@ from ..mj import declare, edit, plugin
 from ..mj.declare import DeclarationError
 from ..mj.plugin import layout as plugin_layout
 from ..mj.scene import set_drivetrain
-from ..mj.vehicles import builtin_names, scene_path
+from ..mj.vehicles import bare_scene_path, builtin_names
 from ..physics import outputs
 from .spec import InputProfile, Scenario, ScenarioError, TerrainSpec
 
@@ -36,7 +36,7 @@ def _model_path(scn: Scenario) -> Path:
     scenario file's folder)."""
     vs = scn.vehicle
     if vs.model in builtin_names():
-        return scene_path(vs.model)
+        return bare_scene_path(vs.model)
     path = Path(vs.model)
     if scn.path is not None and not path.is_absolute():
         path = Path(scn.path).parent / path

@@ -207,15 +207,12 @@ def test_out_dir_blocked_by_a_file(tmp_path, capsys, runner, in_the_way):
     assert runner.calls == []
 
 
-def test_csv_folder_must_exist(tmp_path, capsys, runner):
-    rc = main(["run", str(scenario(tmp_path)), "--csv", str(tmp_path / "nope" / "out.csv")])
-    assert_bad_input(rc, capsys, "--csv", "does not exist")
-    assert runner.calls == []
-
-
-def test_rrd_folder_must_exist(tmp_path, capsys, runner, recorder):
-    rc = main(["run", str(scenario(tmp_path)), "--rrd", str(tmp_path / "nope" / "out.rrd")])
-    assert_bad_input(rc, capsys, "--rrd", "does not exist")
+@pytest.mark.parametrize("option", ["--csv", "--rrd"])
+def test_an_output_under_a_file_is_bad_input(tmp_path, capsys, runner, recorder, option):
+    (tmp_path / "afile").write_text("")
+    rc = main(["run", str(scenario(tmp_path)), option, str(tmp_path / "afile" / "sub" / "out.x")])
+    assert_bad_input(rc, capsys, option, "is not a folder")
+    assert runner.calls == [] and files(tmp_path) == ["afile", "s.toml"]
 
 
 def test_csv_is_not_a_folder(tmp_path, capsys, runner):

@@ -16,7 +16,7 @@ from pathlib import Path
 from trackforce.cli.exits import BadInput, WriteError
 from trackforce.outfile import STDOUT, OutputFile
 
-__all__ = ["Output", "check_not_inputs", "make_folder", "opened", "plan_outputs"]
+__all__ = ["Output", "check_not_inputs", "make_folders", "opened", "plan_outputs", "remove_made"]
 
 
 class Output:
@@ -103,11 +103,13 @@ def plan_outputs(args: argparse.Namespace) -> list[list[Output]]:
     for option, kind, name in (("--csv", "csv", args.csv), ("--rrd", "rrd", rrd_name)):
         if name is None:
             continue
-        parent = Path(name).parent
-        if name != STDOUT and not parent.is_dir():
-            raise BadInput(f"{option} {name}: folder '{parent}' does not exist")
         if name != STDOUT and Path(name).is_dir():
             raise BadInput(f"{option} {name}: is a folder")
+        for folder in Path(name).parents:       # made when missing (make_folders), if it can be
+            if folder.exists():
+                if not folder.is_dir():
+                    raise BadInput(f"{option} {name}: '{folder}' is not a folder")
+                break
         outs.append(Output(kind, option, name))
     same = len(outs) == 2 and outs[0].file.target == outs[1].file.target
     if same and (outs[0].file.to_stdout or not outs[0].file.direct):   # two writers of one file
@@ -115,12 +117,29 @@ def plan_outputs(args: argparse.Namespace) -> list[list[Output]]:
     return [outs] + [[] for _ in files[1:]]
 
 
-def make_folder(name: str) -> None:
-    """--out-dir's folder, made as ``mkdir -p`` makes it."""
-    try:
-        Path(name).mkdir(parents=True, exist_ok=True)
-    except OSError as err:
-        raise BadInput(f"--out-dir {name}: cannot create the folder: {err.strerror or err}") from None
+def make_folders(args: argparse.Namespace, targets: list[list[Output]]) -> list[Path]:
+    """--out-dir's folder and the folders of --csv and --rrd files, made as ``mkdir -p`` makes
+    them; the folders made, outermost first (``remove_made`` takes them away after a failure)."""
+    wanted = [("--out-dir", Path(args.out_dir))] if args.out_dir is not None else []
+    wanted += [(out.option, Path(out.name).parent) for outs in targets for out in outs
+               if not out.file.to_stdout and out.option != "--out-dir"]
+    made: list[Path] = []
+    for option, folder in wanted:
+        new = [p for p in reversed([folder, *folder.parents]) if not p.exists()]
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            remove_made(made)
+            raise BadInput(f"{option} {folder}: cannot create the folder: {err.strerror or err}") from None
+        made += new
+    return made
+
+
+def remove_made(made: list[Path]) -> None:
+    """Remove the folders ``make_folders`` made, innermost first, those that are still empty."""
+    for folder in reversed(made):
+        with contextlib.suppress(OSError):
+            folder.rmdir()
 
 
 def check_not_inputs(scenarios, targets) -> None:

@@ -16,7 +16,8 @@ import textwrap
 from trackforce.cli.console import error, is_tty, note
 from trackforce.cli.exits import (EXIT_BAD_INPUT, EXIT_EXPECT_FAILED, EXIT_NON_FINITE, EXIT_OK,
                                   BadInput, WriteError)
-from trackforce.cli.outputs import check_not_inputs, make_folder, opened, plan_outputs
+from trackforce.cli.outputs import check_not_inputs, make_folders, opened, plan_outputs, remove_made
+from trackforce.extras import ExtraMissing, need
 from trackforce.cli.progress import CompileNotice, ProgressBar
 from trackforce.cli.summary import rate_note, summary
 
@@ -54,12 +55,13 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                      help="scenario files (SCENARIO.md)")
     run.add_argument("--csv", metavar="OUT.csv",
                      help="write the run's table to OUT.csv (one scenario only; '-': standard "
-                          "output, the summary line then goes to stderr); rows at [output] rate, "
+                          "output, the summary line then goes to stderr; its folder is created "
+                          "if missing); rows at [output] rate, "
                           f"default {DEFAULT_OUTPUT_RATE:g} per simulated second")
     run.add_argument("--rrd", nargs="?", const=True, metavar="OUT.rrd",
-                     help="write a rerun recording: to OUT.rrd (one scenario), or, given "
-                          "without a file name together with --out-dir, to DIR/<name>.rrd for "
-                          "every scenario")
+                     help="write a rerun recording (needs trackforce[rerun]): to OUT.rrd (one "
+                          "scenario; its folder is created if missing), or, given without a file "
+                          "name together with --out-dir, to DIR/<name>.rrd for every scenario")
     run.add_argument("--out-dir", metavar="DIR",
                      help="write DIR/<name>.csv (and DIR/<name>.rrd with --rrd) for every "
                           "scenario, <name> being the scenario file's name without .toml; "
@@ -96,18 +98,20 @@ def main(args: argparse.Namespace) -> int:
     os.environ.setdefault(RERUN_LOG_VARIABLE, "off")
 
     try:
+        if args.rrd is not None:
+            need("rerun", "--rrd")              # before any run: nothing is written without it
         targets = plan_outputs(args)
         scenarios = _load_all(args.scenarios)
         if scenarios is None:
             return EXIT_BAD_INPUT
         check_not_inputs(scenarios, targets)
-        if args.out_dir is not None:
-            make_folder(args.out_dir)
-    except BadInput as err:
+        made = make_folders(args, targets)
+    except (BadInput, ExtraMissing) as err:
         error(str(err))
         return EXIT_BAD_INPUT
 
     outputs = [out for outs in targets for out in outs]
+    status = EXIT_BAD_INPUT
     try:
         status = _run_all(args, scenarios, targets)
         if status in (EXIT_OK, EXIT_EXPECT_FAILED):
@@ -115,11 +119,14 @@ def main(args: argparse.Namespace) -> int:
                 out.commit()
         return status
     except (WriteError, ScenarioError) as err:
+        status = EXIT_BAD_INPUT
         error(str(err))
         return EXIT_BAD_INPUT
     finally:
         for out in outputs:
             out.discard()
+        if status not in (EXIT_OK, EXIT_EXPECT_FAILED):
+            remove_made(made)                   # a failed run leaves no folder it made either
 
 
 def _load_all(files: list[str]):

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..extras import missing
 from ..scenario.load import load_scenario, parse_scenario
 from ..scenario.runner import prepare, run_scenario
 from ..scenario.spec import ModelSpec
@@ -123,9 +124,9 @@ def fit(scenario, log, free, *, sigma=None, loss: str = "linear", loss_scale: fl
     Raises FitError or ScenarioError (bad input: exit status 2 on the command line).
     """
     wall0 = time.perf_counter()
-    _require("scipy", "trackforce fit needs scipy: pip install 'trackforce[fit]'")
+    _require("fit", "trackforce fit")
     if report is not None:
-        _require("matplotlib", "--report draws fit.png with matplotlib: pip install matplotlib")
+        _require("plot", "--report (fit.png)")
     if (validate is None) != (validate_log is None):
         raise FitError("--validate and --validate-log go together: a second scenario and its log")
     path = Path(scenario)
@@ -194,12 +195,11 @@ def _predict(case, result: FitResult, workers) -> Validation:
                       rms_after=res.rms(after), residuals=res, run_before=before, run_after=after)
 
 
-def _require(module: str, message: str) -> None:
-    """FitError(message) before any run when an optional package is missing."""
-    import importlib.util
-
-    if importlib.util.find_spec(module) is None:
-        raise FitError(message)
+def _require(extra: str, option: str) -> None:
+    """FitError naming ``option`` and the install command before any run when an extra is missing."""
+    why = missing(extra)
+    if why is not None:
+        raise FitError(f"{option}: {why}")
 
 
 def _read_table(path: Path) -> dict:

@@ -29,16 +29,16 @@ class RecordingUnavailable(ImportError):
 
 
 def require() -> None:
-    """Import rerun, or raise ``RecordingUnavailable`` with ``MESSAGE`` (the cause chained).
+    """Import rerun, or raise ``RecordingUnavailable`` with ``MESSAGE`` (``trackforce.extras``).
 
     When rerun is installed but fails to import (a missing dependency such as pyarrow), the
     message also names what failed, since reinstalling the extra is then not the whole answer.
     """
-    try:
-        import rerun  # noqa: F401
-    except ImportError as err:
-        detail = "" if err.name == "rerun" else f" (importing rerun failed: {err})"
-        raise RecordingUnavailable(MESSAGE + detail) from err
+    from ..extras import missing
+
+    why = missing("rerun")
+    if why is not None:
+        raise RecordingUnavailable(why)
 
 
 def _unavailable(name: str, err: RecordingUnavailable):

@@ -12,9 +12,11 @@ import copy
 import json
 import os
 import time
+import warnings
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
+from trackforce.extras import missing
 from trackforce.scenario.spec import ScenarioError
 
 from . import table
@@ -93,7 +95,8 @@ def run_sweep(source, grid: Mapping | None = None, *, backend: str = "local",
         (the cluster at ``ray_address``, or a local Ray instance of ``jobs`` CPUs).
       out_dir: where ``summary.csv`` (and ``summary.parquet`` with pyarrow) go; with ``each``
         ("csv", "rrd") also ``case-<index>.csv/.rrd``; with ``plot`` ``summary.png`` (axes
-        ``plot_x``, ``plot_by``) and ``paths.rrd``. None: nothing is written.
+        ``plot_x``, ``plot_by``; needs matplotlib) and ``paths.rrd`` (needs rerun-sdk: without
+        it a warning says it is not written). None: nothing is written.
       resume: skip the cases already in ``out_dir/summary.csv`` (matched by scenario hash).
       table_format: "numpy" (dict of numpy arrays) or "arrow" (a pyarrow Table).
       progress: ``progress(done, total)`` after each case.
@@ -108,6 +111,9 @@ def run_sweep(source, grid: Mapping | None = None, *, backend: str = "local",
     if plot:
         from .plot import check_axes
         check_axes(sweep, plot_x, plot_by)
+    without_paths = missing("rerun") if plot else None   # paths.rrd needs rerun, summary.png does not
+    if without_paths is not None:
+        warnings.warn(f"paths.rrd is not written: {without_paths} (summary.png is)", stacklevel=2)
     done = _resumed(folder, cases) if resume else {}
     if folder is not None:
         try:
@@ -147,7 +153,8 @@ def run_sweep(source, grid: Mapping | None = None, *, backend: str = "local",
             from .paths import write_paths
             from .plot import write_plots
             write_plots(columns, sweep, cases, folder, plot_x, plot_by)
-            write_paths({i: paths[i] for i in sorted(paths)}, by_index, folder / "paths.rrd")
+            if without_paths is None:
+                write_paths({i: paths[i] for i in sorted(paths)}, by_index, folder / "paths.rrd")
     return table.to_arrow(columns) if table_format == "arrow" else columns
 
 
@@ -164,6 +171,10 @@ def sweep_status(columns) -> int:
 def _check_options(backend, workers, each, out_dir, resume, plot, table_format) -> None:
     if backend not in BACKENDS:
         raise ScenarioError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}")
+    for extra, option, wanted in (("ray", "backend='ray'", backend == "ray"), ("rerun", "each='rrd'", "rrd" in each)):
+        why = missing(extra) if wanted else None
+        if why is not None:
+            raise ScenarioError(f"{option}: {why}")
     if workers not in LOCAL_WORKERS:
         raise ScenarioError(f"workers must be one of {', '.join(LOCAL_WORKERS)}, got {workers!r}")
     bad = [k for k in each if k not in EACH_KINDS]

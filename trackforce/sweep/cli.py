@@ -82,7 +82,7 @@ def main(args: argparse.Namespace) -> int:
     if not args.quiet and _is_tty(sys.stderr):
         bar = _ProgressBar(os.path.basename(args.sweep), sys.stderr)
     try:
-        _require_recording(args)
+        _require_extras(args)
         columns = run_sweep(args.sweep, backend=args.backend, jobs=args.jobs,
                             workers=args.workers, ray_address=args.ray_address,
                             out_dir=args.out_dir, each=args.each, resume=args.resume,
@@ -106,15 +106,22 @@ def main(args: argparse.Namespace) -> int:
     return sweep_status(columns)
 
 
-def _require_recording(args) -> None:
-    """rerun for --each rrd and --plot's paths.rrd, checked before any case runs."""
-    if "rrd" in args.each or args.plot:
-        from trackforce.record import RecordingUnavailable, require
-        from trackforce.scenario.spec import ScenarioError
-        try:
-            require()
-        except RecordingUnavailable as err:
-            raise ScenarioError(str(err)) from None
+def _require_extras(args) -> None:
+    """What the options need, checked before any case runs (exit 2, nothing written): rerun for
+    --each rrd, matplotlib for --plot's summary.png (its paths.rrd is left out, with a note,
+    without rerun), ray for --backend ray."""
+    from trackforce.extras import ExtraMissing, need
+    from trackforce.scenario.spec import ScenarioError
+
+    try:
+        if "rrd" in args.each:
+            need("rerun", "--each rrd")
+        if args.plot:
+            need("plot", "--plot")
+        if args.backend == "ray":
+            need("ray", "--backend ray")
+    except ExtraMissing as err:
+        raise ScenarioError(str(err)) from None
 
 
 def _kinds(allowed):

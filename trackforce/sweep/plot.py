@@ -16,14 +16,14 @@ from pathlib import Path
 
 import numpy as np
 
+from trackforce.extras import missing
 from trackforce.scenario.spec import ScenarioError
 
 from .cases import Sweep
 from .metrics import METRICS
 
-__all__ = ["MESSAGE", "check_axes", "default_metrics", "write_plots"]
+__all__ = ["check_axes", "default_metrics", "write_plots"]
 
-MESSAGE = "plots need matplotlib: pip install 'trackforce[plot]'"
 AT_REST = 0.05
 """m/s: a steady speed below this is a vehicle at rest (the sweep is of stops)."""
 
@@ -31,10 +31,9 @@ AT_REST = 0.05
 def check_axes(sweep: Sweep, plot_x: str | None, plot_by: str | None) -> None:
     """Raise ScenarioError (exit 2) before any case runs if matplotlib is missing or an axis
     is not a swept key."""
-    try:
-        import matplotlib  # noqa: F401
-    except ImportError:
-        raise ScenarioError(MESSAGE) from None
+    why = missing("plot")
+    if why is not None:
+        raise ScenarioError(f"plot: {why}")
     for option, key in (("--plot-x", plot_x), ("--plot-by", plot_by)):
         if key is not None and key not in sweep.axes:
             raise ScenarioError(f"{option} {key}: not a swept key (swept: "

@@ -1,7 +1,8 @@
 """The example manoeuvres in examples/: they validate, run clean and match examples/README.md.
 
 Every ``examples/*.toml`` passes ``trackforce check``, runs through ``trackforce run`` with exit
-status 0 (so its own ``[expect]`` holds) and writes an all-finite CSV. The outcome table in
+status 0 (so its own ``[expect]`` holds) and writes a finite CSV (but beta and kappa, NaN exactly
+where the CoG is slower than ``physics.outputs.V_DIRECTION``). The outcome table in
 examples/README.md (written by tools/examples_table.py) must be up to date: the rows of each
 file's own slip model (``paper`` for all shipped examples) are recomputed from the CSVs of those
 runs, and the other slip model's row is re-run for the cheapest example; both are compared at
@@ -18,6 +19,7 @@ import numpy as np
 import pytest
 
 from trackforce.cli import main
+from trackforce.physics.outputs import DIRECTION_COLUMNS, V_DIRECTION
 from trackforce.scenario.csvout import read_csv
 from trackforce.scenario.load import load_scenario
 
@@ -93,8 +95,10 @@ def test_runs_clean_and_finite(name, runs):
     assert rc == 0, f"trackforce run examples/{name}.toml exited {rc}"
     assert cols is not None
     assert tuple(cols)[: len(BASE_COLUMNS)] == BASE_COLUMNS
-    data = np.array(list(cols.values()))
+    data = np.array([v for k, v in cols.items() if k not in DIRECTION_COLUMNS])
     assert np.all(np.isfinite(data))
+    for k in DIRECTION_COLUMNS:
+        np.testing.assert_array_equal(np.isnan(cols[k]), cols["speed"] < V_DIRECTION, err_msg=k)
     scn = load_scenario(EXAMPLES / f"{name}.toml")
     assert cols["t"][0] == 0.0 and cols["t"][-1] == pytest.approx(scn.duration)
 

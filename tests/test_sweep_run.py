@@ -73,7 +73,7 @@ def test_a_rows_metrics_equal_those_of_the_case_run_alone():
     assert cols["final_x"][0] == run["x"][-1] and cols["final_yaw"][0] == run["yaw"][-1]
     path = np.hypot(np.diff(run["x"]), np.diff(run["y"])).sum()
     np.testing.assert_allclose(cols["distance"], path, rtol=1e-12)
-    assert cols["peak_beta"][0] == np.abs(run["beta"]).max()
+    assert cols["peak_beta"][0] == np.nanmax(np.abs(run["beta"])) and np.isnan(run["beta"][0])   # at rest: NaN
     loads = np.concatenate([run[n] for n in run if n.startswith("load_")])
     assert cols["min_shoe_load"][0] == loads.min() and cols["max_shoe_load"][0] == loads.max()
     force = max(np.abs(run["force_right"]).max(), np.abs(run["force_left"]).max())

@@ -84,7 +84,7 @@ def metrics(c: dict[str, np.ndarray]) -> dict[str, float | None]:
         "y": float(c["y"][-1]),
         "yaw": math.degrees(float(c["yaw"][-1])),
         "omega": math.degrees(float(np.mean(c["omega"][last]))),
-        "radius": None if abs(kappa) < STRAIGHT_KAPPA else 1.0 / abs(kappa),
+        "radius": 1.0 / abs(kappa) if abs(kappa) >= STRAIGHT_KAPPA else None,   # NaN (at rest): None
         "beta": math.degrees(float(np.max(np.abs(c["beta"][moving])))) if moving.any() else None,
         "liftoffs": int(round(float(np.max(lifted)))),
         "liftoff_share": share,

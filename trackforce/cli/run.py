@@ -212,7 +212,7 @@ def _report(args, scenarios, targets, results) -> int:
     """Print each run's summary and [expect] failures and complete its outputs; the exit
     status (3 or 2 at the first run that went non-finite or had bad input)."""
     from trackforce.scenario import runner
-    from trackforce.scenario.expect import evaluate
+    from trackforce.scenario.expect import evaluate, undefined_notes
     from trackforce.scenario.load import check_expect_columns
     from trackforce.scenario.spec import ScenarioError
 
@@ -235,6 +235,9 @@ def _report(args, scenarios, targets, results) -> int:
                 note(rounded)
             print(summary(scn, result, stats), file=summary_stream, flush=True)
         failures = evaluate(scn.expect, stats)
+        if not args.quiet:
+            for message in undefined_notes(scn.expect, stats):
+                note(f"{scn.path}: {message}")
         for message in failures:
             print(f"{scn.path}: {message}", file=sys.stderr)
         if failures:

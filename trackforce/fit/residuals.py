@@ -1,7 +1,8 @@
 """Residuals: simulated minus measured, at the measurement times, divided by the noise.
 
 For column c at measured time t_i: r_i = (sim_c(t_i + time_offset) - meas_c(t_i)) / sigma_c,
-the run interpolated linearly between its rows (one per step). The measured yaw is unwrapped
+the run interpolated linearly between its rows (one per step); 0 where the run's value is
+undefined (beta, kappa below ``physics.outputs.V_DIRECTION``: NaN). The measured yaw is unwrapped
 once, when the residuals are set up: along the log (``np.unwrap``) and then by the whole turns
 that bring its first sample nearest the starting run's yaw there. The run's yaw is continuous
 (SCENARIO.md), so later runs are compared with the same measured yaw, never re-wrapped.
@@ -56,14 +57,22 @@ class Residuals:
         return np.interp(self.times[column] + offset, run["t"], run[column])
 
     def weighted(self, run: dict[str, np.ndarray], offset: float = 0.0) -> np.ndarray:
-        """The stacked residual vector (dimensionless, in noise units)."""
-        return np.concatenate([(self.simulated(run, c, offset) - self.measured[c]) / self.sigma[c]
-                               for c in self.columns])
+        """The stacked residual vector (dimensionless, in noise units). Where the run's value is
+        undefined (NaN: beta and kappa below ``physics.outputs.V_DIRECTION``), the residual is 0:
+        that measurement says nothing about the parameters (the vector keeps its length)."""
+        r = np.concatenate([(self.simulated(run, c, offset) - self.measured[c]) / self.sigma[c]
+                            for c in self.columns])
+        return np.where(np.isnan(r), 0.0, r)
 
     def rms(self, run: dict[str, np.ndarray], offset: float = 0.0) -> dict[str, float]:
-        """RMS of simulated minus measured per column [SI]."""
-        return {c: float(np.sqrt(np.mean((self.simulated(run, c, offset) - self.measured[c]) ** 2)))
-                for c in self.columns}
+        """RMS of simulated minus measured per column [SI], over the measurements where the run's
+        value is defined (NaN when it is defined at none)."""
+        out = {}
+        for c in self.columns:
+            d = self.simulated(run, c, offset) - self.measured[c]
+            d = d[~np.isnan(d)]
+            out[c] = float(np.sqrt(np.mean(d ** 2))) if d.size else math.nan
+        return out
 
 
 def _unwrap_near(yaw: np.ndarray, reference: float) -> np.ndarray:

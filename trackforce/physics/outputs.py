@@ -3,9 +3,10 @@
 Row n holds the state at t_n and the forces and loads applied over the step from t_n to t_n+1.
 ``ax``, ``ay`` and ``omega_dot`` are the body-frame accelerations those track forces give the
 hull, (sum Qx + R)/m, sum Qy/m and sum Mz/Iz (in a free run, exactly MuJoCo's); forces from
-MuJoCo's own contacts (walls, crates) are not in them. ``beta`` and ``kappa`` are 0 below
-V = 1 mm/s (MODEL.md section 2). ``status`` is the evaluation's ``step.STATUS_*``: 0 ok, 1 rolling
-over (a track unloaded for 0.1 s), 2 diverged.
+MuJoCo's own contacts (walls, crates) are not in them. ``beta`` and ``kappa`` (the direction
+of travel and its rate of turn) are NaN, undefined, below ``V_DIRECTION`` (MODEL.md section 2,
+Decision). ``status`` is the evaluation's ``step.STATUS_*``: 0 ok, 1 rolling over (a track
+unloaded for 0.1 s), 2 diverged.
 """
 
 from __future__ import annotations
@@ -20,7 +21,13 @@ from .layout import (G_F1, G_F2, G_FXB, G_FYB, G_LIFT1, G_LIFT2, G_MZ, G_R1, G_R
 BASE_COLUMNS = ("t", "x", "y", "yaw", "vx", "vy", "omega", "ax", "ay", "omega_dot", "speed", "beta", "kappa",
                 "vt_right", "vt_left", "force_right", "force_left",
                 "tension_front_right", "tension_rear_right", "tension_front_left", "tension_rear_left")
-V_STILL = 1e-3  # m/s: below this speed beta and kappa are reported as 0
+V_DIRECTION = 0.05
+"""m/s: below this CoG speed the side-slip ``beta`` and the curvature ``kappa`` are NaN (MODEL.md
+section 2): the direction of so slow a motion is a wall's rebound or the creep of the
+regularised shear, noise that swings beta through +-pi."""
+DIRECTION_COLUMNS = ("beta", "kappa")
+"""The columns that are NaN (undefined) below ``V_DIRECTION``: [expect], the sweep's metrics
+and a fit's residuals skip their undefined steps (SCENARIO.md)."""
 
 
 def column_names(n_right: int, n_left: int) -> list[str]:
@@ -48,9 +55,9 @@ def write_row(par, diag, row, t, x, y, psi, vx, vy, om, r_s):
     ax = diag[G_FXB] / m
     ay = diag[G_FYB] / m
     v = math.sqrt(vx * vx + vy * vy)
-    if v < 1e-3:
-        beta = 0.0
-        kappa = 0.0
+    if v < V_DIRECTION:
+        beta = math.nan
+        kappa = math.nan
     else:
         beta = math.atan2(vy, vx)
         kappa = (vx * ay - vy * ax) / (v * v * v)

@@ -13,19 +13,33 @@ import numpy as np
 
 from trackforce.scenario.spec import Expectations
 
-__all__ = ["ColumnStats", "evaluate"]
+__all__ = ["ColumnStats", "evaluate", "undefined_notes"]
+
+
+def _undefined() -> str:
+    from trackforce.physics.outputs import V_DIRECTION
+    return f"the CoG was slower than {V_DIRECTION:g} m/s: no direction of travel (MODEL.md section 2)"
+
+
+def _direction_columns() -> frozenset:
+    from trackforce.physics.outputs import DIRECTION_COLUMNS
+    return frozenset(DIRECTION_COLUMNS)
 
 
 @dataclass
 class ColumnStats:
     """What [expect] needs of a run, gathered chunk by chunk so a long run need not be kept:
-    per column the last value, and the maximum and minimum with the time of each (NaN counts as
-    both the worst maximum and the worst minimum)."""
+    per column the last value, and the maximum and minimum with the time of each. A NaN counts
+    as both the worst maximum and the worst minimum, but in the columns that are undefined at
+    times (``skip``: beta and kappa, NaN below ``physics.outputs.V_DIRECTION``), whose NaN steps
+    are counted in ``undefined`` and left out (a column undefined at every step has no max)."""
 
     last: dict = field(default_factory=dict)
     max: dict = field(default_factory=dict)      # name -> (value, t)
     min: dict = field(default_factory=dict)      # name -> (value, t)
     rows: int = 0
+    undefined: dict = field(default_factory=dict)    # name -> steps it was NaN (skip columns)
+    skip: frozenset = field(default_factory=_direction_columns)
 
     def update(self, names, chunk: np.ndarray) -> None:
         """Fold in a chunk of rows (2-D array, columns in ``names`` order, ``t`` among them)."""
@@ -33,22 +47,28 @@ class ColumnStats:
             return
         t = chunk[:, names.index("t")] if "t" in names else None
         nan = np.isnan(chunk)
-        has_nan = nan.any(axis=0)
+        skipped = np.array([n in self.skip for n in names], dtype=bool)
+        has_nan = nan.any(axis=0) & ~skipped
         first_nan = np.argmax(nan, axis=0)            # a column's first NaN is its worst of both
         picks = {"max": np.where(has_nan, first_nan, np.argmax(np.where(nan, -np.inf, chunk), axis=0)),
                  "min": np.where(has_nan, first_nan, np.argmin(np.where(nan, np.inf, chunk), axis=0))}
+        defined = ~(nan.all(axis=0) & skipped)        # a skipped column with no value in the chunk
         last = chunk[-1]
         for kind, better in (("max", np.greater), ("min", np.less)):
             rows = picks[kind]
             values = chunk[rows, np.arange(chunk.shape[1])]
             seen = getattr(self, kind)
             for j, name in enumerate(names):
+                if not defined[j]:
+                    continue
                 v = float(values[j])
                 old = seen.get(name)
                 if old is None or (not np.isnan(old[0]) and (np.isnan(v) or better(v, old[0]))):
                     seen[name] = (v, None if t is None else float(t[rows[j]]))
         for j, name in enumerate(names):
             self.last[name] = float(last[j])
+            if skipped[j]:
+                self.undefined[name] = self.undefined.get(name, 0) + int(nan[:, j].sum())
         self.rows += len(chunk)
 
     @classmethod
@@ -67,7 +87,10 @@ def evaluate(expectations: Expectations, columns) -> list[str]:
 
     ``columns``: the run's columns (name -> array) or their ``ColumnStats``.
     final: the last row's value must lie in [low, high]; max: the run's maximum must not exceed
-    the bound; min: the run's minimum must not fall below it. A NaN never satisfies a bound.
+    the bound; min: the run's minimum must not fall below it. A NaN never satisfies a bound; in
+    beta and kappa (undefined below ``physics.outputs.V_DIRECTION``) max and min are over the
+    steps where they are defined, and a bound on one undefined at every step (or, for final, at
+    the last) fails, saying so.
     A column the run does not have is reported as a failure (``check_expect_columns`` catches
     those before a run).
     """
@@ -88,6 +111,9 @@ def evaluate(expectations: Expectations, columns) -> list[str]:
         if missing(key, col):
             continue
         v = stats.last[col]
+        if col in stats.skip and v is not None and np.isnan(v):
+            failures.append(f"{key}: {col} is undefined (NaN) at the last step: {_undefined()}")
+            continue
         if not low <= v <= high:
             shown = _shown(v, lambda x: low <= x <= high)
             failures.append(f"{key}: {shown} not in [{low:.10g}, {high:.10g}]")
@@ -95,6 +121,9 @@ def evaluate(expectations: Expectations, columns) -> list[str]:
         for col, bound in getattr(expectations, kind).items():
             key = f"expect.{kind}.{col}"
             if missing(key, col):
+                continue
+            if col not in getattr(stats, kind):
+                failures.append(f"{key}: {col} is undefined (NaN) at every step: {_undefined()}")
                 continue
             v, when_t = getattr(stats, kind)[col]
             if bound_ok(v, bound):
@@ -104,6 +133,19 @@ def evaluate(expectations: Expectations, columns) -> list[str]:
             relation = "exceeds" if kind == "max" else "is below"
             failures.append(f"{key}: {kind} {shown}{when} {relation} {bound:.10g}")
     return failures
+
+
+def undefined_notes(expectations: Expectations, stats: ColumnStats) -> list[str]:
+    """One note per [expect] bound on beta or kappa that was checked over fewer steps than the
+    run has (the others were undefined): so that skipping them is never silent."""
+    notes = []
+    for kind in ("final", "max", "min"):
+        for col in getattr(expectations, kind):
+            n = stats.undefined.get(col, 0)
+            if kind != "final" and 0 < n < stats.rows:
+                notes.append(f"expect.{kind}.{col}: checked over the {stats.rows - n} of {stats.rows} steps "
+                             f"where {col} is defined (in the other {n}, {_undefined()})")
+    return notes
 
 
 def _shown(value: float, holds: Callable[[float], bool]) -> str:

@@ -10,6 +10,8 @@ was steady when, for each, the means over the window's two halves differ by at m
 ``STEADY_TOLERANCE`` of the window's mean, or of the floor ``STEADY_FLOOR`` when the mean is
 smaller (a straight run's omega is steady at zero). The turning radius is speed / |omega|, empty
 below ``STRAIGHT_YAW_RATE``. A metric that does not exist for a case is NaN (an empty cell).
+The side-slip is undefined (NaN) below ``physics.outputs.V_DIRECTION``: ``peak_beta`` and the
+steady ``side_slip`` are over the steps where it is defined (empty when it never is).
 """
 
 from __future__ import annotations
@@ -69,7 +71,7 @@ class Metrics:
         self.rows = 0
         self._last_xy: tuple[float, float] | None = None
         self._sums = {half: dict.fromkeys(_STEADY, 0.0) for half in (0, 1)}
-        self._counts = [0, 0]
+        self._counts = {half: dict.fromkeys(_STEADY, 0) for half in (0, 1)}   # the defined rows
 
     def add(self, names: list[str], rows: np.ndarray) -> None:
         """Fold in a chunk of consecutive rows (columns in ``names`` order)."""
@@ -81,9 +83,11 @@ class Metrics:
         t = col["t"]
         for half, pick in enumerate(((t >= self.window_start) & (t < self.window_middle),
                                      t >= self.window_middle)):
-            self._counts[half] += int(pick.sum())
             for name in _STEADY:
-                self._sums[half][name] += float(col[name][pick].sum())
+                values = col[name][pick]
+                defined = ~np.isnan(values)       # beta: NaN below V_DIRECTION, left out
+                self._counts[half][name] += int(defined.sum())
+                self._sums[half][name] += float(values[defined].sum())
         self.rows += len(rows)
 
     def _add_distance(self, x: np.ndarray, y: np.ndarray) -> None:
@@ -101,13 +105,18 @@ class Metrics:
         self.lifted_steps += int((lifted & (step < self.steps)).sum())
 
     def steady(self) -> dict[str, float]:
-        """steady (1/0), steady_change and the steady means (NaN when not steady)."""
-        n0, n1 = self._counts
-        if n0 == 0 or n1 == 0:
+        """steady (1/0), steady_change and the steady means (NaN when not steady). The side-slip
+        counts only where it is defined; undefined over a half of the window (the vehicle at rest,
+        a pivot), it is not judged and ``side_slip`` is NaN."""
+        counts = {name: (self._counts[0][name], self._counts[1][name]) for name in _STEADY}
+        if 0 in counts["omega"] or 0 in counts["speed"]:
             return {"steady": math.nan, "steady_change": math.nan, "yaw_rate": math.nan,
                     "speed": math.nan, "turning_radius": math.nan, "side_slip": math.nan}
-        means, change = {}, 0.0
+        means, change = dict.fromkeys(_STEADY, math.nan), 0.0
         for name in _STEADY:
+            n0, n1 = counts[name]
+            if n0 == 0 or n1 == 0:
+                continue
             a, b = self._sums[0][name] / n0, self._sums[1][name] / n1
             mean = (self._sums[0][name] + self._sums[1][name]) / (n0 + n1)
             change = max(change, abs(b - a) / max(abs(mean), STEADY_FLOOR[name]))
@@ -125,7 +134,8 @@ class Metrics:
         out = {
             "final_x": stats.last["x"], "final_y": stats.last["y"], "final_yaw": stats.last["yaw"],
             "distance": self.distance,
-            "peak_beta": max(abs(stats.max["beta"][0]), abs(stats.min["beta"][0])),
+            "peak_beta": (max(abs(stats.max["beta"][0]), abs(stats.min["beta"][0])) if "beta" in stats.max
+                          else math.nan),             # beta undefined at every step
             **self.steady(),
             "min_shoe_load": min(stats.min[n][0] for n in loads),
             "max_shoe_load": max(stats.max[n][0] for n in loads),

@@ -32,8 +32,7 @@ def _spec(mu=0.9, dt=0.001, gravity=(0.0, 0.0, -9.81)):
     spec.option.timestep = dt
     spec.option.gravity = list(gravity)
     spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
-    trackforce.add_vehicle(spec, "paper", prefix="a/", history=HISTORY)
-    spec.numeric("a/tf_terrain").data = [mu, 0.075, 0.0]
+    trackforce.add_vehicle(spec, "paper", prefix="a/", history=HISTORY, terrain=trackforce.Terrain(friction=mu))
     return spec
 
 
@@ -80,6 +79,7 @@ def test_terrain_edit_is_refused_then_honoured_by_a_new_mjdata_and_by_refresh():
     _refused(model, data, tracks, "STALE")
     assert "numeric a/tf_terrain[0]: 0.9 -> 0.3" in status(model, data, "a/")
     np.testing.assert_array_equal(_drive(model, mujoco.MjData(model)), want)   # the new MjData packs it
+    assert model.numeric("a/tf_terrain").data.tolist() == low.numeric("a/tf_terrain").data.tolist()
     assert abs(want[0] - high[0]) > 0.05
     model.numeric("a/tf_terrain").data[0] = 0.9
     with mujoco_warnings.recording():

@@ -15,6 +15,7 @@ from record_data import Geometry, read_rrd, synthetic_columns  # noqa: E402
 from trackforce.record import SceneRecording, write_rrd  # noqa: E402
 from trackforce.record import blueprint as bp  # noqa: E402
 from trackforce.record.drawing import LOAD_SCALE, SHEAR_SCALE  # noqa: E402
+from trackforce.record.map_view import PALETTE, framed, tick_step  # noqa: E402
 
 
 def values(batch):
@@ -57,10 +58,14 @@ def test_single_vehicle_layout_has_map_follow_view_and_tabs():
     assert f"load 1 m per {1e-3 / LOAD_SCALE:g} kN" in follow.name
 
     assert top_down.origin == "/world" and "+ /world/path/**" in top_down.contents
-    assert "- /world/vehicle/shear/**" in top_down.contents
+    # level: only what lies on the ground (the outline, the paths, the axes), no 3-D hull
+    assert "+ /world/vehicle/footprint" in top_down.contents and "+ /world/map_axes/**" in top_down.contents
+    assert not any(c.startswith("+ /world/vehicle/**") for c in top_down.contents)
+    assert "- /world/map_axes/**" in follow.contents and "- /world/vehicle/footprint" in follow.contents
     eye = top_down.properties["EyeControls3D"]
     pos, target = np.array(values(eye.position)[0]), np.array(values(eye.look_target)[0])
-    np.testing.assert_allclose(target[:2], [10.0, -8.0])   # the middle of the bounds
+    x0, x1, y0, y1 = framed((-10.0, 30.0, -20.0, 4.0))       # the bounds of view() with the axes
+    np.testing.assert_allclose(target[:2], [0.5 * (x0 + x1), 0.5 * (y0 + y1)])
     assert values(eye.eye_up) == [[0.0, 1.0, 0.0]] and abs(pos[0] - 10.0) < 1e-6
     half_view = pos[2] * math.tan(0.5 * bp.MAP_FOV)          # the whole 40 m x 24 m box in view
     assert half_view >= 0.5 * 40.0 and half_view >= 0.5 * 24.0

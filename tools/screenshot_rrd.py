@@ -50,8 +50,10 @@ def render(rrd, png, width: int = 1600, height: int = 1000, timeout: float = 300
         raise RuntimeError("screenshot_rrd needs " + "; ".join(lacking))
     env = dict(os.environ, WGPU_BACKEND="vulkan", VK_ICD_FILENAMES=str(ICD))
     png = Path(png).resolve()
+    # A port of its own: a viewer already listening on rerun's default port (another render, a
+    # user's viewer) would be sent the file instead, and no picture would come.
     cmd = ["xvfb-run", "-a", "-s", f"-screen 0 {width}x{height}x24", "rerun", str(Path(rrd).resolve()),
-           "--screenshot-to", str(png), "--window-size", f"{width}x{height}"]
+           "--port", str(_free_port()), "--screenshot-to", str(png), "--window-size", f"{width}x{height}"]
     with tempfile.TemporaryDirectory() as home:   # the viewer's own state stays out of the user's
         proc = subprocess.run(cmd, env={**env, "XDG_DATA_HOME": home, "XDG_CONFIG_HOME": home},
                               capture_output=True, text=True, timeout=timeout, cwd=home)
@@ -59,6 +61,14 @@ def render(rrd, png, width: int = 1600, height: int = 1000, timeout: float = 300
         tail = "\n".join(proc.stderr.strip().splitlines()[-5:])
         raise RuntimeError(f"the viewer did not write {png} (exit {proc.returncode}):\n{tail}")
     return png
+
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
 
 
 def cut(rrd, at: float, folder, timeline: str = "sim_time") -> Path:

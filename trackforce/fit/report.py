@@ -9,6 +9,7 @@ import math
 from pathlib import Path
 
 from ..outfile import OutputFile
+from ..physics.outputs import unit
 from .errors import FitError
 from .free import TIME_OFFSET
 
@@ -40,7 +41,14 @@ def write_report(result, folder) -> None:
         plt.close(fig)
 
 
+PANEL_COLUMNS = 3
+"""Panels per row of ``fit.png``: the path, each fitted column against time, the residuals."""
+
+
 def _figure(result):
+    """The report's picture: per case (the fit, the validation) the measured path and each
+    measured column against the run before and after the fit, and the residuals, three panels
+    a row, every axis with its unit."""
     import matplotlib.pyplot as plt
 
     res = result.residuals
@@ -49,28 +57,37 @@ def _figure(result):
     if result.validation is not None:
         v = result.validation
         cases.append(("validation", v.residuals, v.run_before, v.run_after, 0.0))
-    cols = max(len(res.columns), *(len(c[1].columns) for c in cases)) + 2
-    fig, axes = plt.subplots(len(cases), cols, figsize=(4.0 * cols, 3.6 * len(cases)), squeeze=False)
-    for row, (label, r, before, after, off) in zip(axes, cases):
-        _path_panel(row[0], label, r, before, after)
-        for ax, c in zip(row[1:], r.columns):
+    rows = [math.ceil((len(r.columns) + 2) / PANEL_COLUMNS) for _, r, *_ in cases]
+    fig, axes = plt.subplots(sum(rows), PANEL_COLUMNS, figsize=(4.2 * PANEL_COLUMNS, 3.4 * sum(rows)), squeeze=False)
+    at = 0
+    for n, (label, r, before, after, off) in zip(rows, cases):
+        panels = list(axes[at:at + n].reshape(-1))
+        at += n
+        _path_panel(panels[0], label, r, before, after)
+        for ax, c in zip(panels[1:], r.columns):
             ax.plot(r.times[c], r.measured[c], ".", ms=3, color="k", label="measured")
             ax.plot(r.times[c], r.simulated(before, c), color="tab:red", label="before")  # offset 0
             ax.plot(r.times[c], r.simulated(after, c, off), color="tab:blue", label="after")
-            ax.set(title=f"{label}: {c}", xlabel="t [s]")
+            ax.set(title=f"{label}: {c}", xlabel="t [s]", ylabel=_label(c))
             ax.legend(fontsize=7)
-        ax = row[len(r.columns) + 1]
+        ax = panels[len(r.columns) + 1]
         for c in r.columns:
-            ax.plot(r.times[c], (r.simulated(after, c, off) - r.measured[c]) / r.sigma[c], lw=0.8, label=c)
-        ax.set(title=f"{label}: residuals after" + (" [noise units]" if label == "fit" else " [SI]"),
-               xlabel="t [s]")
+            scale = r.sigma[c] if label == "fit" else 1.0
+            ax.plot(r.times[c], (r.simulated(after, c, off) - r.measured[c]) / scale, lw=0.8, label=c)
+        ax.set(title=f"{label}: residuals after the fit", xlabel="t [s]",
+               ylabel="residual [noise units]" if label == "fit" else "residual [SI: m, rad]")
         ax.legend(fontsize=7)
-        for ax in row[len(r.columns) + 2:]:
+        for ax in panels[len(r.columns) + 2:]:
             ax.axis("off")
     title = ", ".join(f"{k} = {v:.4g} ± {_se(result.std_error[k])}" for k, v in result.values.items())
     fig.suptitle(f"trackforce fit: {title}", fontsize=10)
     fig.tight_layout()
     return fig
+
+
+def _label(column: str) -> str:
+    u = unit(column)
+    return f"{column} [{u}]" if u else column
 
 
 def _path_panel(ax, label, r, before, after):
@@ -82,7 +99,8 @@ def _path_panel(ax, label, r, before, after):
     ax.plot(r.measured[cx], r.measured[cy], ".", ms=3, color="k", label="measured")
     ax.plot(before[cx], before[cy], color="tab:red", label="before")
     ax.plot(after[cx], after[cy], color="tab:blue", label="after")
-    ax.set(title=f"{label}: path ({cx}, {cy})", xlabel="m", ylabel="m", aspect="equal")
+    ax.set(title=f"{label}: path ({cx}, {cy})", xlabel=_label(cx), ylabel=_label(cy), aspect="equal",
+           adjustable="datalim")
     ax.legend(fontsize=7)
 
 

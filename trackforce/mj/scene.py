@@ -21,7 +21,7 @@ from pathlib import Path
 import mujoco
 
 from ..physics import layout
-from ..physics.params import Options, history_knots
+from ..physics.params import Options, Terrain, history_knots
 from . import declare, edit, mujoco_warnings
 from .vehicles import builtin_names, vehicle_path
 
@@ -166,7 +166,7 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
                 drivetrain: str = "kinematic", sprocket_inertia: float = 40.0, servo_gain: float = 2.0e4,
                 torque_limit: float | None = 1.5e4, history: float | None = None, slip: str | None = None,
                 slip_speed_eps: float | None = None, load_iterations: int | None = None,
-                plugin: bool = True, sensor: bool = True) -> str:
+                plugin: bool = True, sensor: bool = True, terrain=None) -> str:
     """Attach a tracked vehicle to ``spec`` and return its prefix.
 
     Args:
@@ -182,6 +182,9 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
       sensor: with the plugin, add its sensor ``<p>tf_outputs`` (the SCENARIO.md columns in
         ``sensordata``; ``Tracks.outputs`` and ``trackforce run`` read it). A large
         ``mujoco.rollout`` batch that records sensordata is lighter without it.
+      terrain: the ground under this vehicle, a ``trackforce.Terrain`` (mu, K, f_r; written into
+        its ``<p>tf_terrain``); None: the vehicle file's (the paper's: 0.9, 0.075 m, 0). Other
+        vehicle parameters: ``trackforce.mj.edit`` on the spec, or your own vehicle file.
     """
     if not isinstance(prefix, str):
         raise TypeError(f"add_vehicle: prefix must be a string, got {prefix!r}")
@@ -192,6 +195,10 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
         raise declare.DeclarationError(f"add_vehicle: {vehicle!r} declares no trackforce vehicle "
                                        f"(no <numeric name=\"tf_vehicle\">)")
     set_drivetrain(child, "", drivetrain, sprocket_inertia, servo_gain, torque_limit)
+    if terrain is not None:
+        if not isinstance(terrain, Terrain):
+            raise TypeError(f"add_vehicle: terrain must be a trackforce.Terrain, got {terrain!r}")
+        edit.set_terrain(child, "", terrain.friction, terrain.shear_modulus, terrain.motion_resistance)
     yaw = math.radians(float(yaw_deg))
     if yaw != 0.0:
         # Turn the hull, and its slide axes back, so they still run along world X and Y.

@@ -30,6 +30,22 @@ DIRECTION_COLUMNS = ("beta", "kappa")
 and a fit's residuals skip their undefined steps (SCENARIO.md)."""
 
 
+_UNITS = (("t", "s"), ("x", "m"), ("y", "m"), ("yaw", "rad"), ("vx", "m/s"), ("vy", "m/s"), ("omega", "rad/s"),
+          ("ax", "m/s²"), ("ay", "m/s²"), ("omega_dot", "rad/s²"), ("speed", "m/s"), ("beta", "rad"),
+          ("kappa", "1/m"), ("vt_", "m/s"), ("force_", "N"), ("tension_", "N"), ("load_", "N"),
+          ("sensor_", "m"), ("resistance_", "N"), ("liftoff_", ""), ("qx_", "N"), ("qy_", "N"), ("mz_", "N m"),
+          ("slip_", "m"), ("sprocket_torque_", "N m"), ("power_", "W"), ("status", ""))
+"""(column or column prefix, SI unit), SCENARIO.md's; "" for a count or a code."""
+
+
+def unit(column: str) -> str:
+    """The SI unit of an output column (SCENARIO.md), "" for counts and codes."""
+    for name, u in _UNITS:
+        if column == name or (name.endswith("_") and column.startswith(name)):
+            return u
+    raise KeyError(f"no output column {column!r}")
+
+
 def column_names(n_right: int, n_left: int) -> list[str]:
     """Output columns in order: SCENARIO.md's required ones, then the optional ones it names."""
     names = list(BASE_COLUMNS)

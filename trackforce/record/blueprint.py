@@ -1,7 +1,8 @@
 """The layout a recording opens on (rerun's default blueprint), sized for a laptop screen.
 
 Top row, in two halves: the map, the paths of every vehicle seen from straight above (the
-paper's X-Y trajectories, Figs. 6b, 8 and 10b), and the 3-D view that follows the vehicle
+paper's X-Y trajectories, Figs. 6b, 8 and 10b) with the vehicles' outlines on the ground and
+X and Y axes in metres (``map_view``: only what lies flat, so nothing leans), and the 3-D view that follows the vehicle
 (``EyeControls3D(tracking_entity=...)``) from behind and above, its name stating the arrow
 scales. Bottom row: tabs of time series side by side (``PANEL_TABS``): motion (speeds and yaw
 rate; yaw angle; side-slip and curvature), loads per track, tensions and track forces, and the
@@ -20,6 +21,7 @@ from dataclasses import dataclass, field
 
 from .checks import numbered
 from .drawing import SCALES_TEXT, TIMELINE
+from .map_view import AXES_ENTITY, framed
 
 PANEL_TABS = (
     ("motion", (
@@ -160,15 +162,19 @@ def blueprint(vehicles, scene: bool = False, extra_bounds=()):
 
     follow = [rrb.Spatial3DView(
         name=f"{v.label or 'vehicle'} (followed; {SCALES_TEXT})", origin="/world",
-        contents=["+ /world/**"], line_grid=rrb.LineGrid3D(visible=True),
-        eye_controls=follow_eye(v)) for v in vehicles]
-    contents = ["+ /world/path/**", "+ /world/obstacles/**"]
+        contents=["+ /world/**", f"- /{AXES_ENTITY}/**"]
+                 + [f"- /{w.root}/footprint" for w in vehicles]
+                 + [f"- /world/path/{w.root.split('/', 1)[1]}/name" for w in vehicles],
+        line_grid=rrb.LineGrid3D(visible=True), eye_controls=follow_eye(v)) for v in vehicles]
+    # The map: only what lies flat on the ground (map_view), so nothing leans in its perspective.
+    contents = ["+ /world/path/**", "+ /world/obstacles/**", f"+ /{AXES_ENTITY}/**"]
     for v in vehicles:
-        contents += [f"+ /{v.root}/**", f"- /{v.root}/shear/**", f"- /{v.root}/load/**"]
-    top_down = rrb.Spatial3DView(name="map: ground paths from above (CoG yellow, sensor magenta)",
+        contents += [f"+ /{v.root}/footprint", f"+ /{v.root}/sensor"]
+    colours = "CoG in each vehicle's colour" if scene else "CoG yellow"
+    top_down = rrb.Spatial3DView(name=f"map: ground paths from above, X-Y in m ({colours}, sensor magenta)",
                                  origin="/world", contents=contents,
-                                 line_grid=rrb.LineGrid3D(visible=True),
-                                 eye_controls=map_eye(union([v.bounds for v in vehicles] + list(extra_bounds))))
+                                 line_grid=rrb.LineGrid3D(visible=False),
+                                 eye_controls=map_eye(framed(union([v.bounds for v in vehicles] + list(extra_bounds)))))
     tabs = []
     for tab, views in panels(SCENE_PANEL_TABS if scene else PANEL_TABS, vehicles):
         plots = [time_series(title, paths, ranges, "plots" if scene else vehicles[0].plots_root)

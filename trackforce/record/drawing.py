@@ -181,26 +181,35 @@ def log_vehicle_motion(rec, cols, geometry, times, root: str) -> None:
                              columns=rr.Boxes3D.columns(colors=colors).partition([n] * N))
 
 
-def log_plots(rec, cols, times, plots_root: str, label: str | None = None) -> None:
-    """Every column but ``t`` as ``<plots_root>/<column>`` at ``times``; series named
-    "<label> <column>" when a label is given (the scene's vehicles)."""
+def log_series(rec, names, plots_root: str, colors: dict, label: str | None = None) -> None:
+    """Each plotted column's line colour (``colors``: column -> RGB) and name ("<label>
+    <column>" in a scene, else the column), once."""
+    import rerun as rr
+
+    for k in names:
+        if k != "t":
+            rec.log(f"{plots_root}/{k}", rr.SeriesLines(colors=[colors.get(k, COG_COLOR)],
+                                                        names=[f"{label} {k}" if label else k]), static=True)
+
+
+def log_plots(rec, cols, times, plots_root: str) -> None:
+    """Every column but ``t`` as ``<plots_root>/<column>`` at ``times`` (a NaN, such as beta below
+    ``physics.outputs.V_DIRECTION``, is a gap in the line)."""
     import rerun as rr
 
     index = [rr.TimeColumn(TIMELINE, duration=times)]
     for k, a in cols.items():
         if k == "t":
             continue
-        if label is not None:
-            rec.log(f"{plots_root}/{k}", rr.SeriesLines(names=[f"{label} {k}"]), static=True)
         rec.send_columns(f"{plots_root}/{k}", indexes=index, columns=rr.Scalars.columns(scalars=a))
 
 
-def log_paths(rec, cols, path_root: str) -> None:
-    """The ground paths of the CoG and the sensor: ``cols`` holds x, y (and sensor_x, sensor_y)
-    at the 3-D rows."""
+def log_paths(rec, cols, path_root: str, cog_color=COG_COLOR) -> None:
+    """The ground paths of the CoG (in ``cog_color``) and the sensor: ``cols`` holds x, y (and
+    sensor_x, sensor_y) at the 3-D rows."""
     import rerun as rr
 
-    for what, xk, yk, color in (("cog", "x", "y", COG_COLOR),
+    for what, xk, yk, color in (("cog", "x", "y", cog_color),
                                 ("sensor", "sensor_x", "sensor_y", SENSOR_COLOR)):
         if xk in cols and yk in cols:
             strip = np.column_stack([cols[xk], cols[yk], np.full(cols[xk].size, PATH_Z)])

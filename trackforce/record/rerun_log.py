@@ -41,6 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import map_view
 from .blueprint import blueprint
 from .checks import (RESERVED_WORLD, SIDES, check_columns, check_entity, check_geometry,
                      check_log_rate, numbered, vehicle_segment)
@@ -185,7 +186,9 @@ class ColumnStream:
             raise ValueError("columns have no rows")
         try:
             self._part.finish()
-            layout = blueprint([self._part.view()])
+            view = self._part.view()
+            map_view.log_axes(self._session.rec, view.bounds)
+            layout = blueprint([view])
         except BaseException:
             self.discard()
             raise

@@ -18,6 +18,7 @@ from .checks import (array, check_color, check_columns, check_entity, check_geom
                      check_log_rate, shape_of, vector, vehicle_segment)
 from .defaults import DEFAULT_LOG_RATE
 from .drawing import BOX_COLOR
+from .map_view import palette
 from .rows import Rows
 from .stream import APPLICATION_ID, Part, write_parts
 
@@ -38,7 +39,10 @@ class SceneRecording:
     ``world/vehicle`` (its segment is the prefix without the trailing "/", the empty prefix is
     ``vehicle``); its ground paths are ``world/path/a/cog`` and ``world/path/a/sensor`` (world
     frame, so not under the moving ``world/a``), and its columns are ``plots/a/<column>``, each
-    series named "a <column>" in the legend. Boxes are ``world/obstacles/<name>``.
+    series named "a <column>" in the legend (``labels``: prefix -> another name, e.g. a sweep
+    case's values; it also names the vehicle's path on the map). Each vehicle has its own
+    colour (``map_view.PALETTE`` in order): its series, its CoG path and outline on the map.
+    Boxes are ``world/obstacles/<name>``.
 
     Each vehicle's rows are buffered and checked as for ``Recording`` (its own ``t``, the same
     columns every row) and picked for logging on their own (``log_rate``, ``plots_every_step``).
@@ -53,7 +57,7 @@ class SceneRecording:
 
     def __init__(self, path, vehicles, log_rate: float | None = DEFAULT_LOG_RATE, *,
                  name: str = APPLICATION_ID, plots_every_step: bool = False,
-                 recording_id: str | None = None):
+                 recording_id: str | None = None, labels=None):
         check_log_rate(log_rate)
         if not hasattr(vehicles, "items") or len(vehicles) == 0:
             raise ValueError("vehicles must be a non-empty mapping prefix -> geometry")
@@ -78,6 +82,11 @@ class SceneRecording:
             seen[seg] = prefix
             self.geometries[prefix] = geometry
             self.segments[prefix] = seg
+        labels = {} if labels is None else {str(k): str(v) for k, v in dict(labels).items()}
+        unknown = sorted(set(labels) - set(self.geometries))
+        if unknown:
+            raise ValueError(f"labels: no vehicle with prefix {unknown[0]!r}")
+        self.labels = {p: labels.get(p, self.segments[p]) for p in self.geometries}
         self._rows = {p: Rows(f"SceneRecording.append({p!r})") for p in self.geometries}
         self._boxes: dict[str, Box] = {}
         self._closed = False
@@ -198,15 +207,15 @@ class SceneRecording:
         if empty:
             raise ValueError(f"SceneRecording({str(self.path)!r}): no rows were appended for vehicles {empty}")
         parts = []
-        for prefix, rows in self._rows.items():
+        for k, (prefix, rows) in enumerate(self._rows.items()):
             seg = self.segments[prefix]
             try:
                 cols = check_columns(rows.columns())
             except ValueError as err:
                 raise ValueError(f"vehicle {prefix!r}: {err}") from None
             parts.append(Part(root=f"world/{seg}", path_root=f"world/path/{seg}",
-                               plots_root=f"plots/{seg}", label=seg, cols=cols,
-                               geometry=self.geometries[prefix]))
+                               plots_root=f"plots/{seg}", label=self.labels[prefix], cols=cols,
+                               geometry=self.geometries[prefix], color=palette(k)))
         boxes = list(self._boxes.values())
         self._closed = True
         for rows in self._rows.values():

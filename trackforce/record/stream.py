@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 
 from ..outfile import OutputFile
-from . import drawing
-from .blueprint import VehicleView
+from . import drawing, map_view
+from .blueprint import PANEL_TABS, VehicleView, union
 from .checks import check_columns
 from .defaults import DEFAULT_LOG_RATE
 
@@ -35,7 +35,7 @@ class Part:
     label: str | None  # series names "<label> <column>", or None for the viewer's default
     cols: dict
     geometry: object
-
+    color: tuple | None = None   # a scene's vehicle: its series, CoG path, footprint; None: one vehicle
 
 class Session:
     """A rerun recording stream saving into one output file (``trackforce.outfile``): a temporary
@@ -126,7 +126,9 @@ class PartStream:
         self.names = None
         self.start = None           # (x, y, yaw) of row 0
         self.ranges: dict[str, tuple[float, float]] = {}
+        self.styled = False         # the series' names and colours are logged
         drawing.log_vehicle_shape(rec, part.geometry, part.root)
+        map_view.log_footprint(rec, part.geometry, part.root, part.color or drawing.COG_COLOR)
 
     def write(self, cols: dict) -> None:
         """Log a chunk of rows: ``cols`` maps column -> 1-D float64 array (same length, t first
@@ -170,7 +172,10 @@ class PartStream:
             self.tail = None
         self._flush()
         self.path = {k: np.concatenate(v) for k, v in self.path.items() if v}
-        drawing.log_paths(self.rec, self.path, self.part.path_root)
+        drawing.log_paths(self.rec, self.path, self.part.path_root, self.part.color or drawing.COG_COLOR)
+        if self.part.label is not None:
+            map_view.log_name(self.rec, self.part.path_root, float(self.path["x"][-1]), float(self.path["y"][-1]),
+                         self.part.label, self.part.color or drawing.COG_COLOR)
 
     def view(self) -> VehicleView:
         """What the layout needs of this vehicle (after ``finish``)."""
@@ -211,7 +216,12 @@ class PartStream:
         drawing.log_vehicle_motion(self.rec, cols, self.part.geometry, ns, self.part.root)
 
     def _log_plot(self, cols, ns) -> None:
-        drawing.log_plots(self.rec, cols, ns, self.part.plots_root, self.part.label)
+        if not self.styled:
+            colors = ({k: self.part.color for k in cols} if self.part.color is not None
+                      else map_view.series_colors([p for _, tab in PANEL_TABS for p in tab], list(cols)))
+            drawing.log_series(self.rec, list(cols), self.part.plots_root, colors, self.part.label)
+            self.styled = True
+        drawing.log_plots(self.rec, cols, ns, self.part.plots_root)
 
 
 def write_parts(path, parts, boxes, *, name, log_rate, plots_every_step, recording_id,
@@ -228,6 +238,7 @@ def write_parts(path, parts, boxes, *, name, log_rate, plots_every_step, recordi
             views.append(stream.view())
         for box in boxes:
             drawing.log_box(session.rec, box)
+        map_view.log_axes(session.rec, union([v.bounds for v in views] + [b.bounds() for b in boxes]))
         bp = layout(views)
     except BaseException:
         session.discard()

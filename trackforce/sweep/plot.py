@@ -3,7 +3,9 @@ second (matplotlib, the optional extra ``trackforce[plot]``).
 
 With three or more swept keys in a grid, each combination of the others gets its own file
 ``summary-<n>.png`` (titled with those values); in zip mode the keys vary together, so there is
-one plot along the first key (or ``plot_x``), with lines by ``plot_by`` only if named. The default metrics: steady turning radius, yaw rate and side-slip
+one plot, one line per value of the key that repeats least often (or ``plot_by``), along a key
+whose values differ within each line (or ``plot_x``), each line sorted along x, in distinct
+colours. The default metrics: steady turning radius, yaw rate and side-slip
 when some case turns steadily, the distance when every case comes to rest (a stop), else the
 final position and the peak side-slip.
 """
@@ -54,12 +56,24 @@ def default_metrics(columns: dict) -> list[str]:
 
 
 def axes_of(sweep: Sweep, plot_x: str | None, plot_by: str | None) -> tuple[str | None, str | None, list[str]]:
-    """(x key, line key, the other keys) of the plots."""
+    """(x key, line key, the other keys) of the plots. In zip mode the keys vary together, so
+    there is one plot: one line per value of the key with the fewest distinct values that repeat
+    (or ``plot_by``), along the first other key whose values differ within each line (or
+    ``plot_x``), so that no line runs back and forth between cases of different series."""
     keys = sweep.keys
+    if sweep.mode == "zip":
+        values = {k: [_key(v) for v in sweep.axes[k]] for k in keys}
+        groups = [k for k in keys if 1 < len(set(values[k])) < len(values[k]) and k != plot_x]
+        by = plot_by if plot_by is not None else min(groups, key=lambda k: len(set(values[k])), default=None)
+
+        def distinct_in_lines(k):
+            lines = values[by] if by is not None else [None] * len(values[k])
+            return len(set(zip(lines, values[k]))) == len(values[k])
+
+        x = plot_x or next((k for k in keys if k != by and distinct_in_lines(k)), keys[0] if keys else None)
+        return x, (by if by != x else None), []
     x = plot_x or (keys[0] if keys else None)
     rest = [k for k in keys if k != x]
-    if sweep.mode == "zip":   # the keys vary together: one plot along x
-        return x, plot_by, []
     by = plot_by if plot_by is not None else (rest[0] if rest else None)
     return x, by, [k for k in rest if k != by]
 
@@ -96,22 +110,41 @@ def write_plots(columns: dict, sweep: Sweep, cases, folder: Path, plot_x=None, p
 
 
 def _panel(ax, columns, values, x, by, metric, pick) -> None:
+    import matplotlib
+
+    colors = matplotlib.colormaps["tab10"].colors   # distinct colours, in the lines' order
     xs = np.array([_number(v) for v in values[x]])
-    lines = [None] if by is None else list(dict.fromkeys(map(_key, values[by])))
+    lines = [None] if by is None else sorted(dict.fromkeys(map(_key, values[by])), key=_order)
     for line in lines:
         sel = pick.copy()
         if by is not None:
             sel &= np.array([_key(u) == line for u in values[by]])
         order = np.argsort(xs[sel], kind="stable")
-        label = None if by is None else f"{by} = {line}"
-        ax.plot(xs[sel][order], columns[metric][sel][order], marker="o", ms=3, label=label)
+        label = None if by is None else f"{by} = {line}{_unit(by, ' ')}"
+        shown = xs[sel][order]
+        joined = len(np.unique(shown)) == len(shown)   # one value per x: a line; else points only
+        ax.plot(shown, columns[metric][sel][order], marker="o", ms=3, label=label,
+                linestyle="-" if joined else "none", color=colors[len(ax.lines) % len(colors)])
     unit, meaning = METRICS[metric]
-    ax.set_xlabel(x)
+    ax.set_xlabel(f"{x}{_unit(x, ' [', ']')}")
     ax.set_ylabel(f"{metric} [{unit}]" if unit else metric)
     ax.set_title(meaning, fontsize=9)
     ax.grid(alpha=0.3)
     if by is not None:
         ax.legend(fontsize=7)
+
+
+def _unit(key: str, before: str, after: str = "") -> str:
+    """The swept key's unit (the loader's table), wrapped; "" when it has none."""
+    from trackforce.scenario.bounds import BOUNDS
+
+    bound = BOUNDS.get(key)
+    return f"{before}{bound.unit}{after}" if bound is not None and bound.unit else ""
+
+
+def _order(v):
+    """Lines in the order of their values (numbers by value, the rest as text after them)."""
+    return (0, float(v), "") if isinstance(v, (int, float)) and not isinstance(v, bool) else (1, 0.0, str(v))
 
 
 def _key(v):

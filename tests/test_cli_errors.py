@@ -17,6 +17,8 @@ import numpy as np
 import pytest
 
 import trackforce.scenario
+from helpers import scenario_text
+
 from trackforce import cli
 from trackforce.cli import main, progress
 from trackforce.cli.signals import Terminated
@@ -24,14 +26,7 @@ from trackforce.scenario.csvout import read_csv
 from trackforce.scenario.expect import ColumnStats as ExpectStats
 from trackforce.scenario.spec import ScenarioError
 
-GOOD = """
-[run]
-duration = 2.0
-[input]
-time = [0.0, 1.0]
-right = [0.0, 1.0]
-left = [0.0, 1.5]
-"""
+GOOD = scenario_text(2.0, [0.0, 1.0], [0.0, 1.0], [0.0, 1.5])
 
 
 class DivergedError(RuntimeError):

@@ -11,12 +11,13 @@ the table's printed precision. The whole module takes a few seconds.
 
 from __future__ import annotations
 
-import importlib.util
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
+
+from helpers import load_tool
 
 from trackforce.cli import main
 from trackforce.physics.outputs import DIRECTION_COLUMNS, V_DIRECTION
@@ -31,14 +32,7 @@ BASE_COLUMNS = ("t", "x", "y", "yaw", "vx", "vy", "omega", "ax", "ay", "omega_do
                 "beta", "kappa", "vt_right", "vt_left", "force_right", "force_left")
 
 
-def _load_tool():
-    spec = importlib.util.spec_from_file_location("examples_table", ROOT / "tools" / "examples_table.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-table_tool = _load_tool()
+table_tool = load_tool("examples_table")
 
 
 @pytest.fixture(scope="module")
@@ -130,10 +124,7 @@ def test_table_lists_every_example_with_both_models(table):
 
 def test_logged_example_log_is_reproducible(tmp_path):
     """tools/make_logged_example.py writes exactly the shipped log."""
-    spec = importlib.util.spec_from_file_location("make_logged_example",
-                                                  ROOT / "tools" / "make_logged_example.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = load_tool("make_logged_example")
     out = tmp_path / "log.csv"
     assert mod.main(["--out", str(out)]) == 0
     assert out.read_bytes() == (EXAMPLES / "logged_steer_speeds.csv").read_bytes()

@@ -8,16 +8,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from helpers import ROOT, scenario_text
 
-ROOT = Path(__file__).resolve().parent.parent
-SHORT = """
-[run]
-duration = 0.3
-[input]
-time = [0.0, 0.3]
-right = [2.0, 2.0]
-left = [2.0, 2.0]
-"""
+SHORT = scenario_text(0.3, [0.0, 0.3], [2.0, 2.0], [2.0, 2.0])
 SWEEP = SHORT + '[sweep]\n"terrain.friction" = [0.5, 0.9]\n'
 
 
@@ -71,18 +64,9 @@ def test_rrd_and_csv_into_missing_folders_create_them(folder):
     assert (folder / "out" / "deep" / "x.rrd").stat().st_size > 0 and (folder / "csv" / "x.csv").is_file()
 
 
-ROLLOVER = """
-[run]
-duration = 1.0
-[vehicle]
-cog_height = 2.5
-[initial]
-vx = 12.0
-[input]
-time = [0.0, 1.0]
-right = [18.0, 18.0]
-left = [2.0, 2.0]
-"""
+ROLLOVER = scenario_text(1.0, [0.0, 1.0], [18.0, 18.0], [2.0, 2.0], vehicle={"cog_height": 2.5},
+                         initial={"vx": 12.0})
+"""A turn too sharp for a high CoG: the vehicle rolls over (exit 3) within a second."""
 
 
 def test_a_failed_run_removes_the_folders_it_made(folder):

@@ -168,7 +168,7 @@ def test_a_trial_step_whose_run_fails_is_rejected_not_fatal(tmp_path):
     """The optimiser may try values the vehicle cannot run at: that step gets a huge residual
     (and is counted); a failure at the starting values is still an error."""
     from trackforce.fit.free import FreeParameter
-    from trackforce.fit.solve import FAILED_RUN_RESIDUAL, _Problem
+    from trackforce.fit.solve import FAILED_RUN_RESIDUAL, Problem
 
     t = np.linspace(0.0, 3.0, 31)
 
@@ -179,11 +179,11 @@ def test_a_trial_step_whose_run_fails_is_rejected_not_fatal(tmp_path):
             return {"t": t, "x": values["terrain.friction"] * t}
 
     res = Residuals.from_log(_log(tmp_path, "t,x\n1,0.9\n2,1.8\n"), {"x": 0.1}, {"t": t, "x": t})
-    prob = _Problem([FreeParameter("terrain.friction", 0.0, 5.0)], {"terrain.friction": 0.8}, res, Sim())
+    prob = Problem([FreeParameter("terrain.friction", 0.0, 5.0)], {"terrain.friction": 0.8}, res, Sim())
     np.testing.assert_allclose(prob.fun(prob.z0), [-1.0, -2.0])
     np.testing.assert_array_equal(prob.fun(prob.z0 * 0.5), FAILED_RUN_RESIDUAL)
     assert prob.failed_runs == 1
-    start_fails = _Problem([FreeParameter("terrain.friction", 0.0, 5.0)], {"terrain.friction": 0.4}, res, Sim())
+    start_fails = Problem([FreeParameter("terrain.friction", 0.0, 5.0)], {"terrain.friction": 0.4}, res, Sim())
     with pytest.raises(FitError, match="diverged"):
         start_fails.fun(start_fails.z0)
 

@@ -16,20 +16,15 @@ from pathlib import Path
 
 import pytest
 
+from helpers import scenario_text
+
 from trackforce.cli import main
 from trackforce.outfile import OutputFile
 from trackforce.scenario.csvout import read_csv, write_csv
 
 ROOT = Path(__file__).resolve().parent.parent
 
-SHORT = """
-[run]
-duration = 0.5
-[input]
-time = [0.0, 0.2]
-right = [0.0, 1.0]
-left = [0.0, 1.2]
-"""
+SHORT = scenario_text(0.5, [0.0, 0.2], [0.0, 1.0], [0.0, 1.2])
 
 
 @pytest.fixture

@@ -159,3 +159,26 @@ def test_readme_test_command_is_what_ci_runs():
     top = readme_blocks("bash")[0].splitlines()
     ci = (ROOT / ".ci" / "run").read_text().strip().splitlines()[-1]
     assert top[1] == ci
+
+
+def test_tests_import_only_public_names():
+    """Tests go through public names: no ``from trackforce... import _private`` and no
+    ``trackforce...._private`` attribute in any test module or its helpers."""
+    import ast
+
+    bad = []
+    for path in sorted((ROOT / "tests").glob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("trackforce"):
+                bad += [f"{path.name}: from {node.module} import {a.name}" for a in node.names
+                        if a.name.startswith("_")]
+                if any(part.startswith("_") for part in node.module.split(".")):
+                    bad.append(f"{path.name}: from {node.module}")
+            if isinstance(node, ast.Attribute) and node.attr.startswith("_") and not node.attr.startswith("__"):
+                root = node.value
+                while isinstance(root, ast.Attribute):
+                    root = root.value
+                if isinstance(root, ast.Name) and root.id == "trackforce":
+                    bad.append(f"{path.name}:{node.lineno}: .{node.attr}")
+    assert not bad, bad

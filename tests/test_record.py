@@ -85,8 +85,8 @@ def test_pose_and_arrows_are_present(default_file):
     np.testing.assert_allclose(np.array(strip)[:, 1], c["sensor_y"][rows], atol=1e-5)
 
 
-def test_the_file_verifies_and_carries_a_blueprint(default_file):
-    path, _, _ = default_file
+def _verifies_with_one_blueprint(path) -> None:
+    """``rerun rrd verify`` passes, one trackforce recording and one blueprint are in the file."""
     exe = shutil.which("rerun")
     cmd = [exe] if exe else [sys.executable, "-m", "rerun"]
     proc = subprocess.run(cmd + ["rrd", "verify", str(path)], capture_output=True, text=True, timeout=60)
@@ -94,6 +94,10 @@ def test_the_file_verifies_and_carries_a_blueprint(default_file):
     reader = rr.chunk.RrdReader(str(path))
     assert [s.application_id for s in reader.recordings()] == ["trackforce"]
     assert len(reader.blueprints()) == 1
+
+
+def test_the_file_verifies_and_carries_a_blueprint(default_file):
+    _verifies_with_one_blueprint(default_file[0])
 
 
 def test_plots_every_step_and_log_rate(tmp_path):
@@ -368,14 +372,7 @@ def test_scene_boxes(scene_file):
 
 
 def test_scene_file_verifies_and_carries_a_blueprint(scene_file):
-    path = scene_file[0]
-    exe = shutil.which("rerun")
-    cmd = [exe] if exe else [sys.executable, "-m", "rerun"]
-    proc = subprocess.run(cmd + ["rrd", "verify", str(path)], capture_output=True, text=True, timeout=60)
-    assert proc.returncode == 0, proc.stderr
-    reader = rr.chunk.RrdReader(str(path))
-    assert [s.application_id for s in reader.recordings()] == ["trackforce"]
-    assert len(reader.blueprints()) == 1
+    _verifies_with_one_blueprint(scene_file[0])
 
 
 def test_scene_blueprint_puts_every_vehicle_in_each_panel():

@@ -15,7 +15,7 @@ from record_data import Geometry, read_rrd, synthetic_columns  # noqa: E402
 from trackforce.record import SceneRecording, write_rrd  # noqa: E402
 from trackforce.record import blueprint as bp  # noqa: E402
 from trackforce.record.drawing import LOAD_SCALE, SHEAR_SCALE  # noqa: E402
-from trackforce.record.map_view import PALETTE, framed, tick_step  # noqa: E402
+from trackforce.record.map_view import framed  # noqa: E402
 
 
 def values(batch):

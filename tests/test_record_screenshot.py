@@ -8,7 +8,6 @@ says which: ``apt-get install -y xvfb mesa-vulkan-drivers``). About a minute: a 
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import re
 import subprocess
@@ -19,19 +18,14 @@ import numpy as np
 import pytest
 
 pytest.importorskip("rerun")
+from helpers import load_tool  # noqa: E402
+
 Image = pytest.importorskip("PIL.Image")
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _tool():
-    spec = importlib.util.spec_from_file_location("screenshot_rrd", ROOT / "tools" / "screenshot_rrd.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-tool = _tool()
+tool = load_tool("screenshot_rrd")
 pytestmark = pytest.mark.skipif(bool(tool.missing()), reason="screenshot renderer needs " + "; ".join(tool.missing()))
 
 

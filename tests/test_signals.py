@@ -16,17 +16,11 @@ import time
 from pathlib import Path
 
 import pytest
+from helpers import scenario_text
 
 ROOT = Path(__file__).resolve().parent.parent
 
-LONG = """
-[run]
-duration = 600.0
-[input]
-time = [0.0, 1.0]
-right = [0.0, 3.0]
-left = [0.0, 3.5]
-"""
+LONG = scenario_text(600.0, [0.0, 1.0], [0.0, 3.0], [0.0, 3.5])
 
 
 def _all_files(folder: Path) -> list[str]:

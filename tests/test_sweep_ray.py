@@ -5,10 +5,11 @@ Ray's start takes about 20 s on this 2-core machine; the test is skipped without
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 ray = pytest.importorskip("ray")
+
+from helpers import same_summary  # noqa: E402
 
 from trackforce.sweep import run_sweep  # noqa: E402
 from trackforce.sweep.table import TIMING_COLUMNS  # noqa: E402
@@ -28,12 +29,5 @@ def local_ray():
 def test_ray_on_a_local_instance_gives_the_local_summary(local_ray, tmp_path):
     local = run_sweep(BASE, GRID, jobs=2)
     remote = run_sweep(BASE, GRID, backend="ray", jobs=2, out_dir=tmp_path, each=("csv",))
-    assert list(remote) == list(local)
-    for name in local:
-        if name in TIMING_COLUMNS:
-            continue
-        if local[name].dtype == object:
-            assert remote[name].tolist() == local[name].tolist(), name
-        else:
-            np.testing.assert_array_equal(remote[name], local[name], err_msg=name)
+    same_summary(remote, local, skip=TIMING_COLUMNS)
     assert sorted(p.name for p in tmp_path.glob("case-*.csv")) == [f"case-{i}.csv" for i in range(4)]

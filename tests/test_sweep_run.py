@@ -9,6 +9,8 @@ import dataclasses
 import numpy as np
 import pytest
 
+from helpers import same_summary as check_same_summary
+
 import trackforce
 from trackforce.cli import main as cli_main
 from trackforce.scenario import runner
@@ -37,14 +39,7 @@ def turn(duration=2.0):
 
 
 def same_summary(a, b):
-    assert list(a) == list(b)
-    for name in a:
-        if name in TIMING_COLUMNS:
-            continue
-        if a[name].dtype == object:
-            assert a[name].tolist() == b[name].tolist(), name
-        else:
-            np.testing.assert_array_equal(a[name], b[name], err_msg=name)
+    check_same_summary(a, b, skip=TIMING_COLUMNS)
 
 
 def test_a_straight_run_travels_v_t_and_has_no_turning_radius():

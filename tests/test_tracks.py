@@ -31,6 +31,14 @@ def _empty_scene(dt=0.001, integrator=None):
     return spec
 
 
+def _one_vehicle():
+    """The paper's vehicle "a/" on an empty scene: its compiled model, an MjData and its Tracks."""
+    spec = _empty_scene()
+    add_vehicle(spec, "paper", prefix="a/")
+    model = spec.compile()
+    return model, mujoco.MjData(model), Tracks(model)
+
+
 def _drive(model, data, tracks, prefix, steps, profile=PROFILE):
     """Step with the profile written into the prefix's actuators; rows of outputs."""
     ar = model.actuator(prefix + "track_right").id
@@ -116,11 +124,7 @@ def test_vehicle_stops_at_a_wall():
 
 
 def test_copied_data_continues_identically():
-    spec = _empty_scene()
-    add_vehicle(spec, "paper", prefix="a/")
-    model = spec.compile()
-    data = mujoco.MjData(model)
-    tracks = Tracks(model)
+    model, data, tracks = _one_vehicle()
     _drive(model, data, tracks, "a/", 1500)
     twin = copy.copy(data)   # mj_copyData: plugin_state, and so the history, comes along
     other = mujoco.MjData(model)
@@ -132,11 +136,7 @@ def test_copied_data_continues_identically():
 
 
 def test_restored_state_continues_identically():
-    spec = _empty_scene()
-    add_vehicle(spec, "paper", prefix="a/")
-    model = spec.compile()
-    data = mujoco.MjData(model)
-    tracks = Tracks(model)
+    model, data, tracks = _one_vehicle()
     _drive(model, data, tracks, "a/", 1200)
     what = mujoco.mjtState.mjSTATE_INTEGRATION
     saved = np.empty(mujoco.mj_stateSize(model, what))
@@ -149,11 +149,7 @@ def test_restored_state_continues_identically():
 
 
 def test_reset_rebuilds_history():
-    spec = _empty_scene()
-    add_vehicle(spec, "paper", prefix="a/")
-    model = spec.compile()
-    data = mujoco.MjData(model)
-    tracks = Tracks(model)
+    model, data, tracks = _one_vehicle()
     _drive(model, data, tracks, "a/", 300)
     mujoco.mj_resetData(model, data)   # time back to 0, plugin_state zeroed
     again = _drive(model, data, tracks, "a/", 300)
@@ -279,25 +275,27 @@ def _paper_scene(dt):
 
 def test_timestep_changed_after_tracks_follows_the_new_step():
     # Issue 14 item 6: the history was packed for the old step and rebuilt at every new one.
-    model = _paper_scene(0.001)
-    tracks = Tracks(model)
-    model.opt.timestep = 0.002
-    changed = _drive(model, mujoco.MjData(model), tracks, "a/", 1000)
-    assert tracks.info["a/"]["dt"] == 0.002
-    fresh_model = _paper_scene(0.002)
-    fresh = _drive(fresh_model, mujoco.MjData(fresh_model), Tracks(fresh_model), "a/", 1000)
+    def changed(built_at, dt):
+        """1000 steps at dt of a model built at another step, with the Tracks made before."""
+        model = _paper_scene(built_at)
+        tracks = Tracks(model)
+        model.opt.timestep = dt
+        out = _drive(model, mujoco.MjData(model), tracks, "a/", 1000)
+        assert tracks.info["a/"]["dt"] == dt
+        return out
+
+    def built(dt):
+        model = _paper_scene(dt)
+        return _drive(model, mujoco.MjData(model), Tracks(model), "a/", 1000)
+
+    coarser, fresh = changed(0.001, 0.002), built(0.002)
     for k in ("x", "y", "yaw", "load_right_1", "slip_left_3"):
-        np.testing.assert_array_equal(changed[k], fresh[k], err_msg=k)
+        np.testing.assert_array_equal(coarser[k], fresh[k], err_msg=k)
     # Back to a finer step than the model was built at: the knot history's size does not
     # depend on the step (params.history_knots), so it fits and follows too.
-    tracks_2ms = Tracks(fresh_model)
-    fresh_model.opt.timestep = 0.001
-    back = _drive(fresh_model, mujoco.MjData(fresh_model), tracks_2ms, "a/", 1000)
-    assert tracks_2ms.info["a/"]["dt"] == 0.001
-    ms_model = _paper_scene(0.001)
-    at_1ms = _drive(ms_model, mujoco.MjData(ms_model), Tracks(ms_model), "a/", 1000)
+    finer, at_1ms = changed(0.002, 0.001), built(0.001)
     for k in ("x", "yaw", "load_right_1"):
-        np.testing.assert_array_equal(back[k], at_1ms[k], err_msg=k)
+        np.testing.assert_array_equal(finer[k], at_1ms[k], err_msg=k)
 
 
 def test_light_vehicles_compile_and_run():

@@ -30,13 +30,27 @@ import sys
 import tempfile
 from pathlib import Path
 
-__all__ = ["OutputFile", "STDOUT"]
+__all__ = ["KeptOnSuccess", "OutputFile", "STDOUT"]
 
 STDOUT = "-"
 """The name that means standard output."""
 
 
-class OutputFile:
+class KeptOnSuccess:
+    """``with`` for anything written whole or not at all: ``close()`` when the block ends
+    normally, ``discard()`` (nothing left behind) when it ends with an exception."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        if exc_type is None:
+            self.close()
+        else:
+            self.discard()
+
+
+class OutputFile(KeptOnSuccess):
     """One output file: where it goes, and whether it is written atomically (see the module).
 
     Attributes:
@@ -113,14 +127,7 @@ class OutputFile:
                 pass
             self.temp = None
 
-    def __enter__(self) -> OutputFile:
-        return self
-
-    def __exit__(self, exc_type, exc, tb) -> None:
-        if exc_type is None:
-            self.commit()
-        else:
-            self.discard()
+    close = commit
 
     def __repr__(self) -> str:
         how = "direct" if self.direct else "atomic"

@@ -6,18 +6,19 @@ import argparse
 
 from trackforce.cli.console import error
 from trackforce.cli.exits import EXIT_BAD_INPUT
+from trackforce.cli.parsers import subcommand
 
 __all__ = ["add_parser", "main"]
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
     """The ``bench`` subcommand's parser, added to ``subparsers``."""
-    bench = subparsers.add_parser(
-        "bench", help="time a trackforce step against bare mj_step, in one process",
-        description="Time, in one process and as medians of repeated runs, bare mj_step of the "
-                    "paper's hull in a Python and a compiled loop, a trackforce step in both "
-                    "loops (paper and material models), the usual wheel workaround, the batch "
-                    "throughput on two threads over one, and the history memory per vehicle.")
+    bench = subcommand(
+        subparsers, "bench", "time a trackforce step against bare mj_step, in one process",
+        """Time, in one process and as medians of repeated runs, bare mj_step of the paper's hull
+        in a Python and a compiled loop, a trackforce step in both loops (paper and material
+        models), the usual wheel workaround, the batch throughput on two threads over one, and
+        the history memory per vehicle.""")
     bench.add_argument("--json", action="store_true",
                        help="print only the JSON object of the figures on stdout (the table goes "
                             "to stderr)")

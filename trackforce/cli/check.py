@@ -7,20 +7,21 @@ import warnings
 
 from trackforce.cli.console import error, note
 from trackforce.cli.exits import EXIT_BAD_INPUT, EXIT_OK
+from trackforce.cli.parsers import subcommand
 
 __all__ = ["add_parser", "main"]
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
     """The ``check`` subcommand's parser, added to ``subparsers``."""
-    check = subparsers.add_parser(
-        "check", help="validate scenario files without running them",
-        description="Load and validate scenario files and build each vehicle model as 'run' "
-                    "would (compiled, [expect] columns checked against the vehicle's), without "
-                    "simulating: prints '<file>: ok' for each good file and a short message for "
-                    "each bad one, and a note on stderr when [output] rate is rounded to a whole "
-                    "number of steps or a CSV of the run would exceed 1 GB. Exit status 0 if "
-                    "every file is good, 2 otherwise.")
+    check = subcommand(
+        subparsers, "check", "validate scenario files without running them",
+        """Load and validate scenario files and build each vehicle model as 'run' would
+        (compiled, [expect] columns checked against the vehicle's), without simulating: prints
+        '<file>: ok' for each good file and a short message for each bad one, and a note on
+        stderr when [output] rate is rounded to a whole number of steps or a CSV of the run
+        would exceed 1 GB.""",
+        status="0 every file is good, 2 otherwise")
     check.add_argument("scenarios", nargs="+", metavar="SCENARIO.toml", help="scenario files")
     return check
 

@@ -8,14 +8,13 @@ with status 0 or 1, so an error leaves no output file behind.
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import sys
-import textwrap
 
 from trackforce.cli.console import error, is_tty, note
 from trackforce.cli.exits import (EXIT_BAD_INPUT, EXIT_EXPECT_FAILED, EXIT_NON_FINITE, EXIT_OK,
                                   BadInput, WriteError)
+from trackforce.cli.parsers import positive, subcommand
 from trackforce.cli.outputs import check_not_inputs, make_folders, opened, plan_outputs, remove_made
 from trackforce.extras import ExtraMissing, need
 from trackforce.cli.progress import CompileNotice, ProgressBar
@@ -32,25 +31,20 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     from trackforce.record.defaults import DEFAULT_LOG_RATE
     from trackforce.scenario.spec import DEFAULT_OUTPUT_RATE
 
-    run = subparsers.add_parser(
-        "run", help="simulate scenarios and write their outputs",
-        description=textwrap.fill(
-            "Simulate one or more scenario files headless. Every file is loaded and validated "
-            "before the first run: if any is bad, none runs. Outputs are written under "
-            "temporary names and renamed when every run has finished, so an error leaves no "
-            "output file; a FIFO, a device such as /dev/null, or '-' (standard output) is "
-            "written directly instead, not atomically, and a symlink is followed to its "
-            "target. With no output option the runs still happen (useful for [expect] in "
-            "CI) and print their summaries.", 78),
-        epilog="examples:\n"
-               "  trackforce run examples/step_steer.toml --csv out.csv --rrd out.rrd\n"
-               "  trackforce run examples/*.toml --out-dir results --rrd\n"
-               "  trackforce run examples/step_steer.toml --csv - | gzip > out.csv.gz\n"
-               + textwrap.fill("exit status: 0 ok, 1 an [expect] failed (outputs are still "
-                               "written), 2 bad input or an output that cannot be written "
-                               "(e.g. a full disk), 3 the run went non-finite, 4 internal "
-                               "error, 130 interrupted, 143 terminated (SIGTERM)", 78),
-        formatter_class=argparse.RawDescriptionHelpFormatter)
+    run = subcommand(
+        subparsers, "run", "simulate scenarios and write their outputs",
+        """Simulate one or more scenario files headless. Every file is loaded and validated before the
+        first run: if any is bad, none runs. Outputs are written under temporary names and
+        renamed when every run has finished, so an error leaves no output file; a FIFO, a
+        device such as /dev/null, or '-' (standard output) is written directly instead, not
+        atomically, and a symlink is followed to its target. With no output option the runs
+        still happen (useful for [expect] in CI) and print their summaries.""",
+        examples=["trackforce run examples/step_steer.toml --csv out/step_steer.csv --rrd out/step_steer.rrd",
+                  "trackforce run examples/*.toml --out-dir results --rrd",
+                  "trackforce run examples/step_steer.toml --csv - | gzip > out.csv.gz"],
+        status="0 ok, 1 an [expect] failed (outputs are still written), 2 bad input or an output "
+               "that cannot be written (e.g. a full disk), 3 the run went non-finite, 4 internal "
+               "error, 130 interrupted, 143 terminated (SIGTERM)")
     run.add_argument("scenarios", nargs="+", metavar="SCENARIO.toml",
                      help="scenario files (SCENARIO.md)")
     run.add_argument("--csv", metavar="OUT.csv",
@@ -67,7 +61,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                           "scenario, <name> being the scenario file's name without .toml; "
                           "DIR is created if missing (as mkdir -p does); needed to write "
                           "outputs of several scenarios")
-    run.add_argument("--log-rate", type=_rate, metavar="HZ",
+    run.add_argument("--log-rate", type=positive(float, "Hz"), metavar="HZ",
                      help="rows per simulated second in the recording (needs --rrd; default: "
                           f"{DEFAULT_LOG_RATE:g})")
     run.add_argument("--plots-every-step", action="store_true",
@@ -77,17 +71,6 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                      help="print no summary line, no notes and no progress bar (errors and "
                           "[expect] failures are still printed)")
     return run
-
-
-def _rate(text: str) -> float:
-    """--log-rate: a finite rate > 0 [Hz]."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"must be a finite rate > 0 Hz, got {text}")
-    return value
 
 
 def main(args: argparse.Namespace) -> int:

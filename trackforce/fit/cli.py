@@ -16,22 +16,21 @@ from ..cli.exits import EXIT_BAD_INPUT, EXIT_NON_FINITE, EXIT_OK
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
     """Register ``fit`` on an argparse ``subparsers`` object; sets ``command=main``."""
+    from ..cli.parsers import subcommand
     from .free import DEFAULT_SIGMA, TIME_OFFSET
     from .solve import LOSSES
 
-    p = subparsers.add_parser(
-        "fit", help="fit terrain or vehicle parameters to a measured run",
-        description="Fit scenario keys (e.g. terrain.friction, terrain.shear_modulus) so that the "
-                    "scenario, driven by its recorded [input], matches a measured log: weighted "
-                    "least squares of simulated minus measured columns. Prints the fitted "
-                    "values with standard errors (corrected for correlated residuals), their "
-                    "correlations, the RMS per column before and after, and a warning for a "
-                    "parameter the run cannot identify. Needs scipy (trackforce[fit]).",
-        epilog="example:\n  trackforce fit examples/fit/step_steer.toml --log "
-               "examples/fit/step_steer_log.csv \\\n      --free terrain.friction,terrain.shear_modulus "
-               "--out fitted.toml --report fit/\n"
-               "exit status: 0 fitted, 2 bad input, 3 the scenario as written does not run",
-        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = subcommand(
+        subparsers, "fit", "fit terrain or vehicle parameters to a measured run",
+        """Fit scenario keys (e.g. terrain.friction, terrain.shear_modulus) so that the scenario,
+        driven by its recorded [input], matches a measured log: weighted least squares of
+        simulated minus measured columns. Prints the fitted values with standard errors
+        (corrected for correlated residuals), their correlations, the RMS per column before
+        and after, and a warning for a parameter the run cannot identify. Needs scipy
+        (trackforce[fit]).""",
+        examples=["trackforce fit examples/fit/step_steer.toml --log examples/fit/step_steer_log.csv \\",
+                  "    --free terrain.friction,terrain.shear_modulus --out out/fit/fitted.toml --report out/fit/"],
+        status="0 fitted, 2 bad input, 3 the scenario as written does not run")
     p.add_argument("scenario", metavar="S.toml", help="the scenario of the recorded run (its [input] "
                    "the recorded track or sprocket speeds)")
     p.add_argument("--log", required=True, metavar="MEASURED.csv",

@@ -44,7 +44,7 @@ class Solution:
     """Trial steps whose run failed (rejected by the optimiser)."""
 
 
-class _Problem:
+class Problem:
     """The residual vector and its Jacobian as functions of the scaled parameters z."""
 
     def __init__(self, free: list[FreeParameter], start: dict[str, float], res: Residuals,
@@ -111,7 +111,7 @@ def solve(free: list[FreeParameter], start: dict[str, float], res: Residuals, si
     from scipy.optimize import least_squares   # the extra trackforce[fit]; fit() checked it
     if loss not in LOSSES:
         raise FitError(f"--loss: {loss!r} is not one of {', '.join(LOSSES)}")
-    prob = _Problem(free, start, res, sim)
+    prob = Problem(free, start, res, sim)
     out = least_squares(prob.fun, prob.z0, jac=prob.jac, bounds=(prob.lo, prob.hi), method="trf",
                         loss=loss, f_scale=loss_scale, max_nfev=max_iterations, x_scale=1.0)
     values = prob.values(out.x)

@@ -41,6 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..outfile import KeptOnSuccess
 from . import map_view
 from .blueprint import blueprint
 from .checks import (RESERVED_WORLD, SIDES, check_columns, check_entity, check_geometry,
@@ -135,6 +136,14 @@ def columns_geometry(columns):
     return replace(paper, **changes)
 
 
+def _checked(geometry, log_rate, entity: str, plots_prefix: str) -> tuple[str, str]:
+    """The recording options checked (ValueError naming the bad one): the entity and plots prefix."""
+    check_log_rate(log_rate)
+    check_geometry(geometry)
+    return (check_entity(entity, "entity", reserved=RESERVED_WORLD),
+            check_entity(plots_prefix, "plots_prefix", reserved=("world",)))
+
+
 class ColumnStream:
     """One vehicle's recording written as a run produces its rows (``trackforce run --rrd``):
     only the rows picked for logging wait in memory, a few thousand at most, so a long run
@@ -154,10 +163,7 @@ class ColumnStream:
                  log_rate: float | None = None, plots_every_step: bool = False,
                  recording_id: str | None = None, entity: str = "vehicle",
                  plots_prefix: str = "plots"):
-        check_log_rate(log_rate)
-        check_geometry(geometry)
-        self.entity = check_entity(entity, "entity", reserved=RESERVED_WORLD)
-        self.plots_prefix = check_entity(plots_prefix, "plots_prefix", reserved=("world",))
+        self.entity, self.plots_prefix = _checked(geometry, log_rate, entity, plots_prefix)
         self.path, self.geometry, self.name = path, geometry, str(name)
         self.log_rate, self.plots_every_step = log_rate, bool(plots_every_step)
         self.recording_id = recording_id
@@ -199,7 +205,7 @@ class ColumnStream:
             self._session.discard()
 
 
-class Recording:
+class Recording(KeptOnSuccess):
     """Record a simulation loop of your own: rows in, one ``.rrd`` file out on ``close``.
 
     >>> with Recording("out.rrd", geometry, log_rate=50.0) as rec:   # doctest: +SKIP
@@ -222,10 +228,7 @@ class Recording:
                  name: str = APPLICATION_ID, plots_every_step: bool = False,
                  recording_id: str | None = None, entity: str = "vehicle",
                  plots_prefix: str = "plots"):
-        check_log_rate(log_rate)
-        check_geometry(geometry)
-        self.entity = check_entity(entity, "entity", reserved=RESERVED_WORLD)
-        self.plots_prefix = check_entity(plots_prefix, "plots_prefix", reserved=("world",))
+        self.entity, self.plots_prefix = _checked(geometry, log_rate, entity, plots_prefix)
         self.path = Path(path)
         self.geometry = geometry
         self.log_rate = log_rate
@@ -263,12 +266,7 @@ class Recording:
                              recording_id=self.recording_id, entity=self.entity,
                              plots_prefix=self.plots_prefix)
 
-    def __enter__(self) -> Recording:
-        return self
-
-    def __exit__(self, exc_type, exc, tb) -> None:
-        if exc_type is None:
-            self.close()
-        else:
-            self._closed = True
-            self._rows.clear()
+    def discard(self) -> None:
+        """Drop the rows and write nothing (what leaving the ``with`` block through an exception does)."""
+        self._closed = True
+        self._rows.clear()

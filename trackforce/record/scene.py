@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..outfile import KeptOnSuccess
 from .blueprint import blueprint
 from .checks import (array, check_color, check_columns, check_entity, check_geometry,
                      check_log_rate, shape_of, vector, vehicle_segment)
@@ -23,7 +24,7 @@ from .rows import Rows
 from .stream import APPLICATION_ID, Part, write_parts
 
 
-class SceneRecording:
+class SceneRecording(KeptOnSuccess):
     """Record several vehicles (and optional boxes) of one scene into one ``.rrd`` file.
 
     >>> tracks = trackforce.Tracks(model)                                # doctest: +SKIP
@@ -226,17 +227,13 @@ class SceneRecording:
                            layout=lambda views: blueprint(views, scene=True,
                                                           extra_bounds=[b.bounds() for b in boxes]))
 
-    def __enter__(self) -> SceneRecording:
-        return self
-
-    def __exit__(self, exc_type, exc, tb) -> None:
-        if exc_type is None:
-            self.close()
-        else:
-            self._closed = True
-            for rows in self._rows.values():
-                rows.clear()
-            self._boxes = {}
+    def discard(self) -> None:
+        """Drop the rows and boxes and write nothing (what leaving the ``with`` block through an
+        exception does)."""
+        self._closed = True
+        for rows in self._rows.values():
+            rows.clear()
+        self._boxes = {}
 
     def _check_open(self) -> None:
         if self._closed:

@@ -10,30 +10,27 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import textwrap
 
 __all__ = ["add_parser", "main"]
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
     """Add the ``sweep`` subcommand to ``subparsers`` (``main`` is its command)."""
+    from trackforce.cli.parsers import positive, subcommand
+
     from .backends import BACKENDS, LOCAL_WORKERS
     from .run import EACH_KINDS
 
-    p = subparsers.add_parser(
-        "sweep", help="run a scenario over lists of values of its keys, one summary row per case",
-        description=textwrap.fill(
-            "Run every case of a sweep (a scenario file with a [sweep] table, docs/SCENARIO.md, "
-            "and/or --set) and write DIR/summary.csv (and summary.parquet with pyarrow): one "
-            "row per case with its swept values, status and summary metrics. Every case is "
-            "validated before any runs.", 78),
-        epilog="examples:\n"
-               "  trackforce sweep examples/sweeps/turning_radius.toml --out-dir out --plot\n"
-               "  trackforce sweep examples/straight.toml --set terrain.friction=0.3,0.6,0.9 "
-               "--out-dir out\n"
-               "  trackforce sweep S.toml --out-dir out --backend ray --ray-address HOST:6379\n"
-               "exit status: 0 ok, 1 an [expect] failed or a case stopped (status 3), 2 bad input",
-        formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = subcommand(
+        subparsers, "sweep", "run a scenario over lists of values of its keys, one summary row per case",
+        """Run every case of a sweep (a scenario file with a [sweep] table, docs/SCENARIO.md, and/or
+        --set) and write DIR/summary.csv (and summary.parquet with pyarrow): one row per
+        case with its swept values, status and summary metrics. Every case is validated
+        before any runs.""",
+        examples=["trackforce sweep examples/sweeps/turning_radius.toml --out-dir out/turns --plot",
+                  "trackforce sweep examples/straight.toml --set terrain.friction=0.3,0.6,0.9 --out-dir out/mu",
+                  "trackforce sweep examples/straight.toml --out-dir out/ray --backend ray --ray-address HOST:6379"],
+        status="0 ok, 1 an [expect] failed or a case stopped (status 3), 2 bad input")
     p.add_argument("sweep", metavar="SWEEP.toml", help="the sweep (or plain scenario) file")
     p.add_argument("--out-dir", required=True, metavar="DIR", help="where the summary goes "
                    "(created if missing)")
@@ -51,7 +48,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                                                     "(default: the second, in grid mode)")
     p.add_argument("--backend", choices=BACKENDS, default="local",
                    help="local (default): this machine's cores; ray: a Ray cluster")
-    p.add_argument("--jobs", type=_positive, metavar="N",
+    p.add_argument("--jobs", type=positive(int), metavar="N",
                    help="parallel cases (default: the cores; with ray and no address, its CPUs)")
     p.add_argument("--workers", choices=LOCAL_WORKERS, default="threads",
                    help="local backend: threads (default, measured faster) or processes")
@@ -132,13 +129,3 @@ def _kinds(allowed):
             raise argparse.ArgumentTypeError(f"choose from {', '.join(allowed)}, got {text!r}")
         return kinds
     return parse
-
-
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
-    return value

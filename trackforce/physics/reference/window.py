@@ -21,15 +21,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from ..params import HISTORY_SPAN_KNOTS, HISTORY_TIME_KNOTS, Options, Vehicle, history_samples
 
-TIME_TOL = 1e-6
-"""Times within TIME_TOL dt count as equal (a simulator's time is a sum of steps)."""
-
-
-@dataclass(frozen=True)
-class Sample:
+class Sample(NamedTuple):
     """The running signals at time t [s] (module docstring): A, B [m], psi [rad], S = (S_1, S_2) [m]."""
 
     t: float
@@ -37,6 +33,10 @@ class Sample:
     B: float
     psi: float
     S: tuple[float, float]
+
+
+TIME_TOL = 1e-6
+"""Times within TIME_TOL dt count as equal (a simulator's time is a sum of steps)."""
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,7 @@ import mujoco
 import mujoco.rollout
 import numpy as np
 
-import trackforce          # registers the engine plugin
+import trackforce
 from trackforce import add_vehicle
 
 HISTORY = 2.0   # [s] T_h: the longest contact window, and the state's size (history / timestep)
@@ -86,7 +86,7 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--out", type=Path, default=Path("results/rollout_paths.svg"))
     args = ap.parse_args()
-    if not trackforce.mj.plugin.registered():
+    if not trackforce.register():
         raise SystemExit("rollout_batch: the engine plugin is not available (NUMBA_DISABLE_JIT is set)")
     model = scene(args.timestep)
     speeds = commands(args.vehicles)

@@ -40,7 +40,7 @@ class Kernel:
     def evaluate(self, hull: ref.Hull) -> dict:
         """The kernel at ``hull``: a dict with the reference's output names (``reference.Outputs``)."""
         S.evaluate(self.par, self.st, self.dq, self.diag, hull.t, hull.X, hull.Y, hull.psi, hull.VX, hull.VY,
-                   hull.omega, hull.Vt[0], hull.Vt[1], 1)
+                   hull.omega, hull.Vt[0], hull.Vt[1])
         return self.outputs()
 
     def eval(self, t, vx, vy, om, vt1, vt2, x=0.0, y=0.0, psi=0.0) -> dict:

@@ -12,6 +12,7 @@ SCRIPT = textwrap.dedent('''
     import copy, sys, warnings
     import mujoco
     warnings.simplefilter("ignore")
+    from trackforce.mj.debug import Driver
     from trackforce.mj.scene import add_vehicle
     from trackforce.mj.tracks import Tracks
 
@@ -41,9 +42,8 @@ SCRIPT = textwrap.dedent('''
 
     def use(which, data):
         for _ in range(20):
-            if entry == "apply":
-                tracks.apply(data)
-                mujoco.mj_step(m, data) if which in ("own", "copy", "model_copy") else None
+            if entry == "step":
+                Driver(m).step(data)
             elif entry.startswith("outputs"):
                 tracks.outputs(data, "a/")
                 mujoco.mj_step(m, data) if which in ("own", "copy", "model_copy") else None
@@ -59,7 +59,7 @@ SCRIPT = textwrap.dedent('''
             print(which, "=", type(e).__name__ + ": " + str(e), flush=True)
 ''')
 
-ENTRIES = ["apply", "outputs", "reset", "outputs_plugin", "reset_plugin"]
+ENTRIES = ["step", "outputs", "reset", "outputs_plugin", "reset_plugin"]
 """Without the engine plugin (``add_vehicle(plugin=False)``, the debug path) and with it."""
 
 

@@ -15,7 +15,6 @@ from hypothesis import strategies as st
 
 from trackforce.physics import reference as ref
 from trackforce.physics.reference.window import steady_knots
-from trackforce.mj.scene import state_doubles
 from trackforce.physics import history as H
 from trackforce.physics import window as W
 from trackforce.physics import layout as L
@@ -112,12 +111,13 @@ class Driver:
         return rows[:, L.K_T], rows[:, L.K_S], rows
 
     def kernel_windows(self, st=None, dq=None):
-        """Window starts (tau0, signals) of every column, by window_start and window_starts,
-        which must agree exactly."""
+        """Window starts (tau0, signals) of every column, by window_start and by the stage
+        contact_window (into its place in diag), which must agree exactly."""
         st = self.st if st is None else st
         dq = self.dq if dq is None else dq
-        every = np.empty(L.NSIG * len(self.cols))
-        W.window_starts(self.par, st, dq.copy(), self.head, every, 0)
+        diag = np.full(L.diag_size(self.par), np.nan)
+        W.contact_window(self.par, st, dq.copy(), self.head, diag)
+        every = diag[L.window_adr(self.par, 0):]
         taus, starts = [], []
         for col in range(len(self.cols)):
             out = np.zeros(L.NSIG)
@@ -425,7 +425,7 @@ def test_copied_state_continues_bit_identically(paper_vehicle, paper_terrain):
         for n in range(n0, n1):
             t = n * 2e-3
             vt1, vt2 = 4.0 * math.sin(0.7 * t) + 1.0, 3.0 - 2.0 * t
-            S.evaluate(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2, 0)
+            S.evaluate(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2)
             vxw += 2e-3 * diag[L.G_FX] / m
             vyw += 2e-3 * diag[L.G_FY] / m
             om += 2e-3 * diag[L.G_MZ] / iz
@@ -445,21 +445,21 @@ def test_copied_state_continues_bit_identically(paper_vehicle, paper_terrain):
 
 def test_state_size_from_the_layout():
     """<= 64 kB of state per vehicle at T_h = 30 s and dt = 1 ms (the goal of the engine plugin),
-    never above 256 kB; scene.state_doubles is the layout's size."""
+    never above 256 kB; layout.state_doubles is the layout's size."""
     knots = history_knots(30.0, 1e-3)
     size = L.S_HEADER + 2 * L.KNOT_SIZE * knots + L.DEQUES * knots
     assert 8 * size <= 65536
-    assert state_doubles(1e-3, 30.0) == size
+    assert L.state_doubles(knots) == size
     for dt in (1e-4, 1e-3, 2e-3, 0.01, 0.1):
         for T_h in (0.05, 1.0, 30.0, 3600.0):
-            assert 8 * state_doubles(dt, T_h) <= 256 * 1024
+            assert 8 * L.state_doubles(history_knots(T_h, dt)) <= 256 * 1024
             assert history_knots(T_h, dt) <= history_samples(T_h, dt) + 2
 
 
 def test_state_size_matches_the_arrays(paper_vehicle, paper_terrain):
     par = pack(paper_vehicle, paper_terrain, Options(history=30.0), 1e-3)
     st, dq = H.new_state(par)
-    assert st.size == H.state_size(par) == state_doubles(1e-3, 30.0)
+    assert st.size == H.state_size(par) == L.state_doubles(history_knots(30.0, 1e-3))
     assert dq.size == H.cache_size(par) == 2 * int(par[P_COL_NUM])
     # the blocks tile the state: the last deque ends where the state does
     m = int(par[P_KNOT_CAP])

@@ -1,6 +1,7 @@
 """The kernels without numba (issue 13 item 4): with NUMBA_DISABLE_JIT=1 the same code runs as
-plain Python (``physics.ptr``'s ctypes pointers, ``shear._f64_bits``'s struct fallback) and
-gives the compiled numbers; ``mj.debug.step`` steps a model through them."""
+plain Python (``physics.ptr``'s ctypes pointers, ``fastmath.f64_bits``'s struct fallback) and
+gives the compiled numbers; ``mj.debug.Driver`` steps a model through the force stage, the same
+one the engine plugin runs inside ``mj_step`` (issue 23 item 1)."""
 
 from __future__ import annotations
 
@@ -14,16 +15,16 @@ import mujoco
 import numpy as np
 import pytest
 
-from trackforce.mj import debug
+from trackforce.mj.debug import Driver
 from trackforce.mj.scene import add_vehicle
-from trackforce.mj.tracks import Tracks
 
 ROOT = Path(__file__).resolve().parent.parent
 
 MANOEUVRE = """
 import json, sys
 import mujoco, numba
-from trackforce.mj import debug, plugin
+from trackforce.mj import plugin
+from trackforce.mj.debug import Driver
 from trackforce.mj.scene import add_vehicle
 from trackforce.mj.tracks import Tracks
 
@@ -33,14 +34,14 @@ spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
 add_vehicle(spec, "paper", prefix="a/", history=2.0, plugin=False)
 model = spec.compile()
 data = mujoco.MjData(model)
-tracks = Tracks(model)
+driver = Driver(model)
 right, left = model.actuator("a/track_right").id, model.actuator("a/track_left").id
 data.qvel[model.joint("a/slide_x").dofadr[0]] = 3.0
 for n in range(100):                       # 0.2 s: straight at 3 m/s, then a step steer at 0.04 s
     data.ctrl[right] = 3.0
     data.ctrl[left] = 3.0 if n < 20 else 4.5
-    debug.step(model, data, tracks)
-out = tracks.outputs(data, "a/")
+    driver.step(data)
+out = Tracks(model).outputs(data, "a/")
 json.dump({"jit": not numba.config.DISABLE_JIT, "plugin": plugin.register(),
            "qpos": data.qpos.tolist(), "qvel": data.qvel.tolist(),
            "outputs": {k: float(v) for k, v in out.items()}}, sys.stdout)
@@ -59,7 +60,7 @@ def _run(disable_jit: bool, tmp_path) -> dict:
 
 
 def test_kernels_without_jit_give_the_compiled_numbers(tmp_path):
-    """0.2 s of a step steer through ``Tracks.apply`` as plain Python equals the compiled run to
+    """0.2 s of a step steer through ``Driver.step`` as plain Python equals the compiled run to
     1e-12 relative (state and every output column), and the plugin is skipped with a notice."""
     plain, notice = _run(True, tmp_path)
     compiled, _ = _run(False, tmp_path)
@@ -74,34 +75,44 @@ def test_kernels_without_jit_give_the_compiled_numbers(tmp_path):
     assert abs(compiled["outputs"]["omega"]) > 0.1      # the step steer turned the vehicle
 
 
-def _scene(integrator=None):
+def _scene(integrator=None, plugin=False, drivetrain="kinematic"):
     spec = mujoco.MjSpec()
     spec.option.timestep = 2e-3
     if integrator is not None:
         spec.option.integrator = integrator
     spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
-    add_vehicle(spec, "paper", prefix="a/", history=2.0, plugin=False)
+    add_vehicle(spec, "paper", prefix="a/", history=2.0, plugin=plugin, drivetrain=drivetrain, sprocket_inertia=200.0)
     model = spec.compile()
-    return model, mujoco.MjData(model), Tracks(model)
+    return model, mujoco.MjData(model)
 
 
-def test_debug_step_is_apply_then_mj_step():
-    """``debug.step`` (mj_step1, apply, mj_step2) is bit-identical to apply before each mj_step."""
-    model, a, tracks = _scene()
-    b = mujoco.MjData(model)
-    a.ctrl[:] = b.ctrl[:] = (3.0, 3.5)
-    debug.step(model, a, tracks, nstep=20)
-    for _ in range(20):
-        tracks.apply(b)
-        mujoco.mj_step(model, b)
+@pytest.mark.parametrize("drivetrain", ["kinematic", "servo"])
+def test_debug_step_is_the_plugins_mj_step(drivetrain):
+    """``Driver.step`` (mj_step1, the force stage, mj_step2) is bit-identical to the engine
+    plugin's ``mj_step``: one force stage, written to the same rows (a drivetrain's sprocket
+    reactions into qfrc_passive)."""
+    model, a = _scene(drivetrain=drivetrain)
+    with_plugin, b = _scene(plugin=True, drivetrain=drivetrain)
+    driver = Driver(model)
+    for n in range(300):
+        a.ctrl[:] = b.ctrl[:] = (3.0, 3.0 if n < 100 else 4.0)
+        driver.step(a)
+        mujoco.mj_step(with_plugin, b)
     assert a.time == b.time and np.array_equal(a.qpos, b.qpos) and np.array_equal(a.qvel, b.qvel)
+    assert np.array_equal(a.xfrc_applied, b.xfrc_applied)
     assert a.qvel[model.joint("a/yaw").dofadr[0]] != 0.0
 
 
 def test_debug_step_refuses_rk4_and_bad_counts():
-    model, data, tracks = _scene(mujoco.mjtIntegrator.mjINT_RK4)
+    model, data = _scene(mujoco.mjtIntegrator.mjINT_RK4)
     with pytest.raises(ValueError, match="RK4"):
-        debug.step(model, data, tracks)
-    model, data, tracks = _scene()
+        Driver(model).step(data)
+    model, data = _scene()
     with pytest.raises(ValueError, match="nstep"):
-        debug.step(model, data, tracks, nstep=0)
+        Driver(model).step(data, nstep=0)
+
+
+def test_driver_needs_a_vehicle_without_the_plugin():
+    model, _ = _scene(plugin=True)
+    with pytest.raises(ValueError, match="no vehicle without the engine plugin"):
+        Driver(model)

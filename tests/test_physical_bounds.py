@@ -88,7 +88,7 @@ def _unloading(steps_unloaded, steps_after, repeat_each=1):
     for n in range(steps_unloaded + steps_after + 1):
         vy = 15.0 * dt * min(n, steps_unloaded)
         for _ in range(repeat_each):
-            step.evaluate(par, st, dq, diag, n * dt, 0.0, 0.0, 0.0, 5.0, vy, 0.0, 5.0, 5.0, 1)
+            step.evaluate(par, st, dq, diag, n * dt, 0.0, 0.0, 0.0, 5.0, vy, 0.0, 5.0, 5.0)
         out.append((diag[layout.G_UNLOADED], diag[layout.G_STATUS], diag[layout.G_LIFT2]))
     return np.array(out)
 

@@ -1,7 +1,7 @@
 """The engine plugin (trackforce.mj.plugin): the track forces inside plain mujoco.mj_step.
 
-Each test fails without the plugin: the reference is ``Tracks.apply`` before ``mj_step`` on the
-same scene with the plugin removed (``without_plugin``), which has been the drop-in path."""
+Each test fails without the plugin: the reference is the debug path (``mj.debug.Driver``: mj_step1,
+the force stage, mj_step2) on the same scene with the plugin removed (``without_plugin``)."""
 
 import copy
 import subprocess
@@ -16,7 +16,8 @@ import pytest
 from trackforce.mj.plugin import history_state, register, status
 from trackforce.physics import layout
 from trackforce.mj.plugin.declare import output_columns, without_plugin
-from trackforce.mj.plugin.layout import State, Status
+from trackforce.mj.debug import Driver
+from trackforce.mj.plugin.layout import ST_STATUS, Status
 from trackforce.mj.plugin.params import refresh
 from trackforce.mj.scene import add_vehicle
 from trackforce.mj.stepping import profile_value
@@ -50,41 +51,42 @@ def _steer(model, data):
         data.ctrl[a] = profile_value(t, right if name.endswith("right") else left, data.time)
 
 
-def _run(model, data, steps, tracks=None):
-    """qpos after each step of the step steer; ``tracks``: apply it before each step."""
+def _run(model, data, steps, driver=None):
+    """qpos after each step of the step steer; ``driver``: step with it (the debug path)."""
     out = []
     for _ in range(steps):
         _steer(model, data)
-        if tracks is not None:
-            tracks.apply(data)
-        mujoco.mj_step(model, data)
+        if driver is not None:
+            driver.step(data)
+        else:
+            mujoco.mj_step(model, data)
         out.append(data.qpos.copy())
     return np.array(out)
 
 
 def _status(model, data, instance=0):
-    return Status._fields[int(data.plugin_state[model.plugin_stateadr[instance] + State.STATUS])]
+    return Status._fields[int(data.plugin_state[model.plugin_stateadr[instance] + ST_STATUS])]
 
 
-def test_plain_mj_step_matches_tracks_apply():
+def test_plain_mj_step_matches_the_debug_path():
     spec = _scene(("a/", "b/"))
     model = spec.compile()
     bare = without_plugin(spec).compile()
     assert model.nplugin == 2 and bare.nplugin == 0
     got = _run(model, mujoco.MjData(model), 2000)
-    want = _run(bare, mujoco.MjData(bare), 2000, Tracks(bare, history=HISTORY))
+    want = _run(bare, mujoco.MjData(bare), 2000, Driver(bare))
     assert np.max(np.abs(got - want)) <= 1e-9
     assert abs(got[-1, 2]) > 0.3          # the vehicles turned
     assert np.max(np.abs(got[:, :3] - got[:, 3:6])) <= 1e-9   # and the two did alike
 
 
 @pytest.mark.filterwarnings("ignore:trackforce. vehicle a/. at time step")   # both paths use the same v_eps
-def test_servo_drivetrain_reaction_matches_tracks_apply():
+def test_servo_drivetrain_reaction_matches_the_debug_path():
     spec = _scene(drivetrain="servo")
     model = spec.compile()
     bare = without_plugin(spec).compile()
     got = _run(model, mujoco.MjData(model), 1000)
-    want = _run(bare, mujoco.MjData(bare), 1000, Tracks(bare, history=HISTORY))
+    want = _run(bare, mujoco.MjData(bare), 1000, Driver(bare))
     assert np.max(np.abs(got - want)) <= 1e-9
 
 
@@ -93,7 +95,8 @@ def test_sensor_holds_the_output_columns_before_the_step():
     model = spec.compile()
     bare = without_plugin(spec).compile()
     data, ref = mujoco.MjData(model), mujoco.MjData(bare)
-    tracks = Tracks(bare, history=HISTORY)
+    tracks = Tracks(bare)
+    driver = Driver(bare)
     names = output_columns(model, "a/")
     sensor = model.sensor("a/tf_outputs")
     assert sensor.dim[0] == len(names) == len(tracks.columns("a/")) + 1
@@ -102,7 +105,7 @@ def test_sensor_holds_the_output_columns_before_the_step():
         _steer(bare, ref)
         want = tracks.outputs(ref, "a/")                     # the row at t_n, applied over the step
         mujoco.mj_step(model, data)
-        mujoco.mj_step(bare, ref)
+        driver.step(ref)
         got = dict(zip(names, data.sensordata[sensor.adr[0]:sensor.adr[0] + sensor.dim[0]]))
         if n % 100 == 99:
             for k in ("t", "x", "vx", "vy", "omega", "beta", "force_right", "force_left", "load_left_3", "status"):
@@ -169,15 +172,13 @@ def test_a_push_on_the_hull_adds_to_the_track_forces():
     push = np.array([0.0, 2.0e4, 0.0, 0.0, 0.0, 0.0])       # sideways [N]
     data, ref = mujoco.MjData(model), mujoco.MjData(bare)
     data.xfrc_applied[model.body("a/hull").id] = push
-    tracks = Tracks(bare, history=HISTORY)
-    force_body = bare.body("a/tf_force").id                 # at the hull's CoM: the same push
+    ref.xfrc_applied[bare.body("a/hull").id] = push
+    driver = Driver(bare)
     for _ in range(1000):
         _steer(model, data)
         _steer(bare, ref)
-        tracks.apply(ref)
-        ref.xfrc_applied[force_body] = push
         mujoco.mj_step(model, data)
-        mujoco.mj_step(bare, ref)
+        driver.step(ref)
     assert np.max(np.abs(data.qpos - ref.qpos)) <= 1e-9
     assert ref.qpos[1] > 0.05                                # the push moved it
 
@@ -237,7 +238,9 @@ def _python(code, **env):
     return res
 
 
-def test_saved_xml_reloads_in_a_new_process_and_steps_the_same(tmp_path):
+@pytest.mark.parametrize("load", ["trackforce.load_model({path!r})",
+                                  "trackforce.register() and mujoco.MjModel.from_xml_path({path!r})"])
+def test_saved_xml_reloads_in_a_new_process_and_steps_the_same(tmp_path, load):
     spec = _scene()
     model = spec.compile()
     path = tmp_path / "scene.xml"
@@ -248,8 +251,7 @@ def test_saved_xml_reloads_in_a_new_process_and_steps_the_same(tmp_path):
     out = _python(f"""
         import mujoco
         import trackforce
-        from trackforce.mj.plugin import status
-        m = mujoco.MjModel.from_xml_path({str(path)!r})
+        m = {load.format(path=str(path))}
         d = mujoco.MjData(m)
         d.ctrl[:] = (2.0, 4.0)
         mujoco.mj_step(m, d, nstep=700)

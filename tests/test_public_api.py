@@ -14,8 +14,8 @@ import trackforce
 ROOT = Path(__file__).resolve().parents[1]
 ENV = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
 
-USER_NAMES = {"Tracks", "add_vehicle", "set_drivetrain", "Terrain", "load_scenario", "run",
-              "run_scenario", "write_rrd", "Recording", "sweep", "fit"}
+USER_NAMES = {"Tracks", "add_vehicle", "set_drivetrain", "Terrain", "register", "load_model", "load_scenario",
+              "run", "run_scenario", "write_rrd", "Recording", "sweep", "fit"}
 
 
 def python(code: str, tmp_path, *args) -> subprocess.CompletedProcess:
@@ -51,16 +51,47 @@ def test_python_dash_m_runs_the_cli(tmp_path):
     assert res.stdout.strip() == f"trackforce {trackforce.__version__}"
 
 
-def test_import_registers_the_plugin_and_loads_no_recording(tmp_path):
-    res = python("import sys, trackforce, trackforce.record; from trackforce.mj import plugin; "
-                 "print(plugin.registered(), sorted({m.split('.')[0] for m in sys.modules} & {'rerun', 'pyarrow'}))",
-                 tmp_path)
+def test_import_is_light_and_first_use_registers_the_plugin(tmp_path):
+    """``import trackforce`` loads neither MuJoCo, numba nor rerun and registers nothing; the
+    first ``add_vehicle`` registers the engine plugin (issue 23 item 4)."""
+    res = python("""
+        import sys, trackforce
+        heavy = lambda: sorted({m.split('.')[0] for m in sys.modules} & {'mujoco', 'numba', 'rerun', 'pyarrow'})
+        print(heavy())
+        import mujoco
+        from trackforce.mj.plugin import registered
+        print(registered())
+        trackforce.add_vehicle(mujoco.MjSpec(), "paper")
+        print(registered(), heavy())
+    """, tmp_path)
     assert res.returncode == 0, res.stderr
-    assert res.stdout.strip() == "True []" and res.stderr == ""
+    assert res.stdout.split("\n")[:3] == ["[]", "False", "True ['mujoco', 'numba']"], res.stdout
+    assert res.stderr == ""
 
 
-def test_without_jit_import_works_and_one_line_says_the_plugin_is_missing(tmp_path):
-    res = subprocess.run([sys.executable, "-c", "import trackforce; print(trackforce.mj.plugin.registered())"],
+@pytest.mark.parametrize("code", ["import trackforce.physics.reference as r; print(r.evaluate.__name__)",
+                                  "from trackforce.cli import main; main(['--help'])",
+                                  "from trackforce.cli import main; main(['run', '--help'])"])
+def test_reference_and_help_need_neither_numba_nor_mujoco(tmp_path, code):
+    res = python("import sys; sys.modules['numba'] = sys.modules['mujoco'] = None\n" + code, tmp_path)
+    assert res.returncode == 0, res.stderr
+
+
+def test_check_compiles_no_kernel_of_the_run(tmp_path):
+    res = python("""
+        import sys
+        from trackforce.cli import main
+        assert main(['check', sys.argv[1]]) == 0
+        from trackforce.physics import step
+        from trackforce.mj import stepping
+        print(step.evaluate.signatures, stepping.fill_controls.signatures)
+    """, tmp_path, ROOT / "examples" / "step_steer.toml")
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.split("\n")[-2] == "[] []", res.stdout
+
+
+def test_without_jit_register_says_in_one_line_that_the_plugin_is_missing(tmp_path):
+    res = subprocess.run([sys.executable, "-c", "import trackforce; print(trackforce.register())"],
                          capture_output=True, text=True, cwd=tmp_path, env=dict(ENV, NUMBA_DISABLE_JIT="1"),
                          timeout=300)
     assert res.returncode == 0, res.stderr

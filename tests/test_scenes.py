@@ -5,7 +5,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from trackforce.mj import declare, edit
+from trackforce.mj import declare
+from trackforce.mj.debug import Driver
+from trackforce.mj.plugin import attach
 from trackforce.mj.tracks import Tracks
 from trackforce.mj.vehicles import builtin_names, mjcf_root
 
@@ -20,14 +22,11 @@ def test_there_is_a_scene_per_vehicle():
 @pytest.mark.parametrize("path", SCENES, ids=lambda p: f"{p.parent.name}/{p.name}")
 def test_scene_steps_without_warnings(path):
     spec = mujoco.MjSpec.from_file(str(path))
-    edit.ensure_userdata(spec, Tracks(spec.compile()).userdata_size)
+    attach(spec, "", plugin=False)             # the debug path: the same force stage as the plugin's
     model = spec.compile()
     data = mujoco.MjData(model)
-    tracks = Tracks(model)
     data.ctrl[:] = 2.0
-    for _ in range(500):
-        tracks.apply(data)
-        mujoco.mj_step(model, data)
+    Driver(model).step(data, nstep=500)
     assert all(w.number == 0 for w in data.warning), [(i, w.number) for i, w in enumerate(data.warning)]
     assert np.all(np.isfinite(data.qpos)) and data.qpos[0] > 0.5
     assert data.ncon == 0  # the hull rides above the floor

@@ -1,5 +1,5 @@
-"""The drop-in API: add_vehicle, Tracks (apply, outputs, install, reset), state in MjData,
-drivetrain, and its agreement with `trackforce run`."""
+"""The drop-in API: add_vehicle, Tracks (outputs, info, reset), the debug path (mj.debug.Driver),
+state in MjData, drivetrain, and its agreement with `trackforce run`."""
 
 import copy
 import warnings
@@ -10,8 +10,9 @@ import pytest
 
 import trackforce
 from trackforce.mj import declare, edit
-from trackforce.mj.scene import add_vehicle, state_doubles
-from trackforce.mj.plugin import history_state
+from trackforce.mj.debug import Driver
+from trackforce.mj.scene import add_vehicle
+from trackforce.mj.plugin import history_state, plugin_sizes
 from trackforce.mj.stepping import profile_value
 from trackforce.mj.tracks import Tracks
 from trackforce.physics import layout
@@ -32,18 +33,21 @@ def _empty_scene(dt=0.001, integrator=None):
 
 
 def _drive(model, data, tracks, prefix, steps, profile=PROFILE):
-    """Step with the profile written into the prefix's actuators; rows of outputs."""
+    """Step with the profile written into the prefix's actuators (by ``mj_step``, or by the debug
+    path for a vehicle without the plugin); rows of outputs."""
     ar = model.actuator(prefix + "track_right").id
     al = model.actuator(prefix + "track_left").id
+    driver = None if tracks.plugin else Driver(model)
     rows = []
     for n in range(steps + 1):
         data.ctrl[ar] = profile_value(profile.time, profile.right, data.time)
         data.ctrl[al] = profile_value(profile.time, profile.left, data.time)
-        if not tracks.plugin:
-            tracks.apply(data)
         rows.append(tracks.outputs(data, prefix))
         if n < steps:
-            mujoco.mj_step(model, data)
+            if driver is None:
+                mujoco.mj_step(model, data)
+            else:
+                driver.step(data)
     return {k: np.array([r[k] for r in rows]) for k in rows[0]}
 
 
@@ -166,22 +170,20 @@ def test_reset_rebuilds_history():
     assert history_state(model, data, "a/")[layout.S_VALID] == 0.0
 
 
-def test_apply_is_for_vehicles_without_the_plugin_and_agrees_with_it():
+def test_the_debug_path_is_the_plugin_bit_for_bit():
     spec = _empty_scene()
-    add_vehicle(spec, "paper", prefix="a/")
+    add_vehicle(spec, "paper", prefix="a/", slip="material", history=10.0)
     model = spec.compile()
-    with pytest.raises(RuntimeError, match="would double them"):
-        Tracks(model).apply(mujoco.MjData(model))
-    with pytest.raises(ValueError, match="pass history to add_vehicle"):
-        Tracks(model, history=10.0)
+    with pytest.raises(TypeError):
+        Tracks(model, history=10.0)                   # options are the model's: add_vehicle's
     plain = _empty_scene()
-    add_vehicle(plain, "paper", prefix="a/", plugin=False)
+    add_vehicle(plain, "paper", prefix="a/", plugin=False, slip="material", history=10.0)
     debug = plain.compile()
     assert debug.nplugin == 0 and debug.nuserdata > 0
     via_plugin = _drive(model, mujoco.MjData(model), Tracks(model), "a/", 1000)
-    via_apply = _drive(debug, mujoco.MjData(debug), Tracks(debug), "a/", 1000)
-    for k in ("x", "yaw", "qx_right_5", "slip_left_3"):      # the same kernel: rounding apart
-        np.testing.assert_allclose(via_plugin[k], via_apply[k], rtol=1e-12, atol=1e-12, err_msg=k)
+    via_driver = _drive(debug, mujoco.MjData(debug), Tracks(debug), "a/", 1000)
+    for k in via_plugin:                              # one force stage: the same numbers
+        np.testing.assert_array_equal(via_plugin[k], via_driver[k], err_msg=k)
 
 
 def test_stiff_servo_converges_to_kinematic():
@@ -246,12 +248,20 @@ def test_missing_actuator_is_named():
         Tracks(spec.compile())
 
 
-def test_userdata_size_matches_history_layout():
+def test_debug_vehicles_keep_their_state_in_userdata_after_the_users():
     spec = _empty_scene(dt=0.002)
+    spec.nuserdata = 7                                 # the user's own
     add_vehicle(spec, "paper", prefix="a/", history=10.0, plugin=False)
+    add_vehicle(spec, "paper", prefix="b/", pos=(0.0, 20.0), history=10.0, plugin=False)
+    state = plugin_sizes(spec, "a/")[1]
     model = spec.compile()
-    assert model.nuserdata == state_doubles(0.002, 10.0)
-    assert Tracks(model, history=10.0).userdata_size == model.nuserdata
+    assert model.nuserdata == 7 + 2 * state
+    data = mujoco.MjData(model)
+    data.userdata[:7] = 1.5
+    _drive(model, data, Tracks(model), "b/", 20)
+    assert np.all(data.userdata[:7] == 1.5)            # untouched
+    assert history_state(model, data, "a/")[layout.S_VALID] == 1.0
+    assert history_state(model, data, "b/")[layout.S_VALID] == 1.0
 
 
 def test_two_vehicle_example_scene(tmp_path, capsys):
@@ -346,7 +356,7 @@ def test_repr_and_info_tell_what_was_built():
     tracks = Tracks(spec.compile())
     text = repr(tracks)
     assert text.startswith("Tracks(2 vehicles [a/: kinematic, v_eps=0.01 m/s (default), b/: servo, v_eps=0.09")
-    assert "slip='paper', dt=0.001 s" in text
+    assert "dt=0.001 s" in text
     info = tracks.info
     assert info["a/"]["v_eps"] == 0.01 and info["b/"]["servo_gain"] == pytest.approx(2e4)
     assert info["b/"]["v_eps"] == pytest.approx(1.5 * info["b/"]["v_min"])

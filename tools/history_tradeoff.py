@@ -12,7 +12,7 @@ delta for the Table 1 vehicle, span 3.082 m) and dt_max (as knots per horizon,
 what sizes the state (``history_knots``). Columns:
 
 - state [B]: the float64 state of one vehicle at T_h = 30 s and dt = 1 ms (8 x
-  ``scene.state_doubles``; the int32 search hints add 8 B per column, 160 B for Table 1);
+  ``physics.layout.state_doubles``; the int32 search hints add 8 B per column, 160 B for Table 1);
 - max path gap: the largest distance between the two CoG paths at any output row, over all
   runs, as a share of that run's path length; final gap: the same at the last row;
 - max yaw gap: the largest |yaw difference| at any row [deg].
@@ -64,8 +64,8 @@ def this_tree(span_knots: int, time_knots: int, dest: Path) -> tuple[dict[str, n
     """``runs`` of this tree with one knot setting, and its state bytes at the defaults."""
     code = (f"import trackforce.physics.params as p; p.HISTORY_SPAN_KNOTS = {span_knots}; "
             f"p.HISTORY_TIME_KNOTS = {time_knots}\n" + _RUN.format(tools=str(ROOT / "tools"), dest=str(dest)))
-    code += ("\nfrom trackforce.mj.scene import state_doubles\n"
-             f"open({str(dest) + '.size'!r}, 'w').write(str(8 * state_doubles(0.001, 30.0)))\n")
+    code += ("\nfrom trackforce.physics.layout import state_doubles\n"
+             f"open({str(dest) + '.size'!r}, 'w').write(str(8 * state_doubles(p.history_knots(30.0, 0.001))))\n")
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)})
     return {k: np.array(v) for k, v in json.loads(dest.read_text()).items()}, int(Path(str(dest) + ".size").read_text())
 

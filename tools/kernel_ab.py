@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import inspect
 import math
 import statistics
 import subprocess
@@ -72,27 +73,35 @@ def timer(pkg: str, situ: bool):
     step = importlib.import_module(pkg + ".physics.step")
     native = importlib.import_module(pkg + ".mj.native")
     vehicles = importlib.import_module(pkg + ".mj.vehicles")
-    tracks_mod = importlib.import_module(pkg + ".mj.tracks")
+    declare = importlib.import_module(pkg + ".mj.declare")
+    parameters = importlib.import_module(pkg + ".mj.parameters")
+    options = importlib.import_module(pkg + ".physics.params").Options()
     model = mujoco.MjModel.from_xml_path(str(vehicles.scene_path("paper")))   # the bare scene: no plugin
     data = mujoco.MjData(model)
+    decl = declare.read_vehicle(model, "")
+    dt = float(model.opt.timestep)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore")                                      # no userdata: fine here
-        tracks = tracks_mod.Tracks(model)
-    par = tracks.slots[""].par.copy()
+        warnings.simplefilter("ignore")
+        par, _ = parameters.vehicle_parameters(model, decl, decl.terrain, options, dt, False)
     st, dq = history.new_state(par)
     layout = importlib.import_module(pkg + ".physics.layout")
     diag = np.zeros((layout.diag_size if hasattr(layout, "diag_size") else step.diag_size)(par))
     evaluate = step.evaluate
     fn = mj_step_address(native)
-    dt = float(tracks.slots[""].info["dt"])
+    # Revisions before issue 23 took a last (unused) argument, the history's epoch.
+    epoch = len(inspect.signature(evaluate.py_func).parameters) == 14
 
     @njit
     def loop(par, st, dq, diag, n, t0, m, d, with_mj):
         for k in range(n):
             t = t0 + k * dt
             psi = 0.3 * t
-            evaluate(par, st, dq, diag, t, 5.0 * t, 0.0, psi, 5.0 * math.cos(psi), 5.0 * math.sin(psi), 0.3,
-                     5.0, 5.5, 7)
+            if epoch:
+                evaluate(par, st, dq, diag, t, 5.0 * t, 0.0, psi, 5.0 * math.cos(psi), 5.0 * math.sin(psi), 0.3,
+                         5.0, 5.5, 7)
+            else:
+                evaluate(par, st, dq, diag, t, 5.0 * t, 0.0, psi, 5.0 * math.cos(psi), 5.0 * math.sin(psi), 0.3,
+                         5.0, 5.5)
             if with_mj:
                 call_mj(fn, m, d)
 

@@ -12,15 +12,17 @@ shear-displacement theory, applied each step to a planar MuJoCo hull.
     data.ctrl[:] = 2.0                                 # track speeds [m/s]
     mujoco.mj_step(model, data, nstep=1000)            # the track forces act inside mj_step
 
-Importing trackforce registers MuJoCo engine plugin ``trackforce.tracks`` (``mj.plugin``) for the
-process: any model that has a vehicle then gets its track forces inside plain ``mj_step``,
-``mj_forward``, ``mujoco.rollout`` and the viewer, and a model saved to XML loads again in any
-process that has imported trackforce first.
+The track forces are computed by MuJoCo engine plugin ``trackforce.tracks`` (``mj.plugin``):
+any model that has a vehicle gets them inside plain ``mj_step``, ``mj_forward``,
+``mujoco.rollout`` and the viewer. The plugin is registered with MuJoCo on first use, by
+``add_vehicle``, ``Tracks``, ``load_model`` and the scenario runs; a model saved to XML loads
+again through ``trackforce.load_model(path)``, or MuJoCo's own loaders after
+``trackforce.register()``.
 
 The public names are ``__all__``:
 
-- in a MuJoCo scene: ``add_vehicle``, ``set_drivetrain``, ``Tracks`` (and ``Terrain``, which
-  ``Tracks(terrain=...)`` takes);
+- in a MuJoCo scene: ``add_vehicle``, ``set_drivetrain``, ``Tracks`` (and ``Terrain``),
+  ``register`` and ``load_model``;
 - scenario files (SCENARIO.md): ``load_scenario``, ``run`` (the output columns),
   ``run_scenario`` (a ``RunResult`` with columns, statistics and the ``geometry`` a recording
   needs);
@@ -30,9 +32,10 @@ The public names are ``__all__``:
   ``fit`` (the package ``trackforce.fit``, which is itself callable).
 
 The physics parameter types ``Vehicle``, ``Track`` and ``Options`` are in ``trackforce.physics``.
-The public names load on first use; ``import trackforce`` loads MuJoCo and the plugin's compiled
-callbacks (numba's cache: about a second), never rerun. With ``NUMBA_DISABLE_JIT=1`` the plugin
-cannot be built: a one-line notice says so and ``trackforce.mj.debug`` steps the kernels instead.
+Importing trackforce loads neither MuJoCo nor numba (nor rerun): the public names load on first
+use. The first use after an install or an update compiles the kernels (about half a minute,
+said in one line on a terminal), then numba's cache holds them. With ``NUMBA_DISABLE_JIT=1`` the
+plugin cannot be built: a one-line notice says so and ``trackforce.mj.debug`` steps the kernels.
 """
 
 __version__ = "0.1.0"
@@ -49,25 +52,11 @@ _LAZY = {
     "fit": "fit",
     "write_rrd": "record",
     "Recording": "record",
+    "register": "mj.plugin.registration",
+    "load_model": "mj.scene",
 }
 
 __all__ = ["Terrain", "sweep", *_LAZY]
-
-
-def _register_plugin() -> None:
-    """Register the engine plugin; on a MuJoCo whose plugin struct this version does not know,
-    say so in one line (models with vehicles then do not load) rather than fail the import."""
-    import sys
-
-    from .mj import plugin
-
-    try:
-        plugin.register()
-    except RuntimeError as e:
-        sys.stderr.write(f"{e}\n")
-
-
-_register_plugin()
 
 
 def __getattr__(name):

@@ -45,3 +45,24 @@ def invalidate_if_stale() -> None:
         stamp.write_text(digest.hexdigest())
     except OSError:
         pass
+
+
+COMPILE_SECONDS = 30
+"""About how long [s] the first compile of the kernels and the engine plugin's callbacks takes on
+a 2-core machine (measured 27-35 s cold)."""
+
+
+def announce_cold_compile(stream=None) -> bool:
+    """Say in one line, on a terminal, that the kernels are about to be compiled, when numba's
+    cache holds none of the plugin's callbacks yet (the first use after an install or an update);
+    returns whether it is cold."""
+    import sys
+
+    stream = sys.stderr if stream is None else stream
+    cache = Path(__file__).resolve().parent / "mj" / "plugin" / "__pycache__"
+    cold = not any(cache.glob("callbacks.*.nbi"))
+    if cold and getattr(stream, "isatty", lambda: False)():
+        stream.write(f"trackforce: compiling the track-force kernels for this machine (first use after an install "
+                     f"or update: about {COMPILE_SECONDS} s, then cached)\n")
+        stream.flush()
+    return cold

@@ -18,12 +18,29 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from ..physics.named import Fields
 from ..physics.params import Terrain, Track, Vehicle
 
 MARKER = "tf_vehicle"
 AXIS_TOLERANCE = 1e-5
 """How far [-] a slide or yaw axis may point from its world axis: MJCF written with 6 significant
 digits (``mj_saveLastXML``, ``MjSpec.to_xml``) turns a hull axis by up to about 1e-6."""
+_terrain = Fields()
+TERRAIN_FRICTION = _terrain.add()           # mu [-]
+TERRAIN_SHEAR_MODULUS = _terrain.add()      # K [m]
+TERRAIN_MOTION_RESISTANCE = _terrain.add()  # f_r [-]
+TERRAIN_SIZE = _terrain.size
+"""The values of ``<p>tf_terrain``, in order (MODEL.md sections 6-7)."""
+
+
+def terrain_values(friction, shear_modulus, motion_resistance) -> tuple:
+    """(mu, K, f_r) in ``<p>tf_terrain``'s order (None: keep what is there)."""
+    values = [None] * TERRAIN_SIZE
+    values[TERRAIN_FRICTION], values[TERRAIN_SHEAR_MODULUS] = friction, shear_modulus
+    values[TERRAIN_MOTION_RESISTANCE] = motion_resistance
+    return tuple(values)
+
+
 NUMERICS = {
     # name: (size, meaning [unit])
     "tf_vehicle": (1, "declaration format version (marks the hull as a trackforce vehicle)"),
@@ -33,7 +50,7 @@ NUMERICS = {
     "tf_approach_deg": (2, "theta_f, approach angle, right then left [deg]"),
     "tf_departure_deg": (2, "theta_r, departure angle, right then left [deg]"),
     "tf_sprocket_radius": (1, "r_s, sprocket pitch radius [m]"),
-    "tf_terrain": (3, "mu [-], K [m], f_r [-] of the ground under this vehicle"),
+    "tf_terrain": (TERRAIN_SIZE, "mu [-], K [m], f_r [-] of the ground under this vehicle"),
 }
 
 
@@ -220,7 +237,8 @@ def read_vehicle(model: mujoco.MjModel, prefix: str = "") -> Declared:
             gravity=float(np.linalg.norm(model.opt.gravity)),
             sensor=sensor,
             sprocket_radius=float(_numeric(model, prefix, "tf_sprocket_radius")[0]))
-        terrain = Terrain(friction=float(terr[0]), shear_modulus=float(terr[1]), motion_resistance=float(terr[2]))
+        terrain = Terrain(friction=float(terr[TERRAIN_FRICTION]), shear_modulus=float(terr[TERRAIN_SHEAR_MODULUS]),
+                          motion_resistance=float(terr[TERRAIN_MOTION_RESISTANCE]))
     except ValueError as e:
         raise DeclarationError(f"vehicle {prefix or '(no prefix)'}: {e}") from None
     acts = tuple(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{prefix}track_{n}") for n in ("right", "left"))
@@ -243,3 +261,31 @@ def read_vehicle(model: mujoco.MjModel, prefix: str = "") -> Declared:
                     qpos=tuple(int(model.jnt_qposadr[j]) for j in joints),
                     dof=tuple(int(model.jnt_dofadr[j]) for j in joints),
                     actuators=acts)
+
+
+def check_data(model: mujoco.MjModel, data, prefixes: list[str]) -> None:
+    """Refuse an MjData that is not of ``model`` or a copy of it (sizes, structure, time step,
+    where each vehicle of ``prefixes`` lives): ValueError (TypeError for what is not an MjData).
+    The force stage reads an MjData through the model's addresses."""
+    if not isinstance(data, mujoco.MjData):
+        raise TypeError(f"trackforce: expected a mujoco.MjData, got {type(data).__name__}")
+    m = model
+    for what, arr, size in (("nq", data.qpos, m.nq), ("nv", data.qvel, m.nv), ("nu", data.ctrl, m.nu),
+                            ("nuserdata", data.userdata, m.nuserdata), ("npluginstate", data.plugin_state,
+                                                                        m.npluginstate)):
+        if arr.shape[0] != size:
+            raise ValueError(f"trackforce: this MjData belongs to another model ({what} {arr.shape[0]}, expected "
+                             f"{size}): build Tracks(model) for that model")
+    if data.signature != m.signature:
+        raise ValueError("trackforce: this MjData belongs to another model (another structure: its signature "
+                         "differs): build Tracks(model) for that model")
+    dm = data.model
+    if dm is m:
+        return
+    if dm.opt.timestep != m.opt.timestep:
+        raise ValueError(f"trackforce: this MjData belongs to another model (time step {dm.opt.timestep:g} s, "
+                         f"expected {m.opt.timestep:g} s): build Tracks(model) for that model")
+    for p in prefixes:
+        if signature(dm, p) != signature(m, p):
+            raise ValueError(f"trackforce: this MjData belongs to another model (vehicle {p or '(no prefix)'} "
+                             f"has other bodies, joints or actuators): build Tracks(model) for that model")

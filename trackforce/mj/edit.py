@@ -9,6 +9,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from . import declare
 from .declare import DeclarationError
 
 
@@ -114,12 +115,7 @@ def set_angle(spec, prefix, name, side, deg):
 
 def set_terrain(spec, prefix, friction=None, shear_modulus=None, motion_resistance=None):
     vals = get_numeric(spec, prefix, "tf_terrain")
-    for k, v in enumerate((friction, shear_modulus, motion_resistance)):
+    for k, v in enumerate(declare.terrain_values(friction, shear_modulus, motion_resistance)):
         if v is not None:
             vals[k] = float(v)
     set_numeric(spec, prefix, "tf_terrain", vals)
-
-
-def ensure_userdata(spec: mujoco.MjSpec, size: int) -> None:
-    """Make room for ``size`` doubles of track history in MjData.userdata."""
-    spec.nuserdata = max(int(spec.nuserdata), int(size))

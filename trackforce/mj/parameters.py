@@ -17,9 +17,9 @@ from .declare import Declared, drivetrain
 
 def vehicle_parameters(model: mujoco.MjModel, decl: Declared, terrain: Terrain, options: Options, dt: float,
                        implicit: bool):
-    """Flat parameters (``physics.params.pack``) of one declared vehicle of ``model`` at time step
+    """Flat parameters (``physics.packing.pack``) of one declared vehicle of ``model`` at time step
     dt [s], and what was chosen (``Tracks.info``): v_eps is the option's or the default of the
-    vehicle's drivetrain, checked against its stability limit (``physics.params.check_stability``;
+    vehicle's drivetrain, checked against its stability limit (``physics.stability.check_stability``;
     ``implicit``: MuJoCo integrates the servo implicitly). The one packing of a vehicle, for
     ``Tracks`` and the engine plugin alike."""
     name = decl.prefix or "(no prefix)"

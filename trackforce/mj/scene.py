@@ -20,8 +20,6 @@ from pathlib import Path
 
 import mujoco
 
-from ..physics import layout
-from ..physics.params import Options, history_knots
 from . import declare, edit, mujoco_warnings
 from .vehicles import builtin_names, vehicle_path
 
@@ -76,10 +74,13 @@ def _saved_exactly(c: float, s: float) -> tuple[float, float]:
     return best[1], best[2]
 
 
-def state_doubles(timestep: float, history: float = Options.history) -> int:
-    """userdata doubles one vehicle's track history takes at this time step [s] and horizon [s]
-    (``history.state_size`` of the vehicle's parameters: the layout of ``physics.layout``)."""
-    return layout.state_doubles(history_knots(history, timestep))
+def load_model(path) -> mujoco.MjModel:
+    """A compiled model from an MJCF file (e.g. one saved with trackforce vehicles in it), with
+    the engine plugin registered first (``register``), so MuJoCo finds ``trackforce.tracks``."""
+    from .plugin.registration import register
+
+    register()
+    return mujoco.MjModel.from_xml_path(str(path))
 
 
 def set_drivetrain(spec: mujoco.MjSpec, prefix: str, mode: str, sprocket_inertia: float = 40.0,
@@ -145,7 +146,8 @@ def set_drivetrain(spec: mujoco.MjSpec, prefix: str, mode: str, sprocket_inertia
                 act.forcerange = [-torque_limit, torque_limit]
 
 
-def _plugin_sizes(vehicle: mujoco.MjSpec, scene: mujoco.MjSpec, prefix: str, options: dict) -> tuple[int, int, int]:
+def _plugin_sizes(vehicle: mujoco.MjSpec, scene: mujoco.MjSpec, prefix: str, options: dict,
+                  plugin: bool) -> tuple[int, int, int]:
     """The engine plugin's sizes for the vehicle (``plugin.plugin_sizes``), measured on the
     vehicle alone with the scene's time step, gravity and integrator: it checks the vehicle's
     stability limits (ValueError) before the scene is changed, and compiles the vehicle rather
@@ -158,7 +160,7 @@ def _plugin_sizes(vehicle: mujoco.MjSpec, scene: mujoco.MjSpec, prefix: str, opt
     with warnings.catch_warnings(), mujoco_warnings.recording():
         warnings.simplefilter("ignore")        # MuJoCo's empty-prefix note: the real attach gives it
         probe.attach(vehicle.copy(), frame=probe.worldbody.add_frame(), prefix=prefix)
-    attach(probe, prefix, **options)
+    attach(probe, prefix, plugin=plugin, **options)
     return plugin_sizes(probe, prefix)
 
 
@@ -177,8 +179,8 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
       drivetrain, sprocket_inertia, servo_gain, torque_limit: see ``set_drivetrain``.
       history, slip, slip_speed_eps, load_iterations: the model's options (``physics.Options``:
         T_h [s], "paper" or "material", v_eps [m/s], extra load passes; None: the default).
-      plugin: give the vehicle the engine plugin (the default). False: no plugin, but room in
-        ``userdata`` for the history that ``Tracks.apply`` keeps (the debug path, ``mj.debug``).
+      plugin: give the vehicle the engine plugin (the default). False: no plugin, its state in
+        ``userdata``: the debug path (``mj.debug.Driver`` steps it; no numba JIT needed).
       sensor: with the plugin, add its sensor ``<p>tf_outputs`` (the SCENARIO.md columns in
         ``sensordata``; ``Tracks.outputs`` and ``trackforce run`` read it). A large
         ``mujoco.rollout`` batch that records sensordata is lighter without it.
@@ -202,16 +204,11 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
         child.joint("slide_x").axis = [c, -s, 0]
         child.joint("slide_y").axis = [s, c, 0]
     options = dict(history=history, slip=slip, slip_speed_eps=slip_speed_eps, load_iterations=load_iterations)
-    if plugin:
-        sizes = _plugin_sizes(child, spec, prefix, options)        # raises before the scene changes
+    sizes = _plugin_sizes(child, spec, prefix, options, plugin)        # raises before the scene changes
     frame = spec.worldbody.add_frame(pos=[float(pos[0]), float(pos[1]), 0.0])
     with mujoco_warnings.recording():          # MuJoCo's notes as Python warnings only: no MUJOCO_LOG.TXT
         spec.attach(child, frame=frame, prefix=prefix)
-    if plugin:
-        from .plugin import attach
+    from .plugin import attach
 
-        attach(spec, prefix, sensor=sensor, sizes=sizes, **options)
-    else:
-        horizon = Options.history if history is None else history
-        spec.nuserdata = int(spec.nuserdata) + state_doubles(float(spec.option.timestep), horizon)
+    attach(spec, prefix, sensor=sensor, sizes=sizes, plugin=plugin, **options)
     return prefix

@@ -20,7 +20,7 @@ from numba import njit
 
 from ..physics import outputs
 from .declare import Declared, read_vehicle
-from .plugin.layout import SENSOR_SUFFIX, Status
+from .plugin.layout import SENSOR_SUFFIX, Status, sensor_status
 
 STOP_NONE, STOP_DIVERGED, STOP_ROLLOVER, STOP_MUJOCO_WARNING = range(4)
 """Why ``Stepping.advance`` stopped early: the state or the forces diverged (the kernel's
@@ -94,7 +94,7 @@ class Stepping:
         self.columns = outputs.column_names(self.decl.vehicle.right.n, self.decl.vehicle.left.n)
         self._adr = int(model.sensor_adr[sid])
         self._ncol = len(self.columns)
-        self._status = self._adr + self._ncol             # the plugin's Status, after the row
+        self._status = self._adr + sensor_status(self._ncol)     # the plugin's Status, after the row
         self._kernel = self._adr + self.columns.index("status")
         self._acts = self.decl.actuators
         self._prof = np.ascontiguousarray(prof, dtype=np.float64)

@@ -85,10 +85,3 @@ def loads(vehicle: Vehicle, ax: float = 0.0, ay: float = 0.0, forces=(0.0, 0.0),
     t = np.zeros(4)
     lifts = normal_loads(par, float(ax), float(ay), float(forces[0]), float(forces[1]), p, t)
     return p[:n1].copy(), p[n1:].copy(), t, lifts
-
-
-def static_cell_loads(vehicle: Vehicle) -> np.ndarray:
-    """Load of each cell at rest [N], in ``params.cell_geometry`` order (MODEL.md section 6)."""
-    pr, pl, _, _ = loads(vehicle)
-    per = vehicle.cells[0] * vehicle.cells[1]
-    return np.repeat(np.concatenate([pr, pl]), per) / per

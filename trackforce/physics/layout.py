@@ -38,17 +38,7 @@ from __future__ import annotations
 
 from numba import njit
 
-
-class Fields:
-    """Slots of a flat array, declared in order: ``add(n)`` returns the offset of the next n."""
-
-    def __init__(self):
-        self.size = 0
-
-    def add(self, n: int = 1) -> int:
-        at = self.size
-        self.size += n
-        return at
+from .named import Fields
 
 
 # ------------------------------------------------------------------------------------------
@@ -198,6 +188,7 @@ _cell = Fields()
 CELL_SLIP = _cell.add()      # slip displacement j = |(jx, jy)| [m] (outputs first)
 CELL_VSX = _cell.add()       # slip velocity Vsx [m/s]
 CELL_VSY = _cell.add()       # Vsy [m/s]
+CELL_SHEAR = _cell.add()     # shear factor s = tau / (mu p) = 1 - exp(-j/K) [-] (Eq. 56)
 CELL_JX = _cell.add()        # scratch: slip displacement vector jx [m]
 CELL_JY = _cell.add()        # scratch: jy [m]
 CELL_UX = _cell.add()        # scratch: unit force ux = -w Vsx (the force is mu P_cell times it)

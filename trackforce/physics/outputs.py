@@ -5,7 +5,7 @@ Row n holds the state at t_n and the forces and loads applied over the step from
 hull, (sum Qx + R)/m, sum Qy/m and sum Mz/Iz (in a free run, exactly MuJoCo's); forces from
 MuJoCo's own contacts (walls, crates) are not in them. ``beta`` and ``kappa`` are 0 below
 V = 1 mm/s (MODEL.md section 2). ``status`` is the evaluation's ``step.STATUS_*``: 0 ok, 1 rolling
-over (a track unloaded for 0.1 s), 2 diverged.
+over (a track unloaded for ``step.ROLLOVER_TIME``), 2 diverged.
 """
 
 from __future__ import annotations

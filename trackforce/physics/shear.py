@@ -1,14 +1,20 @@
-"""Shear stress, cell forces, shoe forces and moments, motion resistance: MODEL.md sections 6-7
-(the paper's Eqs. 55-65).
+"""Shear stress, shoe forces and moments, motion resistance: MODEL.md sections 6-7 (the paper's
+Eqs. 55-65).
 
     p = P_ij / A_tp,   tau = p * mu * (1 - exp(-j / K))                          (Eqs. 55-56)
     (fx, fy) = -tau * dx*dy * (Vsx, Vsy) / sqrt(Vsx^2 + Vsy^2 + v_eps^2)         (Eqs. 57-61)
-    Mz += xc*fy - yc*fx                                                           (Eqs. 62, 64)
+    Qx_ij = sum fx,  Qy_ij = sum fy,  Mz_ij = sum (xc*fy - yc*fx)                 (Eqs. 62-64)
 
-The cells tile the shoe, so tau*dx*dy = mu * P_ij/(kx*ky) * (1 - exp(-j/K)): the shoe area
-cancels out of the magnitudes. The force opposes the slip velocity; v_eps regularises its
-direction near zero slip (v_eps = 0 is the paper exactly, and then a cell with exactly zero
-slip velocity makes no force). Hence |(fx, fy)| <= mu * P_cell and |Q_ij| <= mu * P_ij.
+The cells tile the shoe, so tau*dx*dy = mu * P_ij/(kx*ky) * s with the shear factor
+s = 1 - exp(-j/K) = tau / (mu p): the shoe area cancels out of the magnitudes. The force opposes
+the slip velocity; v_eps regularises its direction near zero slip (v_eps = 0 is the paper
+exactly, and then a cell with exactly zero slip velocity makes no force). Hence
+|(fx, fy)| <= mu * P_cell and |Q_ij| <= mu * P_ij.
+
+The stages split where the loads enter: ``shear_stress`` computes, per cell, s and the unit force
+-s (Vsx, Vsy) / |Vs|_reg (the cell's force is mu P_cell times it) and sums them per shoe, none of
+which depends on the loads; ``shoe_forces`` scales those sums by mu P_ij / (kx ky). So the load
+iterations of section 8 (Decision 1) repeat only the per-shoe scaling.
 
     R_j = -f_r * sum_i P_ij * u / sqrt(u^2 + v_eps^2),   u = Vx - y_j * omega          (Eq. 65)
 
@@ -18,71 +24,18 @@ Decision (section 7): R_j opposes the ground speed u of the track line, not its 
 from __future__ import annotations
 
 import math
-import struct
 
-from llvmlite import ir
-from numba import config, njit, types
-from numba.extending import intrinsic
+from numba import njit
 
+from .fastmath import one_minus_exp
+from .layout import (CELL_SHEAR, CELL_SLIP, CELL_UMZ, CELL_UX, CELL_UY, CELL_VSX, CELL_VSY, G_F1, G_F2, G_R1, G_R2,
+                     GEOM_XC, GEOM_YC, P_CELL_ADR, P_FR, P_K, P_KX, P_KY, P_MU, P_VEPS, P_Y, SHOE_LOAD, SHOE_MZ,
+                     SHOE_QX, SHOE_QY, SHOE_SLIP, SHOE_UMZ, SHOE_UX, SHOE_UY, cell_adr, cells_num, shoe_adr,
+                     shoes_num, wheels_num)
 
 V_ZERO = 1e-150
 """m/s: a slip speed below this is zero. Its square would be subnormal, and the norm taken from
 it imprecise enough to break |f| <= mu P (hypothesis found |Vs| = 1.5e-159 m/s with v_eps = 0)."""
-
-
-_H = 1.0 / 16.0
-_INV_LN2 = 1.4426950408889634
-_LN2_HI = 6.93147180369123816490e-01     # ln 2 in two parts (Cody-Waite): n * _LN2_HI is exact
-_LN2_LO = 1.90821492927058770002e-10
-_C = [(-1.0) ** k / math.factorial(k) for k in range(14)]
-_C0, _C1, _C2, _C3, _C4, _C5, _C6, _C7, _C8, _C9, _C10, _C11, _C12, _C13 = _C
-
-
-@intrinsic
-def _f64_bits_intrinsic(typingctx, bits):
-    """The float64 whose bit pattern is the int64 ``bits``."""
-    sig = types.float64(types.int64)
-
-    def codegen(context, builder, signature, args):
-        return builder.bitcast(args[0], ir.DoubleType())
-
-    return sig, codegen
-
-
-def _f64_bits_python(bits):
-    """The float64 whose bit pattern is the int64 ``bits`` (plain Python: the JIT is disabled)."""
-    return struct.unpack("<d", struct.pack("<q", bits))[0]
-
-
-_f64_bits = _f64_bits_python if config.DISABLE_JIT else _f64_bits_intrinsic
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def one_minus_exp(x):
-    """1 - e^(-x) for x >= 0, the shear-stress factor of Eq. 56, to about 1e-14 relative.
-
-    Evaluated for every cell at every step, and libm's expm1 is a costly call (it was a third
-    of a trackforce step), so it is done here in a few multiplications, inlined: below h = 1/16
-    the Taylor series of -expm1(-x) to x^8 (truncation < 1e-15 relative); up to 38,
-    e^(-x) = 2^(-n) e^(-r) with n = round(x / ln 2), r = x - n ln 2 (|r| <= ln 2 / 2, ln 2 in
-    two parts), the series of e^(-r) to r^13 in Estrin's scheme (truncation 4e-18) and 2^(-n)
-    made from its exponent bits (no table: a table gather waits on memory after each mj_step);
-    beyond 38 it is 1.0 exactly (e^-38 < 2^-54, so 1 - e^-x rounds to 1)."""
-    if x < _H:
-        x2 = x * x
-        p = (1.0 - x * 0.5) + x2 * (1.0 / 6.0 - x * (1.0 / 24.0)) \
-            + x2 * x2 * ((1.0 / 120.0 - x * (1.0 / 720.0)) + x2 * (1.0 / 5040.0 - x * (1.0 / 40320.0)))
-        return x * p
-    if x >= 38.0:
-        return 1.0
-    n = int(x * _INV_LN2 + 0.5)
-    r = (x - n * _LN2_HI) - n * _LN2_LO
-    r2 = r * r
-    r4 = r2 * r2
-    r8 = r4 * r4
-    q = ((_C0 + _C1 * r) + r2 * (_C2 + _C3 * r)) + r4 * ((_C4 + _C5 * r) + r2 * (_C6 + _C7 * r)) \
-        + r8 * (((_C8 + _C9 * r) + r2 * (_C10 + _C11 * r)) + r4 * (_C12 + _C13 * r))
-    return 1.0 - _f64_bits((1023 - n) << 52) * q
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -92,21 +45,108 @@ def slip_speed(vsx, vsy, veps):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def shear_weight(jk, denom):
-    """w = (1 - e^(-j/K)) / sqrt(Vsx^2 + Vsy^2 + v_eps^2) [s/m] of a cell with slip displacement
-    over shear modulus jk = j/K and regularised slip speed ``denom`` (``slip_speed``): the cell
-    carrying p_cell [N] makes the force (fx, fy) = -mu p_cell w (Vsx, Vsy) (Eqs. 55-61), the
-    loads entering only there. Zero for a slip speed below V_ZERO (no direction, no force); a
-    NaN propagates. Written without a branch around the division, so a loop of it vectorises."""
-    w = one_minus_exp(jk) / denom
-    return 0.0 if denom < V_ZERO else w
+def unit_weight(s, speed):
+    """w = s / sqrt(Vsx^2 + Vsy^2 + v_eps^2) [s/m] for the shear factor s = 1 - e^(-j/K) and the
+    regularised slip speed ``speed`` (``slip_speed``): the cell carrying p_cell [N] makes the force
+    (fx, fy) = -mu p_cell w (Vsx, Vsy) (Eqs. 55-61). Zero for a slip speed below V_ZERO (no
+    direction, no force); a NaN propagates. Written without a branch around the division, so a
+    loop of it vectorises."""
+    w = s / speed
+    return 0.0 if speed < V_ZERO else w
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def motion_resistance(fr, load, vx, omega, y, veps):
+def shear_stress(par, diag):
+    """Section 6, the part that does not depend on the loads, for every cell: the shear factor
+    s = tau / (mu p) = 1 - e^(-j/K) (Eq. 56) from its slip displacement j (CELL_SLIP) into
+    CELL_SHEAR, and its unit force (ux, uy) = -s (Vsx, Vsy) / |Vs|_reg and unit moment
+    xc uy - yc ux [m] (CELL_UX, CELL_UY, CELL_UMZ); then, per shoe (its kx ky cells are
+    contiguous and share one pressure), their sums into SHOE_UX, SHOE_UY, SHOE_UMZ and the mean
+    slip displacement into SHOE_SLIP. Passes over contiguous arrays with independent
+    iterations: they vectorise (the exponential, the square root, the division)."""
+    ncell = cells_num(par)
+    geom = int(par[P_CELL_ADR])
+    oxc, oyc = geom + GEOM_XC * ncell, geom + GEOM_YC * ncell
+    veps = par[P_VEPS]
+    inv_k = 1.0 / par[P_K]
+    oj, osh, ovx, ovy = cell_adr(par, CELL_SLIP), cell_adr(par, CELL_SHEAR), cell_adr(par, CELL_VSX), cell_adr(par, CELL_VSY)
+    oux, ouy, oum = cell_adr(par, CELL_UX), cell_adr(par, CELL_UY), cell_adr(par, CELL_UMZ)
+    for cc in range(ncell):
+        s = one_minus_exp(diag[oj + cc] * inv_k)
+        vsx, vsy = diag[ovx + cc], diag[ovy + cc]
+        w = unit_weight(s, slip_speed(vsx, vsy, veps))
+        ux = -w * vsx
+        uy = -w * vsy
+        diag[osh + cc] = s
+        diag[oux + cc] = ux
+        diag[ouy + cc] = uy
+        diag[oum + cc] = par[oxc + cc] * uy - par[oyc + cc] * ux
+    nper = int(par[P_KX]) * int(par[P_KY])
+    oslip, osx, osy, osm = (shoe_adr(par, SHOE_SLIP), shoe_adr(par, SHOE_UX), shoe_adr(par, SHOE_UY),
+                            shoe_adr(par, SHOE_UMZ))
+    for shoe in range(shoes_num(par)):
+        sj = sx = sy = sm = 0.0
+        for cc in range(shoe * nper, shoe * nper + nper):
+            sj += diag[oj + cc]
+            sx += diag[oux + cc]
+            sy += diag[ouy + cc]
+            sm += diag[oum + cc]
+        diag[oslip + shoe] = sj / nper
+        diag[osx + shoe] = sx
+        diag[osy + shoe] = sy
+        diag[osm + shoe] = sm
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def shoe_forces(par, diag):
+    """Shoe forces and moments about the CoG (Eqs. 57-64) from the shoe loads (SHOE_LOAD) and
+    the unit sums of ``shear_stress``: Q_ij = mu P_ij / (kx ky) times the shoe's sums, into
+    SHOE_QX, SHOE_QY, SHOE_MZ; a lifted shoe (P_ij <= 0) makes no force. Then each track's
+    tractive force F_j = sum_i Qx_ij into G_F1, G_F2 (Eqs. 28-39 use it next step)."""
+    scale = par[P_MU] / (int(par[P_KX]) * int(par[P_KY]))
+    op, oqx, oqy, omz = (shoe_adr(par, SHOE_LOAD), shoe_adr(par, SHOE_QX), shoe_adr(par, SHOE_QY),
+                         shoe_adr(par, SHOE_MZ))
+    osx, osy, osm = shoe_adr(par, SHOE_UX), shoe_adr(par, SHOE_UY), shoe_adr(par, SHOE_UMZ)
+    n1 = wheels_num(par, 0)
+    f1 = 0.0
+    f2 = 0.0
+    for shoe in range(shoes_num(par)):
+        load = diag[op + shoe]
+        k = scale * load if load > 0.0 else 0.0
+        qx = k * diag[osx + shoe]
+        diag[oqx + shoe] = qx
+        diag[oqy + shoe] = k * diag[osy + shoe]
+        diag[omz + shoe] = k * diag[osm + shoe]
+        if shoe < n1:
+            f1 += qx
+        else:
+            f2 += qx
+    diag[G_F1], diag[G_F2] = f1, f2
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def track_resistance(fr, load, vx, omega, y, veps):
     """R_j [N], along x, of a track at lateral position y [m] carrying ``load`` [N] (Eq. 65)."""
     u = vx - y * omega
     denom = math.sqrt(u * u + veps * veps)
     if fr == 0.0 or denom < V_ZERO:
         return 0.0
     return -fr * load * u / denom
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def motion_resistance(par, diag, vx, omega):
+    """Section 7 (Eq. 65): R_1, R_2 [N] of the two tracks from their shoe loads (SHOE_LOAD) at
+    body-frame Vx [m/s] and yaw rate omega [rad/s], into G_R1, G_R2."""
+    op = shoe_adr(par, SHOE_LOAD)
+    n1 = wheels_num(par, 0)
+    load1 = 0.0
+    load2 = 0.0
+    for shoe in range(shoes_num(par)):
+        if shoe < n1:
+            load1 += diag[op + shoe]
+        else:
+            load2 += diag[op + shoe]
+    veps = par[P_VEPS]
+    diag[G_R1] = track_resistance(par[P_FR], load1, vx, omega, par[P_Y], veps)
+    diag[G_R2] = track_resistance(par[P_FR], load2, vx, omega, par[P_Y + 1], veps)

@@ -12,8 +12,17 @@ import math
 
 import numpy as np
 
-from .flat import static_cell_loads
 from .params import Terrain, Vehicle, cell_geometry, positive
+
+
+def static_cell_loads(vehicle: Vehicle) -> np.ndarray:
+    """Load of each cell at rest [N], in ``params.cell_geometry`` order (MODEL.md section 6):
+    the shoe loads of section 8 at rest (the plain model's ``reference.normal_loads``, so the
+    bound needs no compiled kernel) shared equally by the shoe's cells."""
+    from .reference.loads import normal_loads      # here: the reference model imports this module
+
+    per = vehicle.cells[0] * vehicle.cells[1]
+    return np.repeat(np.concatenate(normal_loads(vehicle, 0.0, 0.0, (0.0, 0.0), 0.0).P), per) / per
 
 
 def shear_damping(vehicle: Vehicle, terrain: Terrain, sprocket_inertia: float | None = None):

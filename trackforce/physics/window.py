@@ -21,11 +21,13 @@ is copied or restored.
 
 from __future__ import annotations
 
+from collections import namedtuple
+
 from numba import njit
 
 from .layout import (COL_A, COL_B, COL_SIZE, COL_TRACK, K_A, K_B, K_PSI, K_S, K_T, KNOT_SIZE, NSIG, P_COL_ADR,
                      P_DT, P_NH, P_SLIP, S_DEQUE_LO, S_DEQUE_NUM, S_KNOT_LO, S_KNOT_NUM, S_TIME, SIG_A, SIG_B, SIG_PSI,
-                     SIG_S1, columns_num, deque_adr, knots_adr, knots_num, wrap)
+                     SIG_S1, columns_num, deque_adr, knots_adr, knots_num, window_adr, wrap)
 
 HINTS = 2
 """Search hints per column in ``dq``: the age (knots before the newest) of the knot found last
@@ -49,7 +51,7 @@ def _key(st, kb, db, dlo, i, m, sign):
 @njit(cache=True, error_model="numpy", inline="always")
 def _last_below(st, kb, db, dlo, size, m, sign, kt, hint):
     """The search: the last logical index i of a deque whose key sign*S_j is < kt (keys increase
-    with i), given that the front's is (the caller checks that once per track: ``_track``).
+    with i), given that the front's is (``_side`` checks that against the ``track_view``).
 
     Gallops from ``hint`` (a logical index; any value is correct, a good one is fast), then
     bisects."""
@@ -157,19 +159,41 @@ def _side(st, dq, hslot, kb, db, dlo, size, m, newest, sign, thr, front):
     return age, pos
 
 
+TrackView = namedtuple("TrackView", ["m", "kb", "db0", "db1", "lo0", "n0", "lo1", "n1", "s_min", "s_max",
+                                     "oldest", "newest"])
+"""What every column of track j looks at, read once per track (``track_view``): the ring capacity
+m, the knot ring's offset kb, its two deques' offsets (db0 the suffix minima of S_j, db1 the
+maxima), their fronts and sizes (lo0, n0, lo1, n1), the smallest and largest S_j in the ring (the
+deques' front knots), and the oldest and newest knots' ring positions."""
+
+
 @njit(cache=True, error_model="numpy", inline="always")
-def _window(st, dq, head, col, a, b, j, m, kb, db0, db1, lo0, n0, lo1, n1, s_min, s_max, oldest, newest, t,
-            horizon, ground, out, o):
+def track_view(par, st, j):
+    """The ``TrackView`` of track j (a ring always holds a knot)."""
+    m = knots_num(par)
+    lo = int(st[S_KNOT_LO + j])
+    newest = wrap(lo + int(st[S_KNOT_NUM + j]) - 1, m)
+    kb = knots_adr(par, j)
+    db0, db1 = deque_adr(par, 2 * j), deque_adr(par, 2 * j + 1)
+    lo0, lo1 = int(st[S_DEQUE_LO + 2 * j]), int(st[S_DEQUE_LO + 2 * j + 1])
+    s_min = st[kb + KNOT_SIZE * int(st[db0 + lo0]) + K_S]
+    s_max = st[kb + KNOT_SIZE * int(st[db1 + lo1]) + K_S]
+    return TrackView(m, kb, db0, db1, lo0, int(st[S_DEQUE_NUM + 2 * j]), lo1, int(st[S_DEQUE_NUM + 2 * j + 1]),
+                     s_min, s_max, lo, newest)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _window(st, dq, head, col, a, b, j, tv, t, horizon, ground, out, o):
     """The contact-window search of one column (the one search; MODEL.md section 5): the latest
     knot of its track j beyond either threshold, S_j(t) - a or S_j(t) + b, then the crossing
     between it and the next; no crossing after t - T_h: the horizon (Decision 4). Signals at tau0
-    into out[o:o + NSIG]; returns tau0 [s]. What all columns of a track share comes in as
-    arguments (``_track``): read once per track, not reloaded after each store."""
+    into out[o:o + NSIG]; returns tau0 [s]. ``tv``: the track's ``TrackView``."""
+    m, kb, newest = tv.m, tv.kb, tv.newest
     s_now = head[SIG_S1 + j]
     thr_lo = s_now - a
     thr_hi = s_now + b
-    age0, pos0 = _side(st, dq, HINTS * col, kb, db0, lo0, n0, m, newest, 1.0, thr_lo, s_min)
-    age1, pos1 = _side(st, dq, HINTS * col + 1, kb, db1, lo1, n1, m, newest, -1.0, thr_hi, s_max)
+    age0, pos0 = _side(st, dq, HINTS * col, kb, tv.db0, tv.lo0, tv.n0, m, newest, 1.0, thr_lo, tv.s_min)
+    age1, pos1 = _side(st, dq, HINTS * col + 1, kb, tv.db1, tv.lo1, tv.n1, m, newest, -1.0, thr_hi, tv.s_max)
     if age0 < m or age1 < m:
         pos, thr = (pos0, thr_lo) if age0 < age1 else (pos1, thr_hi)
         k0 = kb + KNOT_SIZE * pos
@@ -179,6 +203,7 @@ def _window(st, dq, head, col, a, b, j, m, kb, db0, db1, lo0, n0, lo1, n1, s_min
         if tau0 >= t - horizon:
             return tau0
     # No exit after t - T_h: the window is the horizon (Decision 4), or reaches the oldest knot.
+    oldest = tv.oldest
     k0 = kb + KNOT_SIZE * oldest
     t0 = st[k0 + K_T]
     f = 0.0
@@ -186,23 +211,6 @@ def _window(st, dq, head, col, a, b, j, m, kb, db0, db1, lo0, n0, lo1, n1, s_min
         t1 = t if oldest == newest else st[kb + KNOT_SIZE * wrap(oldest + 1, m) + K_T]
         f = (t - horizon - t0) / (t1 - t0)
     return _interpolate(st, head, kb, oldest, newest, j, f, m, t, ground, out, o)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _track(par, st, j):
-    """What every column of track j looks at: (m, its knot ring's offset, its two deques'
-    offsets, fronts and sizes, the smallest and largest S_j in the ring (the deques' front
-    knots), the oldest and newest knots' ring positions). A ring always holds a knot."""
-    m = knots_num(par)
-    lo = int(st[S_KNOT_LO + j])
-    newest = wrap(lo + int(st[S_KNOT_NUM + j]) - 1, m)
-    kb = knots_adr(par, j)
-    db0, db1 = deque_adr(par, 2 * j), deque_adr(par, 2 * j + 1)
-    lo0, lo1 = int(st[S_DEQUE_LO + 2 * j]), int(st[S_DEQUE_LO + 2 * j + 1])
-    s_min = st[kb + KNOT_SIZE * int(st[db0 + lo0]) + K_S]
-    s_max = st[kb + KNOT_SIZE * int(st[db1 + lo1]) + K_S]
-    return (m, kb, db0, db1, lo0, int(st[S_DEQUE_NUM + 2 * j]), lo1, int(st[S_DEQUE_NUM + 2 * j + 1]),
-            s_min, s_max, lo, newest)
 
 
 @njit(cache=True, error_model="numpy")
@@ -213,31 +221,31 @@ def window_start(par, st, dq, head, col, out, o=0):
     ``dq`` the search hints (updated). Returns tau0 [s]; the window is t - tau0 long."""
     off = int(par[P_COL_ADR]) + COL_SIZE * col
     j = int(par[off + COL_TRACK])
-    m, kb, db0, db1, lo0, n0, lo1, n1, s_min, s_max, oldest, newest = _track(par, st, j)
-    return _window(st, dq, head, col, par[off + COL_A], par[off + COL_B], j, m, kb, db0, db1, lo0, n0, lo1, n1,
-                   s_min, s_max, oldest, newest, st[S_TIME], par[P_NH] * par[P_DT], int(par[P_SLIP]) != 0, out, o)
+    return _window(st, dq, head, col, par[off + COL_A], par[off + COL_B], j, track_view(par, st, j), st[S_TIME],
+                   par[P_NH] * par[P_DT], int(par[P_SLIP]) != 0, out, o)
 
 
 @njit(cache=True, error_model="numpy")
-def window_starts(par, st, dq, head, out, o):
-    """``window_start`` of every column, column ``col`` into ``out[o + NSIG*col:][:NSIG]``.
+def contact_window(par, st, dq, head, diag):
+    """Section 5, the contact window of every cell column: the signals at its window start tau0
+    (``window_start``), column ``col``'s into diag at ``layout.window_adr(par, col)``.
 
     The columns come track by track, so what all columns of a track look at is read once."""
     t = st[S_TIME]
     horizon = par[P_NH] * par[P_DT]
     ground = int(par[P_SLIP]) != 0          # the material model's signals A, B are X, Y
     off_col = int(par[P_COL_ADR])
-    jv = -1
-    m = kb = db0 = db1 = lo0 = n0 = lo1 = n1 = oldest = newest = 0
-    s_min = s_max = 0.0
+    o = window_adr(par, 0)
+    jv = 0
+    tv = track_view(par, st, 0)
     for col in range(columns_num(par)):
         off = off_col + COL_SIZE * col
         j = int(par[off + COL_TRACK])
         if j != jv:
             jv = j
-            m, kb, db0, db1, lo0, n0, lo1, n1, s_min, s_max, oldest, newest = _track(par, st, j)
-        _window(st, dq, head, col, par[off + COL_A], par[off + COL_B], j, m, kb, db0, db1, lo0, n0, lo1, n1,
-                s_min, s_max, oldest, newest, t, horizon, ground, out, o + NSIG * col)
+            tv = track_view(par, st, j)
+        _window(st, dq, head, col, par[off + COL_A], par[off + COL_B], j, tv, t, horizon, ground, diag,
+                o + NSIG * col)
 
 
 @njit(cache=True, error_model="numpy")
@@ -248,7 +256,9 @@ def fast_path_knots(par, st, dq, head, col, out):
     checking the fast path against the search and a plain scan (tests)."""
     off = int(par[P_COL_ADR]) + COL_SIZE * col
     j = int(par[off + COL_TRACK])
-    m, kb, db0, db1, lo0, n0, lo1, n1, _, _, _, newest = _track(par, st, j)
+    tv = track_view(par, st, j)
     s_now = head[SIG_S1 + j]
-    out[0] = _run_knot(st, kb, db0, lo0, n0, m, newest, 1.0, s_now - par[off + COL_A], dq[HINTS * col])
-    out[1] = _run_knot(st, kb, db1, lo1, n1, m, newest, -1.0, -(s_now + par[off + COL_B]), dq[HINTS * col + 1])
+    out[0] = _run_knot(st, tv.kb, tv.db0, tv.lo0, tv.n0, tv.m, tv.newest, 1.0, s_now - par[off + COL_A],
+                       dq[HINTS * col])
+    out[1] = _run_knot(st, tv.kb, tv.db1, tv.lo1, tv.n1, tv.m, tv.newest, -1.0, -(s_now + par[off + COL_B]),
+                       dq[HINTS * col + 1])

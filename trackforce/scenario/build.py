@@ -185,7 +185,7 @@ def _compiled(scn: Scenario) -> tuple[mujoco.MjModel, str]:
     model = copy.copy(compiled)               # mj_copyModel: each run its own model
     t = scn.terrain
     terrain = model.numeric(prefix + "tf_terrain").data
-    for k, v in enumerate((t.friction, t.shear_modulus, t.motion_resistance)):
+    for k, v in enumerate(declare.terrain_values(t.friction, t.shear_modulus, t.motion_resistance)):
         if v is not None:
             terrain[k] = float(v)
     try:

@@ -37,7 +37,7 @@ kernels) takes longer than this, i.e. when numba compiles (a cached load takes a
 class DivergedError(RuntimeError):
     """The run stopped early (exit status 3): the state or the forces went non-finite or left
     physically meaningful ranges, MuJoCo raised a warning, or the vehicle rolled over (a track
-    unloaded for 0.1 s, MODEL.md section 8). The message says when, what and the likely cause."""
+    unloaded for ``physics.step.ROLLOVER_TIME``, MODEL.md section 8). The message says when, what and the likely cause."""
 
 
 class Stopped(Exception):

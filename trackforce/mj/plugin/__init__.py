@@ -15,9 +15,10 @@ Modules: ``registration`` (``register``), ``declare`` (``attach``, ``without_plu
 """
 
 from .declare import attach, detach, output_columns, plugin_sizes, without_plugin
-from .params import pack, packed, refresh, slip_speed_eps
+from .params import pack, refresh
 from .registration import register, registered
-from .report import history_state, status
+from .report import status
+from .state import history_state, packed, slip_speed_eps
 
 __all__ = ["attach", "detach", "history_state", "output_columns", "pack", "packed", "plugin_sizes", "refresh", "register", "registered",
            "slip_speed_eps", "status", "without_plugin"]

@@ -23,12 +23,11 @@ from __future__ import annotations
 import mujoco
 
 from ...physics import outputs
-from ...physics.layout import state_doubles
-from ...physics.params import Options, history_knots
+from ...physics.params import Options
 from .. import declare
-from .layout import FORCE_BODY_SUFFIX, INSTANCE_SUFFIX, PAR_SUFFIX, PLUGIN_NAME, SENSOR_SUFFIX, Par
-from .params import parameter_block
-from .registration import register
+from .layout import (FORCE_BODY_SUFFIX, INSTANCE_SUFFIX, OPTION_KEYS, OPTIONS_SUFFIX, PAR_ROW_NUM, PAR_STATE_NUM, PAR_SUFFIX,
+                     PLUGIN_NAME, SENSOR_SUFFIX, sensor_size)
+from .params import USERDATA_KEY, options_text, parameter_block
 
 FORCE_BODY_MASS = 1e-9
 """[kg] mass of the force body (MuJoCo needs one for a body with an explicit inertial)."""
@@ -36,23 +35,27 @@ FORCE_BODY_MASS = 1e-9
 
 def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = None, slip: str | None = None,
            slip_speed_eps: float | None = None, load_iterations: int | None = None, sensor: bool = True,
-           sizes: tuple[int, int, int] | None = None) -> str:
-    """Give the vehicle under ``prefix`` (added with ``add_vehicle``) the engine plugin; returns
-    the instance name. Keywords are the kernel options (``Tracks``' keywords; None: its default);
-    ``history`` [s] sizes the state (plugin_state grows with history / timestep). ``sensor``:
-    add the sensor ``<p>tf_outputs`` (``output_columns`` values per step in sensordata; a batch
-    that records sensordata and needs only a few values is lighter without it). ``sizes``: the
-    ``plugin_sizes`` of an identical vehicle attached before (same shoes, cells, options and time
-    step), which saves the compile that measures them and the checks it makes (a wrong size or
-    an unstable setting is then found when the parameters are packed: ``pack`` raises, ``status``
-    says it)."""
+           sizes: tuple[int, int, int] | None = None, plugin: bool = True) -> str:
+    """Give the vehicle under ``prefix`` (added with ``add_vehicle``) what the force stage needs;
+    returns the plugin instance's name. Keywords are the kernel options (``physics.Options``; None:
+    its default); ``history`` [s] sizes the state. ``sensor``: add the sensor ``<p>tf_outputs``
+    (``output_columns`` values per step in sensordata; a batch that records sensordata and needs
+    only a few values is lighter without it). ``sizes``: the ``plugin_sizes`` of an identical
+    vehicle attached before (same shoes, cells, options and time step), which saves the compile
+    that measures them and the checks it makes (a wrong size or an unstable setting is then found
+    when the parameters are packed: ``pack`` raises, ``status`` says it). ``plugin=False``: no
+    plugin instance and no sensor, the options in the custom text ``<p>tf_options`` and the state
+    in ``userdata`` (grown for it): the debug path (``mj.debug``), which works without numba's JIT."""
     if spec.numeric(prefix + declare.MARKER) is None:
         raise declare.DeclarationError(f"attach: the spec has no trackforce vehicle with prefix {prefix!r} "
                                        f"(add it with trackforce.add_vehicle first)")
     if spec.numeric(prefix + PAR_SUFFIX) is not None:
         raise ValueError(f"attach: the vehicle {prefix!r} already has the engine plugin")
-    if not register():
-        raise RuntimeError("attach: the engine plugin is not available (NUMBA_DISABLE_JIT is set)")
+    if plugin:
+        from .registration import register
+
+        if not register():
+            raise RuntimeError("attach: the engine plugin is not available (NUMBA_DISABLE_JIT is set)")
     given = {"history": history, "slip": slip, "slip_speed_eps": slip_speed_eps, "load_iterations": load_iterations}
     options = Options(**{k: v for k, v in given.items() if v is not None})
     hull = spec.body(prefix + "hull")
@@ -67,8 +70,13 @@ def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = Non
         # The block's size needs the compiled vehicle; the plugin is not declared yet, so this
         # compile packs nothing of this vehicle.
         block = parameter_block(spec.copy().compile(), prefix, options)
-        sizes = (block.size, int(block[Par.STATE_NUM]), int(block[Par.ROW_NUM]) + 1)
+        sizes = (block.size, int(block[PAR_STATE_NUM]), sensor_size(int(block[PAR_ROW_NUM])))
     spec.add_numeric(name=prefix + PAR_SUFFIX, size=sizes[0])
+    if not plugin:
+        words = {**given, USERDATA_KEY: int(spec.nuserdata), "nstate": sizes[1]}
+        spec.add_text(name=prefix + OPTIONS_SUFFIX, data=options_text(words))
+        spec.nuserdata = int(spec.nuserdata) + sizes[1]
+        return prefix + INSTANCE_SUFFIX
     config = {k: str(v) for k, v in given.items() if v is not None}
     config["nstate"] = str(sizes[1])
     config["noutput"] = str(sizes[2])
@@ -83,11 +91,14 @@ def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = Non
 
 
 def plugin_sizes(spec: mujoco.MjSpec, prefix: str = "") -> tuple[int, int, int]:
-    """What ``attach`` sized for the vehicle: ``<p>tf_par`` values, plugin_state doubles, sensor
-    values (``attach(..., sizes=...)`` of an identical vehicle takes them)."""
-    instance = next(p for p in spec.plugins if p.name == prefix + INSTANCE_SUFFIX)
-    return (int(spec.numeric(prefix + PAR_SUFFIX).size), int(instance.config["nstate"]),
-            int(instance.config["noutput"]))
+    """What ``attach`` sized for the vehicle: ``<p>tf_par`` values, state doubles, sensor values
+    (0 without the plugin) (``attach(..., sizes=...)`` of an identical vehicle takes them)."""
+    npar = int(spec.numeric(prefix + PAR_SUFFIX).size)
+    instance = next((p for p in spec.plugins if p.name == prefix + INSTANCE_SUFFIX), None)
+    if instance is None:          # attach(plugin=False): the sizes are in <p>tf_options
+        words = dict(w.split("=", 1) for w in spec.text(prefix + OPTIONS_SUFFIX).data.split() if "=" in w)
+        return npar, int(words["nstate"]), 0
+    return npar, int(instance.config["nstate"]), int(instance.config["noutput"])
 
 
 def detach(spec: mujoco.MjSpec, prefix: str = "") -> None:
@@ -97,7 +108,8 @@ def detach(spec: mujoco.MjSpec, prefix: str = "") -> None:
     for sensor in list(spec.sensors):
         if sensor.type == mujoco.mjtSensor.mjSENS_PLUGIN and sensor.plugin.name == name:
             spec.delete(sensor)
-    for element in (spec.body(prefix + FORCE_BODY_SUFFIX), spec.numeric(prefix + PAR_SUFFIX)):
+    for element in (spec.body(prefix + FORCE_BODY_SUFFIX), spec.numeric(prefix + PAR_SUFFIX),
+                    spec.text(prefix + OPTIONS_SUFFIX)):
         if element is not None:
             spec.delete(element)
     for instance in list(spec.plugins):
@@ -112,21 +124,21 @@ def output_columns(model: mujoco.MjModel, prefix: str = "") -> list[str]:
 
 
 def without_plugin(spec: mujoco.MjSpec) -> mujoco.MjSpec:
-    """A copy of ``spec`` with every trackforce plugin instance and its sensor removed (force
-    bodies and ``tf_par`` stay, so the model is otherwise the same), and room in ``userdata``
-    for the histories ``Tracks.apply`` keeps: the bare scene for ``Tracks.apply`` and for timing
-    the plugin against."""
+    """A copy of ``spec`` with every trackforce plugin instance and its sensor removed: each
+    vehicle is left as ``attach(..., plugin=False)`` leaves it (force body and ``tf_par`` as they
+    were, its options in ``<p>tf_options``, its state in ``userdata``), so the model is otherwise
+    the same: the bare scene to time the plugin against, and the debug path's (``mj.debug``)."""
     bare = spec.copy()
-    ours = {p.name for p in bare.plugins if p.plugin_name == PLUGIN_NAME}
-    dt = float(bare.option.timestep)
-    for instance in bare.plugins:
-        if instance.name in ours:
-            horizon = float(instance.config.get("history", Options.history))
-            bare.nuserdata = int(bare.nuserdata) + state_doubles(history_knots(horizon, dt))
+    ours = [p for p in bare.plugins if p.plugin_name == PLUGIN_NAME]
+    names = {p.name for p in ours}
     for sensor in list(bare.sensors):
-        if sensor.type == mujoco.mjtSensor.mjSENS_PLUGIN and sensor.plugin.name in ours:
+        if sensor.type == mujoco.mjtSensor.mjSENS_PLUGIN and sensor.plugin.name in names:
             bare.delete(sensor)
-    for instance in list(bare.plugins):
-        if instance.name in ours:
-            bare.delete(instance)
+    for instance in ours:
+        prefix = instance.name[:-len(INSTANCE_SUFFIX)]
+        words = {k: instance.config[k] for k in OPTION_KEYS if k in instance.config}
+        words.update({USERDATA_KEY: int(bare.nuserdata), "nstate": instance.config["nstate"]})
+        bare.add_text(name=prefix + OPTIONS_SUFFIX, data=options_text(words))
+        bare.nuserdata = int(bare.nuserdata) + int(instance.config["nstate"])
+        bare.delete(instance)
     return bare

@@ -1,80 +1,120 @@
-"""The named layouts the engine plugin shares between Python and its callbacks.
+"""The layouts a vehicle has in a MuJoCo model, declared once by name (``physics.named.Fields``).
 
-Three blocks, each declared once as a tuple of names from which the slot numbers are derived:
+A vehicle in a compiled model is found through one address layout, the header of its custom
+numeric ``<p>tf_par`` (float64): the engine plugin's callbacks and the debug path
+(``mj.debug``) read its inputs and write its outputs through it alike (``force``).
 
-* ``Par``: the header of the model's custom numeric ``<p>tf_par`` (float64): the signature of
-  the model the parameters were packed for, the vehicle's addresses in that model, the sizes of
-  the plugin state and scratch; the packed kernel parameters (``physics.packing.pack``) follow.
-* ``State``: the head of the instance's ``plugin_state`` (float64): status and bookkeeping; then
-  the outputs of the last evaluation (the SCENARIO.md row of ``physics.outputs.write_row``, which
-  the plugin's sensor reports), the track history (``history.state_size`` doubles) and its int32
-  cache (``history.cache_size`` int32s, stored two per double).
-* ``Config``: the plugin's MJCF config attributes (``<config key=... value=.../>``), in order.
+* ``PAR_*``: the header of ``<p>tf_par``: the signature of the model the parameters were packed
+  for (``params.parameters_fit`` checks it), the vehicle's addresses in that model (bodies,
+  joints, actuators), the vehicle state's blocks (``PAR_ROW_*``, ``PAR_HISTORY_*``,
+  ``PAR_CACHE_*``: offsets in the state, as MuJoCo keeps ``*_adr``/``*_num`` in its models) and
+  the scratch size; the packed kernel parameters (``physics.packing.pack``) follow at
+  ``PAR_HEADER``.
+* The vehicle's state (float64; in the plugin instance's ``plugin_state``, or in ``userdata`` on
+  the debug path): ``ST_*`` (status and a search hint), then the blocks named in its ``tf_par``:
+  the SCENARIO.md row of the last evaluation (``physics.outputs.write_row``), the track history
+  (``physics.history``) and its int32 search hints (two per double).
+* The plugin sensor ``<p>tf_outputs``: the row, then the plugin's ``Status`` (``sensor_size``).
+* ``CONFIG``: the plugin's MJCF config attributes (``<config key=... value=.../>``), in order.
 """
 
 from __future__ import annotations
 
 from collections import namedtuple
 
-
-
-def slots(kind: str, names: list[str]):
-    """A named tuple whose fields are ``names`` and whose values are their slot numbers 0, 1, ...
-    (numba reads it as a constant: ``Par.TIMESTEP`` compiles to an integer)."""
-    return namedtuple(kind, names)(*range(len(names)))
-
+from ...physics.named import Fields
 
 PLUGIN_NAME = "trackforce.tracks"
 INSTANCE_SUFFIX = "tf_plugin"
 """A vehicle's plugin instance is named ``<p>tf_plugin``; its parameters are ``<p>tf_par``."""
 PAR_SUFFIX = "tf_par"
 FORCE_BODY_SUFFIX = "tf_force"
-"""The jointless child of ``<p>hull`` at its CoM whose ``xfrc_applied`` row the plugin writes."""
-FORMAT = 1.0
-"""``Par.FORMAT`` of parameters packed by this version (0: not packed yet)."""
-
-Par = slots("Par", [
-    "FORMAT",                   # FORMAT when packed, else 0
-    "TIMESTEP", "GX", "GY", "GZ",   # signature: opt.timestep [s], opt.gravity [m/s^2]
-    "SUBTREEMASS", "HULL_MASS", "HULL_IZ",   # signature: the hull's subtree mass, mass [kg], inertia about z [kg m^2]
-    "NQ", "NV", "NU", "NBODY",  # signature: sizes of the model packed for
-    "HULL", "BODY",             # body ids: the hull and the force body
-    "QX", "QY", "QYAW",         # qpos addresses of slide_x, slide_y, yaw
-    "DX", "DY", "DYAW",         # dof addresses of the same joints
-    "ACT_RIGHT", "ACT_LEFT",    # actuator ids of track_right, track_left
-    "SPROCKET_RIGHT", "SPROCKET_LEFT",   # dof addresses of the sprockets (-1: kinematic tracks)
-    "ROW_NUM",                  # output row doubles (physics.outputs.column_count)
-    "HISTORY_NUM", "CACHE_NUM", "DIAG_NUM",   # history doubles, cache int32s, scratch doubles
-    "STATE_NUM",                # plugin_state doubles the instance needs
-    "SENSED",                   # 1 if the instance has a sensor (the output row is kept), else 0
-])
-PAR_HEADER = len(Par)
-
-State = slots("State", [
-    "STATUS",                   # a Status
-    "NUMERIC",                  # id of <p>tf_par found at the last evaluation (a search hint)
-])
-STATE_HEADER = len(State)
-
-Config = slots("Config", ["history", "slip", "slip_speed_eps", "load_iterations", "nstate", "noutput"])
-"""``nstate`` and ``noutput`` (the sensor's dimension) are sizes that ``attach`` writes: MuJoCo asks
-for them while compiling, before the model's numerics exist."""
+"""The jointless child of ``<p>hull`` at its CoM whose ``xfrc_applied`` row the force stage writes."""
 SENSOR_SUFFIX = "tf_outputs"
 """The plugin sensor ``<p>tf_outputs``: the output row, then the plugin's Status."""
+OPTIONS_SUFFIX = "tf_options"
+"""A vehicle without the plugin keeps its options (``CONFIG``'s keys) in the custom text
+``<p>tf_options``, as ``key=value`` words."""
+FORMAT = 2.0
+"""``PAR_FORMAT`` of parameters packed by this version (0: not packed yet)."""
 
-Status = slots("Status", [
+_par = Fields()
+PAR_FORMAT = _par.add()          # FORMAT when packed, else 0
+PAR_TIMESTEP = _par.add()        # signature: opt.timestep [s]
+PAR_GRAVITY = _par.add(3)        # signature: opt.gravity [m/s^2]
+PAR_SUBTREEMASS = _par.add()     # signature: the hull's subtree mass [kg]
+PAR_HULL_MASS = _par.add()       # signature: the hull's own mass [kg]
+PAR_HULL_IZ = _par.add()         # signature: the hull's inertia about its z axis [kg m^2]
+PAR_NQ = _par.add()              # signature: sizes of the model packed for
+PAR_NV = _par.add()
+PAR_NU = _par.add()
+PAR_NBODY = _par.add()
+PAR_HULL = _par.add()            # body id of the hull
+PAR_BODY = _par.add()            # body id of the force body (its xfrc_applied row is the vehicle's)
+PAR_QPOS = _par.add(3)           # qpos addresses of slide_x, slide_y, yaw
+PAR_DOF = _par.add(3)            # dof addresses of the same joints
+PAR_ACTUATOR = _par.add(2)       # actuator ids of track_right, track_left
+PAR_SPROCKET = _par.add(2)       # dof addresses of the sprockets (-1: kinematic tracks)
+PAR_ROW_ADR = _par.add()         # the state's blocks: the output row (physics.outputs.column_count)
+PAR_ROW_NUM = _par.add()
+PAR_HISTORY_ADR = _par.add()     # the track history (physics.history.state_size doubles)
+PAR_HISTORY_NUM = _par.add()
+PAR_CACHE_ADR = _par.add()       # its search hints (physics.window.cache_size int32s, two per double)
+PAR_CACHE_NUM = _par.add()
+PAR_STATE_NUM = _par.add()       # doubles of the whole state
+PAR_DIAG_NUM = _par.add()        # doubles of the evaluation's scratch (physics.layout.diag_size)
+PAR_SENSED = _par.add()          # 1 if the vehicle has the plugin sensor (the row is kept), else 0
+PAR_HEADER = _par.size
+
+_st = Fields()
+ST_STATUS = _st.add()            # a Status
+ST_NUMERIC = _st.add()           # id of <p>tf_par found at the last evaluation (a search hint)
+ST_HEADER = _st.size
+
+
+def state_blocks(row_num: int, history_num: int, cache_num: int) -> tuple[int, int, int, int]:
+    """(row_adr, history_adr, cache_adr, state_num) of a vehicle's state: ST_HEADER doubles, the
+    output row, the history, the cache (int32, two per double)."""
+    row_adr = ST_HEADER
+    history_adr = row_adr + row_num
+    cache_adr = history_adr + history_num
+    return row_adr, history_adr, cache_adr, cache_adr + (cache_num + 1) // 2
+
+
+def sensor_status(row_num: int) -> int:
+    """Index of the status in the plugin sensor's values: after the row of ``row_num`` values."""
+    return row_num
+
+
+def sensor_size(row_num: int) -> int:
+    """Values of the plugin sensor: the row, then the status (``sensor_status``)."""
+    return sensor_status(row_num) + 1
+
+
+CONFIG = ("history", "slip", "slip_speed_eps", "load_iterations", "nstate", "noutput")
+"""The config attributes, in MuJoCo's order. ``nstate`` and ``noutput`` (the sensor's dimension)
+are sizes that ``attach`` writes: MuJoCo asks for them while compiling, before the model's
+numerics exist; the others are the kernel options (``physics.Options``)."""
+CONFIG_NSTATE = CONFIG.index("nstate")
+CONFIG_NOUTPUT = CONFIG.index("noutput")
+OPTION_KEYS = CONFIG[:CONFIG_NSTATE]
+
+
+def codes(kind: str, names: list[str]):
+    """An enumeration that numba reads as constants: a named tuple whose fields are ``names`` and
+    whose values are 0, 1, ... (``Status.OK`` compiles to an integer; ``Status._fields[code]``
+    is a code's name)."""
+    return namedtuple(kind, names)(*range(len(names)))
+
+
+Status = codes("Status", [
     "NOT_EVALUATED",            # no evaluation since the state was made or reset
     "OK",
     "ROLLOVER",                 # a track carried no load for step.ROLLOVER_TIME (forces still applied)
     "DIVERGED",                 # the state or the forces diverged: no force applied
     "NO_PARAMETERS",            # no <p>tf_par numeric for the instance: no force
     "STALE_PARAMETERS",         # tf_par was packed for another model (time step, mass, sizes): no force
-    "STATE_TOO_SMALL",          # plugin_state is smaller than the parameters need: no force
+    "STATE_TOO_SMALL",          # the state is smaller than the parameters need: no force
     "NO_STACK",                 # the mjData stack has no room for the scratch: no force
 ])
-
-
-def state_num(row_num: int, history_num: int, cache_num: int) -> int:
-    """plugin_state doubles of one instance: the head, the output row, the history, the cache
-    (int32, two per double)."""
-    return STATE_HEADER + row_num + history_num + (cache_num + 1) // 2
+"""What the force stage did for a vehicle at its last evaluation (``ST_STATUS``)."""

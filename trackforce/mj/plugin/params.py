@@ -23,13 +23,17 @@ import mujoco
 import numpy as np
 
 from ...physics import history, outputs
-from ...physics.layout import P_VEPS, diag_size, wheels_num
+from ...physics.layout import diag_size, wheels_num
 from ...physics.params import Options
 from ..declare import read_vehicle
 from ..parameters import implicit_integrator, vehicle_parameters
 from ..native import library
 from .fields import MODEL
-from .layout import FORMAT, FORCE_BODY_SUFFIX, INSTANCE_SUFFIX, PAR_HEADER, PAR_SUFFIX, Config, Par, state_num
+from .layout import (CONFIG, FORCE_BODY_SUFFIX, FORMAT, INSTANCE_SUFFIX, OPTION_KEYS, OPTIONS_SUFFIX, PAR_ACTUATOR,
+                     PAR_BODY, PAR_CACHE_ADR, PAR_CACHE_NUM, PAR_DIAG_NUM, PAR_DOF, PAR_FORMAT, PAR_GRAVITY,
+                     PAR_HEADER, PAR_HISTORY_ADR, PAR_HISTORY_NUM, PAR_HULL, PAR_HULL_IZ, PAR_HULL_MASS, PAR_NBODY,
+                     PAR_NQ, PAR_NU, PAR_NV, PAR_QPOS, PAR_ROW_ADR, PAR_ROW_NUM, PAR_SENSED, PAR_SPROCKET,
+                     PAR_STATE_NUM, PAR_SUBTREEMASS, PAR_SUFFIX, PAR_TIMESTEP, state_blocks)
 
 _lib = library()
 _lib.mj_copyModel.restype = ctypes.c_void_p
@@ -39,50 +43,71 @@ errors: dict[str, str] = {}
 """Why packing failed, by instance name (the callbacks cannot report text; ``status`` shows it)."""
 
 
-def options_of(model: mujoco.MjModel, instance: int) -> Options:
-    """The kernel options from the instance's config attributes (an absent one: Options' default)."""
-    start = int(model.plugin_attradr[instance])
-    raw = bytes(np.asarray(model.plugin_attr[start:], np.uint8)).split(b"\0")[:len(Config)]
-    given = {name: raw[slot].decode() for name, slot in Config._asdict().items() if raw[slot]}
-    kwargs = {}
-    if "history" in given:
-        kwargs["history"] = float(given["history"])
-    if "slip" in given:
-        kwargs["slip"] = given["slip"]
-    if "slip_speed_eps" in given:
-        kwargs["slip_speed_eps"] = float(given["slip_speed_eps"])
-    if "load_iterations" in given:
-        kwargs["load_iterations"] = int(given["load_iterations"])
-    return Options(**kwargs)
+USERDATA_KEY = "userdata"
+"""The key in ``<p>tf_options`` (a vehicle without the plugin) of its state's offset in
+``userdata``; ``nstate`` beside it is the state's size, as in the plugin's config."""
 
 
-def parameter_block(model: mujoco.MjModel, prefix: str, options: Options, instance: int = -1) -> np.ndarray:
+def options_words(model: mujoco.MjModel, prefix: str) -> dict[str, str]:
+    """The ``key=value`` words of the vehicle's ``<p>tf_options`` ({} if it has none)."""
+    k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TEXT, prefix + OPTIONS_SUFFIX)
+    if k < 0:
+        return {}
+    adr = int(model.text_adr[k])
+    words = bytes(model.text_data[adr:adr + int(model.text_size[k])]).rstrip(b"\0").decode().split()
+    return dict(w.split("=", 1) for w in words if "=" in w)
+
+
+def options_of(model: mujoco.MjModel, prefix: str) -> Options:
+    """The kernel options of the vehicle under ``prefix``: its plugin instance's config attributes,
+    or for a vehicle without the plugin its custom text ``<p>tf_options`` (``key=value`` words);
+    an absent one is Options' default."""
+    instance = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, prefix + INSTANCE_SUFFIX)
+    if instance >= 0:
+        start = int(model.plugin_attradr[instance])
+        raw = bytes(np.asarray(model.plugin_attr[start:], np.uint8)).split(b"\0")[:len(CONFIG)]
+        given = {name: raw[slot].decode() for slot, name in enumerate(OPTION_KEYS) if raw[slot]}
+    else:
+        given = options_words(model, prefix)
+    kinds = {"history": float, "slip": str, "slip_speed_eps": float, "load_iterations": int}
+    return Options(**{k: kinds[k](v) for k, v in given.items() if k in kinds})
+
+
+def options_text(options: dict) -> str:
+    """``<p>tf_options`` for the options given (None: the default, left out)."""
+    return " ".join(f"{k}={v}" for k, v in options.items() if v is not None)
+
+
+def parameter_block(model: mujoco.MjModel, prefix: str, options: Options, sensed: bool = True) -> np.ndarray:
     """The contents of ``<p>tf_par`` for the vehicle under ``prefix`` of a compiled model: the
-    ``layout.Par`` header, then ``physics.packing.pack`` as ``Tracks`` packs it. ``instance``: the
-    vehicle's plugin instance (-1 before it is declared)."""
+    header (``layout.PAR_*``), then ``physics.packing.pack``. ``sensed``: the force stage keeps the
+    output row (the vehicle has the plugin sensor, or no plugin: the debug path reads the row)."""
     decl = read_vehicle(model, prefix)
     dt = float(model.opt.timestep)
     par, _ = vehicle_parameters(model, decl, decl.terrain, options, dt, implicit_integrator(model))
     head = np.zeros(PAR_HEADER)
-    head[Par.FORMAT] = FORMAT
-    head[Par.TIMESTEP] = dt
-    head[[Par.GX, Par.GY, Par.GZ]] = model.opt.gravity
-    head[Par.SUBTREEMASS] = model.body_subtreemass[decl.hull]
-    head[Par.HULL_MASS] = model.body_mass[decl.hull]
-    head[Par.HULL_IZ] = model.body_inertia[decl.hull][2]
-    head[[Par.NQ, Par.NV, Par.NU, Par.NBODY]] = model.nq, model.nv, model.nu, model.nbody
-    head[Par.HULL] = decl.hull
-    head[Par.BODY] = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, prefix + FORCE_BODY_SUFFIX)
-    head[[Par.QX, Par.QY, Par.QYAW]] = decl.qpos
-    head[[Par.DX, Par.DY, Par.DYAW]] = decl.dof
-    head[[Par.ACT_RIGHT, Par.ACT_LEFT]] = decl.actuators
-    head[[Par.SPROCKET_RIGHT, Par.SPROCKET_LEFT]] = decl.sprockets
-    head[Par.ROW_NUM] = outputs.column_count(wheels_num(par, 0), wheels_num(par, 1))
-    head[Par.HISTORY_NUM] = history.state_size(par)
-    head[Par.CACHE_NUM] = history.cache_size(par)
-    head[Par.DIAG_NUM] = diag_size(par)
-    head[Par.SENSED] = instance >= 0 and bool(np.any(model.sensor_plugin == instance))
-    head[Par.STATE_NUM] = state_num(int(head[Par.ROW_NUM]), history.state_size(par), history.cache_size(par))
+    head[PAR_FORMAT] = FORMAT
+    head[PAR_TIMESTEP] = dt
+    head[PAR_GRAVITY:PAR_GRAVITY + 3] = model.opt.gravity
+    head[PAR_SUBTREEMASS] = model.body_subtreemass[decl.hull]
+    head[PAR_HULL_MASS] = model.body_mass[decl.hull]
+    head[PAR_HULL_IZ] = model.body_inertia[decl.hull][2]
+    head[[PAR_NQ, PAR_NV, PAR_NU, PAR_NBODY]] = model.nq, model.nv, model.nu, model.nbody
+    head[PAR_HULL] = decl.hull
+    head[PAR_BODY] = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, prefix + FORCE_BODY_SUFFIX)
+    head[PAR_QPOS:PAR_QPOS + 3] = decl.qpos
+    head[PAR_DOF:PAR_DOF + 3] = decl.dof
+    head[PAR_ACTUATOR:PAR_ACTUATOR + 2] = decl.actuators
+    head[PAR_SPROCKET:PAR_SPROCKET + 2] = decl.sprockets
+    row_num = outputs.column_count(wheels_num(par, 0), wheels_num(par, 1))
+    history_num, cache_num = history.state_size(par), history.cache_size(par)
+    row_adr, history_adr, cache_adr, state_num = state_blocks(row_num, history_num, cache_num)
+    head[PAR_ROW_ADR], head[PAR_ROW_NUM] = row_adr, row_num
+    head[PAR_HISTORY_ADR], head[PAR_HISTORY_NUM] = history_adr, history_num
+    head[PAR_CACHE_ADR], head[PAR_CACHE_NUM] = cache_adr, cache_num
+    head[PAR_STATE_NUM] = state_num
+    head[PAR_DIAG_NUM] = diag_size(par)
+    head[PAR_SENSED] = sensed
     return np.concatenate([head, par])
 
 
@@ -91,14 +116,16 @@ def instance_name(model: mujoco.MjModel, instance: int) -> str:
     return model.names[start:model.names.index(b"\0", start)].decode()
 
 
-def _block(model: mujoco.MjModel, instance: int, prefix: str) -> tuple[int, np.ndarray]:
-    """The numeric ``<p>tf_par`` of the instance and its contents packed from ``model``;
-    ValueError (DeclarationError, a bad config value, a size that does not fit) says why not."""
+def _block(model: mujoco.MjModel, prefix: str) -> tuple[int, np.ndarray]:
+    """The numeric ``<p>tf_par`` of the vehicle under ``prefix`` and its contents packed from
+    ``model``; ValueError (DeclarationError, a bad option, a size that does not fit) says why not."""
     k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, prefix + PAR_SUFFIX)
     if k < 0:
         raise ValueError(f"no <numeric name=\"{prefix + PAR_SUFFIX}\"> (declare the vehicle with "
                          f"trackforce.mj.plugin.attach)")
-    block = parameter_block(model, prefix, options_of(model, instance), instance)
+    instance = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, prefix + INSTANCE_SUFFIX)
+    sensed = instance < 0 or bool(np.any(model.sensor_plugin == instance))
+    block = parameter_block(model, prefix, options_of(model, prefix), sensed)
     size = int(model.numeric_size[k])
     if block.size != size:
         raise ValueError(f"numeric {prefix + PAR_SUFFIX} has {size} values, the vehicle needs {block.size} "
@@ -114,7 +141,7 @@ def _pack(model: mujoco.MjModel, instance: int, numeric_data: int) -> None:
     if not name.endswith(INSTANCE_SUFFIX):
         return
     try:
-        k, block = _block(model, instance, name[:-len(INSTANCE_SUFFIX)])
+        k, block = _block(model, name[:-len(INSTANCE_SUFFIX)])
     except ValueError as e:
         errors[name] = str(e)
         return
@@ -123,13 +150,11 @@ def _pack(model: mujoco.MjModel, instance: int, numeric_data: int) -> None:
 
 
 def pack(model: mujoco.MjModel, prefix: str = "") -> None:
-    """Pack the vehicle's parameters into ``model`` now (e.g. after writing its ``tf_terrain``);
-    raises ValueError saying why they cannot be (``refresh`` records that instead, for
-    ``status``). Thread-safe for distinct models: nothing global is read or written."""
-    instance = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, prefix + INSTANCE_SUFFIX)
-    if instance < 0:
-        raise ValueError(f"the model has no trackforce plugin instance {prefix + INSTANCE_SUFFIX!r}")
-    k, block = _block(model, instance, prefix)
+    """Pack the vehicle's parameters into ``model`` now (e.g. after writing its ``tf_terrain``;
+    a vehicle without the plugin: before the debug path steps it); raises ValueError saying why
+    they cannot be (``refresh`` records that instead, for ``status``). Thread-safe for distinct
+    models: nothing global is read or written."""
+    k, block = _block(model, prefix)
     adr = int(model.numeric_adr[k])
     model.numeric_data[adr:adr + block.size] = block
 
@@ -159,18 +184,3 @@ def refresh(model: mujoco.MjModel) -> None:
     ``opt.timestep``, gravity or masses; making an MjData does the same for a model that changed)."""
     for instance in range(model.nplugin):
         _pack(model, instance, model.numeric_data.ctypes.data)
-
-
-def packed(model: mujoco.MjModel, prefix: str = "") -> np.ndarray:
-    """The kernel parameters packed into the vehicle's ``<p>tf_par`` (``physics.params.pack``'s
-    layout; a view, all zeros before an MjData of the model was made)."""
-    k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, prefix + PAR_SUFFIX)
-    if k < 0:
-        raise KeyError(f"the model has no numeric {prefix + PAR_SUFFIX!r} (see trackforce.mj.plugin.attach)")
-    adr = int(model.numeric_adr[k])
-    return model.numeric_data[adr + PAR_HEADER:adr + int(model.numeric_size[k])]
-
-
-def slip_speed_eps(model: mujoco.MjModel, prefix: str = "") -> float:
-    """v_eps [m/s] the vehicle's parameters were packed with (its default: ``Tracks.info``)."""
-    return float(packed(model, prefix)[P_VEPS])

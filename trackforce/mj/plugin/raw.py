@@ -8,8 +8,10 @@ no process address is baked into numba's cache.
 
 from __future__ import annotations
 
+import ctypes
+
 from llvmlite import binding
-from numba import njit, types
+from numba import config, njit, types
 from numba.extending import intrinsic
 
 from ...physics.ptr import f64_ptr, i32_ptr, pointer_intrinsic
@@ -17,10 +19,20 @@ from ..native import library
 
 binding.load_library_permanently(library()._name)
 
-mj_markStack = types.ExternalFunction("mj_markStack", types.void(types.intp))
-mj_freeStack = types.ExternalFunction("mj_freeStack", types.void(types.intp))
-mj_stackAllocNum = types.ExternalFunction("mj_stackAllocNum", types.intp(types.intp, types.uintp))
-"""``mjtNum* mj_stackAllocNum(mjData*, size_t)`` (pointers passed as 64-bit integers: same ABI)."""
+if config.DISABLE_JIT:
+    # The same C functions through ctypes, for the debug path run as plain Python.
+    _lib = library()
+    mj_markStack = _lib.mj_markStack
+    mj_markStack.argtypes, mj_markStack.restype = (ctypes.c_void_p,), None
+    mj_freeStack = _lib.mj_freeStack
+    mj_freeStack.argtypes, mj_freeStack.restype = (ctypes.c_void_p,), None
+    mj_stackAllocNum = _lib.mj_stackAllocNum
+    mj_stackAllocNum.argtypes, mj_stackAllocNum.restype = (ctypes.c_void_p, ctypes.c_size_t), ctypes.c_void_p
+else:
+    mj_markStack = types.ExternalFunction("mj_markStack", types.void(types.intp))
+    mj_freeStack = types.ExternalFunction("mj_freeStack", types.void(types.intp))
+    mj_stackAllocNum = types.ExternalFunction("mj_stackAllocNum", types.intp(types.intp, types.uintp))
+    """``mjtNum* mj_stackAllocNum(mjData*, size_t)`` (pointers passed as 64-bit integers: same ABI)."""
 
 
 @intrinsic

@@ -15,7 +15,7 @@ import sys
 import mujoco
 
 from ..native import library
-from .layout import PLUGIN_NAME, Config
+from .layout import CONFIG, PLUGIN_NAME
 from .params import errors, init_instance
 
 _INIT = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int)
@@ -38,7 +38,10 @@ def registered() -> bool:
 
 
 def register() -> bool:
-    """Register ``trackforce.tracks`` with MuJoCo (idempotent). Returns whether it is registered;
+    """Register MuJoCo engine plugin ``trackforce.tracks`` for this process (idempotent; also
+    ``trackforce.register()``): models that name it can then be compiled and loaded, by
+    trackforce or by MuJoCo's own loaders (``MjModel.from_xml_path``, the viewer, a saved XML).
+    ``add_vehicle``, ``load_model``, ``Tracks`` and the scenario runs call it. Returns whether it is registered;
     False, with a one-line notice on stderr (once per process), when numba's JIT is disabled (NUMBA_DISABLE_JIT=1:
     the callbacks cannot be compiled, so models that name the plugin cannot be loaded)."""
     global _SLOT, _NOTICE_GIVEN
@@ -53,6 +56,9 @@ def register() -> bool:
                              "steps them)\n")
             _NOTICE_GIVEN = True
         return False
+    from ..._jitcache import announce_cold_compile
+
+    announce_cold_compile()
     from . import callbacks, fields, mjplugin
 
     fields.check()
@@ -66,10 +72,10 @@ def register() -> bool:
     struct = mjplugin.build()
     plugin = struct()
     lib.mjp_defaultPlugin(ctypes.byref(plugin))
-    attributes = (ctypes.c_char_p * len(Config))(*(n.encode() for n in Config._fields))
+    attributes = (ctypes.c_char_p * len(CONFIG))(*(n.encode() for n in CONFIG))
     init = _INIT(_init)
     plugin.name = PLUGIN_NAME.encode()       # kept alive by the struct (ctypes _objects)
-    plugin.nattribute = len(Config)
+    plugin.nattribute = len(CONFIG)
     plugin.attributes = ctypes.cast(attributes, ctypes.c_void_p)
     plugin.capabilityflags = mjplugin.PLUGIN_ACTUATOR | mjplugin.PLUGIN_PASSIVE | mjplugin.PLUGIN_SENSOR
     plugin.needstage = int(mujoco.mjtStage.mjSTAGE_ACC)      # sensors after both force stages

@@ -8,15 +8,17 @@ from __future__ import annotations
 
 import mujoco
 
-import numpy as np
 
-from .layout import INSTANCE_SUFFIX, PAR_SUFFIX, STATE_HEADER, Par, State, Status
+from ...physics.step import ROLLOVER_TIME
+from .layout import INSTANCE_SUFFIX, PAR_SPROCKET, PAR_SUFFIX
 from .params import errors
+from .state import parameters, status_name
 
 _MEANING = {
     "NOT_EVALUATED": "not evaluated since the MjData was made or reset (step it)",
     "OK": "ok",
-    "ROLLOVER": "a track has carried no load for 0.1 s: the vehicle is rolling over (forces still applied)",
+    "ROLLOVER": (f"a track has carried no load for {ROLLOVER_TIME:g} s: the vehicle is rolling over "
+                 f"(forces still applied)"),
     "DIVERGED": "the state or the forces diverged: no force applied",
     "NO_PARAMETERS": f"the model has no numeric <p>{PAR_SUFFIX} for this instance: no force (declare it with attach)",
     "STALE_PARAMETERS": ("the parameters were packed for another model (time step, gravity, hull mass or sizes "
@@ -33,7 +35,7 @@ def status(model: mujoco.MjModel, data: mujoco.MjData, prefix: str = "") -> str:
     instance = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, name)
     if instance < 0:
         raise KeyError(f"the model has no trackforce plugin instance {name!r} (see trackforce.mj.plugin.attach)")
-    code = Status._fields[int(data.plugin_state[model.plugin_stateadr[instance] + State.STATUS])]
+    code = status_name(model, data, prefix)
     skipped = _skipped_stage(model, prefix)
     if skipped:
         return f"{name}: NO FORCE: {skipped}"
@@ -50,7 +52,7 @@ def _skipped_stage(model: mujoco.MjModel, prefix: str) -> str:
     flags = int(model.opt.disableflags)
     bit = mujoco.mjtDisableBit
     k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, prefix + PAR_SUFFIX)
-    driven = k >= 0 and model.numeric_data[model.numeric_adr[k] + Par.SPROCKET_RIGHT] >= 0
+    driven = k >= 0 and parameters(model, prefix)[PAR_SPROCKET] >= 0
     if driven and flags & bit.mjDSBL_SPRING and flags & bit.mjDSBL_DAMPER:
         return ("both spring and damper are disabled in <option><flag>, so MuJoCo skips the passive stage where "
                 "a drivetrain's track forces are computed; enable either")
@@ -58,15 +60,3 @@ def _skipped_stage(model: mujoco.MjModel, prefix: str) -> str:
         return ("actuation is disabled in <option><flag>, so MuJoCo skips the actuator stage where the track "
                 "forces are computed; enable it")
     return ""
-
-
-def history_state(model: mujoco.MjModel, data: mujoco.MjData, prefix: str = "") -> np.ndarray:
-    """The vehicle's track history (``physics.history``'s state, slots ``physics.layout.S_*``)
-    inside ``data.plugin_state``: a view, for inspection (e.g. ``S_COUNT``, the steps committed)."""
-    instance = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, prefix + INSTANCE_SUFFIX)
-    k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, prefix + PAR_SUFFIX)
-    if instance < 0 or k < 0:
-        raise KeyError(f"the model has no trackforce plugin instance {prefix + INSTANCE_SUFFIX!r}")
-    head = model.numeric_data[model.numeric_adr[k]:]
-    start = int(model.plugin_stateadr[instance]) + STATE_HEADER + int(head[Par.ROW_NUM])
-    return data.plugin_state[start:start + int(head[Par.HISTORY_NUM])]

@@ -1,0 +1,135 @@
+"""The force stage: one vehicle evaluated in a MuJoCo model, the same for every path.
+
+``force_stage(m, d, p, st)`` takes the raw ``mjModel*`` and ``mjData*`` (as integers), the
+vehicle's ``tf_par`` block ``p`` (its header ``layout.PAR_*``, then the kernel parameters) and
+its state ``st`` (``layout.ST_*`` and the blocks ``p`` names), and
+
+1. reads its inputs: the hull's pose and velocity from qpos and qvel (the addresses in ``p``),
+   the track speeds from the ctrl of ``<p>track_right``/``<p>track_left`` (kinematic tracks) or
+   r_s times the sprockets' speeds (a drivetrain, MODEL.md section 9a);
+2. evaluates the model (``physics.step.evaluate_p``, MODEL.md sections 2-9) with its scratch on
+   the mjData stack;
+3. writes its outputs: the SCENARIO.md row into the state (``physics.outputs.write_row``; the
+   plugin sensor reports it), the world-frame wrench at the CoG (MODEL.md section 9) into the
+   ``xfrc_applied`` row of the vehicle's force body ``<p>tf_force`` (a child of the hull that
+   nothing else writes, so the hull's own row stays the user's), and a drivetrain's sprocket
+   reactions -r_s F_j added to ``qfrc_passive``; and returns a ``layout.Status``. A state or a
+   force that diverged applies no force (the row is cleared to zero).
+
+The engine plugin's compute callback calls it inside ``mj_step`` (``callbacks``), and the debug
+path calls it between ``mj_step1`` and ``mj_step2`` (``mj.debug``): one computation, written to
+the same rows. It never calls ``mju_error`` and never prints.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from ...physics import outputs, step
+from ...physics.layout import G_F1, G_F2, G_FX, G_FY, G_MZ, G_STATUS, G_VX, G_VY, P_RS, P_YAW0
+from ...physics.ptr import address, f64_ptr, i32_ptr
+from . import fields
+from .fields import DATA
+from .layout import (PAR_ACTUATOR, PAR_BODY, PAR_CACHE_ADR, PAR_DIAG_NUM, PAR_DOF, PAR_HEADER, PAR_HISTORY_ADR,
+                     PAR_QPOS, PAR_ROW_ADR, PAR_SENSED, PAR_SPROCKET, Status)
+from .raw import mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at, size_at
+
+fields.require("mjData", {"time": "mjtNum", "qpos": "mjtNum*", "qvel": "mjtNum*", "ctrl": "mjtNum*",
+                          "xfrc_applied": "mjtNum*", "qfrc_passive": "mjtNum*",
+                          "narena": "mjtSize", "pstack": "size_t", "parena": "size_t"})
+
+_D_TIME, _D_QPOS, _D_QVEL, _D_CTRL = DATA["time"], DATA["qpos"], DATA["qvel"], DATA["ctrl"]
+_D_XFRC, _D_QFRC_PASSIVE = DATA["xfrc_applied"], DATA["qfrc_passive"]
+_D_NARENA, _D_PSTACK, _D_PARENA = DATA["narena"], DATA["pstack"], DATA["parena"]
+
+WRENCH_SIZE = 6
+"""Values of an ``xfrc_applied`` row: force (F_X, F_Y, F_Z) [N], then torque [N m], world frame."""
+STACK_MARGIN = 4096
+"""[bytes] room kept free on the mjData stack beyond the scratch (frame mark, red zones, alignment)."""
+
+
+@njit(cache=True, inline="always")
+def wrench_row(d, body):
+    """Pointer to the ``xfrc_applied`` row of ``body`` in the mjData at ``d``."""
+    return f64_ptr(pointer_at(d, _D_XFRC) + 8 * WRENCH_SIZE * body)
+
+
+@njit(cache=True)
+def clear_force(d, p):
+    """Zero the vehicle's wrench row (its force body's ``xfrc_applied``)."""
+    row = wrench_row(d, int(p[PAR_BODY]))
+    for k in range(WRENCH_SIZE):
+        row[k] = 0.0
+
+
+@njit(cache=True)
+def stack_room(d):
+    """Free bytes on the mjData stack (between the arena's and the stack's used parts)."""
+    return size_at(d, _D_NARENA) - size_at(d, _D_PSTACK) - size_at(d, _D_PARENA)   # size_t: 64 bits
+
+
+@njit(cache=True, inline="always")
+def track_speeds(d, p, qvel, r_s):
+    """(Vt_1, Vt_2) [m/s]: the ctrl of the track actuators (kinematic tracks), or r_s times the
+    sprockets' angular speeds (a drivetrain, MODEL.md section 9a)."""
+    spr1 = int(p[PAR_SPROCKET])
+    if spr1 >= 0:
+        return r_s * qvel[spr1], r_s * qvel[int(p[PAR_SPROCKET + 1])]
+    ctrl = f64_ptr(pointer_at(d, _D_CTRL))
+    return ctrl[int(p[PAR_ACTUATOR])], ctrl[int(p[PAR_ACTUATOR + 1])]
+
+
+@njit(cache=True)
+def force_stage(m, d, p, st):
+    """Evaluate the vehicle of ``tf_par`` block ``p`` (a pointer) with state ``st`` (a pointer) in
+    the model and data at addresses ``m``, ``d`` (see the module docstring); returns a Status."""
+    ndiag = int(p[PAR_DIAG_NUM])
+    if stack_room(d) < 8 * ndiag + STACK_MARGIN:
+        return Status.NO_STACK
+    par = f64_ptr(address(p) + 8 * PAR_HEADER)
+    qpos = f64_ptr(pointer_at(d, _D_QPOS))
+    qvel = f64_ptr(pointer_at(d, _D_QVEL))
+    r_s = par[P_RS]
+    vt1, vt2 = track_speeds(d, p, qvel, r_s)
+    row = f64_ptr(address(st) + 8 * int(p[PAR_ROW_ADR]))
+    hist = f64_ptr(address(st) + 8 * int(p[PAR_HISTORY_ADR]))
+    cache = i32_ptr(address(st) + 8 * int(p[PAR_CACHE_ADR]))
+    t = f64_ptr(d + _D_TIME)[0]
+    x, y = qpos[int(p[PAR_QPOS])], qpos[int(p[PAR_QPOS + 1])]
+    psi = qpos[int(p[PAR_QPOS + 2])] + par[P_YAW0]
+    om = qvel[int(p[PAR_DOF + 2])]
+    mj_markStack(d)
+    diag = f64_ptr(mj_stackAllocNum(d, ndiag))
+    step.evaluate_p(par, hist, cache, diag, t, x, y, psi, qvel[int(p[PAR_DOF])], qvel[int(p[PAR_DOF + 1])], om,
+                    vt1, vt2)
+    if p[PAR_SENSED] != 0.0:
+        outputs.write_row(par, diag, row, t, x, y, psi, diag[G_VX], diag[G_VY], om, r_s)
+    kernel = diag[G_STATUS]
+    fx, fy, mz, f1, f2 = diag[G_FX], diag[G_FY], diag[G_MZ], diag[G_F1], diag[G_F2]
+    mj_freeStack(d)
+    if kernel == step.STATUS_DIVERGED or not (math.isfinite(fx) and math.isfinite(fy) and math.isfinite(mz)):
+        clear_force(d, p)
+        return Status.DIVERGED
+    wrench = wrench_row(d, int(p[PAR_BODY]))
+    wrench[0] = fx
+    wrench[1] = fy
+    wrench[2] = 0.0
+    wrench[3] = 0.0
+    wrench[4] = 0.0
+    wrench[5] = mz
+    spr1 = int(p[PAR_SPROCKET])
+    if spr1 >= 0:
+        # The ground's tractive force reacts on each sprocket as the torque -r_s F_j.
+        qfrc = f64_ptr(pointer_at(d, _D_QFRC_PASSIVE))
+        qfrc[spr1] += -r_s * f1
+        qfrc[int(p[PAR_SPROCKET + 1])] += -r_s * f2
+    return Status.ROLLOVER if kernel == step.STATUS_ROLLOVER else Status.OK
+
+
+@njit(cache=True)
+def force_stage_at(m, d, p_adr, st_adr):
+    """``force_stage`` with the ``tf_par`` block and the state at integer addresses (from Python:
+    the debug path)."""
+    return force_stage(m, d, f64_ptr(p_adr), f64_ptr(st_adr))

@@ -11,20 +11,22 @@ import math
 
 import numpy as np
 
-from .layout import (COL_A, COL_B, COL_SIZE, COL_TRACK, COL_X, GEOM_BLOCKS, GEOM_TRACK, GEOM_XC, GEOM_YC,
+from .layout import (BODY_3D, BODY_PLANAR, COL_A, COL_B, COL_SIZE, COL_TRACK, COL_X, GEOM_BLOCKS, GEOM_TRACK,
+                     GEOM_XC, GEOM_YC, NOSE_DIR, NOSE_ROW, NOSE_TRACK, NOSES, P_BODY, P_NOSE_ADR,
                      LOAD_TERMS, P_CELL_ADR, P_CELL_NUM, P_COL_ADR, P_COL_NUM, P_DT, P_FR, P_G, P_H, P_HEADER,
                      P_ITER, P_IZ, P_K, P_KNOT_CAP, P_KNOT_DS, P_KNOT_DT, P_KX, P_KY, P_LEAD, P_LG, P_LOAD_ADR,
                      P_MASS, P_MU, P_NH, P_PL, P_PW, P_RS, P_SENSOR, P_SIN_APPROACH, P_SIN_DEPARTURE, P_SLIP,
                      P_TP, P_TRAIL, P_VEPS, P_WHEEL_ADR, P_WHEEL_NUM, P_Y)
 from .loads import load_table, normal_loads
-from .params import (SLIP_MODELS, Options, Terrain, Vehicle, cell_geometry, history_knots, history_samples, knot_interval,
+from .params import (SLIP_MODELS, Noses, Options, Terrain, Vehicle, cell_geometry, history_knots, history_samples, knot_interval,
                      knot_travel, positive)
 
 def flat_parameters(vehicle: Vehicle, terrain: Terrain, options: Options, dt: float, slip_speed_eps: float,
-                    lever_origin: float = 0.0) -> np.ndarray:
+                    lever_origin: float = 0.0, noses: Noses | None = None) -> np.ndarray:
     """Flat float64 parameter array for the kernels (``layout``'s par) with v_eps =
     ``slip_speed_eps`` [m/s] at time step dt [s]; ``lever_origin`` is L_G of Eqs. 44-54 [m] (the
-    loads do not depend on it: a test checks)."""
+    loads do not depend on it: a test checks). ``noses``: the 3-D hull's (MODEL.md section 13;
+    P_BODY is then BODY_3D), None for the planar hull."""
     dt = positive("timestep", "dt", dt)
     kx, ky = vehicle.cells
     n1, n2 = vehicle.right.n, vehicle.left.n
@@ -37,7 +39,8 @@ def flat_parameters(vehicle: Vehicle, terrain: Terrain, options: Options, dt: fl
     cell_adr = wheel_adr + n1 + n2
     col_adr = cell_adr + GEOM_BLOCKS * ncell
     load_adr = col_adr + COL_SIZE * len(cols)
-    par = np.zeros(load_adr + LOAD_TERMS * (n1 + n2))
+    nose_adr = load_adr + LOAD_TERMS * (n1 + n2)
+    par = np.zeros(nose_adr + (NOSE_ROW * NOSES if noses is not None else 0))
     par[P_MASS], par[P_IZ], par[P_H], par[P_G] = vehicle.mass, vehicle.yaw_inertia, vehicle.cog_height, vehicle.gravity
     par[P_TP], par[P_MU], par[P_K], par[P_FR] = vehicle.pretension, terrain.friction, terrain.shear_modulus, terrain.motion_resistance
     par[P_VEPS], par[P_DT] = slip_speed_eps, dt
@@ -69,7 +72,14 @@ def flat_parameters(vehicle: Vehicle, terrain: Terrain, options: Options, dt: fl
     for c, (j, x) in enumerate(cols):
         lead, trail = vehicle.contact_span(j)
         col[c, COL_TRACK], col[c, COL_X], col[c, COL_A], col[c, COL_B] = j, x, lead - x, x - trail
-    par[load_adr:] = load_table(par).ravel()
+    par[load_adr:nose_adr] = load_table(par).ravel()
+    par[P_BODY] = BODY_PLANAR if noses is None else BODY_3D
+    par[P_NOSE_ADR] = nose_adr
+    if noses is not None:
+        rows = par[nose_adr:].reshape(NOSES, NOSE_ROW)
+        for k, d in enumerate(noses.directions):
+            rows[k, NOSE_TRACK] = k // 2                   # right front, right rear, left front, left rear
+            rows[k, NOSE_DIR:NOSE_DIR + 3] = d
     return par
 
 

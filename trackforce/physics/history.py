@@ -42,12 +42,12 @@ import math
 import numpy as np
 from numba import njit
 
-from .layout import (DEQUES, K_A, K_B, K_PSI, K_S, K_T, KNOT_SIZE, NSIG, P_DT, P_KNOT_CAP, P_KNOT_DS, P_KNOT_DT,
-                     P_LEAD, P_NH, P_SLIP, P_TRAIL, S_COUNT, S_DEQUE_LO, S_DEQUE_NUM, S_FRESH, S_HEAD, S_HEADCS,
-                     S_HEADF, S_HEADU, S_HEADV, S_KNOT_LO, S_KNOT_NUM, S_LAST, S_PREVCS, S_PREVF, S_PREVU, S_PREVV,
+from .layout import (BODY_3D, DEQUES, K_A, K_B, K_PSI, K_S, K_T, KNOT_SIZE, NSIG, P_BODY, P_DT, P_KNOT_CAP,
+                     P_KNOT_DS, P_KNOT_DT, P_LEAD, P_NH, P_SLIP, P_TRAIL, S_COUNT, S_DEQUE_LO, S_DEQUE_NUM, S_FRESH, S_HEAD, S_HEADCS,
+                     S_HEADF, S_HEADU, S_HEADV, S_HEADW, S_KNOT_LO, S_KNOT_NUM, S_LAST, S_PREVCS, S_PREVF, S_PREVU, S_PREVV, S_PREVW,
                      S_TIME, S_VALID, SIG_A, SIG_B, SIG_PSI, SIG_S1, deque_adr, knots_adr, knots_num,
                      state_doubles, wrap)
-from .window import cache_size
+from .window import cache_size, horizon
 
 TIME_TOL = 1e-6
 """Times within TIME_TOL dt count as equal (the time MuJoCo accumulates is a sum of steps)."""
@@ -128,7 +128,7 @@ def _trim(par, st, j, t, s_now):
     the span L_j (+ delta_j) from the travel s_now: nothing can start a window there any more."""
     m = knots_num(par)
     kb = knots_adr(par, j)
-    t_cut = t - par[P_NH] * par[P_DT] + TIME_TOL * par[P_DT]
+    t_cut = t - horizon(par) + TIME_TOL * par[P_DT]
     reach = _span(par, j) + par[P_KNOT_DS + j]
     while st[S_KNOT_NUM + j] >= 2.0:
         k1 = kb + KNOT_SIZE * wrap(int(st[S_KNOT_LO + j]) + 1, m)
@@ -141,9 +141,14 @@ def _trim(par, st, j, t, s_now):
 @njit(cache=True, error_model="numpy")
 def _knot_due(par, st, j, t, s):
     """The knot rule: the step at time t with travel s [m] is a knot of track j if the track has
-    travelled delta_j since its newest knot, or dt_max has passed since it."""
+    travelled delta_j since its newest knot, or dt_max has passed since it (for the 3-D hull only
+    if the track has moved since: a stopped track keeps its knots, section 13)."""
     k = knots_adr(par, j) + KNOT_SIZE * _newest(st, j, knots_num(par))
-    return abs(s - st[k + K_S]) >= par[P_KNOT_DS + j] or t - st[k + K_T] >= par[P_KNOT_DT] - TIME_TOL * par[P_DT]
+    travelled = abs(s - st[k + K_S])
+    if travelled >= par[P_KNOT_DS + j]:
+        return True
+    late = t - st[k + K_T] >= par[P_KNOT_DT] - TIME_TOL * par[P_DT]
+    return late and (travelled > 0.0 or int(par[P_BODY]) != BODY_3D)
 
 
 # ------------------------------------------------------------------------------------------
@@ -211,6 +216,7 @@ def rebuild(par, st, t, x, y, psi, vx, vy, om, vt1, vt2):
     st[S_PREVV], st[S_PREVV + 1], st[S_PREVV + 2], st[S_PREVV + 3] = vx, vy, vt1, vt2
     st[S_HEADF] = st[S_HEADF + 1] = st[S_PREVF] = st[S_PREVF + 1] = 0.0
     st[S_HEADU] = st[S_PREVU] = 0.0
+    st[S_HEADW] = st[S_PREVW] = om
     st[S_HEADCS], st[S_HEADCS + 1] = math.cos(psi), math.sin(psi)
     st[S_PREVCS], st[S_PREVCS + 1] = math.cos(psi - om * dt), math.sin(psi - om * dt)
     st[S_VALID] = 1.0
@@ -220,10 +226,22 @@ def rebuild(par, st, t, x, y, psi, vx, vy, om, vt1, vt2):
 
 
 @njit(cache=True, error_model="numpy")
-def head_sample(par, st, head, x, y, psi, vx, vy, vt1, vt2):
-    """Signals at the current instant, one step after the last committed one, into ``head``."""
+def head_sample(par, st, head, x, y, psi, vx, vy, om, vt1, vt2):
+    """Signals at the current instant, one step after the last committed one, into ``head``.
+
+    The planar hull's yaw and (material model) ground position are its pose (x, y, psi). The 3-D
+    hull's are integrated in its own plane by the trapezoid rule (MODEL.md section 13):
+    psi~ = integral of omega, (X~, Y~) = integral of R(psi~) (vx, vy), so that both slip models
+    carry over and, on flat level ground, equal the planar model's; (x, y, psi) are unused then."""
     dt = par[P_DT]
     pv = S_PREVV
+    if int(par[P_BODY]) == BODY_3D:
+        psi = st[S_LAST + SIG_PSI] + 0.5 * dt * (st[S_PREVW] + om)
+        if int(par[P_SLIP]) != 0:
+            c0, s0 = st[S_PREVCS], st[S_PREVCS + 1]
+            c1, s1 = math.cos(psi), math.sin(psi)
+            x = st[S_LAST + SIG_A] + 0.5 * dt * ((c0 * st[pv] - s0 * st[pv + 1]) + (c1 * vx - s1 * vy))
+            y = st[S_LAST + SIG_B] + 0.5 * dt * ((s0 * st[pv] + c0 * st[pv + 1]) + (s1 * vx + c1 * vy))
     if int(par[P_SLIP]) == 0:
         head[SIG_A] = st[S_LAST + SIG_A] + 0.5 * dt * (st[pv] + vx)
         head[SIG_B] = st[S_LAST + SIG_B] + 0.5 * dt * (st[pv + 1] + vy)
@@ -253,6 +271,7 @@ def commit_head(par, st, t):
     st[S_PREVCS] = st[S_HEADCS]
     st[S_PREVCS + 1] = st[S_HEADCS + 1]
     st[S_PREVU] = st[S_HEADU]
+    st[S_PREVW] = st[S_HEADW]
     st[S_COUNT] += 1.0
     st[S_FRESH] = 0.0
 
@@ -295,8 +314,9 @@ def sync(par, st, head, t, x, y, psi, vx, vy, om, vt1, vt2):
         for k in range(NSIG):
             head[k] = st[S_HEAD + k]
         return code
-    head_sample(par, st, head, x, y, psi, vx, vy, vt1, vt2)
+    head_sample(par, st, head, x, y, psi, vx, vy, om, vt1, vt2)
     for k in range(NSIG):
         st[S_HEAD + k] = head[k]
     st[S_HEADV], st[S_HEADV + 1], st[S_HEADV + 2], st[S_HEADV + 3] = vx, vy, vt1, vt2
+    st[S_HEADW] = om
     return code

@@ -83,7 +83,19 @@ P_CELL_NUM = _par.add()      # cells of both tracks, (n_1 + n_2) kx ky
 P_COL_ADR = _par.add()       # offset of the column rows (COL_*)
 P_COL_NUM = _par.add()       # columns: the ky cells of a shoe that share xc
 P_LOAD_ADR = _par.add()      # offset of the load table (shoes_num rows of LOAD_TERMS)
+P_BODY = _par.add()          # the hull: BODY_PLANAR (section 9) or BODY_3D (MODEL.md section 13)
+P_NOSE_ADR = _par.add()      # offset of the nose rows (NOSES rows of NOSE_ROW; the 3-D hull's)
 P_HEADER = _par.size
+
+BODY_PLANAR, BODY_3D = 0, 1
+"""P_BODY: the planar hull of sections 8-9, or the 3-D hull on MuJoCo's contacts of section 13."""
+NOSES = 4
+"""Track noses of a 3-D hull: right front, right rear, left front, left rear (MODEL.md section 13)."""
+
+_nose = Fields()
+NOSE_TRACK = _nose.add()     # the nose's track j
+NOSE_DIR = _nose.add(3)      # unit direction [-] (hull frame) the track's material runs along the nose at Vt_j > 0
+NOSE_ROW = _nose.size
 
 _geom = Fields()
 GEOM_XC = _geom.add()        # xc [m]
@@ -171,6 +183,10 @@ G_VT1 = _g.add()             # track speeds used [m/s]
 G_VT2 = _g.add()
 G_STATUS = _g.add()          # step.STATUS_* of this evaluation
 G_UNLOADED = _g.add()        # how long a track has carried no load [s] (Decision 2)
+G_FZB = _g.add()             # the 3-D hull: body-frame force F_z [N]
+G_MXB = _g.add()             # the 3-D hull: body-frame moments about the CoG M_x, M_y [N m] (M_z: G_MZ)
+G_MYB = _g.add()
+G_PULL = _g.add(4)           # the 3-D hull: vertical pulls t_11, t_n1, t_12, t_n2 of the tensions on the end wheels [N]
 G_HEADER = _g.size
 
 _shoe = Fields()
@@ -221,8 +237,44 @@ def head_adr(par):
     return window_adr(par, columns_num(par))
 
 
+_contact = Fields()
+CONTACT_C = _contact.add(3)      # the shoe's contact point c_ij, hull frame [m] (3 blocks: x, y, z)
+CONTACT_N = _contact.add(3)      # the contact normal n_ij, out of the ground, hull frame (3 blocks: x, y, z)
+CONTACT_MU = _contact.add()      # the terrain under the shoe: mu [-]
+CONTACT_INVK = _contact.add()    # 1/K [1/m]
+CONTACT_FR = _contact.add()      # f_r [-]
+CONTACT_RES = _contact.add()     # motion resistance R_ij of the shoe [N] (Eq. 65 per shoe)
+CONTACT_F = _contact.add(3)      # the shoe's force in the contact's tangent plane, hull frame [N] (x, y, z)
+CONTACT_MN = _contact.add()      # the shoe's moment about n_ij at its contact point [N m]
+CONTACT_BLOCKS = _contact.size
+"""The 3-D hull's per-shoe blocks (MODEL.md section 13): each shoes_num values at contact_adr."""
+
+_nosec = Fields()
+NOSEC_LOAD = _nosec.add()        # the nose contact's normal force N [N]
+NOSEC_C = _nosec.add(3)          # its contact point, hull frame [m] (x, y, z)
+NOSEC_N = _nosec.add(3)          # its normal out of the ground, hull frame (x, y, z)
+NOSEC_MU = _nosec.add()          # mu of the ground there [-]
+NOSEC_F = _nosec.add(3)          # the saturated shear force, hull frame [N] (x, y, z)
+NOSEC_BLOCKS = _nosec.size
+"""The 3-D hull's per-nose blocks: each NOSES values at nose_adr."""
+
+
+@njit(cache=True, inline="always")
+def contact_adr(par, block):
+    """Offset in diag of the CONTACT_* ``block`` (shoes_num values; the 3-D hull only)."""
+    return head_adr(par) + NSIG + block * shoes_num(par)
+
+
+@njit(cache=True, inline="always")
+def nose_adr(par, block):
+    """Offset in diag of the NOSEC_* ``block`` (NOSES values; the 3-D hull only)."""
+    return contact_adr(par, CONTACT_BLOCKS) + block * NOSES
+
+
 def diag_size(par) -> int:
-    """Length of the ``diag`` array for parameters ``par``."""
+    """Length of the ``diag`` array for parameters ``par`` (the 3-D hull's blocks after the head)."""
+    if int(par[P_BODY]) == BODY_3D:
+        return nose_adr(par, NOSEC_BLOCKS)
     return head_adr(par) + NSIG
 
 
@@ -250,6 +302,8 @@ S_HEADCS = _st.add(2)    # cos, sin of the head's yaw
 S_PREVCS = _st.add(2)    # cos, sin of the last committed step's yaw (the loads' previous frame)
 S_HEADU = _st.add()      # how long a track has carried no load, up to and including the head's step [s]
 S_PREVU = _st.add()      # the same at the last committed step [s]
+S_HEADW = _st.add()      # the 3-D hull: yaw rate omega (hull-frame z) at the head [rad/s]
+S_PREVW = _st.add()      # the same at the last committed step [rad/s]
 S_KNOT_LO = _st.add(2)   # per track: ring position of its oldest knot
 S_KNOT_NUM = _st.add(2)  # per track: knots held
 S_DEQUE_LO = _st.add(4)  # per deque: slot of its front (its oldest entry)

@@ -206,6 +206,32 @@ class Options:
         object.__setattr__(self, "load_iterations", int(li))
 
 
+NOSE_NAMES = ("right_front", "right_rear", "left_front", "left_rear")
+"""The 3-D hull's track noses, in the kernels' order (MODEL.md section 13)."""
+
+
+@dataclass(frozen=True)
+class Noses:
+    """The 3-D hull's track noses (MODEL.md section 13), in ``NOSE_NAMES`` order.
+
+    Attributes:
+      directions: per nose, the unit vector [-] (hull frame) along which the track's material
+        runs over the nose when its track speed is positive: backwards, down the approach run
+        (front) and up the departure run (rear).
+    """
+
+    directions: tuple[tuple[float, float, float], ...]
+
+    def __post_init__(self):
+        dirs = tuple(tuple(float(v) for v in d) for d in self.directions)
+        if len(dirs) != len(NOSE_NAMES) or any(len(d) != 3 for d in dirs):
+            raise ValueError(f"Noses.directions must hold {len(NOSE_NAMES)} 3-vectors ({', '.join(NOSE_NAMES)})")
+        for name, d in zip(NOSE_NAMES, dirs):
+            if not all(math.isfinite(v) for v in d) or abs(math.sqrt(sum(v * v for v in d)) - 1.0) > 1e-9:
+                raise ValueError(f"Noses.directions: the {name} nose's direction must be a unit vector, got {d}")
+        object.__setattr__(self, "directions", dirs)
+
+
 def cell_geometry(vehicle: Vehicle):
     """Cell centres of every loaded shoe in the vehicle frame (Fig. 2b, MODEL.md section 3).
 

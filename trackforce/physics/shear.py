@@ -60,10 +60,9 @@ def shear_stress(par, diag):
     """Section 6, the part that does not depend on the loads, for every cell: the shear factor
     s = tau / (mu p) = 1 - e^(-j/K) (Eq. 56) from its slip displacement j (CELL_SLIP) into
     CELL_SHEAR, and its unit force (ux, uy) = -s (Vsx, Vsy) / |Vs|_reg and unit moment
-    xc uy - yc ux [m] (CELL_UX, CELL_UY, CELL_UMZ); then, per shoe (its kx ky cells are
-    contiguous and share one pressure), their sums into SHOE_UX, SHOE_UY, SHOE_UMZ and the mean
-    slip displacement into SHOE_SLIP. Passes over contiguous arrays with independent
-    iterations: they vectorise (the exponential, the square root, the division)."""
+    xc uy - yc ux [m] (CELL_UX, CELL_UY, CELL_UMZ); then their sums per shoe (``shoe_sums``).
+    A pass over contiguous arrays with independent iterations: it vectorises (the exponential,
+    the square root, the division)."""
     ncell = cells_num(par)
     geom = int(par[P_CELL_ADR])
     oxc, oyc = geom + GEOM_XC * ncell, geom + GEOM_YC * ncell
@@ -81,6 +80,16 @@ def shear_stress(par, diag):
         diag[oux + cc] = ux
         diag[ouy + cc] = uy
         diag[oum + cc] = par[oxc + cc] * uy - par[oyc + cc] * ux
+    shoe_sums(par, diag)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def shoe_sums(par, diag):
+    """Per shoe (its kx ky cells are contiguous and share one pressure), the sums of its cells'
+    unit forces and moments (CELL_UX, CELL_UY, CELL_UMZ) into SHOE_UX, SHOE_UY, SHOE_UMZ, and its
+    cells' mean slip displacement into SHOE_SLIP."""
+    oj = cell_adr(par, CELL_SLIP)
+    oux, ouy, oum = cell_adr(par, CELL_UX), cell_adr(par, CELL_UY), cell_adr(par, CELL_UMZ)
     nper = int(par[P_KX]) * int(par[P_KY])
     oslip, osx, osy, osm = (shoe_adr(par, SHOE_SLIP), shoe_adr(par, SHOE_UX), shoe_adr(par, SHOE_UY),
                             shoe_adr(par, SHOE_UMZ))

@@ -23,15 +23,25 @@ from __future__ import annotations
 
 from collections import namedtuple
 
+import math
+
 from numba import njit
 
-from .layout import (COL_A, COL_B, COL_SIZE, COL_TRACK, K_A, K_B, K_PSI, K_S, K_T, KNOT_SIZE, NSIG, P_COL_ADR,
+from .layout import (BODY_3D, COL_A, COL_B, COL_SIZE, COL_TRACK, K_A, K_B, K_PSI, K_S, K_T, KNOT_SIZE, NSIG, P_BODY, P_COL_ADR,
                      P_DT, P_NH, P_SLIP, S_DEQUE_LO, S_DEQUE_NUM, S_KNOT_LO, S_KNOT_NUM, S_TIME, SIG_A, SIG_B, SIG_PSI,
                      SIG_S1, columns_num, deque_adr, knots_adr, knots_num, window_adr, wrap)
 
 HINTS = 2
 """Search hints per column in ``dq``: the age (knots before the newest) of the knot found last
 step, on the near (min) and far side."""
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def horizon(par):
+    """The window's cap in time [s]: T_h (Decision 4); none for the 3-D hull, whose windows are
+    found in track travel only (MODEL.md section 13, holding on a slope: the window of a stopped
+    track reaches back to when its material touched down, however long ago)."""
+    return math.inf if int(par[P_BODY]) == BODY_3D else par[P_NH] * par[P_DT]
 
 
 def cache_size(par) -> int:
@@ -183,11 +193,12 @@ def track_view(par, st, j):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _window(st, dq, head, col, a, b, j, tv, t, horizon, ground, out, o):
+def _window(st, dq, head, col, a, b, j, tv, t, cap, ground, out, o):
     """The contact-window search of one column (the one search; MODEL.md section 5): the latest
     knot of its track j beyond either threshold, S_j(t) - a or S_j(t) + b, then the crossing
     between it and the next; no crossing after t - T_h: the horizon (Decision 4). Signals at tau0
-    into out[o:o + NSIG]; returns tau0 [s]. ``tv``: the track's ``TrackView``."""
+    into out[o:o + NSIG]; returns tau0 [s]. ``tv``: the track's ``TrackView``; ``cap``: the
+    horizon [s] (``horizon``)."""
     m, kb, newest = tv.m, tv.kb, tv.newest
     s_now = head[SIG_S1 + j]
     thr_lo = s_now - a
@@ -200,16 +211,16 @@ def _window(st, dq, head, col, a, b, j, tv, t, horizon, ground, out, o):
         s0 = st[k0 + K_S]
         s1 = s_now if pos == newest else st[kb + KNOT_SIZE * wrap(pos + 1, m) + K_S]
         tau0 = _interpolate(st, head, kb, pos, newest, j, (thr - s0) / (s1 - s0), m, t, ground, out, o)
-        if tau0 >= t - horizon:
+        if tau0 >= t - cap:
             return tau0
     # No exit after t - T_h: the window is the horizon (Decision 4), or reaches the oldest knot.
     oldest = tv.oldest
     k0 = kb + KNOT_SIZE * oldest
     t0 = st[k0 + K_T]
     f = 0.0
-    if t0 < t - horizon:
+    if t0 < t - cap:
         t1 = t if oldest == newest else st[kb + KNOT_SIZE * wrap(oldest + 1, m) + K_T]
-        f = (t - horizon - t0) / (t1 - t0)
+        f = (t - cap - t0) / (t1 - t0)
     return _interpolate(st, head, kb, oldest, newest, j, f, m, t, ground, out, o)
 
 
@@ -222,7 +233,7 @@ def window_start(par, st, dq, head, col, out, o=0):
     off = int(par[P_COL_ADR]) + COL_SIZE * col
     j = int(par[off + COL_TRACK])
     return _window(st, dq, head, col, par[off + COL_A], par[off + COL_B], j, track_view(par, st, j), st[S_TIME],
-                   par[P_NH] * par[P_DT], int(par[P_SLIP]) != 0, out, o)
+                   horizon(par), int(par[P_SLIP]) != 0, out, o)
 
 
 @njit(cache=True, error_model="numpy")
@@ -232,7 +243,7 @@ def contact_window(par, st, dq, head, diag):
 
     The columns come track by track, so what all columns of a track look at is read once."""
     t = st[S_TIME]
-    horizon = par[P_NH] * par[P_DT]
+    cap = horizon(par)
     ground = int(par[P_SLIP]) != 0          # the material model's signals A, B are X, Y
     off_col = int(par[P_COL_ADR])
     o = window_adr(par, 0)
@@ -244,7 +255,7 @@ def contact_window(par, st, dq, head, diag):
         if j != jv:
             jv = j
             tv = track_view(par, st, j)
-        _window(st, dq, head, col, par[off + COL_A], par[off + COL_B], j, tv, t, horizon, ground, diag,
+        _window(st, dq, head, col, par[off + COL_A], par[off + COL_B], j, tv, t, cap, ground, diag,
                 o + NSIG * col)
 
 

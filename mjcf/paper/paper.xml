@@ -15,6 +15,13 @@
 
   The hull box collides with other geoms of a scene (walls, crates) but sits 0.45 m above the
   ground, so it never touches the floor; wheels and track outlines are visual only.
+
+  The same file declares the 3-D vehicle of MODEL.md section 13 (add_vehicle(..., body="3d"),
+  [vehicle] body = "3d"): trackforce then replaces the three planar joints by a free joint, puts
+  each road wheel on a sprung slide with a frictionless sphere that meets the ground through
+  MuJoCo's contacts, adds the track noses, and splits the hull's inertial below (the whole
+  vehicle's) between the hull and the wheels (trackforce/mj/body3d.py). The tf_suspension and
+  tf_wheel numerics set its running gear; the planar vehicle ignores them.
   This file carries no <option>: the scene that includes or attaches it sets the time step.
 -->
 <mujoco model="paper">
@@ -41,7 +48,9 @@
       <joint name="slide_x" type="slide" axis="1 0 0" damping="0"/>
       <joint name="slide_y" type="slide" axis="0 1 0" damping="0"/>
       <joint name="yaw" type="hinge" axis="0 0 1" damping="0"/>
-      <!-- Ixx and Iyy take no part in planar motion; they only make the inertia valid. -->
+      <!-- The whole vehicle's mass properties about its CoG. Ixx and Iyy take no part in planar
+           motion; the 3-D vehicle rolls and pitches with them (estimates, not in the paper: a
+           uniform box of the hull's size scaled to the paper's Iz). -->
       <inertial pos="0 0 0" mass="13200" diaginertia="9000 20000 22325"/>
 
       <!-- Collision body: x -2.6..2.6, y -1.35..1.35, z 0.45..2.0 m above the ground. -->
@@ -111,5 +120,18 @@
     <numeric name="tf_sprocket_radius" data="0.25"/>
     <!-- Terrain under this vehicle: mu (-), K (m), f_r (-) (Eqs. 55-65); a scene may override. -->
     <numeric name="tf_terrain" data="0.9 0.075 0"/>
+    <!-- The 3-D vehicle only (MODEL.md section 13). Each road wheel's suspension: k_s (N/m),
+         c_s (N s/m), travel (m, each way from rest): 36 mm static deflection, pitch damping
+         ratio >= 0.5. -->
+    <numeric name="tf_suspension" data="360000 30000 0.15"/>
+    <!-- r_w (m): road-wheel radius (the collision sphere's); m_w (kg): the mass that moves with
+         each wheel, an estimate (not in the paper): a dual road wheel with its hub (about 60 kg),
+         half its road arm (25 kg) and the track shoes under it (35 kg). -->
+    <numeric name="tf_wheel" data="0.3 120"/>
+    <!-- tf_track_ends (optional): "x_front z_front r_front x_rear z_rear r_rear" (m, hull frame)
+         of the track loop's end wheels (idler, sprocket), for the noses and the drawing; 6 values
+         for both tracks or 12, right then left. Absent, as here: radius r_w, centres on the
+         approach and departure runs at the hull's belly (0.45 m above the ground), that is
+         x = 1.7358 / -1.57705 m (right) and 1.8058 / -1.50705 m (left), z = -0.578 m. -->
   </custom>
 </mujoco>

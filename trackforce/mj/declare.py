@@ -2,12 +2,15 @@
 
 A trackforce vehicle in an MJCF model (see ``mjcf/paper/paper.xml``) is a hull body ``<p>hull``
 with joints ``<p>slide_x``, ``<p>slide_y`` (slides along world X, Y) and ``<p>yaw`` (hinge
-about world Z); box sites ``<p>shoe_right_<i>`` and ``<p>shoe_left_<i>`` (i = 1 front ... n
+about world Z), or, the 3-D vehicle of MODEL.md section 13 (``body3d``), a free joint
+``<p>free`` and sprung road wheels (read by ``declare3d``); box sites ``<p>shoe_right_<i>`` and ``<p>shoe_left_<i>`` (i = 1 front ... n
 rear) at the loaded shoe centres with half-sizes (pl/2, pw/2, -); an optional site
 ``<p>sensor``; actuators ``<p>track_right``, ``<p>track_left`` whose ctrl is the commanded
 track speed [m/s]; and custom numerics (units in ``NUMERICS``). ``<p>`` is the attachment
 prefix ("" for a vehicle included directly). The compiled model is the single source of truth:
-mass and yaw inertia come from the hull's subtree, gravity from ``opt.gravity``.
+mass and yaw inertia come from the hull's subtree, gravity from ``opt.gravity``. The vehicle
+frame's origin is the hull's centre of mass (planar) or the hull body's frame origin, the whole
+vehicle's CoG at rest (3-D).
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ import mujoco
 import numpy as np
 
 from ..physics.params import Terrain, Track, Vehicle
+from .declare3d import Body3D, hull_inertia, is_3d, read_body3d
 
 MARKER = "tf_vehicle"
 AXIS_TOLERANCE = 1e-5
@@ -34,6 +38,11 @@ NUMERICS = {
     "tf_departure_deg": (2, "theta_r, departure angle, right then left [deg]"),
     "tf_sprocket_radius": (1, "r_s, sprocket pitch radius [m]"),
     "tf_terrain": (3, "mu [-], K [m], f_r [-] of the ground under this vehicle"),
+    # The 3-D vehicle's (body3d; optional, MODEL.md section 13's defaults where absent):
+    "tf_suspension": (3, "k_s [N/m], c_s [N s/m], travel [m] of each road wheel's suspension"),
+    "tf_wheel": (2, "r_w [m], m_w [kg]: road-wheel radius and the mass that moves with it"),
+    "tf_track_ends": (6, "x_front z_front r_front x_rear z_rear r_rear [m, hull frame] of the track loop's end "
+                         "wheels, both tracks (or 12: right then left)"),
 }
 
 
@@ -55,6 +64,8 @@ class Declared:
     dof: tuple[int, int, int]   # dof addresses of the same joints
     actuators: tuple[int, int]  # actuator ids of track_right, track_left
     sprockets: tuple[int, int]  # dof addresses of the sprocket joints (-1, -1: kinematic tracks)
+    body: str = "planar"       # "planar" (qpos, dof: the three planar joints) or "3d" (qpos, dof: -1; see body3d)
+    body3d: Body3D | None = None  # the 3-D vehicle's free joint, wheels, noses and suspension (None: planar)
 
 
 def find_prefixes(model: mujoco.MjModel) -> list[str]:
@@ -149,17 +160,16 @@ def drivetrain(model: mujoco.MjModel, decl: "Declared") -> Drivetrain:
     return Drivetrain("servo" if gain > 0.0 else "torque", i_s, gain)
 
 
-def read_vehicle(model: mujoco.MjModel, prefix: str = "") -> Declared:
-    """The vehicle declared under ``prefix`` in a compiled model; raises DeclarationError."""
-    data = mujoco.MjData(model)
-    mujoco.mj_kinematics(model, data)
-    mujoco.mj_comPos(model, data)
-    hull = _id(model, mujoco.mjtObj.mjOBJ_BODY, prefix + "hull", "body")
+def _planar_joints(model, data, prefix, hull) -> list[int]:
+    """The planar hull's slide_x, slide_y, yaw joint ids, checked (MODEL.md section 9)."""
     joints = []
     for jn, jt, axis in (("slide_x", mujoco.mjtJoint.mjJNT_SLIDE, (1, 0, 0)),
                          ("slide_y", mujoco.mjtJoint.mjJNT_SLIDE, (0, 1, 0)),
                          ("yaw", mujoco.mjtJoint.mjJNT_HINGE, (0, 0, 1))):
-        jid = _id(model, mujoco.mjtObj.mjOBJ_JOINT, prefix + jn, "joint")
+        jid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, prefix + jn)
+        if jid < 0:
+            raise DeclarationError(f"vehicle declaration: missing joint {prefix + jn!r} (a planar hull has joints "
+                                   f"{prefix}slide_x, {prefix}slide_y, {prefix}yaw; a 3-D hull the free joint {prefix}free)")
         if model.jnt_type[jid] != jt or model.jnt_bodyid[jid] != hull:
             raise DeclarationError(f"joint {prefix + jn} must be a {'slide' if jn != 'yaw' else 'hinge'} of {prefix}hull")
         if not np.allclose(data.xaxis[jid], axis, atol=AXIS_TOLERANCE):
@@ -173,6 +183,27 @@ def read_vehicle(model: mujoco.MjModel, prefix: str = "") -> Declared:
     if abs(ipos[0]) > 1e-9 or abs(ipos[1]) > 1e-9 or np.any(np.abs(model.jnt_pos[joints[2]][:2]) > 1e-9):
         raise DeclarationError(f"{prefix}hull: its centre of mass and its yaw joint must lie on the body's z axis "
                                f"(inertial pos and joint pos with x = y = 0)")
+    return joints
+
+
+def read_vehicle(model: mujoco.MjModel, prefix: str = "") -> Declared:
+    """The vehicle declared under ``prefix`` in a compiled model, planar or 3-D; raises
+    DeclarationError."""
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    hull = _id(model, mujoco.mjtObj.mjOBJ_BODY, prefix + "hull", "body")
+    three_d = is_3d(model, prefix)
+    if three_d:
+        for jn in ("slide_x", "slide_y", "yaw"):
+            if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, prefix + jn) >= 0:
+                raise DeclarationError(f"vehicle {prefix or '(no prefix)'}: a 3-D hull ({prefix}free) has no planar "
+                                       f"joint {prefix + jn}")
+        joints = []
+        ipos = np.zeros(3)                 # the vehicle frame is the hull body's own frame
+    else:
+        joints = _planar_joints(model, data, prefix, hull)
+        ipos = model.body_ipos[hull]
     tracks = []
     angles_f = _numeric(model, prefix, "tf_approach_deg")
     angles_r = _numeric(model, prefix, "tf_departure_deg")
@@ -208,10 +239,17 @@ def read_vehicle(model: mujoco.MjModel, prefix: str = "") -> Declared:
         sensor = (float(p[0]), float(p[1]))
     cells = _numeric(model, prefix, "tf_cells")
     terr = _numeric(model, prefix, "tf_terrain")
+    body3d = None
+    if three_d:
+        try:
+            body3d = read_body3d(model, prefix, hull, (len(tracks[0].wheel_x), len(tracks[1].wheel_x)))
+        except ValueError as e:
+            raise DeclarationError(str(e)) from None
+    iz = float(hull_inertia(model, data, hull)[2, 2]) if three_d else yaw_inertia(model, data, hull)
     try:
         vehicle = Vehicle(
             mass=float(model.body_subtreemass[hull]),
-            yaw_inertia=yaw_inertia(model, data, hull),
+            yaw_inertia=iz,
             cog_height=float(_numeric(model, prefix, "tf_cog_height")[0]),
             pretension=float(_numeric(model, prefix, "tf_pretension")[0]),
             shoe_length=2.0 * hl, shoe_width=2.0 * hw,
@@ -237,9 +275,10 @@ def read_vehicle(model: mujoco.MjModel, prefix: str = "") -> Declared:
     if (sprockets[0] < 0) != (sprockets[1] < 0):
         raise DeclarationError(f"vehicle {prefix or '(no prefix)'}: declare both sprocket joints or neither")
     xm = data.xmat[hull].reshape(3, 3)
+    origin = data.xpos[hull] if three_d else data.xipos[hull]
     return Declared(prefix=prefix, vehicle=vehicle, terrain=terrain, hull=hull,
-                    origin=(float(data.xipos[hull][0]), float(data.xipos[hull][1])),
+                    origin=(float(origin[0]), float(origin[1])),
                     yaw0=float(math.atan2(xm[1, 0], xm[0, 0])), sprockets=tuple(sprockets),
-                    qpos=tuple(int(model.jnt_qposadr[j]) for j in joints),
-                    dof=tuple(int(model.jnt_dofadr[j]) for j in joints),
-                    actuators=acts)
+                    qpos=tuple(int(model.jnt_qposadr[j]) for j in joints) if joints else (-1, -1, -1),
+                    dof=tuple(int(model.jnt_dofadr[j]) for j in joints) if joints else (-1, -1, -1),
+                    actuators=acts, body="3d" if three_d else "planar", body3d=body3d)

@@ -22,10 +22,13 @@ import mujoco
 
 from ..physics import layout
 from ..physics.params import Options, history_knots
-from . import declare, edit, mujoco_warnings
+from . import body3d, declare, edit, mujoco_warnings
 from .vehicles import builtin_names, vehicle_path
 
 DRIVETRAINS = ("kinematic", "servo", "torque")
+BODIES = ("planar", "3d")
+"""add_vehicle's ``body``: the paper's planar hull (MODEL.md section 9) or the 3-D hull on sprung
+road wheels (section 13, ``body3d``)."""
 _SPROCKET_MASS = 1e-3   # kg: a sprocket body needs a mass; it is taken off the hull's
 
 
@@ -166,7 +169,7 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
                 drivetrain: str = "kinematic", sprocket_inertia: float = 40.0, servo_gain: float = 2.0e4,
                 torque_limit: float | None = 1.5e4, history: float | None = None, slip: str | None = None,
                 slip_speed_eps: float | None = None, load_iterations: int | None = None,
-                plugin: bool = True, sensor: bool = True) -> str:
+                plugin: bool = True, sensor: bool = True, body: str = "planar") -> str:
     """Attach a tracked vehicle to ``spec`` and return its prefix.
 
     Args:
@@ -182,18 +185,29 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
       sensor: with the plugin, add its sensor ``<p>tf_outputs`` (the SCENARIO.md columns in
         ``sensordata``; ``Tracks.outputs`` and ``trackforce run`` read it). A large
         ``mujoco.rollout`` batch that records sensordata is lighter without it.
+      body: "planar" (the default: the hull on slide X, slide Y and yaw joints, MODEL.md section 9)
+        or "3d" (a free hull on sprung road wheels that meet the scene's ground through MuJoCo's
+        contacts, section 13: ``body3d.make_3d``, with the spring references for the scene's
+        gravity; its CoG H above the ground z = 0 at ``pos``).
     """
     if not isinstance(prefix, str):
         raise TypeError(f"add_vehicle: prefix must be a string, got {prefix!r}")
     if spec.numeric(prefix + declare.MARKER) is not None:
         raise ValueError(f"add_vehicle: the scene already has a vehicle with prefix {prefix!r}")
+    if body not in BODIES:
+        raise ValueError(f"add_vehicle: body must be one of {', '.join(BODIES)}, got {body!r}")
     child = _load_vehicle(vehicle)
     if child.numeric(declare.MARKER) is None:
         raise declare.DeclarationError(f"add_vehicle: {vehicle!r} declares no trackforce vehicle "
                                        f"(no <numeric name=\"tf_vehicle\">)")
+    if body == "3d":
+        body3d.make_3d(child, "", gravity=float(math.hypot(*spec.option.gravity)))
     set_drivetrain(child, "", drivetrain, sprocket_inertia, servo_gain, torque_limit)
     yaw = math.radians(float(yaw_deg))
-    if yaw != 0.0:
+    if yaw != 0.0 and body == "3d":
+        qw, qz = _saved_exactly(math.cos(yaw / 2), math.sin(yaw / 2))
+        child.body("hull").quat = [qw, 0, 0, qz]
+    elif yaw != 0.0:
         # Turn the hull, and its slide axes back, so they still run along world X and Y.
         qw, qz = _saved_exactly(math.cos(yaw / 2), math.sin(yaw / 2))
         child.body("hull").quat = [qw, 0, 0, qz]

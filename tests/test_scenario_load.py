@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from trackforce.scenario.bounds import BOUNDS
+from trackforce.scenario.keys import SUSPENSION_KEYS
 from trackforce.scenario.load import check_expect_columns, load_scenario, parse_scenario
 from trackforce.scenario.messages import limit as shown_limit
 from trackforce.scenario.spec import Scenario, ScenarioError
@@ -488,6 +489,8 @@ def _with(key: str, value: float) -> dict:
     for t in tables:
         tbl = tbl.setdefault(t, {})
     tbl[name] = arrays[key](value) if key in arrays else value
+    if key.startswith("ground.") or key.removeprefix("vehicle.") in SUSPENSION_KEYS:
+        data.setdefault("vehicle", {})["body"] = "3d"   # keys of the 3-D body only
     return data
 
 

@@ -123,3 +123,25 @@ def set_terrain(spec, prefix, friction=None, shear_modulus=None, motion_resistan
 def ensure_userdata(spec: mujoco.MjSpec, size: int) -> None:
     """Make room for ``size`` doubles of track history in MjData.userdata."""
     spec.nuserdata = max(int(spec.nuserdata), int(size))
+
+
+def set_running_gear(spec: mujoco.MjSpec, prefix: str, stiffness=None, damping=None, travel=None,
+                     wheel_radius=None, wheel_mass=None) -> None:
+    """Override the 3-D body's ``tf_suspension`` (k_s [N/m], c_s [N s/m], travel [m]) and
+    ``tf_wheel`` (r_w [m], m_w [kg]) before ``body3d.make_3d``; a value left None keeps the
+    file's (or the default of MODEL.md section 13 when the file has none)."""
+    from .body3d import SUSPENSION_DEFAULT, WHEEL_DEFAULT
+
+    for name, default, given in (("tf_suspension", SUSPENSION_DEFAULT, (stiffness, damping, travel)),
+                                 ("tf_wheel", WHEEL_DEFAULT, (wheel_radius, wheel_mass))):
+        if all(v is None for v in given):
+            continue
+        num = spec.numeric(prefix + name)
+        values = list(default) if num is None else [float(v) for v in num.data]
+        if len(values) != len(default):
+            raise DeclarationError(f"numeric {prefix + name} must hold {len(default)} values, has {len(values)}")
+        values = [old if new is None else float(new) for old, new in zip(values, given)]
+        if num is None:
+            spec.add_numeric(name=prefix + name, data=values)
+        else:
+            num.data = values

@@ -13,13 +13,16 @@ slope rises towards +y (its left side is higher).
 
 from __future__ import annotations
 
+import contextlib
 import math
+import warnings
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
 from ..physics.params import Terrain
+from . import mujoco_warnings
 from .inertia import saved_quaternion, six_digits
 
 TERRAIN_PREFIX = "tf_ground_"
@@ -69,8 +72,6 @@ def merge(spec: mujoco.MjSpec, path: str | Path) -> list[str]:
     geoms (the ground) and bodies, with their assets. Asset files are made absolute, so the
     merged scene compiles and saves from anywhere. Returns the names of the merged world geoms;
     ValueError (MuJoCo's message) if the file does not load."""
-    import warnings
-
     path = Path(path).resolve()
     ground = mujoco.MjSpec.from_file(str(path))
     for kind, folder in (("hfields", ground.meshdir), ("meshes", ground.meshdir), ("skins", ground.meshdir),
@@ -82,10 +83,29 @@ def merge(spec: mujoco.MjSpec, path: str | Path) -> list[str]:
     names = [g.name for g in ground.worldbody.geoms]
     for g in world_planes(spec):
         spec.delete(g)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")       # MuJoCo's note on the empty prefix: the names are the file's
+    with _no_prefix_note():
         spec.attach(ground, frame=spec.worldbody.add_frame(), prefix="")
     return names
+
+
+@contextlib.contextmanager
+def _no_prefix_note():
+    """Without MuJoCo's note that an attachment with an empty prefix may clash with the scene's
+    names (given when attaching and at each compile): the ground's names are the file's on
+    purpose (``tf_ground_<geom>``), and a clash fails the compile, naming it."""
+    with warnings.catch_warnings(), mujoco_warnings.recording() as seen:
+        warnings.filterwarnings("ignore", message=".*empty prefix")
+        before = len(seen)
+        try:
+            yield
+        finally:
+            seen[before:] = [m for m in seen[before:] if "empty prefix" not in m]
+
+
+def compile_quietly(spec: mujoco.MjSpec) -> mujoco.MjModel:
+    """``spec.compile()`` without the empty-prefix note of a merged ground (``merge``)."""
+    with _no_prefix_note():
+        return spec.compile()
 
 
 def bumps(spec: mujoco.MjSpec, name: str = "bumps", amplitude: float = 0.1, wavelength: float = 1.0,

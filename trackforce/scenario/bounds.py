@@ -51,6 +51,7 @@ CELLS_PER_SHOE_LIMIT = 1024
 
 _FAR = "beyond any tracked vehicle"
 _TRACK_SPEED = "360 km/h, faster than any tracked vehicle"
+_SLOPE = "steeper than any tracked vehicle climbs, parks or crosses"
 
 BOUNDS: dict[str, Bound] = {
     "run.duration": Bound(None, STEP_LIMIT * TIMESTEP_RANGE[1], "s",
@@ -74,6 +75,13 @@ BOUNDS: dict[str, Bound] = {
     "vehicle.torque_limit": Bound(None, 1e9, "N m", _FAR),
     **{f"vehicle.{side}.{key}": Bound(-100.0, 100.0, "m", _FAR)
        for side in ("right", "left") for key in ("y", "wheel_x")},
+    "vehicle.suspension_stiffness": Bound(None, 1e9, "N/m", _FAR),
+    "vehicle.suspension_damping": Bound(None, 1e8, "N s/m", _FAR),
+    "vehicle.suspension_travel": Bound(None, 2.0, "m", "no road wheel travels metres"),
+    "vehicle.wheel_radius": Bound(None, 5.0, "m", _FAR),
+    "vehicle.wheel_mass": Bound(None, 1e5, "kg", _FAR),
+    "ground.grade_deg": Bound(-60.0, 60.0, "deg", _SLOPE),
+    "ground.cross_slope_deg": Bound(-60.0, 60.0, "deg", _SLOPE),
     "terrain.friction": Bound(None, 5.0, "", "no ground grips like that: rubber on dry "
                                              "concrete is about 1"),
     "terrain.shear_modulus": Bound(None, 10.0, "m", "K is centimetres: 0.075 m on paved ground"),

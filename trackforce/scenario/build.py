@@ -2,7 +2,10 @@
 plugin with the scenario's model options, and an MjData at the initial state.
 
 The overrides edit the vehicle's MJCF (an ``MjSpec``) before it is compiled, so the compiled
-model stays the single source of truth for mass properties and geometry.
+model stays the single source of truth for mass properties and geometry. With ``[vehicle]
+body = "3d"`` the vehicle becomes the 3-D hull of MODEL.md section 13 (``mj.body3d``) on the
+scenario's ``[ground]`` (``ground3d``), placed on it at the initial state (``mj.placement``);
+its force stage is not in this version yet, so its model has no engine plugin.
 """
 
 from __future__ import annotations
@@ -18,12 +21,13 @@ from typing import NamedTuple
 import mujoco
 import numpy as np
 
-from ..mj import declare, edit, plugin
+from ..mj import body3d, declare, edit, placement, plugin
 from ..mj.declare import DeclarationError
 from ..mj.plugin import layout as plugin_layout
 from ..mj.scene import set_drivetrain
 from ..mj.vehicles import builtin_names, scene_path
 from ..physics import outputs
+from . import ground3d
 from .spec import InputProfile, Scenario, ScenarioError, TerrainSpec
 
 
@@ -85,6 +89,15 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
         edit.set_terrain(spec, p, t.friction, t.shear_modulus, t.motion_resistance)
         if scn.output.sensor is not None:
             edit.set_sensor(spec, p, scn.output.sensor)
+        if vs.body == "3d":
+            edit.set_running_gear(spec, p, vs.suspension_stiffness, vs.suspension_damping, vs.suspension_travel,
+                                  vs.wheel_radius, vs.wheel_mass)
+            body3d.make_3d(spec, p)
+    except (DeclarationError, ValueError) as e:
+        raise _err(scn, "vehicle.model", str(e)) from None
+    if vs.body == "3d":
+        ground3d.build(scn, spec)
+    try:
         given = {"sprocket_inertia": vs.sprocket_inertia, "servo_gain": vs.servo_gain,
                  "torque_limit": vs.torque_limit}   # the rest: set_drivetrain's defaults
         set_drivetrain(spec, p, vs.drivetrain, **{k: v for k, v in given.items() if v is not None})
@@ -135,15 +148,21 @@ def prepare(scn: Scenario) -> Prepared:
     columns = outputs.column_names(decl.vehicle.right.n, decl.vehicle.left.n)
     check_expect_columns(scn, columns)
     ini = scn.initial
-    qx, qy, qyaw = decl.qpos
-    dx, dy, dyaw = decl.dof
-    data.qpos[qx] = ini.x - decl.origin[0]
-    data.qpos[qy] = ini.y - decl.origin[1]
-    data.qpos[qyaw] = ini.yaw - decl.yaw0
-    c, s = math.cos(ini.yaw), math.sin(ini.yaw)
-    data.qvel[dx] = c * ini.vx - s * ini.vy
-    data.qvel[dy] = s * ini.vx + c * ini.vy
-    data.qvel[dyaw] = ini.omega
+    if decl.body == "3d":
+        try:
+            placement.place(model, data, decl, ini.x, ini.y, ini.yaw, ini.vx, ini.vy, ini.omega)
+        except placement.PlacementError as e:
+            raise _err(scn, "initial.x", f"{e} (the vehicle must start on the [ground])") from None
+    else:
+        qx, qy, qyaw = decl.qpos
+        dx, dy, dyaw = decl.dof
+        data.qpos[qx] = ini.x - decl.origin[0]
+        data.qpos[qy] = ini.y - decl.origin[1]
+        data.qpos[qyaw] = ini.yaw - decl.yaw0
+        c, s = math.cos(ini.yaw), math.sin(ini.yaw)
+        data.qvel[dx] = c * ini.vx - s * ini.vy
+        data.qvel[dy] = s * ini.vx + c * ini.vy
+        data.qvel[dyaw] = ini.omega
     if decl.sprockets[0] >= 0:
         # Sprockets start turning with their tracks: at the commanded speed (servo) or rolling
         # without slip (torque).
@@ -188,6 +207,9 @@ def _compiled(scn: Scenario) -> tuple[mujoco.MjModel, str]:
     for k, v in enumerate((t.friction, t.shear_modulus, t.motion_resistance)):
         if v is not None:
             terrain[k] = float(v)
+    if scn.vehicle.body == "3d":
+        ground3d.fill_terrains(model, prefix)
+        return model, prefix
     try:
         plugin.pack(model, prefix)     # the parameters for this terrain
     except ValueError as e:
@@ -203,6 +225,8 @@ def _compile(scn: Scenario, spec: mujoco.MjSpec) -> tuple[mujoco.MjModel, str]:
     m = scn.model
     if spec.numeric(prefix + plugin_layout.PAR_SUFFIX) is not None:
         plugin.detach(spec, prefix)           # a saved scene with the plugin: the scenario's options win
+    if scn.vehicle.body == "3d":              # the 3-D force stage will attach its plugin here
+        return ground3d.compile_checked(scn, spec, prefix), prefix
     options = dict(history=m.history, slip=m.slip, slip_speed_eps=m.slip_speed_eps,
                    load_iterations=m.load_iterations)
     size_key = _size_key(spec, prefix, options)
@@ -233,7 +257,10 @@ def _model_key(scn: Scenario) -> tuple:
     built in code may hold lists; ``repr`` writes floats exactly)."""
     path = _model_path(scn)
     stamp = path.stat().st_mtime_ns if path.is_file() else None
-    return (str(path), stamp, repr(scn.vehicle), repr(scn.model), repr(scn.timestep), repr(scn.output.sensor))
+    ground = scn.ground.mjcf
+    ground_stamp = Path(ground).stat().st_mtime_ns if ground and Path(ground).is_file() else None
+    return (str(path), stamp, repr(scn.vehicle), repr(scn.model), repr(scn.timestep), repr(scn.output.sensor),
+            repr(scn.ground), ground_stamp)
 
 
 MODEL_CACHE = 8

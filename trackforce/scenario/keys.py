@@ -11,9 +11,13 @@ from typing import Any
 
 from trackforce.physics.params import SLIP_MODELS
 
-__all__ = ["DRIVETRAINS", "INPUT_COLUMNS", "INPUT_UNITS", "KEYS", "SLIP_MODELS", "SPEED_UNITS",
+__all__ = ["BODIES", "DRIVETRAINS", "INPUT_COLUMNS", "INPUT_UNITS", "KEYS", "SLIP_MODELS", "SPEED_UNITS",
            "TORQUE_UNIT", "unknown_key"]
 
+BODIES = ("planar", "3d")
+"""[vehicle] body values: the planar hull (MODEL.md section 9) or the 3-D hull (section 13)."""
+SUSPENSION_KEYS = ("suspension_stiffness", "suspension_damping", "suspension_travel", "wheel_radius", "wheel_mass")
+"""[vehicle] keys of the 3-D body's running gear (MODEL.md section 13)."""
 DRIVETRAINS = ("kinematic", "servo", "torque")
 """[vehicle] drivetrain values (MODEL.md section 9a)."""
 SPEED_UNITS = ("m/s", "km/h", "rad/s", "rpm")
@@ -27,14 +31,15 @@ INPUT_COLUMNS = ("time", "right", "left")
 _TRACK_KEYS = ("y", "wheel_x", "approach_angle_deg", "departure_angle_deg")
 
 KEYS: dict[str, tuple[str, ...]] = {
-    "": ("run", "vehicle", "terrain", "model", "initial", "input", "output", "expect"),
+    "": ("run", "vehicle", "terrain", "ground", "model", "initial", "input", "output", "expect"),
     "run": ("duration", "timestep"),
     "vehicle": ("model", "mass", "yaw_inertia", "cog_height", "pretension", "shoe_length",
                 "shoe_width", "cells", "sprocket_radius", "drivetrain", "sprocket_inertia",
-                "servo_gain", "torque_limit", "right", "left"),
+                "servo_gain", "torque_limit", "right", "left", "body") + SUSPENSION_KEYS,
     "vehicle.right": _TRACK_KEYS,
     "vehicle.left": _TRACK_KEYS,
     "terrain": ("friction", "shear_modulus", "motion_resistance"),
+    "ground": ("grade_deg", "cross_slope_deg", "mjcf", "terrain"),
     "model": ("slip", "slip_speed_eps", "history", "load_iterations"),
     "initial": ("x", "y", "yaw_deg", "vx", "vy", "omega"),
     "input": INPUT_COLUMNS + ("unit", "csv"),
@@ -42,7 +47,8 @@ KEYS: dict[str, tuple[str, ...]] = {
     "expect": ("final", "max", "min"),
 }
 """Every table and the keys it may hold; "" is the top level. [expect.final|max|min] hold
-column names, which are known only with the vehicle (``tables.check_expect_columns``)."""
+column names, which are known only with the vehicle (``tables.check_expect_columns``);
+[ground.terrain] holds ground geom names, each a table of [terrain]'s keys."""
 
 
 def unknown_key(key: str, value: Any, dotted: str) -> str:

@@ -26,10 +26,10 @@ from trackforce.scenario.keys import (DRIVETRAINS, INPUT_UNITS, SLIP_MODELS, SPE
                                       TORQUE_UNIT)
 from trackforce.scenario.messages import describe, shorten, show
 from trackforce.scenario.reader import Reader
-from trackforce.scenario.spec import Scenario, ScenarioError
+from trackforce.scenario.spec import GroundSpec, Scenario, ScenarioError
 from trackforce.scenario.tables import (builtin_vehicle_names, check_expect_columns, read_expect,
-                                        read_initial, read_input, read_model, read_output,
-                                        read_terrain, read_vehicle)
+                                        read_ground, read_initial, read_input, read_model,
+                                        read_output, read_terrain, read_vehicle)
 
 __all__ = [
     "BOUNDS",
@@ -102,6 +102,7 @@ def parse_scenario(data: dict, path: str | os.PathLike | None = None) -> Scenari
 
     vehicle = read_vehicle(r, r.table(data, "vehicle"))
     terrain = read_terrain(r, r.table(data, "terrain"))
+    ground = read_ground(r, r.table(data, "ground"), vehicle) if "ground" in data else GroundSpec()
     model = read_model(r, r.table(data, "model"))
     initial = read_initial(r, r.table(data, "initial"))
     if "input" not in data:
@@ -111,7 +112,7 @@ def parse_scenario(data: dict, path: str | os.PathLike | None = None) -> Scenari
     output = read_output(r, r.table(data, "output"), duration)
     expect = read_expect(r, r.table(data, "expect"))
     scn = Scenario(duration=duration, input=inp, timestep=timestep, vehicle=vehicle,
-                   terrain=terrain, model=model, initial=initial, output=output, expect=expect,
+                   terrain=terrain, ground=ground, model=model, initial=initial, output=output, expect=expect,
                    path=None if path is None else Path(path))
     if timestep is not None:
         check_timestep(scn, timestep)

@@ -76,6 +76,13 @@ class VehicleSpec:
     torque_limit: float | None = None
     right: TrackOverrides = field(default_factory=TrackOverrides)
     left: TrackOverrides = field(default_factory=TrackOverrides)
+    body: str = "planar"
+    """"planar" (MODEL.md section 9) or "3d" (section 13: free hull on sprung road wheels)."""
+    suspension_stiffness: float | None = None   # k_s [N/m] ("3d" only, like the four below)
+    suspension_damping: float | None = None     # c_s [N s/m]
+    suspension_travel: float | None = None      # [m] each way from rest
+    wheel_radius: float | None = None           # r_w [m]
+    wheel_mass: float | None = None             # m_w [kg]
 
 
 @dataclass(frozen=True)
@@ -85,6 +92,18 @@ class TerrainSpec:
     friction: float | None = None
     shear_modulus: float | None = None
     motion_resistance: float | None = None
+
+
+@dataclass(frozen=True)
+class GroundSpec:
+    """[ground] (``vehicle.body = "3d"`` only): a tilted plane (grade and cross slope [deg]) or
+    the world of an MJCF file (``mjcf``: an absolute path), and terrains of single ground geoms
+    (``terrain``: geom name -> TerrainSpec; a value left out is the vehicle's)."""
+
+    grade_deg: float = 0.0
+    cross_slope_deg: float = 0.0
+    mjcf: str | None = None
+    terrain: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -153,6 +172,7 @@ class Scenario:
     timestep: float | None = None
     vehicle: VehicleSpec = field(default_factory=VehicleSpec)
     terrain: TerrainSpec = field(default_factory=TerrainSpec)
+    ground: GroundSpec = field(default_factory=GroundSpec)
     model: ModelSpec = field(default_factory=ModelSpec)
     initial: InitialState = field(default_factory=InitialState)
     output: OutputSpec = field(default_factory=OutputSpec)

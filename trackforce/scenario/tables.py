@@ -1,7 +1,7 @@
 """Reading each table of a scenario file (SCENARIO.md) into its part of :class:`~.spec.Scenario`.
 
-One function per table (``read_vehicle``, ``read_terrain``, ``read_model``, ``read_initial``,
-``read_input``, ``read_output``, ``read_expect``), each given a :class:`~.reader.Reader` and the
+One function per table (``read_vehicle``, ``read_terrain``, ``read_ground``, ``read_model``,
+``read_initial``, ``read_input``, ``read_output``, ``read_expect``), each given a :class:`~.reader.Reader` and the
 table; ``load.parse_scenario`` calls them in file order. Column names in ``[expect]`` are known
 only once the vehicle is set up (one ``load_*`` column per road wheel), so they are checked
 separately by :func:`check_expect_columns`.
@@ -17,19 +17,20 @@ from typing import Any
 
 import numpy as np
 
-from trackforce.scenario.bounds import CELLS_PER_SHOE_LIMIT, INPUT_BOUNDS, violation, within
+from trackforce.scenario.bounds import BOUNDS, CELLS_PER_SHOE_LIMIT, INPUT_BOUNDS, violation, within
 from trackforce.scenario.files import file_kind, os_reason
 from trackforce.scenario.input_csv import read_input_csv
-from trackforce.scenario.keys import (DRIVETRAINS, INPUT_COLUMNS, INPUT_UNITS, SLIP_MODELS,
-                                      SPEED_UNITS, TORQUE_UNIT)
+from trackforce.scenario.keys import (BODIES, DRIVETRAINS, INPUT_COLUMNS, INPUT_UNITS, KEYS,
+                                      SLIP_MODELS, SPEED_UNITS, SUSPENSION_KEYS, TORQUE_UNIT,
+                                      unknown_key)
 from trackforce.scenario.messages import count, show
 from trackforce.scenario.reader import Reader
-from trackforce.scenario.spec import (Expectations, InitialState, InputProfile, ModelSpec,
-                                      OutputSpec, Scenario, ScenarioError, TerrainSpec,
+from trackforce.scenario.spec import (Expectations, GroundSpec, InitialState, InputProfile,
+                                      ModelSpec, OutputSpec, Scenario, ScenarioError, TerrainSpec,
                                       TrackOverrides, VehicleSpec)
 
-__all__ = ["builtin_vehicle_names", "check_expect_columns", "read_expect", "read_initial",
-           "read_input", "read_model", "read_output", "read_terrain", "read_vehicle"]
+__all__ = ["builtin_vehicle_names", "check_expect_columns", "read_expect", "read_ground",
+           "read_initial", "read_input", "read_model", "read_output", "read_terrain", "read_vehicle"]
 
 _FALLBACK_BUILTINS = ("paper",)
 """The built-in vehicles named when ``trackforce.mj`` cannot be imported."""
@@ -79,6 +80,11 @@ def read_vehicle(r: Reader, tbl: dict) -> VehicleSpec:
                                            f"(the forces converge by 4 x 4), got {cells[0] * cells[1]}")
         values["cells"] = (cells[0], cells[1])
     values["drivetrain"] = r.choice(tbl, "vehicle.drivetrain", DRIVETRAINS) or VehicleSpec.drivetrain
+    values["body"] = r.choice(tbl, "vehicle.body", BODIES) or VehicleSpec.body
+    for key in SUSPENSION_KEYS:
+        values[key] = r.number(tbl, f"vehicle.{key}", **({"ge": 0.0} if key == "suspension_damping" else {"gt": 0.0}))
+        if values[key] is not None and values["body"] != "3d":
+            raise r.error(f"vehicle.{key}", 'applies to body = "3d" only (the planar hull has no suspension)')
     right = _track(r, r.table(tbl, "right", "vehicle.right"), "vehicle.right")
     left = _track(r, r.table(tbl, "left", "vehicle.left"), "vehicle.left")
     return VehicleSpec(model=model, right=right, left=left, **values)
@@ -147,6 +153,55 @@ def read_terrain(r: Reader, tbl: dict) -> TerrainSpec:
     return TerrainSpec(friction=r.number(tbl, "terrain.friction", ge=0.0),
                        shear_modulus=r.number(tbl, "terrain.shear_modulus", gt=0.0),
                        motion_resistance=r.number(tbl, "terrain.motion_resistance", ge=0.0))
+
+
+def read_ground(r: Reader, tbl: dict, vehicle: VehicleSpec) -> GroundSpec:
+    """[ground]: a tilted plane or an MJCF file's world, and per-geom terrains (3-D body only)."""
+    if vehicle.body != "3d":
+        raise r.error("ground", 'needs [vehicle] body = "3d": the planar mode assumes flat, level '
+                                "ground (MODEL.md section 13)")
+    grade = r.number(tbl, "ground.grade_deg")
+    cross = r.number(tbl, "ground.cross_slope_deg")
+    mjcf = None
+    if "mjcf" in tbl:
+        if grade is not None or cross is not None:
+            raise r.error("ground.mjcf", "give either mjcf or grade_deg / cross_slope_deg, not both "
+                                         "(tilt the file's ground in the file)")
+        mjcf = _mjcf_file(r, r.string(tbl, "ground.mjcf"))
+    terrains = {}
+    sub = r.table(tbl, "terrain", "ground.terrain")
+    for name in sub:
+        dotted = f"ground.terrain.{name}"
+        geom = r.table(sub, name, dotted)
+        for key, value in geom.items():
+            if key not in KEYS["terrain"]:
+                raise r.error(f"{dotted}.{key}", unknown_key(key, value, "terrain"))
+        values = {}
+        for key, sign in (("friction", {"ge": 0.0}), ("shear_modulus", {"gt": 0.0}),
+                          ("motion_resistance", {"ge": 0.0})):
+            values[key] = r.number(geom, f"{dotted}.{key}", **sign)
+            bound = BOUNDS[f"terrain.{key}"]
+            if values[key] is not None and not within(bound, values[key]):
+                raise r.error(f"{dotted}.{key}", violation(bound, values[key], geom[key]))
+        terrains[name] = TerrainSpec(**values)
+    return GroundSpec(grade_deg=grade or 0.0, cross_slope_deg=cross or 0.0, mjcf=mjcf, terrain=terrains)
+
+
+def _mjcf_file(r: Reader, value: str) -> str:
+    """An MJCF file named in the scenario (relative to its folder), made absolute; it must exist."""
+    key = "ground.mjcf"
+    if not value.strip():
+        raise r.error(key, "must name an MJCF file, got ''")
+    target = r.resolve(value)
+    try:
+        mode = os.stat(target).st_mode
+    except FileNotFoundError:
+        raise r.error(key, f"no such file: {target}") from None
+    except OSError as err:
+        raise r.error(key, f"cannot read {target}: {os_reason(err)}") from None
+    if not stat.S_ISREG(mode):
+        raise r.error(key, f"is {file_kind(mode)}, not an MJCF file: {target}")
+    return str(target)
 
 
 def read_model(r: Reader, tbl: dict) -> ModelSpec:

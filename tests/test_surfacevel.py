@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-import importlib.util
 import math
 import os
+import runpy
+import types
 
 import mujoco
 import numpy as np
@@ -19,10 +20,7 @@ SHOE_HALF = 0.207          # pl / 2, m
 
 @pytest.fixture(scope="module")
 def peer():
-    spec = importlib.util.spec_from_file_location("surfacevel_peer", PEER_PY)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return types.SimpleNamespace(**runpy.run_path(PEER_PY))    # tools/ is not a package
 
 
 def _drive(peer, right, left, seconds=2.0, ground="flat"):

@@ -77,15 +77,22 @@ def load(ground: str = "flat", settle_s: float = SETTLE_S):
     return model, data
 
 
+def hull_axes(data) -> np.ndarray:
+    """The hull's axes (columns, world frame) at the current qpos (xmat lags a step after mj_step)."""
+    r = np.zeros(9)
+    mujoco.mju_quat2Mat(r, data.qpos[3:7])
+    return r.reshape(3, 3)
+
+
 def yaw(data) -> float:
-    """Heading of the hull, rad (about world z, counter-clockwise positive)."""
-    w, x, y, z = data.qpos[3:7]
-    return float(np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)))
+    """Heading of the hull [rad]: its x axis seen from above, counter-clockwise from world x."""
+    axes = hull_axes(data)
+    return math.atan2(float(axes[1, 0]), float(axes[0, 0]))
 
 
 def body_velocity(data) -> np.ndarray:
-    """Hull CoG velocity in the hull frame: (vx forward, vy left, vz up), m/s."""
-    return data.xmat[1].reshape(3, 3).T @ data.qvel[0:3]
+    """Hull CoG velocity [m/s] in the hull's axes: (vx forward, vy left, vz up)."""
+    return hull_axes(data).T @ data.qvel[:3]
 
 
 def normal_force(model, data) -> float:

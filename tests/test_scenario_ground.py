@@ -154,3 +154,23 @@ def test_bumps_are_the_documented_heightfield():
         want = 0.1 * math.sin(2 * math.pi * x) * math.sin(2 * math.pi * y)
         assert ground.height(model, data, x, y) == pytest.approx(want, abs=2e-3), (x, y)
     assert geom.name == "bumps"
+
+
+def test_a_saved_3d_model_runs_as_saved(tmp_path):
+    import warnings
+
+    from trackforce.mj.scene import add_vehicle
+
+    spec = mujoco.MjSpec()
+    spec.option.timestep = 0.001
+    spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")          # MuJoCo's note on the empty prefix
+        add_vehicle(spec, "paper", body="3d", plugin=False)
+        write(tmp_path, spec.to_xml(), "saved.xml")
+    model = '[vehicle]\nmodel = "saved.xml"\n'
+    prep = runner.prepare(load_scenario(write(tmp_path, HEAD + model + 'body = "3d"\n[output]\nsensor = [1.0, 0.5]\n' + INPUT)))
+    assert prep.decl.body == "3d" and prep.decl.vehicle.sensor == (1.0, 0.5)
+    assert prep.model.body_subtreemass[prep.decl.hull] == pytest.approx(M)
+    bad(tmp_path, HEAD + model + INPUT, '[vehicle] body: ')
+    bad(tmp_path, HEAD + model + 'body = "3d"\nmass = 1e4\n' + INPUT, "[vehicle] mass: ")

@@ -79,7 +79,7 @@ def set_track(spec, prefix, side, y=None, wheel_x=None):
     relative to the hull's CoM]. Sites are rebuilt when the wheel count changes."""
     body = _hull(spec, prefix)
     sites = _shoe_sites(spec, prefix, side)
-    ipos = np.array(body.ipos, float)
+    ipos = _frame_origin(spec, prefix, body)
     if not sites:
         raise DeclarationError(f"missing sites {prefix}shoe_{side}_*")
     z = float(sites[0].pos[2])
@@ -95,9 +95,15 @@ def set_track(spec, prefix, side, y=None, wheel_x=None):
                       type=mujoco.mjtGeom.mjGEOM_BOX, group=3, rgba=[0.9, 0.6, 0.1, 1])
 
 
+def _frame_origin(spec, prefix, body) -> np.ndarray:
+    """Where the vehicle frame's origin (the CoG) sits in the hull body's frame: the hull's centre
+    of mass (planar), or its frame origin (the 3-D hull, whose own CoM is off the vehicle's)."""
+    return np.zeros(3) if spec.joint(prefix + "free") is not None else np.array(body.ipos, float)
+
+
 def set_sensor(spec, prefix, xy):
     body = _hull(spec, prefix)
-    ipos = np.array(body.ipos, float)
+    ipos = _frame_origin(spec, prefix, body)
     s = spec.site(prefix + "sensor")
     pos = [xy[0] + ipos[0], xy[1] + ipos[1], 0.0]
     if s is None:

@@ -63,6 +63,8 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
         raise _err(scn, "vehicle.model", f"{str(path)!r} must declare exactly one trackforce vehicle "
                    f"(a <numeric name=\"tf_vehicle\">), found {len(prefixes)}")
     p = prefixes[0]
+    if spec.joint(p + "free") is not None:
+        _saved_3d(scn, path, p)
     try:
         if vs.mass is not None:
             edit.set_mass(spec, p, vs.mass)
@@ -89,7 +91,7 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
         edit.set_terrain(spec, p, t.friction, t.shear_modulus, t.motion_resistance)
         if scn.output.sensor is not None:
             edit.set_sensor(spec, p, scn.output.sensor)
-        if vs.body == "3d":
+        if vs.body == "3d" and spec.joint(p + "free") is None:
             edit.set_running_gear(spec, p, vs.suspension_stiffness, vs.suspension_damping, vs.suspension_travel,
                                   vs.wheel_radius, vs.wheel_mass)
             body3d.make_3d(spec, p)
@@ -106,6 +108,25 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
     if scn.timestep is not None:
         spec.option.timestep = scn.timestep
     return spec
+
+
+_BUILT_FROM = ("mass", "yaw_inertia", "cog_height", "pretension", "shoe_length", "shoe_width",
+               "suspension_stiffness", "suspension_damping", "suspension_travel", "wheel_radius", "wheel_mass")
+"""[vehicle] keys that the 3-D body is built from (its inertia split, wheel stations, springs)."""
+
+
+def _saved_3d(scn: Scenario, path: Path, prefix: str) -> None:
+    """A model file holding a 3-D vehicle already (a saved model): it runs as saved, with
+    ``body = "3d"``; the keys it was built from cannot change it (edit its planar declaration)."""
+    vs = scn.vehicle
+    if vs.body != "3d":
+        raise _err(scn, "vehicle.body", f"{str(path)!r} holds a 3-D vehicle (the free joint {prefix}free): "
+                   f'set body = "3d"')
+    given = [k for k in _BUILT_FROM if getattr(vs, k) is not None]
+    given += [f"{side}.{k}" for side in ("right", "left") for k, v in vars(getattr(vs, side)).items() if v is not None]
+    if given:
+        raise _err(scn, f"vehicle.{given[0]}", f"{str(path)!r} holds a 3-D vehicle already built: the keys it was "
+                   f"built from cannot change it (override its planar declaration instead)")
 
 
 def mujoco_message(err: Exception) -> str:

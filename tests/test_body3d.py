@@ -297,3 +297,30 @@ def test_inertia_helpers_are_the_parallel_axis_theorem():
     r = r.reshape(3, 3)
     assert np.allclose(r @ np.diag(moments) @ r.T, whole.inertia, rtol=1e-5)
     assert all(inertia.six_digits(v) == v for v in quat)
+
+
+def test_across_a_slope_the_tracks_split_the_weight_as_section_13_says():
+    """Held at the ground under the CoG by a force along the plane (what the tracks' shear will
+    do), the track totals are W cos(phi)/2 +- W H sin(phi)/B within 3 % (MODEL.md section 13)."""
+    phi = 15.0
+    model = scene(cross=phi).compile()
+    decl = declare.read_vehicle(model, "a/")
+    data = mujoco.MjData(model)
+    placement.place(model, data, decl, 0.0, 0.0, 0.0)
+    n = ground.slope_frame(0.0, phi)[:, 2]
+    g = model.opt.gravity
+    hold = -M * (g - (g @ n) * n)
+    pulls = normal_loads(decl.vehicle, 0.0, 0.0, (0.0, 0.0)).pulls
+    dofs = decl.body3d.wheel_dof
+    for _ in range(3000):
+        data.qfrc_applied[:] = 0.0
+        data.qfrc_applied[[dofs[0], dofs[4], dofs[5], dofs[9]]] = pulls
+        mujoco.mj_kinematics(model, data)
+        foot = data.xpos[decl.hull] - H * data.xmat[decl.hull].reshape(3, 3)[:, 2]
+        mujoco.mj_applyFT(model, data, hold, np.zeros(3), foot, decl.hull, data.qfrc_applied)
+        mujoco.mj_step(model, data)
+    loads = wheel_loads(model, data, decl)
+    w, s = M * G, math.sin(math.radians(phi))
+    downhill, uphill = w * math.cos(math.radians(phi)) / 2 + w * H * s / 2.24, w * math.cos(math.radians(phi)) / 2 - w * H * s / 2.24
+    assert loads[:5].sum() == pytest.approx(downhill, rel=0.03)     # the right track is downhill (+y rises)
+    assert loads[5:].sum() == pytest.approx(uphill, rel=0.03)

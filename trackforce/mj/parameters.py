@@ -25,7 +25,8 @@ def vehicle_parameters(model: mujoco.MjModel, decl: Declared, terrain: Terrain, 
     name = decl.prefix or "(no prefix)"
     if decl.body != "planar":
         raise ValueError(f"trackforce: vehicle {name} has the 3-D body (MODEL.md section 13), whose force stage this "
-                         f"version does not have yet: build it with add_vehicle(..., body=\"3d\", plugin=False)")
+                         f"version does not have yet: neither the engine plugin nor Tracks can drive it (build it "
+                         f"with add_vehicle(..., body=\"3d\", plugin=False))")
     drive = drivetrain(model, decl)
     eps = options.slip_speed_eps
     try:

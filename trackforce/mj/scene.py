@@ -188,7 +188,8 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
       body: "planar" (the default: the hull on slide X, slide Y and yaw joints, MODEL.md section 9)
         or "3d" (a free hull on sprung road wheels that meet the scene's ground through MuJoCo's
         contacts, section 13: ``body3d.make_3d``, with the spring references for the scene's
-        gravity; its CoG H above the ground z = 0 at ``pos``).
+        gravity; its CoG H above the ground z = 0 at ``pos``). Its force stage is not in this
+        version yet: "3d" needs ``plugin=False`` (ValueError otherwise).
     """
     if not isinstance(prefix, str):
         raise TypeError(f"add_vehicle: prefix must be a string, got {prefix!r}")

@@ -80,7 +80,7 @@ def set_track(spec, prefix, side, y=None, wheel_x=None):
     relative to the hull's CoM]. Sites are rebuilt when the wheel count changes."""
     body = _hull(spec, prefix)
     sites = _shoe_sites(spec, prefix, side)
-    ipos = np.array(body.ipos, float)
+    ipos = _frame_origin(spec, prefix, body)
     if not sites:
         raise DeclarationError(f"missing sites {prefix}shoe_{side}_*")
     z = float(sites[0].pos[2])
@@ -96,9 +96,15 @@ def set_track(spec, prefix, side, y=None, wheel_x=None):
                       type=mujoco.mjtGeom.mjGEOM_BOX, group=3, rgba=[0.9, 0.6, 0.1, 1])
 
 
+def _frame_origin(spec, prefix, body) -> np.ndarray:
+    """Where the vehicle frame's origin (the CoG) sits in the hull body's frame: the hull's centre
+    of mass (planar), or its frame origin (the 3-D hull, whose own CoM is off the vehicle's)."""
+    return np.zeros(3) if spec.joint(prefix + "free") is not None else np.array(body.ipos, float)
+
+
 def set_sensor(spec, prefix, xy):
     body = _hull(spec, prefix)
-    ipos = np.array(body.ipos, float)
+    ipos = _frame_origin(spec, prefix, body)
     s = spec.site(prefix + "sensor")
     pos = [xy[0] + ipos[0], xy[1] + ipos[1], 0.0]
     if s is None:
@@ -119,3 +125,25 @@ def set_terrain(spec, prefix, friction=None, shear_modulus=None, motion_resistan
         if v is not None:
             vals[k] = float(v)
     set_numeric(spec, prefix, "tf_terrain", vals)
+
+
+def set_running_gear(spec: mujoco.MjSpec, prefix: str, stiffness=None, damping=None, travel=None,
+                     wheel_radius=None, wheel_mass=None) -> None:
+    """Override the 3-D body's ``tf_suspension`` (k_s [N/m], c_s [N s/m], travel [m]) and
+    ``tf_wheel`` (r_w [m], m_w [kg]) before ``body3d.make_3d``; a value left None keeps the
+    file's (or the default of MODEL.md section 13 when the file has none)."""
+    from .body3d import SUSPENSION_DEFAULT, WHEEL_DEFAULT
+
+    for name, default, given in (("tf_suspension", SUSPENSION_DEFAULT, (stiffness, damping, travel)),
+                                 ("tf_wheel", WHEEL_DEFAULT, (wheel_radius, wheel_mass))):
+        if all(v is None for v in given):
+            continue
+        num = spec.numeric(prefix + name)
+        values = list(default) if num is None else [float(v) for v in num.data]
+        if len(values) != len(default):
+            raise DeclarationError(f"numeric {prefix + name} must hold {len(default)} values, has {len(values)}")
+        values = [old if new is None else float(new) for old, new in zip(values, given)]
+        if num is None:
+            spec.add_numeric(name=prefix + name, data=values)
+        else:
+            num.data = values

@@ -7,9 +7,11 @@ import dataclasses
 import warnings
 
 import mujoco
+import numpy as np
 
 from ..physics.layout import P_VEPS, P_X0, P_Y0, P_YAW0
 from ..physics.packing import pack
+from ..physics.params import Noses
 from ..physics.params import Options, Terrain
 from ..physics.stability import check_stability, default_slip_speed_eps
 from .declare import Declared, drivetrain
@@ -38,7 +40,7 @@ def vehicle_parameters(model: mujoco.MjModel, decl: Declared, terrain: Terrain, 
                       f"or divergence near zero slip; set slip_speed_eps >= {1.5 * vmin:.3g} m/s, leave it unset "
                       f"for the default, or use a smaller time step", stacklevel=5)
     par = pack(decl.vehicle, terrain, dataclasses.replace(options, slip_speed_eps=eps), dt,
-               sprocket_inertia=drive.sprocket_inertia)
+               sprocket_inertia=drive.sprocket_inertia, noses=noses(model, decl))
     par[P_X0], par[P_Y0] = decl.origin
     par[P_YAW0] = decl.yaw0
     info = {"dt": dt, "v_eps": float(par[P_VEPS]), "v_min": vmin, "v_eps_default": options.slip_speed_eps is None,
@@ -49,3 +51,18 @@ def vehicle_parameters(model: mujoco.MjModel, decl: Declared, terrain: Terrain, 
 def implicit_integrator(model: mujoco.MjModel) -> bool:
     """Whether MuJoCo integrates velocity-dependent actuator forces (the servo) implicitly."""
     return model.opt.integrator in (mujoco.mjtIntegrator.mjINT_IMPLICIT, mujoco.mjtIntegrator.mjINT_IMPLICITFAST)
+
+
+def noses(model: mujoco.MjModel, decl: Declared) -> Noses | None:
+    """The 3-D hull's track noses (``physics.params.Noses``; None for the planar hull): each nose
+    capsule's axis in the hull frame, turned to point backwards, the way its track's material
+    runs over it at a positive track speed (down the approach run, up the departure run)."""
+    if decl.body3d is None:
+        return None
+    dirs = []
+    for g in decl.body3d.noses:
+        r = np.zeros(9)
+        mujoco.mju_quat2Mat(r, model.geom_quat[g])
+        axis = r.reshape(3, 3)[:, 2]
+        dirs.append(tuple(float(v) for v in (-axis if axis[0] > 0.0 else axis)))
+    return Noses(tuple(dirs))

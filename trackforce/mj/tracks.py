@@ -50,7 +50,7 @@ class Tracks:
         for p in prefixes:
             if self._attached[p] and not self._plugin[p]:
                 pack(model, p)             # the debug path's vehicles: packed as Driver packs them
-        self._columns = {p: outputs.column_names(d.vehicle.right.n, d.vehicle.left.n) for p, d in self._decls.items()}
+        self._columns = {p: d.columns() for p, d in self._decls.items()}
         self._warned_status: set[str] = set()
         self._driver = None
 

@@ -30,11 +30,12 @@ from numba import cfunc, njit, types
 from ...physics.ptr import address, f64_ptr
 from . import fields, mjplugin
 from .fields import DATA, MODEL, OPTION
+from .contacts import read_contacts
 from .force import clear_force, force_stage
 from .layout import (CONFIG_NOUTPUT, CONFIG_NSTATE, FORMAT, INSTANCE_SUFFIX, PAR_GRAVITY, PAR_FORMAT,
                      PAR_HEADER, PAR_HULL, PAR_HULL_IZ, PAR_HULL_MASS, PAR_NBODY, PAR_NQ, PAR_NU, PAR_NV,
                      PAR_ROW_ADR, PAR_ROW_NUM, PAR_SPROCKET, PAR_STATE_NUM, PAR_SUBTREEMASS, PAR_SUFFIX,
-                     PAR_TIMESTEP, ST_HEADER, ST_NUMERIC, ST_STATUS, Status)
+                     PAR_TIMESTEP, ST_HEADER, ST_NUMERIC, ST_STATUS, Status, PAR_CONTACT_NUM)
 from .raw import int_elem, num_elem, pointer_at, size_at, u8_ptr, void_address
 
 fields.require("mjModel", {"nq": "mjtSize", "nv": "mjtSize", "nu": "mjtSize", "nbody": "mjtSize",
@@ -199,6 +200,30 @@ def compute(m, d, instance, capability):
         report_instance(void_address(m), void_address(d), instance)
     else:
         compute_instance(void_address(m), void_address(d), instance, capability)
+
+
+@njit(cache=True)
+def advance_instance(m, d, instance):
+    """The advance-stage work of one instance: a 3-D hull's contact loads of the step just solved
+    (``contacts.read_contacts``), once per ``mj_step``."""
+    st = f64_ptr(pointer_at(d, _D_STATE) + 8 * int_elem(m, _M_STATEADR, instance))
+    nstate = int_elem(m, _M_STATENUM, instance)
+    if nstate < ST_HEADER:
+        return
+    k = find_parameters(m, instance, int(st[ST_NUMERIC]))
+    if k < 0:
+        return
+    p = f64_ptr(pointer_at(m, _M_NUMDATA) + 8 * int_elem(m, _M_NUMADR, k))
+    if not parameters_fit(m, p, int_elem(m, _M_NUMSIZE, k)) or nstate < p[PAR_STATE_NUM]:
+        return
+    if p[PAR_CONTACT_NUM] > 0:
+        read_contacts(m, d, p, st)
+
+
+@cfunc(types.void(types.voidptr, types.voidptr, types.int32), cache=True, error_model="numpy")
+def advance(m, d, instance):
+    """After each step's integration (``mj_advance``): the 3-D hulls' contact loads."""
+    advance_instance(void_address(m), void_address(d), instance)
 
 
 @cfunc(types.void(types.voidptr, types.voidptr, types.voidptr, types.int32), cache=True, error_model="numpy")

@@ -51,8 +51,8 @@ PAR_NU = _par.add()
 PAR_NBODY = _par.add()
 PAR_HULL = _par.add()            # body id of the hull
 PAR_BODY = _par.add()            # body id of the force body (its xfrc_applied row is the vehicle's)
-PAR_QPOS = _par.add(3)           # qpos addresses of slide_x, slide_y, yaw
-PAR_DOF = _par.add(3)            # dof addresses of the same joints
+PAR_QPOS = _par.add(3)           # qpos addresses of slide_x, slide_y, yaw (the 3-D hull: its free joint's first)
+PAR_DOF = _par.add(3)            # dof addresses of the same joints (the 3-D hull: its free joint's first)
 PAR_ACTUATOR = _par.add(2)       # actuator ids of track_right, track_left
 PAR_SPROCKET = _par.add(2)       # dof addresses of the sprockets (-1: kinematic tracks)
 PAR_ROW_ADR = _par.add()         # the state's blocks: the output row (physics.outputs.column_count)
@@ -64,7 +64,39 @@ PAR_CACHE_NUM = _par.add()
 PAR_STATE_NUM = _par.add()       # doubles of the whole state
 PAR_DIAG_NUM = _par.add()        # doubles of the evaluation's scratch (physics.layout.diag_size)
 PAR_SENSED = _par.add()          # 1 if the vehicle has the plugin sensor (the row is kept), else 0
+PAR_KERNEL_ADR = _par.add()      # offset in tf_par of the packed kernel parameters (physics.packing.pack)
+PAR_WHEEL_ADR = _par.add()       # the 3-D hull: offset in tf_par of its WHEEL_* rows (one per road wheel)
+PAR_NOSE_GEOM = _par.add(4)      # the 3-D hull: geom ids of its noses (physics.params.NOSE_NAMES' order)
+PAR_GROUND_ADR = _par.add()      # the 3-D hull: offset in tf_par of the GROUND_* rows (per-geom terrains)
+PAR_GROUND_NUM = _par.add()      # and their count
+PAR_CONTACT_ADR = _par.add()     # the 3-D hull: the state's block of CONTACT rows (the wheels', then the noses')
+PAR_CONTACT_NUM = _par.add()     # and their count
+PAR_SENSOR_Z = _par.add()        # hull-frame z of the sensor site [m] (its x, y: the kernel's P_SENSOR)
 PAR_HEADER = _par.size
+
+_wheel = Fields()
+WHEEL_BODY = _wheel.add()        # body id of the road wheel
+WHEEL_GEOM = _wheel.add()        # geom id of its sphere
+WHEEL_DOF = _wheel.add()         # dof address of its suspension slide
+WHEEL_QPOS = _wheel.add()        # qpos address of the slide (its deflection)
+WHEEL_ROW = _wheel.size
+
+_ground = Fields()
+GROUND_GEOM = _ground.add()      # a ground geom with its own terrain (the numeric tf_ground_<geom name>)
+GROUND_MU = _ground.add()        # mu [-]
+GROUND_K = _ground.add()         # K [m]
+GROUND_FR = _ground.add()        # f_r [-]
+GROUND_ROW = _ground.size
+
+_contact = Fields()
+CR_LOAD = _contact.add()         # normal force of the last constraint solve, summed over the contacts [N]
+CR_C = _contact.add(3)           # force-weighted mean contact point, hull frame [m]
+CR_N = _contact.add(3)           # force-weighted mean normal out of the ground, hull frame (normalised)
+CR_GEOM = _contact.add()         # the other geom of the strongest contact (its terrain), -1: none
+CONTACT_ROW = _contact.size
+"""A row of the 3-D hull's contact block in the state, written once per step by the plugin's
+``advance`` (``contacts``) and read by the next step's force stage (MODEL.md section 13: the
+normal loads of the last constraint solve, a one-step lag)."""
 
 _st = Fields()
 ST_STATUS = _st.add()            # a Status
@@ -72,13 +104,15 @@ ST_NUMERIC = _st.add()           # id of <p>tf_par found at the last evaluation 
 ST_HEADER = _st.size
 
 
-def state_blocks(row_num: int, history_num: int, cache_num: int) -> tuple[int, int, int, int]:
-    """(row_adr, history_adr, cache_adr, state_num) of a vehicle's state: ST_HEADER doubles, the
-    output row, the history, the cache (int32, two per double)."""
+def state_blocks(row_num: int, history_num: int, cache_num: int, contact_num: int = 0) -> tuple[int, int, int, int, int]:
+    """(row_adr, history_adr, cache_adr, contact_adr, state_num) of a vehicle's state: ST_HEADER
+    doubles, the output row, the history, the cache (int32, two per double), the contact rows
+    (the 3-D hull's ``contact_num`` rows of CONTACT_ROW)."""
     row_adr = ST_HEADER
     history_adr = row_adr + row_num
     cache_adr = history_adr + history_num
-    return row_adr, history_adr, cache_adr, cache_adr + (cache_num + 1) // 2
+    contact_adr = cache_adr + (cache_num + 1) // 2
+    return row_adr, history_adr, cache_adr, contact_adr, contact_adr + CONTACT_ROW * contact_num
 
 
 def sensor_status(row_num: int) -> int:

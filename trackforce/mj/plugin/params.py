@@ -25,7 +25,9 @@ import numpy as np
 from ...physics import history, outputs
 from ...physics.layout import diag_size, wheels_num
 from ...physics.params import Options
+from ...physics.params import NOSE_NAMES
 from ..declare import read_vehicle
+from ..ground import terrains
 from ..parameters import implicit_integrator, vehicle_parameters
 from ..native import library
 from .fields import MODEL
@@ -33,7 +35,10 @@ from .layout import (CONFIG, FORCE_BODY_SUFFIX, FORMAT, INSTANCE_SUFFIX, OPTION_
                      PAR_BODY, PAR_CACHE_ADR, PAR_CACHE_NUM, PAR_DIAG_NUM, PAR_DOF, PAR_FORMAT, PAR_GRAVITY,
                      PAR_HEADER, PAR_HISTORY_ADR, PAR_HISTORY_NUM, PAR_HULL, PAR_HULL_IZ, PAR_HULL_MASS, PAR_NBODY,
                      PAR_NQ, PAR_NU, PAR_NV, PAR_QPOS, PAR_ROW_ADR, PAR_ROW_NUM, PAR_SENSED, PAR_SPROCKET,
-                     PAR_STATE_NUM, PAR_SUBTREEMASS, PAR_SUFFIX, PAR_TIMESTEP, state_blocks)
+                     PAR_STATE_NUM, PAR_SUBTREEMASS, PAR_SUFFIX, PAR_TIMESTEP, state_blocks, PAR_CONTACT_ADR,
+                     PAR_CONTACT_NUM, PAR_GROUND_ADR, PAR_GROUND_NUM, PAR_KERNEL_ADR, PAR_NOSE_GEOM, PAR_WHEEL_ADR,
+                     GROUND_FR, GROUND_GEOM, GROUND_K, GROUND_MU, GROUND_ROW, WHEEL_BODY, WHEEL_DOF, WHEEL_GEOM,
+                     WHEEL_QPOS, WHEEL_ROW, PAR_SENSOR_Z)
 
 _lib = library()
 _lib.mj_copyModel.restype = ctypes.c_void_p
@@ -85,6 +90,7 @@ def parameter_block(model: mujoco.MjModel, prefix: str, options: Options, sensed
     decl = read_vehicle(model, prefix)
     dt = float(model.opt.timestep)
     par, _ = vehicle_parameters(model, decl, decl.terrain, options, dt, implicit_integrator(model))
+    wheels, grounds = _body3d_rows(model, decl)
     head = np.zeros(PAR_HEADER)
     head[PAR_FORMAT] = FORMAT
     head[PAR_TIMESTEP] = dt
@@ -95,20 +101,55 @@ def parameter_block(model: mujoco.MjModel, prefix: str, options: Options, sensed
     head[[PAR_NQ, PAR_NV, PAR_NU, PAR_NBODY]] = model.nq, model.nv, model.nu, model.nbody
     head[PAR_HULL] = decl.hull
     head[PAR_BODY] = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, prefix + FORCE_BODY_SUFFIX)
-    head[PAR_QPOS:PAR_QPOS + 3] = decl.qpos
-    head[PAR_DOF:PAR_DOF + 3] = decl.dof
+    if decl.body3d is None:
+        head[PAR_QPOS:PAR_QPOS + 3] = decl.qpos
+        head[PAR_DOF:PAR_DOF + 3] = decl.dof
+    else:
+        head[PAR_QPOS:PAR_QPOS + 3] = decl.body3d.free_qpos[0], -1, -1
+        head[PAR_DOF:PAR_DOF + 3] = decl.body3d.free_dof[0], -1, -1
+        head[PAR_NOSE_GEOM:PAR_NOSE_GEOM + len(NOSE_NAMES)] = decl.body3d.noses
     head[PAR_ACTUATOR:PAR_ACTUATOR + 2] = decl.actuators
     head[PAR_SPROCKET:PAR_SPROCKET + 2] = decl.sprockets
-    row_num = outputs.column_count(wheels_num(par, 0), wheels_num(par, 1))
+    three_d = decl.body3d is not None
+    row_num = outputs.column_count(wheels_num(par, 0), wheels_num(par, 1), three_d)
     history_num, cache_num = history.state_size(par), history.cache_size(par)
-    row_adr, history_adr, cache_adr, state_num = state_blocks(row_num, history_num, cache_num)
+    contact_num = wheels.shape[0] + len(NOSE_NAMES) if three_d else 0
+    row_adr, history_adr, cache_adr, contact_adr, state_num = state_blocks(row_num, history_num, cache_num,
+                                                                           contact_num)
     head[PAR_ROW_ADR], head[PAR_ROW_NUM] = row_adr, row_num
     head[PAR_HISTORY_ADR], head[PAR_HISTORY_NUM] = history_adr, history_num
     head[PAR_CACHE_ADR], head[PAR_CACHE_NUM] = cache_adr, cache_num
+    head[PAR_CONTACT_ADR], head[PAR_CONTACT_NUM] = contact_adr, contact_num
     head[PAR_STATE_NUM] = state_num
     head[PAR_DIAG_NUM] = diag_size(par)
     head[PAR_SENSED] = sensed
-    return np.concatenate([head, par])
+    sensor = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, prefix + "sensor")
+    if sensor >= 0 and decl.body3d is not None:         # the hull frame's origin is the CoG
+        head[PAR_SENSOR_Z] = model.site_pos[sensor][2]
+    head[PAR_WHEEL_ADR] = PAR_HEADER
+    head[PAR_GROUND_ADR] = PAR_HEADER + wheels.size
+    head[PAR_GROUND_NUM] = grounds.shape[0]
+    head[PAR_KERNEL_ADR] = PAR_HEADER + wheels.size + grounds.size
+    return np.concatenate([head, wheels.ravel(), grounds.ravel(), par])
+
+
+def _body3d_rows(model: mujoco.MjModel, decl) -> tuple[np.ndarray, np.ndarray]:
+    """The 3-D hull's WHEEL_* rows (one per road wheel, right track first) and GROUND_* rows (the
+    ground geoms with their own terrain, ``mj.ground.terrains``); empty for the planar hull."""
+    gear = decl.body3d
+    if gear is None:
+        return np.zeros((0, WHEEL_ROW)), np.zeros((0, GROUND_ROW))
+    wheels = np.zeros((gear.wheels, WHEEL_ROW))
+    wheels[:, WHEEL_BODY] = gear.wheel_body
+    wheels[:, WHEEL_GEOM] = gear.wheel_geom
+    wheels[:, WHEEL_DOF] = gear.wheel_dof
+    wheels[:, WHEEL_QPOS] = gear.wheel_qpos
+    own = terrains(model)
+    grounds = np.zeros((len(own), GROUND_ROW))
+    for row, (geom, t) in zip(grounds, sorted(own.items())):
+        row[GROUND_GEOM], row[GROUND_MU], row[GROUND_K], row[GROUND_FR] = geom, t.friction, t.shear_modulus, \
+            t.motion_resistance
+    return wheels, grounds
 
 
 def instance_name(model: mujoco.MjModel, instance: int) -> str:

@@ -55,11 +55,14 @@ WHEEL_DEFAULT = (0.3, 120.0)
 no wheel mass); 120 kg is an estimate of what moves with one wheel station of a 13 t vehicle: a
 dual road wheel with its hub (about 60 kg), half its road arm (25 kg) and the track shoes under it
 (35 kg)."""
-NOSE_CLEARANCE = 0.05
+NOSE_CLEARANCE = 0.10
 """[m] height of a track nose's lowest point above flat ground at rest. The noses are rigid with
-the hull, so a wheel compressed by more than this (about 18 kN above its static load with the
-Table 1 springs, e.g. the front wheels in a hard stop) lets its nose touch the ground; lower it
-and small kerbs meet the noses sooner, raise it and they meet the wheel spheres."""
+the hull, so a wheel compressed by more than this (about 36 kN above its static load with the
+Table 1 springs) lets its nose touch the ground, where the nose's inclined run drags: at 0.05 m
+the rear noses touched down in the step steer's 0.57 g run-up (the rear squats by the load
+transfer and by the tight track's pull on the last wheel) and braked it, 4.4 % of the path behind
+the planar model after 1 s; at 0.10 m, 0.8 %. Lower it and small kerbs meet the noses sooner,
+raise it and they meet the wheel spheres."""
 WHEEL_CONTYPE, WHEEL_CONAFFINITY, WHEEL_PRIORITY = 2, 1, 1
 """Contact bits of the wheel spheres and noses: they meet ordinary geoms (contype 1 /
 conaffinity 1: the ground, walls, other hulls) but never each other; priority 1 beats the

@@ -15,6 +15,7 @@ from ..physics.params import Noses
 from ..physics.params import Options, Terrain
 from ..physics.stability import check_stability, default_slip_speed_eps
 from .declare import Declared, drivetrain
+from .declare3d import hull_inertia
 
 
 def vehicle_parameters(model: mujoco.MjModel, decl: Declared, terrain: Terrain, options: Options, dt: float,
@@ -26,14 +27,16 @@ def vehicle_parameters(model: mujoco.MjModel, decl: Declared, terrain: Terrain, 
     ``Tracks`` and the engine plugin alike."""
     name = decl.prefix or "(no prefix)"
     drive = drivetrain(model, decl)
+    tilt = tilt_inertia(model, decl)
     eps = options.slip_speed_eps
     try:
         vmin = check_stability(decl.vehicle, terrain, dt, drive.sprocket_inertia, drive.servo_gain, implicit,
-                               user_eps=eps is not None)
+                               user_eps=eps is not None, tilt_inertia=tilt)
     except ValueError as e:
         raise ValueError(f"trackforce: vehicle {name}: {e}") from None
     if eps is None:
-        eps = default_slip_speed_eps(decl.vehicle, terrain, dt, drive.sprocket_inertia, drive.servo_gain, implicit)
+        eps = default_slip_speed_eps(decl.vehicle, terrain, dt, drive.sprocket_inertia, drive.servo_gain, implicit,
+                                     tilt)
     elif eps < vmin:
         warnings.warn(f"trackforce: vehicle {name}: slip_speed_eps = {eps:g} m/s is below the stability limit "
                       f"v_min = {vmin:.4g} m/s at time step {dt:g} s (drivetrain {drive.mode}): expect chatter "
@@ -51,6 +54,18 @@ def vehicle_parameters(model: mujoco.MjModel, decl: Declared, terrain: Terrain, 
 def implicit_integrator(model: mujoco.MjModel) -> bool:
     """Whether MuJoCo integrates velocity-dependent actuator forces (the servo) implicitly."""
     return model.opt.integrator in (mujoco.mjtIntegrator.mjINT_IMPLICIT, mujoco.mjtIntegrator.mjINT_IMPLICITFAST)
+
+
+def tilt_inertia(model: mujoco.MjModel, decl: Declared) -> tuple[float, float] | None:
+    """(Ixx, Iyy) [kg m^2] of the 3-D vehicle (hull and wheels, about its CoG, at rest), for the
+    stability bound (``physics.stability.shear_damping``); None for the planar hull."""
+    if decl.body3d is None:
+        return None
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    tensor = hull_inertia(model, data, decl.hull)
+    return float(tensor[0, 0]), float(tensor[1, 1])
 
 
 def noses(model: mujoco.MjModel, decl: Declared) -> Noses | None:

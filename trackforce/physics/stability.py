@@ -25,8 +25,9 @@ def static_cell_loads(vehicle: Vehicle) -> np.ndarray:
     return np.repeat(np.concatenate(normal_loads(vehicle, 0.0, 0.0, (0.0, 0.0), 0.0).P), per) / per
 
 
-def shear_damping(vehicle: Vehicle, terrain: Terrain, sprocket_inertia: float | None = None):
-    """Mass matrix M and near-zero-slip damping C1 of the planar vehicle (``stability_speed``).
+def shear_damping(vehicle: Vehicle, terrain: Terrain, sprocket_inertia: float | None = None,
+                  tilt_inertia: tuple[float, float] | None = None):
+    """Mass matrix M and near-zero-slip damping C1 of the vehicle (``stability_speed``).
 
     Generalised velocities qdot = (vx, vy, omega) [m/s, m/s, rad/s], and with a drivetrain also
     (vt_1, vt_2) [m/s]. M = diag(m, m, Iz[, I_s/r_s^2, I_s/r_s^2]) [kg, kg m^2]. At zero slip
@@ -36,13 +37,21 @@ def shear_damping(vehicle: Vehicle, terrain: Terrain, sprocket_inertia: float | 
     reaction -F_j acts on vt_j through the sprocket (section 9a). Both are symmetric:
     C1 = sum_c mu P_c J_c^T J_c + sum_j f_r P_j a_j^T a_j, so the damping is C1 / v_eps [N s/m].
     P_c are the static cell loads.
+
+    ``tilt_inertia`` = (Ixx, Iyy) [kg m^2]: the 3-D hull (MODEL.md section 13), whose roll and pitch
+    rates (omega_x, omega_y, the last two generalised velocities) move each cell's ground point
+    (xc, yc, -H) too, by (-H omega_y, +H omega_x): a shear force at the ground rolls and pitches the
+    hull, so the ground points are more mobile than the CoG (laterally by 1/m + H^2/Ixx, 2.5 times
+    1/m for Table 1) and the bound is higher.
     """
     track, _, xc, yc = cell_geometry(vehicle)
     pc = static_cell_loads(vehicle)
     driven = sprocket_inertia is not None
-    n = 5 if driven else 3
+    tilt = 2 if tilt_inertia is not None else 0
+    n = (5 if driven else 3) + tilt
     m = np.diag([vehicle.mass, vehicle.mass, vehicle.yaw_inertia] +
-                ([sprocket_inertia / vehicle.sprocket_radius**2] * 2 if driven else []))
+                ([sprocket_inertia / vehicle.sprocket_radius**2] * 2 if driven else []) +
+                (list(tilt_inertia) if tilt else []))
     c1 = np.zeros((n, n))
     for j, tr in enumerate(vehicle.tracks):
         on = track == j
@@ -54,6 +63,9 @@ def shear_damping(vehicle: Vehicle, terrain: Terrain, sprocket_inertia: float | 
         a[0], a[2] = 1.0, -tr.y
         if driven:
             jx[:, 3 + j] = -1.0
+        if tilt:
+            jx[:, n - 1] = -vehicle.cog_height          # omega_y moves the ground point by -H omega_y along x
+            jy[:, n - 2] = vehicle.cog_height           # omega_x by +H omega_x along y
         w = terrain.friction * pc[on]
         c1 += jx.T @ (w[:, None] * jx) + jy.T @ (w[:, None] * jy)
         c1 += terrain.motion_resistance * float(pc[on].sum()) * np.outer(a, a)
@@ -61,7 +73,8 @@ def shear_damping(vehicle: Vehicle, terrain: Terrain, sprocket_inertia: float | 
 
 
 def stability_speed(vehicle: Vehicle, terrain: Terrain, dt: float, sprocket_inertia: float | None = None,
-                    servo_gain: float = 0.0, servo_implicit: bool = False) -> float:
+                    servo_gain: float = 0.0, servo_implicit: bool = False,
+                    tilt_inertia: tuple[float, float] | None = None) -> float:
     """v_min [m/s]: the smallest v_eps an explicit step of dt keeps stable near zero slip
     (``math.inf`` when no v_eps can: the servo alone is unstable, ``servo_stable``).
 
@@ -82,7 +95,7 @@ def stability_speed(vehicle: Vehicle, terrain: Terrain, dt: float, sprocket_iner
     (mu dt/2) max(g, sum P_c r_c^2 / Iz) when the translation and yaw modes do not couple.
     """
     dt = positive("timestep", "dt", dt)
-    m, c1 = shear_damping(vehicle, terrain, sprocket_inertia)
+    m, c1 = shear_damping(vehicle, terrain, sprocket_inertia, tilt_inertia)
     d = (2.0 / dt) * m
     if sprocket_inertia is not None:
         k = servo_gain / vehicle.sprocket_radius**2
@@ -107,7 +120,8 @@ V_MIN_LIMIT = 0.5
 
 
 def check_stability(vehicle: Vehicle, terrain: Terrain, dt: float, sprocket_inertia: float | None = None,
-                    servo_gain: float = 0.0, servo_implicit: bool = False, user_eps: bool = False) -> float:
+                    servo_gain: float = 0.0, servo_implicit: bool = False, user_eps: bool = False,
+                    tilt_inertia: tuple[float, float] | None = None) -> float:
     """v_min of ``stability_speed``, or ValueError naming the setting to change: when the servo
     alone is unstable (no v_eps helps), or, for a default v_eps (``user_eps`` False), when v_min
     exceeds ``V_MIN_LIMIT``."""
@@ -116,7 +130,7 @@ def check_stability(vehicle: Vehicle, terrain: Terrain, dt: float, sprocket_iner
                          f"{servo_gain:g}*{dt:g}/{sprocket_inertia:g} = {servo_gain * dt / sprocket_inertia:.3g} >= 2 "
                          f"(MuJoCo's Euler and RK4 steps apply the servo explicitly); use a smaller timestep, a "
                          f"larger sprocket_inertia or a smaller servo_gain (or the implicitfast integrator)")
-    vmin = stability_speed(vehicle, terrain, dt, sprocket_inertia, servo_gain, servo_implicit)
+    vmin = stability_speed(vehicle, terrain, dt, sprocket_inertia, servo_gain, servo_implicit, tilt_inertia)
     if not user_eps and vmin > V_MIN_LIMIT:
         knobs = "a smaller timestep"
         if sprocket_inertia is not None:
@@ -127,7 +141,9 @@ def check_stability(vehicle: Vehicle, terrain: Terrain, dt: float, sprocket_iner
 
 
 def default_slip_speed_eps(vehicle: Vehicle, terrain: Terrain, dt: float, sprocket_inertia: float | None = None,
-                           servo_gain: float = 0.0, servo_implicit: bool = False) -> float:
+                           servo_gain: float = 0.0, servo_implicit: bool = False,
+                           tilt_inertia: tuple[float, float] | None = None) -> float:
     """The default v_eps = max(0.01 m/s, 1.5 v_min) for time step dt (MODEL.md section 6;
-    v_min of ``stability_speed``)."""
-    return max(0.01, 1.5 * stability_speed(vehicle, terrain, dt, sprocket_inertia, servo_gain, servo_implicit))
+    v_min of ``stability_speed``; ``tilt_inertia``: the 3-D hull's (Ixx, Iyy))."""
+    return max(0.01, 1.5 * stability_speed(vehicle, terrain, dt, sprocket_inertia, servo_gain, servo_implicit,
+                                           tilt_inertia))

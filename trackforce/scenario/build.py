@@ -230,7 +230,6 @@ def _compiled(scn: Scenario) -> tuple[mujoco.MjModel, str]:
             terrain[k] = float(v)
     if scn.vehicle.body == "3d":
         ground3d.fill_terrains(model, prefix)
-        return model, prefix
     try:
         plugin.pack(model, prefix)     # the parameters for this terrain
     except ValueError as e:
@@ -246,8 +245,6 @@ def _compile(scn: Scenario, spec: mujoco.MjSpec) -> tuple[mujoco.MjModel, str]:
     m = scn.model
     if spec.numeric(prefix + plugin_layout.PAR_SUFFIX) is not None:
         plugin.detach(spec, prefix)           # a saved scene with the plugin: the scenario's options win
-    if scn.vehicle.body == "3d":              # the 3-D force stage will attach its plugin here
-        return ground3d.compile_checked(scn, spec, prefix), prefix
     options = dict(history=m.history, slip=m.slip, slip_speed_eps=m.slip_speed_eps,
                    load_iterations=m.load_iterations)
     size_key = _size_key(spec, prefix, options)
@@ -257,9 +254,12 @@ def _compile(scn: Scenario, spec: mujoco.MjSpec) -> tuple[mujoco.MjModel, str]:
         warnings.simplefilter("ignore")       # packed here for the file's terrain: the run's packing warns
         try:
             plugin.attach(target, prefix, sizes=sizes, **options)
-            model = target.compile()
+            if scn.vehicle.body != "3d":
+                model = target.compile()
         except (DeclarationError, ValueError) as e:
             raise _err(scn, "vehicle.model", mujoco_message(e)) from None
+        if scn.vehicle.body == "3d":
+            model = ground3d.compile_checked(scn, target, prefix)
         if sizes is not None:
             try:
                 plugin.pack(model, prefix)

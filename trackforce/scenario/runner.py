@@ -105,10 +105,6 @@ def _run_scenario(scn, progress, sink, keep, stop, start, notice) -> RunResult:
         timer.start()
     try:
         model, data, decl, names = prepare(scn)
-        if decl.body == "3d":
-            raise ScenarioError('"3d" builds and checks (trackforce check), but a run needs the 3-D force stage '
-                                "(MODEL.md section 13), which this version does not have yet",
-                                file=scn.path, key="vehicle.body")
         prof = track_speeds(scn, scn.input, decl.vehicle.sprocket_radius)
         stepping = Stepping(model, data, decl.prefix, prof, CHUNK_ROWS)
     finally:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ctypes
 import sys
+import threading
 
 import mujoco
 
@@ -22,6 +23,7 @@ _INIT = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.
 _KEEP: list = []      # everything MuJoCo points to, alive for the process
 _SLOT: int | None = None
 _NOTICE_GIVEN = False
+_LOCK = threading.Lock()   # runs on several threads build at once: one registers, the others wait
 
 
 def _init(m_ptr, d_ptr, instance):
@@ -44,6 +46,13 @@ def register() -> bool:
     ``add_vehicle``, ``load_model``, ``Tracks`` and the scenario runs call it. Returns whether it is registered;
     False, with a one-line notice on stderr (once per process), when numba's JIT is disabled (NUMBA_DISABLE_JIT=1:
     the callbacks cannot be compiled, so models that name the plugin cannot be loaded)."""
+    if _SLOT is not None:
+        return True
+    with _LOCK:
+        return _register()
+
+
+def _register() -> bool:
     global _SLOT, _NOTICE_GIVEN
     if _SLOT is not None:
         return True

@@ -37,7 +37,8 @@ README = EXAMPLES / "README.md"
 START = "<!-- table:start -->"
 END = "<!-- table:end -->"
 SLIPS = ("paper", "material")
-ORDER = ("straight", "step_steer", "double_lane_change", "pivot_turn", "sudden_steer", "logged_steer")
+ORDER = ("straight", "step_steer", "double_lane_change", "pivot_turn", "sudden_steer", "logged_steer", "ramp_climb", "kerb",
+         "bumps", "park_grade")
 """Table order of the known examples; any other examples follow in name order."""
 
 STRAIGHT_KAPPA = 1e-3      # 1/m: below this the final path counts as straight

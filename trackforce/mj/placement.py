@@ -4,7 +4,7 @@ The free joint gets the initial pose and velocity of a scenario's ``[initial]`` 
 and the heading yaw in the world; vx, vy, omega in the hull frame), the hull set on the ground
 under it: the ground's height is sampled under each road wheel (``ground.height``), a plane is
 fitted through those points and the hull aligned with it (a tilted plane exactly), then raised
-until no geom of the vehicle is in the ground (by MuJoCo's collision). x and y stay as given. The suspension slides are at 0 (their
+until no geom of the vehicle is in the ground (by MuJoCo's collision) but touching it. x and y stay as given. The suspension slides are at 0 (their
 rest), every other joint keeps its qpos0.
 """
 
@@ -95,7 +95,9 @@ def place(model: mujoco.MjModel, data: mujoco.MjData, decl: Declared, x: float, 
 
 def _clear(model, data, decl: Declared, tolerance: float = 1e-5) -> None:
     """Raise the placed vehicle until none of its geoms penetrates a world geom by more than
-    ``tolerance`` [m], by MuJoCo's own collision (the rays only sample the ground)."""
+    ``tolerance`` [m], by MuJoCo's own collision (the rays only sample the ground). It is left
+    touching (half the tolerance in), so MuJoCo finds the wheels' contacts from the first step on
+    (the force stage's loads before the first constraint solve: ``plugin.contacts``)."""
     adr = decl.body3d.free_qpos[0]
     ours = set(range(model.nbody)) - {0}
     ours = {b for b in ours if _under(model, b, decl.hull)}
@@ -107,8 +109,37 @@ def _clear(model, data, decl: Declared, tolerance: float = 1e-5) -> None:
             if 0 in bodies and bodies & ours and c.dist < -tolerance:
                 need = max(need, -c.dist / max(0.2, abs(float(c.frame[2]))))
         if need == 0.0:
+            break
+        data.qpos[adr + 2] += need - 0.5 * tolerance
+    _touch(model, data, decl, tolerance)
+
+
+_REACH = 0.05
+"""[m] how far ``_touch`` looks for the ground below a wheel (``mj_geomDistance``'s distmax, which
+it also returns for a pair it cannot measure)."""
+
+
+def _touch(model, data, decl: Declared, tolerance: float) -> None:
+    """Lower a vehicle that floats (the rays overshoot on a tilted or uneven ground) until its
+    lowest wheel sphere is ``tolerance``/2 into the ground (``mj_geomDistance``, where MuJoCo
+    measures it: planes, boxes, meshes; a heightfield it does not measure is left as placed)."""
+    adr = decl.body3d.free_qpos[0]
+    world = [g for g in range(model.ngeom) if model.geom_bodyid[g] == 0]
+    fromto = np.zeros(6)
+    for _ in range(4):
+        mujoco.mj_kinematics(model, data)
+        gap, vertical = math.inf, 1.0
+        for w in decl.body3d.wheel_geom:
+            for g in world:
+                dist = mujoco.mj_geomDistance(model, data, int(w), int(g), _REACH, fromto)
+                if dist < min(gap, _REACH):
+                    gap = dist
+                    step = fromto[3:] - fromto[:3]
+                    norm = float(np.linalg.norm(step))
+                    vertical = abs(step[2]) / norm if norm > 0.0 else 1.0
+        if not math.isfinite(gap) or -tolerance < gap <= -0.25 * tolerance:
             return
-        data.qpos[adr + 2] += need + tolerance
+        data.qpos[adr + 2] -= (gap + 0.5 * tolerance) / max(0.2, vertical)
 
 
 def _under(model, body: int, root: int) -> bool:

@@ -190,8 +190,8 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
       body: "planar" (the default: the hull on slide X, slide Y and yaw joints, MODEL.md section 9)
         or "3d" (a free hull on sprung road wheels that meet the scene's ground through MuJoCo's
         contacts, section 13: ``body3d.make_3d``, with the spring references for the scene's
-        gravity; its CoG H above the ground z = 0 at ``pos``). Its force stage is not in this
-        version yet: "3d" needs ``plugin=False`` (ValueError otherwise).
+        gravity; its CoG H above the ground z = 0 at ``pos``), its track forces in each contact's
+        tangent plane by the same engine plugin (or the debug path, ``plugin=False``).
     """
     if not isinstance(prefix, str):
         raise TypeError(f"add_vehicle: prefix must be a string, got {prefix!r}")
@@ -219,13 +219,10 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
         child.joint("slide_x").axis = [c, -s, 0]
         child.joint("slide_y").axis = [s, c, 0]
     options = dict(history=history, slip=slip, slip_speed_eps=slip_speed_eps, load_iterations=load_iterations)
-    bare = body == "3d" and not plugin        # the 3-D body's force stage is not wired yet: its bodies alone
-    sizes = None if bare else _plugin_sizes(child, spec, prefix, options, plugin)   # raises before the scene changes
+    sizes = _plugin_sizes(child, spec, prefix, options, plugin)        # raises before the scene changes
     frame = spec.worldbody.add_frame(pos=[float(pos[0]), float(pos[1]), 0.0])
     with mujoco_warnings.recording():          # MuJoCo's notes as Python warnings only: no MUJOCO_LOG.TXT
         spec.attach(child, frame=frame, prefix=prefix)
-    if bare:
-        return prefix
     from .plugin import attach
 
     attach(spec, prefix, sensor=sensor, sizes=sizes, plugin=plugin, **options)

@@ -60,8 +60,8 @@ from .loads import track_tensions
 from .ptr import fptr_at
 from .shear import V_ZERO, shoe_sums, slip_speed
 from .slip import SLIP_MATERIAL, slip_displacement, slip_velocity
-from .step import (DIVERGED_POSITION, DIVERGED_SPEED, DIVERGED_YAW_RATE, ROLLOVER_TIME, STATUS_DIVERGED,
-                   STATUS_OK, STATUS_ROLLOVER, rollover)
+from .step import (DIVERGED_POSITION, DIVERGED_SPEED, DIVERGED_YAW_RATE, STATUS_DIVERGED, STATUS_OK,
+                   STATUS_ROLLOVER, rollover)
 from .window import contact_window
 
 J_ZERO = 1e-12
@@ -283,11 +283,16 @@ def liftoffs(par, diag):
 
 
 @njit(cache=True, error_model="numpy")
-def evaluate_3d(par, st, dq, diag, t, vx, vy, vz, wx, wy, wz, vt1, vt2, x, y, z):
+def evaluate_3d(par, st, dq, diag, t, vx, vy, vz, wx, wy, wz, vt1, vt2, x, y, z, upright):
     """The 3-D hull's track forces at time t [s] (see the module docstring; the arrays are raw
     pointers, ``ptr``): CoG velocity (vx, vy, vz) [m/s] and angular velocity (wx, wy, wz) [rad/s]
     in the hull frame, track speeds vt1 (right), vt2 (left) [m/s], the CoG's ground position
-    (x, y, z) [m] (for the divergence check only). Inputs and outputs in ``diag``."""
+    (x, y, z) [m] (for the divergence check only), ``upright``: the world z component of the
+    hull's z axis (the cosine of its tilt). Inputs and outputs in ``diag``.
+
+    Rollover (the status STATUS_ROLLOVER) is the hull tipped beyond 90 deg (``upright`` < 0):
+    the 3-D hull rolls over in MuJoCo's dynamics, where section 8's rule (a track unloaded for
+    ROLLOVER_TIME) would also fire for a vehicle that leaves the ground over a bump or a kerb."""
     head = fptr_at(diag, head_adr(par))
     code = sync(par, st, head, t, 0.0, 0.0, 0.0, vx, vy, wz, vt1, vt2)   # section 13: in the hull's plane
     if code != SYNC_INTERMEDIATE:
@@ -306,7 +311,7 @@ def evaluate_3d(par, st, dq, diag, t, vx, vy, vz, wx, wy, wz, vt1, vt2, x, y, z)
     fx, fy, fz, mx, my, mz = hull_wrench(par, diag)
     lift1, lift2 = liftoffs(par, diag)
     unloaded = rollover(par, st, code, lift1, lift2)
-    status = STATUS_ROLLOVER if unloaded >= ROLLOVER_TIME - 1e-9 else STATUS_OK
+    status = STATUS_ROLLOVER if upright < 0.0 else STATUS_OK
     if not (abs(fx) + abs(fy) + abs(fz) + abs(mx) + abs(my) + abs(mz) < math.inf
             and math.sqrt(vx * vx + vy * vy + vz * vz) <= DIVERGED_SPEED
             and math.sqrt(wx * wx + wy * wy + wz * wz) <= DIVERGED_YAW_RATE

@@ -10,6 +10,11 @@ ground), in hull coordinates so that they move with the hull during the one-step
 other geom of its strongest contact (for its terrain): the state's CONTACT rows
 (``layout.CR_*``), read by the next step's force stage. No contact: P = 0.
 
+Before the first step's constraint solve (a new MjData, a reset) the rows hold nothing yet:
+``seed_contacts`` fills them from the contacts MuJoCo has just found (their points and normals)
+with each touching wheel's load at rest (MODEL.md section 8, the load its spring was set for), so
+the first step is not one without track forces, and its row not one of ten lifted wheels.
+
 The wheels' and noses' geoms are frictionless (condim 1): a contact's normal force is its one
 constraint row. Should a ground geom's priority give a contact more dimensions, the normal force
 is read as MuJoCo's ``mj_contactForce`` reads it (elliptic: the first row; pyramidal: the sum of
@@ -25,8 +30,9 @@ from numba import njit
 from ...physics.ptr import f64_ptr, i32_ptr
 from . import fields
 from .fields import CONTACT, CONTACT_SIZE, DATA, MODEL, OPTION
+from ...physics.layout import LOAD_REST, LOAD_TERMS, P_LOAD_ADR
 from .layout import (CONTACT_ROW, CR_C, CR_GEOM, CR_LOAD, CR_N, PAR_CONTACT_ADR, PAR_CONTACT_NUM, PAR_HULL,
-                     PAR_NOSE_GEOM, PAR_WHEEL_ADR, WHEEL_GEOM, WHEEL_ROW)
+                     PAR_NOSE_GEOM, PAR_WHEEL_ADR, ST_CONTACTS, WHEEL_GEOM, WHEEL_ROW)
 from .raw import mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at
 
 fields.require("mjData", {"ncon": "int", "contact": "mjContact*", "efc_force": "mjtNum*", "xpos": "mjtNum*",
@@ -57,20 +63,21 @@ def _row_of(p, nwheel, g):
 
 
 @njit(cache=True)
-def read_contacts(m, d, p, st):
-    """The wheels' and noses' loads of the step's last constraint solve into the state's CONTACT
-    rows (see the module docstring). ``p``: the vehicle's tf_par block, ``st``: its state."""
+def _accumulate(m, d, p, st, weights, rest):
+    """Sum the wheels' and noses' contacts into the CONTACT rows: each contact's weight is its
+    normal force of the last constraint solve, or (``rest``) the rest load ``weights[row]``."""
     rows = int(p[PAR_CONTACT_ADR])
     nrow = int(p[PAR_CONTACT_NUM])
     nwheel = nrow - _NOSES
-    mj_markStack(d)
-    strongest = f64_ptr(mj_stackAllocNum(d, nrow))        # per row: its strongest contact's force
     for r in range(nrow):
-        strongest[r] = 0.0
         row = rows + CONTACT_ROW * r
         for k in range(CONTACT_ROW):
             st[row + k] = 0.0
         st[row + CR_GEOM] = -1.0
+    mj_markStack(d)
+    strongest = f64_ptr(mj_stackAllocNum(d, nrow))        # per row: its strongest contact's weight
+    for r in range(nrow):
+        strongest[r] = 0.0
     elliptic = i32_ptr(m + _M_CONE)[0] == _ELLIPTIC
     efc = f64_ptr(pointer_at(d, _D_EFC_FORCE))
     base = pointer_at(d, _D_CONTACT)
@@ -87,11 +94,14 @@ def read_contacts(m, d, p, st):
             r, other, sign = _row_of(p, nwheel, g1), g2, -1.0
             if r < 0:
                 continue
-        dim = ints[_C_DIM // 4]
-        f = efc[adr]
-        if dim > 1 and not elliptic:
-            for k in range(1, 2 * (dim - 1)):
-                f += efc[adr + k]
+        if rest:
+            f = weights[r]
+        else:
+            dim = ints[_C_DIM // 4]
+            f = efc[adr]
+            if dim > 1 and not elliptic:
+                for k in range(1, 2 * (dim - 1)):
+                    f += efc[adr + k]
         if not f > 0.0:
             continue
         pos = f64_ptr(c + _C_POS)
@@ -120,3 +130,27 @@ def read_contacts(m, d, p, st):
         for k in range(3):                                    # world -> hull: R^T
             st[row + CR_C + k] = rm[k] * cx + rm[3 + k] * cy + rm[6 + k] * cz
             st[row + CR_N + k] = rm[k] * nx + rm[3 + k] * ny + rm[6 + k] * nz
+        if rest:
+            st[row + CR_LOAD] = weights[r]                    # each touching wheel's own load, once
+
+
+@njit(cache=True)
+def seed_contacts(m, d, p, par, st):
+    """The rows before any constraint solve (module docstring): the rest loads of section 8 (the
+    kernel's load table) on the wheels that touch, at the contacts MuJoCo found."""
+    nrow = int(p[PAR_CONTACT_NUM])
+    mj_markStack(d)
+    rest = f64_ptr(mj_stackAllocNum(d, nrow))
+    table = int(par[P_LOAD_ADR])
+    for r in range(nrow):
+        rest[r] = par[table + LOAD_TERMS * r + LOAD_REST] if r < nrow - _NOSES else 0.0
+    _accumulate(m, d, p, st, rest, True)
+    mj_freeStack(d)
+
+
+@njit(cache=True)
+def read_contacts(m, d, p, st):
+    """The wheels' and noses' loads of the step's last constraint solve into the state's CONTACT
+    rows (see the module docstring). ``p``: the vehicle's tf_par block, ``st``: its state."""
+    _accumulate(m, d, p, st, st, False)
+    st[ST_CONTACTS] = 1.0

@@ -34,7 +34,8 @@ from .fields import DATA
 from .layout import (CONTACT_ROW, CR_C, CR_GEOM, CR_LOAD, CR_N, GROUND_FR, GROUND_GEOM, GROUND_K, GROUND_MU,
                      GROUND_ROW, PAR_BODY, PAR_CACHE_ADR, PAR_CONTACT_ADR, PAR_DIAG_NUM, PAR_DOF, PAR_GROUND_ADR,
                      PAR_GROUND_NUM, PAR_HISTORY_ADR, PAR_HULL, PAR_ROW_ADR, PAR_SENSED, PAR_SENSOR_Z, PAR_SPROCKET,
-                     PAR_WHEEL_ADR, WHEEL_BODY, WHEEL_QPOS, WHEEL_ROW, Status)
+                     PAR_WHEEL_ADR, ST_CONTACTS, WHEEL_BODY, WHEEL_QPOS, WHEEL_ROW, Status)
+from .contacts import seed_contacts
 from .raw import mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at
 
 fields.require("mjData", {"xpos": "mjtNum*", "xmat": "mjtNum*", "xipos": "mjtNum*", "qpos": "mjtNum*",
@@ -207,8 +208,10 @@ def force_stage_3d(m, d, p, st, par, vt1, vt2, diag):
     hist = f64_ptr(address(st) + 8 * int(p[PAR_HISTORY_ADR]))
     cache = i32_ptr(address(st) + 8 * int(p[PAR_CACHE_ADR]))
     t = f64_ptr(d + _D_TIME)[0]
+    if st[ST_CONTACTS] != 1.0:
+        seed_contacts(m, d, p, par, st)              # before the first constraint solve
     _contact_inputs(p, par, st, diag)
-    hull3d.evaluate_3d(par, hist, cache, diag, t, vx, vy, vz, wx, wy, wz, vt1, vt2, o[0], o[1], o[2])
+    hull3d.evaluate_3d(par, hist, cache, diag, t, vx, vy, vz, wx, wy, wz, vt1, vt2, o[0], o[1], o[2], rm[8])
     r_s = par[P_RS]
     if p[PAR_SENSED] != 0.0:
         _write_row(d, p, par, diag, f64_ptr(address(st) + 8 * int(p[PAR_ROW_ADR])), t, o, rm, vx, vy, vz, wz, r_s)

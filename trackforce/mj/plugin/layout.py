@@ -101,6 +101,7 @@ normal loads of the last constraint solve, a one-step lag)."""
 _st = Fields()
 ST_STATUS = _st.add()            # a Status
 ST_NUMERIC = _st.add()           # id of <p>tf_par found at the last evaluation (a search hint)
+ST_CONTACTS = _st.add()          # the 3-D hull: 1 once a step's constraint solve filled the contact rows
 ST_HEADER = _st.size
 
 

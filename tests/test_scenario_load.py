@@ -270,7 +270,7 @@ BAD = {
     "missing input": (RUN, "input", "[input] table is required"),
     "mass negative": (_v("mass = -5"), "vehicle.mass", "must be > 0, got -5"),
     "yaw_inertia zero": (_v("yaw_inertia = 0.0"), "vehicle.yaw_inertia", "must be > 0"),
-    "cog_height zero": (_v("cog_height = 0"), "vehicle.cog_height", "must be > 0"),
+    "cog_height negative": (_v("cog_height = -0.1"), "vehicle.cog_height", "must be >= 0, got -0.1"),
     "pretension negative": (_v("pretension = -1.0"), "vehicle.pretension", "must be >= 0, got -1.0"),
     "shoe_length zero": (_v("shoe_length = 0"), "vehicle.shoe_length", "must be > 0"),
     "shoe_width negative": (_v("shoe_width = -0.05"), "vehicle.shoe_width", "must be > 0"),

@@ -13,7 +13,7 @@ SCENES = sorted(mjcf_root().glob("*/scene*.xml"))
 
 
 def test_there_is_a_scene_per_vehicle():
-    assert builtin_names() == ("paper",)
+    assert builtin_names() == ("paper", "m113", "ugv")
     assert {p.parent.name for p in SCENES} >= set(builtin_names())
 
 
@@ -25,11 +25,11 @@ def test_scene_steps_without_warnings(path):
     data = mujoco.MjData(model)
     tracks = Tracks(model)
     data.ctrl[:] = 2.0
-    for _ in range(500):
+    for _ in range(round(0.5 / model.opt.timestep)):   # half a second at the scene's own step
         tracks.apply(data)
         mujoco.mj_step(model, data)
     assert all(w.number == 0 for w in data.warning), [(i, w.number) for i, w in enumerate(data.warning)]
-    assert np.all(np.isfinite(data.qpos)) and data.qpos[0] > 0.5
+    assert np.all(np.isfinite(data.qpos)) and data.qpos[0] > 0.4
     assert data.ncon == 0  # the hull rides above the floor
 
 

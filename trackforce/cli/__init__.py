@@ -42,6 +42,7 @@ COMMANDS: dict[str, str] = {
     "check": "trackforce.cli.check",
     "sweep": "trackforce.sweep.cli",
     "fit": "trackforce.fit.cli",
+    "vehicle": "trackforce.cli.vehicle",
 }
 """Subcommand name -> the module that defines it (``add_parser(subparsers)``, ``main(args)``),
 in the order ``--help`` lists them. Its module is imported to build the parser, so it imports

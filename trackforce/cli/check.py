@@ -22,6 +22,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                     "number of steps or a CSV of the run would exceed 1 GB. Exit status 0 if "
                     "every file is good, 2 otherwise.")
     check.add_argument("scenarios", nargs="+", metavar="SCENARIO.toml", help="scenario files")
+    check.add_argument("--explain", action="store_true",
+                       help="also print the vehicle each file runs: every value, and whether it comes from "
+                            "the scenario, the base vehicle or a default")
     return check
 
 
@@ -45,6 +48,10 @@ def main(args: argparse.Namespace) -> int:
             status = EXIT_BAD_INPUT
             continue
         print(f"{file}: ok", flush=True)
+        if getattr(args, "explain", False):
+            from trackforce.scenario.explain import lines
+
+            print("\n".join(lines(scn, prepared)), flush=True)
         notes = [f"{file}: {str(w.message).removeprefix('trackforce: ')}" for w in caught]
         notes += output_notes(scn, float(prepared.model.opt.timestep), len(prepared.columns))
         for text in notes:

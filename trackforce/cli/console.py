@@ -40,8 +40,8 @@ def is_tty(stream) -> bool:
 def warnings_as_notes(quiet: bool):
     """Python warnings (from any thread) as one-line notes on stderr, nothing with -q."""
     def show(message, category, filename, lineno, file=None, line=None):
-        if not quiet:
-            note(str(message))
+        if not quiet:   # a warning's own "trackforce: " would come twice
+            note(str(message).removeprefix("trackforce: "))
 
     with warnings.catch_warnings():
         warnings.simplefilter("default")

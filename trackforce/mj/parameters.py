@@ -11,7 +11,7 @@ import mujoco
 from ..physics.layout import P_VEPS, P_X0, P_Y0, P_YAW0
 from ..physics.packing import pack
 from ..physics.params import Options, Terrain
-from ..physics.stability import check_stability, default_slip_speed_eps
+from ..physics.stability import check_stability, default_slip_speed_eps, safe_time_step
 from .declare import Declared, drivetrain
 
 
@@ -33,10 +33,12 @@ def vehicle_parameters(model: mujoco.MjModel, decl: Declared, terrain: Terrain, 
     if eps is None:
         eps = default_slip_speed_eps(decl.vehicle, terrain, dt, drive.sprocket_inertia, drive.servo_gain, implicit)
     elif eps < vmin:
+        safe = safe_time_step(decl.vehicle, terrain, eps, dt, drive.sprocket_inertia, drive.servo_gain, implicit)
         warnings.warn(f"trackforce: vehicle {name}: slip_speed_eps = {eps:g} m/s is below the stability limit "
                       f"v_min = {vmin:.4g} m/s at time step {dt:g} s (drivetrain {drive.mode}): expect chatter "
-                      f"or divergence near zero slip; set slip_speed_eps >= {1.5 * vmin:.3g} m/s, leave it unset "
-                      f"for the default, or use a smaller time step", stacklevel=5)
+                      f"or divergence near zero slip. It is safe at a time step of {safe:.3g} s or less (v_min "
+                      f"falls with the step) or with slip_speed_eps >= {1.5 * vmin:.3g} m/s; unset, it takes "
+                      f"the default for the step", stacklevel=5)
     par = pack(decl.vehicle, terrain, dataclasses.replace(options, slip_speed_eps=eps), dt,
                sprocket_inertia=drive.sprocket_inertia)
     par[P_X0], par[P_Y0] = decl.origin

@@ -1,8 +1,19 @@
-"""Built-in vehicle models: the folders of ``mjcf/`` (shipped inside the wheel as package data)."""
+"""Built-in vehicle models: the folders of ``mjcf/`` (shipped inside the wheel as package data).
+
+Each is ``mjcf/<name>/<name>.xml`` (the vehicle), ``scene.xml`` (it on a floor) and ``README.md``
+(its sources and parameters); ``trackforce vehicle new`` writes a folder of the same layout.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
+
+BUILTIN: dict[str, str] = {
+    "paper": "the 13.2 t vehicle of Ozdemir, Kilic and Unlusoy (ISTVS 2016), Table 1",
+    "m113": "the M113 armoured personnel carrier, 11.3 t, from Project Chrono's model",
+    "ugv": "a 61 kg tracked robot, from mfocchi/tracked_robot_simulator",
+}
+"""The built-in vehicles: name -> what it is (its folder's README has the sources)."""
 
 
 def mjcf_root() -> Path:
@@ -15,12 +26,12 @@ def mjcf_root() -> Path:
 
 
 def builtin_names() -> tuple[str, ...]:
-    """Names of the built-in vehicles (``mjcf/<name>/<name>.xml``)."""
+    """Names of the built-in vehicles (``BUILTIN``) whose ``mjcf/<name>/<name>.xml`` is installed."""
     try:
         root = mjcf_root()
     except FileNotFoundError:
         return ()
-    return tuple(sorted(p.name for p in root.iterdir() if (p / f"{p.name}.xml").is_file()))
+    return tuple(name for name in BUILTIN if (root / name / f"{name}.xml").is_file())
 
 
 def vehicle_path(name: str) -> Path:

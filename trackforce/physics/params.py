@@ -95,7 +95,8 @@ class Vehicle:
     Attributes:
       mass: m, mass of the hull's whole subtree [kg].
       yaw_inertia: Iz about the CoG [kg m^2].
-      cog_height: H, CoG height above the ground [m].
+      cog_height: H, CoG height above the ground [m]; 0 is allowed (no load transfer, Eqs. 23-27:
+        a model without it, such as a robot simulator with uniform track pressure).
       pretension: Tp, static track tension [N].
       shoe_length: pl, shoe length along x [m].
       shoe_width: pw, shoe width along y [m].
@@ -121,10 +122,10 @@ class Vehicle:
 
     def __post_init__(self):
         o = "Vehicle"
-        for name in ("mass", "yaw_inertia", "cog_height", "shoe_length", "shoe_width", "gravity",
-                     "sprocket_radius"):
+        for name in ("mass", "yaw_inertia", "shoe_length", "shoe_width", "gravity", "sprocket_radius"):
             object.__setattr__(self, name, positive(o, name, getattr(self, name)))
-        object.__setattr__(self, "pretension", non_negative(o, "pretension", self.pretension))
+        for name in ("cog_height", "pretension"):
+            object.__setattr__(self, name, non_negative(o, name, getattr(self, name)))
         cells = tuple(self.cells)
         if len(cells) != 2 or any(isinstance(c, bool) or int(c) != c or int(c) < 1 for c in cells):
             raise ValueError(f"{o}.cells must be two integers >= 1 (kx, ky), got {list(self.cells)}")

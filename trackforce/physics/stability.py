@@ -2,8 +2,9 @@
 
 Near zero slip the regularised shear force is a damper C1 / v_eps, and MuJoCo applies it
 explicitly, so each time step has a smallest stable v_eps (``stability_speed``); the default
-v_eps follows it (``default_slip_speed_eps``) and ``check_stability`` refuses settings no v_eps
-makes stable.
+v_eps follows it above a floor of the vehicle's own (``slip_speed_floor``: small enough that its
+mild turns stay unbiased; ``default_slip_speed_eps``), and ``check_stability`` refuses settings
+no v_eps makes stable.
 """
 
 from __future__ import annotations
@@ -117,8 +118,68 @@ def check_stability(vehicle: Vehicle, terrain: Terrain, dt: float, sprocket_iner
     return vmin
 
 
+V_EPS_CAP = 0.01
+"""[m/s] the largest floor of the default v_eps: MODEL.md section 6's 0.01 m/s, the paper
+vehicle's (its floor, ``slip_speed_floor``, is this cap: its results stay as they were)."""
+MILD_TURN = 0.075
+"""[rad/s] the mildest steady turn (4.3 deg/s, 84 s per revolution) whose yaw rate the default
+v_eps keeps within ``TURN_BIAS`` of the v_eps -> 0 limit (``slip_speed_floor``)."""
+EPS_SHARE = 0.045
+"""v_eps over the slip speed omega * l across the contact that biases a steady turn's yaw rate by
+``TURN_BIAS`` (measured: the bias grows about as 2.5 (v_eps / (omega l))^2; docs/MODEL.md,
+section 6 notes)."""
+TURN_BIAS = 0.005
+"""The bias of a steady turn's yaw rate [-] that the default v_eps allows at ``MILD_TURN``."""
+
+
+def contact_length(vehicle: Vehicle) -> float:
+    """l [m]: the shorter of the two tracks' contact spans x_lead - x_trail (section 5)."""
+    return min(lead - trail for lead, trail in (vehicle.contact_span(j) for j in range(2)))
+
+
+def slip_speed_floor(vehicle: Vehicle) -> float:
+    """The vehicle's floor of the default v_eps [m/s]: min(V_EPS_CAP, EPS_SHARE MILD_TURN l).
+
+    The regularised shear (section 6) weakens the cells whose slip speed is below about v_eps. In
+    a steady turn of yaw rate omega the slip speeds across a contact of length l are of order
+    omega l, so the yaw rate's bias against the v_eps -> 0 limit is a function of
+    v_eps / (omega l): below TURN_BIAS (0.5 %) for v_eps <= EPS_SHARE omega l. The floor keeps it
+    there for every turn at least as fast as MILD_TURN: 1.7 mm/s on the 0.5 m contact of the
+    ``ugv``, 9.5 mm/s on the M113's 2.82 m, and the cap 0.01 m/s (MODEL.md section 6) on the
+    paper's 3.08 m (whose results therefore stay as they were)."""
+    return min(V_EPS_CAP, EPS_SHARE * MILD_TURN * contact_length(vehicle))
+
+
 def default_slip_speed_eps(vehicle: Vehicle, terrain: Terrain, dt: float, sprocket_inertia: float | None = None,
                            servo_gain: float = 0.0, servo_implicit: bool = False) -> float:
-    """The default v_eps = max(0.01 m/s, 1.5 v_min) for time step dt (MODEL.md section 6;
-    v_min of ``stability_speed``)."""
-    return max(0.01, 1.5 * stability_speed(vehicle, terrain, dt, sprocket_inertia, servo_gain, servo_implicit))
+    """The default v_eps = max(v_floor, 1.5 v_min) for time step dt [m/s] (MODEL.md section 6,
+    and its notes): v_floor of ``slip_speed_floor`` (the vehicle's own turns stay unbiased),
+    v_min of ``stability_speed`` (the step stays stable). Where 1.5 v_min exceeds the floor the
+    step is too long for the vehicle's mildest turns (without a servo v_min grows in proportion
+    to the step: the floor holds up to dt v_floor / (1.5 v_min))."""
+    floor = slip_speed_floor(vehicle)
+    return max(floor, 1.5 * stability_speed(vehicle, terrain, dt, sprocket_inertia, servo_gain, servo_implicit))
+
+
+
+def safe_time_step(vehicle: Vehicle, terrain: Terrain, v_eps: float, dt: float, sprocket_inertia: float | None = None,
+                   servo_gain: float = 0.0, servo_implicit: bool = False) -> float:
+    """The longest time step [s], at most dt, at which ``v_eps`` [m/s] has the default's margin,
+    v_eps >= 1.5 v_min (0 when no step gives it: v_eps = 0). Without a servo v_min grows in
+    proportion to the step, so it is dt v_eps / (1.5 v_min(dt)); with one, it is found by
+    bisection (v_min still rises with the step)."""
+    if v_eps <= 0.0:
+        return 0.0
+
+    def ok(step):
+        return 1.5 * stability_speed(vehicle, terrain, step, sprocket_inertia, servo_gain, servo_implicit) <= v_eps
+
+    if ok(dt):
+        return dt
+    if sprocket_inertia is None or servo_gain == 0.0:
+        return dt * v_eps / (1.5 * stability_speed(vehicle, terrain, dt, sprocket_inertia))
+    lo, hi = 0.0, dt
+    for _ in range(50):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if ok(mid) else (lo, mid)
+    return lo

@@ -18,12 +18,13 @@ from typing import NamedTuple
 import mujoco
 import numpy as np
 
-from ..mj import declare, edit, plugin
+from ..mj import declare, edit, plugin, refit
 from ..mj.declare import DeclarationError
 from ..mj.plugin import layout as plugin_layout
 from ..mj.scene import set_drivetrain
 from ..mj.vehicles import builtin_names, scene_path
 from ..physics import outputs
+from . import resize
 from .spec import InputProfile, Scenario, ScenarioError, TerrainSpec
 
 
@@ -59,7 +60,10 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
         raise _err(scn, "vehicle.model", f"{str(path)!r} must declare exactly one trackforce vehicle "
                    f"(a <numeric name=\"tf_vehicle\">), found {len(prefixes)}")
     p = prefixes[0]
+    given = resize.set_keys(vs)
     try:
+        before = refit.gear(spec, p)
+        note = resize.kept_note(_model_name(scn), resize.base_values(spec, p), given)
         if vs.mass is not None:
             edit.set_mass(spec, p, vs.mass)
         if vs.yaw_inertia is not None:
@@ -83,6 +87,8 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
                 edit.set_angle(spec, p, "tf_departure_deg", side, tr.departure_deg)
         t = scn.terrain
         edit.set_terrain(spec, p, t.friction, t.shear_modulus, t.motion_resistance)
+        if any(k in resize.GEOMETRY_KEYS for k in given):
+            refit.refit_shapes(spec, p, before, refit.gear(spec, p), move_sensor=scn.output.sensor is None)
         if scn.output.sensor is not None:
             edit.set_sensor(spec, p, scn.output.sensor)
         given = {"sprocket_inertia": vs.sprocket_inertia, "servo_gain": vs.servo_gain,
@@ -92,7 +98,15 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
         raise _err(scn, "vehicle.model", str(e)) from None
     if scn.timestep is not None:
         spec.option.timestep = scn.timestep
+    if note is not None:
+        warnings.warn(note, stacklevel=2)
     return spec
+
+
+def _model_name(scn: Scenario) -> str:
+    """How notes name the scenario's vehicle: 'paper', or the MJCF file's name."""
+    model = scn.vehicle.model
+    return f"'{model}'" if model in builtin_names() else f"'{Path(model).name}'"
 
 
 def mujoco_message(err: Exception) -> str:

@@ -29,7 +29,7 @@ from trackforce.scenario.spec import (Expectations, InitialState, InputProfile, 
                                       TrackOverrides, VehicleSpec)
 
 __all__ = ["builtin_vehicle_names", "check_expect_columns", "read_expect", "read_initial",
-           "read_input", "read_model", "read_output", "read_terrain", "read_vehicle"]
+           "read_input", "read_model", "read_output", "read_terrain", "read_track", "read_vehicle"]
 
 _FALLBACK_BUILTINS = ("paper",)
 """The built-in vehicles named when ``trackforce.mj`` cannot be imported."""
@@ -66,10 +66,11 @@ def read_vehicle(r: Reader, tbl: dict) -> VehicleSpec:
     """[vehicle]: the model, the overrides of its parameters and of each track (right, left)."""
     model = _model_ref(r, tbl)
     values: dict[str, Any] = {}
-    for key in ("mass", "yaw_inertia", "cog_height", "shoe_length", "shoe_width",
+    for key in ("mass", "yaw_inertia", "shoe_length", "shoe_width",
                 "sprocket_radius", "sprocket_inertia", "servo_gain", "torque_limit"):
         values[key] = r.number(tbl, f"vehicle.{key}", gt=0.0)
-    values["pretension"] = r.number(tbl, "vehicle.pretension", ge=0.0)
+    for key in ("cog_height", "pretension"):       # cog_height = 0: no load transfer
+        values[key] = r.number(tbl, f"vehicle.{key}", ge=0.0)
     if "cells" in tbl:
         cells = r.int_array(tbl, "vehicle.cells", ge=1)
         if len(cells) != 2:
@@ -79,8 +80,8 @@ def read_vehicle(r: Reader, tbl: dict) -> VehicleSpec:
                                            f"(the forces converge by 4 x 4), got {cells[0] * cells[1]}")
         values["cells"] = (cells[0], cells[1])
     values["drivetrain"] = r.choice(tbl, "vehicle.drivetrain", DRIVETRAINS) or VehicleSpec.drivetrain
-    right = _track(r, r.table(tbl, "right", "vehicle.right"), "vehicle.right")
-    left = _track(r, r.table(tbl, "left", "vehicle.left"), "vehicle.left")
+    right = read_track(r, r.table(tbl, "right", "vehicle.right"), "vehicle.right")
+    left = read_track(r, r.table(tbl, "left", "vehicle.left"), "vehicle.left")
     return VehicleSpec(model=model, right=right, left=left, **values)
 
 
@@ -117,7 +118,8 @@ def _model_ref(r: Reader, tbl: dict) -> str:
                        "or give the path of an MJCF file)")
 
 
-def _track(r: Reader, tbl: dict, dotted: str) -> TrackOverrides:
+def read_track(r: Reader, tbl: dict, dotted: str) -> TrackOverrides:
+    """[vehicle.right] or [vehicle.left] (``dotted``): y, wheel_x and the track angles, None when absent."""
     y = r.number(tbl, f"{dotted}.y")
     if y is not None:
         side = dotted.rsplit(".", 1)[1]

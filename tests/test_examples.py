@@ -104,7 +104,7 @@ def test_table_row_of_the_file_model_is_current(name, runs, table):
     """The row of the file's own slip model, recomputed from the CSV of `trackforce run`."""
     rc, cols = runs[name]
     assert cols is not None
-    slip = load_scenario(EXAMPLES / f"{name}.toml").model.slip
+    slip = load_scenario(EXAMPLES / f"{name}.toml").model.slip or "paper"   # the paper vehicle declares none
     assert (name, slip) in table, f"examples/README.md has no row for {name} ({slip})"
     _compare_row(table[(name, slip)], table_tool.metrics(cols), f"{name} ({slip})")
 
@@ -113,7 +113,7 @@ def test_table_row_of_the_other_model_is_current(table):
     """One cheap example re-run with the other slip model."""
     name = "pivot_turn"
     path = EXAMPLES / f"{name}.toml"
-    other = "material" if load_scenario(path).model.slip == "paper" else "paper"
+    other = "material" if (load_scenario(path).model.slip or "paper") == "paper" else "paper"
     m = table_tool.metrics(table_tool.run_example(path, other))
     _compare_row(table[(name, other)], m, f"{name} ({other})")
 

@@ -152,7 +152,7 @@ def test_minimal_file_takes_defaults(tmp_path):
     scn = load_scenario(write(tmp_path, RUN + INPUT))
     assert scn.timestep is None and scn.vehicle.model == "paper"
     assert scn.vehicle.mass is None and scn.vehicle.drivetrain == "kinematic"
-    assert scn.model.slip == "paper" and scn.model.history == 30.0 and scn.model.slip_speed_eps is None
+    assert scn.model.slip is None and scn.model.history == 30.0 and scn.model.slip_speed_eps is None
     assert scn.initial.yaw == 0.0 and scn.input.unit == "m/s"
     assert scn.output.sensor is None and scn.output.rate is None
     assert scn.expect.final == {} and scn.expect.max == {} and scn.expect.min == {}

@@ -111,5 +111,7 @@
     <!-- 3-D mode: the track loop's front and rear wheels (sprocket, idler) in the hull frame:
          x_front z_front r_front x_rear z_rear r_rear, m. -->
     <numeric name="tf_track_ends" data="0.25 -0.1544 0.0856 -0.25 -0.1544 0.0856"/>
+    <!-- The slip model (MODEL.md section 5) this vehicle runs when the options name none. -->
+    <text name="tf_slip" data="material"/>
   </custom>
 </mujoco>

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from ..physics.params import Terrain, Track, Vehicle
+from ..physics.params import SLIP_MODELS, Terrain, Track, Vehicle
 
 MARKER = "tf_vehicle"
 AXIS_TOLERANCE = 1e-5
@@ -34,6 +34,10 @@ NUMERICS = {
     "tf_departure_deg": (2, "theta_r, departure angle, right then left [deg]"),
     "tf_sprocket_radius": (1, "r_s, sprocket pitch radius [m]"),
     "tf_terrain": (3, "mu [-], K [m], f_r [-] of the ground under this vehicle"),
+}
+TEXTS = {
+    # name: meaning (optional <custom><text> entries)
+    "tf_slip": "the vehicle's slip model when the options name none: 'paper' or 'material' (MODEL.md section 5)",
 }
 
 
@@ -55,6 +59,7 @@ class Declared:
     dof: tuple[int, int, int]   # dof addresses of the same joints
     actuators: tuple[int, int]  # actuator ids of track_right, track_left
     sprockets: tuple[int, int]  # dof addresses of the sprocket joints (-1, -1: kinematic tracks)
+    slip: str | None = None     # the declared slip model (``tf_slip``), None: the options' default
 
 
 def find_prefixes(model: mujoco.MjModel) -> list[str]:
@@ -80,6 +85,18 @@ def _numeric(model, prefix, name):
     if not np.all(np.isfinite(data)):
         raise DeclarationError(f"numeric {prefix + name} must be finite")
     return data
+
+
+def declared_slip(model: mujoco.MjModel, prefix: str = "") -> str | None:
+    """The slip model the vehicle under ``prefix`` declares (``<text name="<p>tf_slip">``), or None."""
+    i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TEXT, prefix + "tf_slip")
+    if i < 0:
+        return None
+    start = int(model.text_adr[i])
+    value = bytes(model.text_data[start:start + int(model.text_size[i])]).split(b"\0")[0].decode()
+    if value not in SLIP_MODELS:
+        raise DeclarationError(f"text {prefix}tf_slip must be one of {', '.join(SLIP_MODELS)}, got {value!r}")
+    return value
 
 
 def _id(model, objtype, name, what):
@@ -242,4 +259,4 @@ def read_vehicle(model: mujoco.MjModel, prefix: str = "") -> Declared:
                     yaw0=float(math.atan2(xm[1, 0], xm[0, 0])), sprockets=tuple(sprockets),
                     qpos=tuple(int(model.jnt_qposadr[j]) for j in joints),
                     dof=tuple(int(model.jnt_dofadr[j]) for j in joints),
-                    actuators=acts)
+                    actuators=acts, slip=declared_slip(model, prefix))

@@ -23,7 +23,7 @@ import math
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
-from ..physics.params import Terrain, Vehicle, finite, non_negative, positive
+from ..physics.params import SLIP_MODELS, Terrain, Vehicle, finite, non_negative, positive
 
 SIDES = ("right", "left")
 
@@ -68,6 +68,8 @@ class Design:
       suspension: (k_s [N/m], c_s [N s/m], travel [m]) per road wheel; wheel_mass: m_w [kg], a
         road wheel with its share of the arm (3-D mode, MODEL.md section 13).
       timestep: the scene's time step [s].
+      slip: the vehicle's own slip model (``tf_slip``: "paper" or "material", MODEL.md section 5)
+        where the options name none; None: the options' default ("paper").
       notes: lines for the README (where the numbers come from).
     """
 
@@ -87,10 +89,13 @@ class Design:
     suspension: tuple[float, float, float]
     wheel_mass: float
     timestep: float
+    slip: str | None = None
     notes: tuple[str, ...] = field(default=(), compare=False)
 
     def __post_init__(self):
         o = f"Design({self.name})"
+        if self.slip is not None and self.slip not in SLIP_MODELS:
+            raise ValueError(f"{o}.slip must be one of {', '.join(SLIP_MODELS)}, got {self.slip!r}")
         for name in ("roll_inertia", "pitch_inertia", "wheel_radius", "track_thickness", "wheel_mass", "timestep"):
             object.__setattr__(self, name, positive(o, name, getattr(self, name)))
         object.__setattr__(self, "hull_x", finite(o, "hull_x", self.hull_x))

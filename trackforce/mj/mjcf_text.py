@@ -127,11 +127,18 @@ def vehicle_xml(d: Design, source: str = "") -> str:
     <numeric name="tf_wheel" data="{nums((d.wheel_radius, d.wheel_mass))}"/>
     <!-- 3-D mode: the track loop's front and rear wheels (sprocket, idler) in the hull frame:
          x_front z_front r_front x_rear z_rear r_rear, m. -->
-    <numeric name="tf_track_ends" data="{nums(d.track_ends)}"/>
+    <numeric name="tf_track_ends" data="{nums(d.track_ends)}"/>{_slip_xml(d)}
   </custom>
 </mujoco>
 """)
     return "\n".join(lines)
+
+
+def _slip_xml(d: Design) -> str:
+    if d.slip is None:
+        return ""
+    return (f"\n    <!-- The slip model (MODEL.md section 5) this vehicle runs when the options name none. -->"
+            f"\n    <text name=\"tf_slip\" data=\"{d.slip}\"/>")
 
 
 def scene_xml(d: Design) -> str:
@@ -195,6 +202,8 @@ def readme(d: Design, source: str, v_eps: float) -> str:
          + ", ".join(num(x) for x in d.rear) + ") m", "`tf_track_ends` (x, z, r, hull frame)"),
         ("time step", f"{num(d.timestep)} s", "`scene.xml` `<option timestep>`"),
     ]
+    if d.slip is not None:
+        rows.append(("slip model", d.slip, "`<text name=\"tf_slip\">` (when the options name none)"))
     table = "\n".join(f"| {a} | {b} | {c} |" for a, b, c in rows)
     notes = "".join(f"- {n}\n" for n in d.notes)
     return f"""# `{d.name}`: a tracked vehicle for trackforce

@@ -97,6 +97,7 @@ class Tracks:
             raise ValueError(f"Tracks: the model's vehicles have the engine plugin, whose options are the model's: "
                              f"pass {names} to add_vehicle (or trackforce.mj.plugin.attach), not to Tracks")
         self.options = Options(**given)
+        self._given = given
         self._terrain = terrain
         self._decls = [read_vehicle(model, p) for p in prefixes]
         self._bound: dict[int, list[Bound]] = {}
@@ -109,7 +110,11 @@ class Tracks:
 
     def _options(self, decl) -> Options:
         instance = self._instances[decl.prefix]
-        return self.options if instance < 0 else options_of(self.model, instance)
+        if instance >= 0:
+            return options_of(self.model, instance)
+        if decl.slip is not None and "slip" not in self._given:   # the vehicle's declared slip model
+            return Options(**{**self._given, "slip": decl.slip})
+        return self.options
 
     def _pack(self, dt: float) -> None:
         """Pack every vehicle's parameters for time step dt and lay out their histories."""

@@ -70,8 +70,9 @@ def lines(scn: Scenario, prep: Prepared) -> list[str]:
 
 def _model_rows(scn: Scenario, prep: Prepared, dt: float):
     m, default = scn.model, ModelSpec()
-    options = Options(slip=m.slip, slip_speed_eps=m.slip_speed_eps, history=m.history, load_iterations=m.load_iterations)
     decl = prep.decl
+    slip = m.slip or decl.slip or Options.slip
+    options = Options(slip=slip, slip_speed_eps=m.slip_speed_eps, history=m.history, load_iterations=m.load_iterations)
     _, info = parameters.vehicle_parameters(prep.model, decl, decl.terrain, options, dt,
                                             parameters.implicit_integrator(prep.model))
     if m.slip_speed_eps is not None:
@@ -80,8 +81,9 @@ def _model_rows(scn: Scenario, prep: Prepared, dt: float):
         floor = slip_speed_floor(decl.vehicle)
         eps_origin = (f"default: max(the vehicle's floor {floor:.3g}, 1.5 v_min = {1.5 * info['v_min']:.3g}) m/s at "
                       f"this step (MODEL.md section 6)")
-    rows = [("model.slip_speed_eps", f"{info['v_eps']:.4g} m/s", eps_origin)]
-    for key, unit in (("slip", ""), ("history", " s"), ("load_iterations", "")):
+    slip_origin = "scenario" if m.slip else (f"vehicle {_model_name(scn)}" if decl.slip else "default")
+    rows = [("model.slip", slip, slip_origin), ("model.slip_speed_eps", f"{info['v_eps']:.4g} m/s", eps_origin)]
+    for key, unit in (("history", " s"), ("load_iterations", "")):
         value = getattr(m, key)
         rows.append((f"model.{key}", f"{value}{unit}", "default" if value == getattr(default, key) else "scenario"))
     return rows

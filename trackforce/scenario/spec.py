@@ -89,9 +89,10 @@ class TerrainSpec:
 
 @dataclass(frozen=True)
 class ModelSpec:
-    """[model]: options of MODEL.md; None for slip_speed_eps means the default for the time step."""
+    """[model]: options of MODEL.md; None for slip means the vehicle's declared slip model (``tf_slip``)
+    or else ``Options.slip``, for slip_speed_eps the default for the time step."""
 
-    slip: str = Options.slip
+    slip: str | None = None
     slip_speed_eps: float | None = None
     history: float = Options.history
     load_iterations: int = Options.load_iterations

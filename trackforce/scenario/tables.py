@@ -157,7 +157,7 @@ def read_model(r: Reader, tbl: dict) -> ModelSpec:
     slip = r.choice(tbl, "model.slip", SLIP_MODELS)
     history = r.number(tbl, "model.history", gt=0.0)
     iterations = r.integer(tbl, "model.load_iterations", ge=0)
-    return ModelSpec(slip=default.slip if slip is None else slip,
+    return ModelSpec(slip=slip,
                      slip_speed_eps=r.number(tbl, "model.slip_speed_eps", ge=0.0),
                      history=default.history if history is None else history,
                      load_iterations=default.load_iterations if iterations is None else iterations)

@@ -14,7 +14,7 @@ import os
 import re
 import tomllib
 
-from trackforce.physics.params import Terrain, Track, Vehicle
+from trackforce.physics.params import SLIP_MODELS, Terrain, Track, Vehicle
 from trackforce.physics.stability import default_slip_speed_eps, slip_speed_floor, stability_speed
 from trackforce.scenario.files import decode_utf8, open_regular, os_reason
 from trackforce.scenario.keys import unknown_key
@@ -29,8 +29,9 @@ SHAPE_KEYS = ("name", "roll_inertia", "pitch_inertia", "hull_size", "hull_x", "h
               "sprocket", "idler", "idler_radius", "track_thickness", "suspension_stiffness",
               "suspension_damping", "suspension_travel", "wheel_mass")
 TABLE_KEYS: dict[str, tuple[str, ...]] = {
-    "": ("run", "vehicle", "terrain", "output"),
+    "": ("run", "vehicle", "terrain", "model", "output"),
     "run": ("timestep",),
+    "model": ("slip",),
     "output": ("sensor",),
     "vehicle": ("mass", "yaw_inertia", "cog_height", "pretension", "shoe_length", "shoe_width", "cells",
                 "sprocket_radius", "right", "left") + SHAPE_KEYS,
@@ -46,7 +47,7 @@ _ELSEWHERE = {
     "servo_gain": "a drivetrain key: it goes in a scenario's [vehicle] or add_vehicle(...)",
     "torque_limit": "a drivetrain key: it goes in a scenario's [vehicle] or add_vehicle(...)",
 }
-_TABLES_ELSEWHERE = ("model", "initial", "input", "expect", "sweep")
+_TABLES_ELSEWHERE = ("initial", "input", "expect", "sweep")
 
 TIMESTEPS = (1e-3, 5e-4, 2.5e-4, 2e-4, 1e-4, 5e-5)
 """[s] the scene's time step when the table gives none: the longest of these at which the default
@@ -67,7 +68,7 @@ class _TableReader(Reader):
                 raise self.error(where, _ELSEWHERE[key])
             if dotted == "" and key in _TABLES_ELSEWHERE:
                 raise self.error(where, f"a scenario table: a vehicle table holds {', '.join(TABLE_KEYS[''])}")
-            if dotted in ("run", "output"):
+            if dotted in ("run", "output", "model"):
                 raise self.error(where, f"a vehicle table's [{dotted}] holds only {', '.join(allowed)}")
             raise self.error(where, unknown_key(key, value, dotted) if dotted in _SCENARIO_TABLES else
                              f"unknown key '{key}'; the keys here are {', '.join(allowed)}")
@@ -191,8 +192,10 @@ def design_from_table(data: dict, path=None, name: str | None = None):
         return Track(y=tr.y, wheel_x=tr.wheel_x, approach_deg=angles[0] if tr.approach_deg is None else tr.approach_deg,
                      departure_deg=angles[1] if tr.departure_deg is None else tr.departure_deg, name=side)
 
+    slip = r.choice(r.table(data, "model"), "model.slip", SLIP_MODELS)
+
     def build(vehicle, dt=1e-3):
-        return Design(name=name, vehicle=vehicle, terrain=terrain, roll_inertia=ixx, pitch_inertia=iyy,
+        return Design(name=name, slip=slip, vehicle=vehicle, terrain=terrain, roll_inertia=ixx, pitch_inertia=iyy,
                       hull_size=size, hull_x=hull_x, hull_bottom=bottom, wheel_radius=r_w, front=front, rear=rear,
                       sprocket_front=sprocket_front, track_thickness=t, suspension=(k_s, c_s, travel), wheel_mass=m_w,
                       timestep=dt)

@@ -38,7 +38,8 @@ def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = Non
            slip_speed_eps: float | None = None, load_iterations: int | None = None, sensor: bool = True,
            sizes: tuple[int, int, int] | None = None) -> str:
     """Give the vehicle under ``prefix`` (added with ``add_vehicle``) the engine plugin; returns
-    the instance name. Keywords are the kernel options (``Tracks``' keywords; None: its default);
+    the instance name. Keywords are the kernel options (``Tracks``' keywords; None: its default;
+    for ``slip`` the vehicle's declared ``tf_slip`` first);
     ``history`` [s] sizes the state (plugin_state grows with history / timestep). ``sensor``:
     add the sensor ``<p>tf_outputs`` (``output_columns`` values per step in sensordata; a batch
     that records sensordata and needs only a few values is lighter without it). ``sizes``: the
@@ -53,6 +54,9 @@ def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = Non
         raise ValueError(f"attach: the vehicle {prefix!r} already has the engine plugin")
     if not register():
         raise RuntimeError("attach: the engine plugin is not available (NUMBA_DISABLE_JIT is set)")
+    if slip is None:                # the vehicle's own slip model (``tf_slip``), if it declares one
+        text = spec.text(prefix + "tf_slip")
+        slip = text.data if text is not None else None
     given = {"history": history, "slip": slip, "slip_speed_eps": slip_speed_eps, "load_iterations": load_iterations}
     options = Options(**{k: v for k, v in given.items() if v is not None})
     hull = spec.body(prefix + "hull")

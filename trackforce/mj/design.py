@@ -182,11 +182,12 @@ def track_angles(design: Design, side: str) -> tuple[float, float]:
     return out[0], out[1]
 
 
-def default_inertias(mass: float, hull_size) -> tuple[float, float]:
-    """(Ixx, Iyy) [kg m^2] of a uniform box of the hull's size and the vehicle's mass: an estimate
-    for a vehicle whose source gives none."""
+def default_inertias(yaw_inertia: float, hull_size) -> tuple[float, float]:
+    """(Ixx, Iyy) [kg m^2] in the ratios of a uniform box of the hull's size to the given Iz: an
+    estimate for a vehicle whose source gives none (a box's inertias are always a body's)."""
     length, width, height = hull_size
-    return mass * (width**2 + height**2) / 12.0, mass * (length**2 + height**2) / 12.0
+    iz_box = length**2 + width**2
+    return yaw_inertia * (width**2 + height**2) / iz_box, yaw_inertia * (length**2 + height**2) / iz_box
 
 
 def belt_width(design: Design) -> float:

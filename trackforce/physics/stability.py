@@ -121,13 +121,13 @@ def check_stability(vehicle: Vehicle, terrain: Terrain, dt: float, sprocket_iner
 V_EPS_CAP = 0.01
 """[m/s] the largest floor of the default v_eps: MODEL.md section 6's 0.01 m/s, the paper
 vehicle's (its floor, ``slip_speed_floor``, is this cap: its results stay as they were)."""
-MILD_TURN = 0.075
-"""[rad/s] the mildest steady turn (4.3 deg/s, 84 s per revolution) whose yaw rate the default
+MILD_TURN = 0.1
+"""[rad/s] the mildest steady turn (5.7 deg/s, 63 s per revolution) whose yaw rate the default
 v_eps keeps within ``TURN_BIAS`` of the v_eps -> 0 limit (``slip_speed_floor``)."""
-EPS_SHARE = 0.045
-"""v_eps over the slip speed omega * l across the contact that biases a steady turn's yaw rate by
-``TURN_BIAS`` (measured: the bias grows about as 2.5 (v_eps / (omega l))^2; docs/MODEL.md,
-section 6 notes)."""
+EPS_SHARE = 0.034
+"""v_eps over the slip speed omega * l across the contact that keeps a steady turn's yaw rate
+within ``TURN_BIAS`` (measured: the bias grows about as (1.6 ... 3.2) (v_eps / (omega l))^2 on
+the library's vehicles, tools/slip_eps_bias.py; docs/MODEL.md, section 6 notes)."""
 TURN_BIAS = 0.005
 """The bias of a steady turn's yaw rate [-] that the default v_eps allows at ``MILD_TURN``."""
 
@@ -145,7 +145,7 @@ def slip_speed_floor(vehicle: Vehicle) -> float:
     omega l, so the yaw rate's bias against the v_eps -> 0 limit is a function of
     v_eps / (omega l): below TURN_BIAS (0.5 %) for v_eps <= EPS_SHARE omega l. The floor keeps it
     there for every turn at least as fast as MILD_TURN: 1.7 mm/s on the 0.5 m contact of the
-    ``ugv``, 9.5 mm/s on the M113's 2.82 m, and the cap 0.01 m/s (MODEL.md section 6) on the
+    ``ugv``, 9.6 mm/s on the M113's 2.82 m, and the cap 0.01 m/s (MODEL.md section 6) on the
     paper's 3.08 m (whose results therefore stay as they were)."""
     return min(V_EPS_CAP, EPS_SHARE * MILD_TURN * contact_length(vehicle))
 

@@ -94,7 +94,8 @@ def log_vehicle_shape(rec, geometry, root: str) -> None:
             centers=np.column_stack([g.wheel_x, np.full(n, g.y), np.full(n, g.wheel_z)]),
             rotation_axis_angles=_axles_along_y(n), colors=[WHEEL_COLOR]), static=True)
         rec.log(f"{root}/sprockets_{side}", rr.Cylinders3D(
-            lengths=np.full(2, 0.8 * g.belt_width), radii=np.full(2, g.sprocket_radius - 0.5 * g.belt_thickness),
+            lengths=np.full(2, 0.8 * g.belt_width),
+            radii=[g.sprocket_radius - 0.5 * g.belt_thickness, (g.idler_radius or g.sprocket_radius) - 0.5 * g.belt_thickness],
             centers=[[g.sprocket[0], g.y, g.sprocket[1]], [g.idler[0], g.y, g.idler[1]]],
             rotation_axis_angles=_axles_along_y(2), colors=[SPROCKET_COLOR]), static=True)
         rec.log(f"{root}/shoes_{side}", rr.Boxes3D(

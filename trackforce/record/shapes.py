@@ -45,6 +45,7 @@ class Gear:
     belt_thickness: float        # t
     belt_width: float
     loop: np.ndarray             # (m, 2) closed pitch line of the belt in the x-z plane
+    idler_radius: float | None = None   # the idler's pitch radius when it differs from r_s
 
     @property
     def wheel_z(self) -> float:
@@ -60,11 +61,12 @@ class Gear:
 
 def fallback_wheel_radius(geometry) -> float:
     """m: road-wheel radius when the geometry declares none: 0.4 × the closest wheel spacing, at
-    most 0.3 m and at most half the CoG height."""
+    most 0.3 m and at most half the CoG height (when it is not 0: no load transfer)."""
     xs = sorted(float(x) for side in SIDES for x in getattr(geometry, f"wheel_x_{side}"))
     gaps = [b - a for a, b in zip(xs, xs[1:]) if b - a > 1e-9]
     r = 0.4 * min(gaps) if gaps else 0.3
-    return min(r, 0.3, 0.5 * float(geometry.cog_height))
+    h = float(geometry.cog_height)
+    return min(r, 0.3, 0.5 * h) if h > 0.0 else min(r, 0.3)
 
 
 def wheel_radius(geometry) -> float:
@@ -96,12 +98,18 @@ def gear(geometry, side: str) -> Gear:
     r_w, r_s = wheel_radius(geometry), sprocket_radius(geometry)
     t = min(0.05, 0.2 * r_w)
     z_w = ground + r_w
-    z_s = z_w + 0.5 * r_s
-    dx = math.sqrt(max((r_w + r_s + SPROCKET_CLEARANCE) ** 2 - (z_s - z_w) ** 2, 0.0))
-    sprocket, idler = (float(xs.max()) + dx, z_s), (float(xs.min()) - dx, z_s)
-    circles = [(x, z_w, r_w - 0.5 * t) for x in xs] + [(*sprocket, r_s), (*idler, r_s)]
+    ends = getattr(geometry, "track_ends", None)
+    if ends is not None:        # declared (tf_track_ends): the track runs outside those wheels
+        sprocket, idler = (float(ends[0]), float(ends[1])), (float(ends[3]), float(ends[4]))
+        r_s, r_i = float(ends[2]) + 0.5 * t, float(ends[5]) + 0.5 * t
+    else:
+        z_s = z_w + 0.5 * r_s
+        dx = math.sqrt(max((r_w + r_s + SPROCKET_CLEARANCE) ** 2 - (z_s - z_w) ** 2, 0.0))
+        sprocket, idler = (float(xs.max()) + dx, z_s), (float(xs.min()) - dx, z_s)
+        r_i = r_s
+    circles = [(x, z_w, r_w - 0.5 * t) for x in xs] + [(*sprocket, r_s), (*idler, r_i)]
     return Gear(float(getattr(geometry, f"y_{side}")), ground, xs, r_w, sprocket, idler, r_s, t,
-                belt_width(geometry), _hull_of_circles(circles))
+                belt_width(geometry), _hull_of_circles(circles), r_i)
 
 
 def _hull_of_circles(circles, points_per_circle: int = 72) -> np.ndarray:

@@ -9,6 +9,7 @@ Imports the standard library, numpy and the physics parameters only (no mujoco).
 
 from __future__ import annotations
 
+import difflib
 import math
 import os
 import re
@@ -17,7 +18,6 @@ import tomllib
 from trackforce.physics.params import SLIP_MODELS, Terrain, Track, Vehicle
 from trackforce.physics.stability import default_slip_speed_eps, slip_speed_floor, stability_speed
 from trackforce.scenario.files import decode_utf8, open_regular, os_reason
-from trackforce.scenario.keys import unknown_key
 from trackforce.scenario.messages import describe, show
 from trackforce.scenario.reader import Reader
 from trackforce.scenario.spec import ScenarioError
@@ -70,8 +70,9 @@ class _TableReader(Reader):
                 raise self.error(where, f"a scenario table: a vehicle table holds {', '.join(TABLE_KEYS[''])}")
             if dotted in ("run", "output", "model"):
                 raise self.error(where, f"a vehicle table's [{dotted}] holds only {', '.join(allowed)}")
-            raise self.error(where, unknown_key(key, value, dotted) if dotted in _SCENARIO_TABLES else
-                             f"unknown key '{key}'; the keys here are {', '.join(allowed)}")
+            close = difflib.get_close_matches(key, allowed, n=1)
+            hint = f"did you mean '{close[0]}'?" if close else f"the keys here are {', '.join(allowed)}"
+            raise self.error(where, f"unknown {'table' if isinstance(value, dict) else 'key'} '{key}'; {hint}")
 
     def table(self, parent: dict, name: str, dotted: str | None = None) -> dict:
         dotted = dotted or name
@@ -87,8 +88,6 @@ class _TableReader(Reader):
             raise self.error(key, f"must be {what}, got {show(tbl[key.rsplit('.', 1)[-1]])}")
         return tuple(values)
 
-
-_SCENARIO_TABLES = ("vehicle.right", "vehicle.left", "terrain")
 
 
 def load_vehicle_table(path: str | os.PathLike, name: str | None = None):
@@ -176,7 +175,7 @@ def design_from_table(data: dict, path=None, name: str | None = None):
                                               f"behind the last of each track ({side}: {show(tr.wheel_x[0])} ... "
                                               f"{show(tr.wheel_x[-1])} m), got front x = {show(front.x)}, rear x = "
                                               f"{show(rear.x)}")
-    box = default_inertias(mass, size)
+    box = default_inertias(iz, size)
     ixx = r.number(veh, "vehicle.roll_inertia", gt=0.0, default=box[0])
     iyy = r.number(veh, "vehicle.pitch_inertia", gt=0.0, default=box[1])
     k_s = r.number(veh, "vehicle.suspension_stiffness", gt=0.0, default=mass * 9.81 / n_shoes / (r_w / 8.0))

@@ -1,7 +1,7 @@
 """What a scenario keeps of its base vehicle when its [vehicle] keys change the vehicle's size.
 
-A scenario that overrides a size key (``SIZE_KEYS``: mass, tread, wheel positions, shoe sizes,
-CoG height, yaw inertia) gets one note listing every vehicle value it kept from the base model
+A scenario that overrides a size key (``SIZE_KEYS``: mass, tread, wheel positions, shoe sizes)
+gets one note listing every vehicle value it kept from the base model
 (``kept_note``), and the hull box, visuals and sensor follow the new running gear
 (``mj.refit``). ``base_values`` reads the base model's values from its MjSpec before any edit;
 ``trackforce check --explain`` prints them with their origins (``explain``).
@@ -13,8 +13,7 @@ import mujoco
 
 from .spec import VehicleSpec
 
-SIZE_KEYS = ("mass", "yaw_inertia", "cog_height", "shoe_length", "shoe_width", "right.y", "left.y", "right.wheel_x",
-             "left.wheel_x")
+SIZE_KEYS = ("mass", "shoe_length", "shoe_width", "right.y", "left.y", "right.wheel_x", "left.wheel_x")
 """The [vehicle] keys that change the vehicle's size (a note lists what the others keep)."""
 GEOMETRY_KEYS = ("shoe_length", "shoe_width", "cog_height", "right.y", "left.y", "right.wheel_x", "left.wheel_x")
 """The [vehicle] keys that move the running gear: the hull's drawing and the sensor follow them."""

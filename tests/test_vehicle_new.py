@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import textwrap
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -181,3 +182,12 @@ def test_the_default_time_step_keeps_v_eps_at_the_floor(tmp_path):
     assert d.timestep < 1e-3
     assert default_slip_speed_eps(d.vehicle, d.terrain, d.timestep) == pytest.approx(slip_speed_floor(d.vehicle))
     assert np.isfinite(d.timestep)
+
+
+def test_the_table_in_scenario_md_is_a_good_one(tmp_path, capsys):
+    text = (Path(__file__).resolve().parent.parent / "docs" / "SCENARIO.md").read_text(encoding="utf-8")
+    block = text[text.index("## Your own vehicle"):].split("```toml\n", 1)[1].split("```", 1)[0]
+    table = _write(tmp_path, block, "my.toml")
+    assert main(["vehicle", "new", str(table), "--out", str(tmp_path / "myrobot")]) == 0
+    assert capsys.readouterr().err == ""            # its time step keeps v_eps at the floor: no note
+    assert (tmp_path / "myrobot" / "myrobot.xml").is_file()

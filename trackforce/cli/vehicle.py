@@ -18,7 +18,7 @@ import tempfile
 import textwrap
 from pathlib import Path
 
-from trackforce.cli.console import error
+from trackforce.cli.console import error, note
 from trackforce.cli.exits import EXIT_BAD_INPUT, EXIT_OK
 
 __all__ = ["add_parser", "main", "vehicle_files", "write_folder"]
@@ -73,6 +73,11 @@ def main(args: argparse.Namespace) -> int:
         error(f"cannot write {out}: {err.strerror or err}")
         return EXIT_BAD_INPUT
     print(f"{out}: wrote {', '.join(files)} (vehicle {design.name!r})", flush=True)
+    from trackforce.scenario.vehicle_table import step_note
+
+    text = step_note(design)
+    if text is not None:
+        note(f"{args.table}: {text}")
     return EXIT_OK
 
 
@@ -82,7 +87,7 @@ def vehicle_files(table: str | os.PathLike, default_name: str) -> tuple[object, 
     step. Raises ScenarioError (the table's file and key named)."""
     from trackforce.mj import mjcf_text
     from trackforce.scenario.spec import ScenarioError
-    from trackforce.scenario.vehicle_table import default_eps, load_vehicle_table
+    from trackforce.scenario.vehicle_table import default_eps, load_vehicle_table, step_note
 
     design = load_vehicle_table(table, default_name)
     source = Path(table).name
@@ -92,7 +97,7 @@ def vehicle_files(table: str | os.PathLike, default_name: str) -> tuple[object, 
         raise ScenarioError(str(e), file=table, key="run.timestep") from None
     files = {f"{design.name}.xml": mjcf_text.vehicle_xml(design, source),
              "scene.xml": mjcf_text.scene_xml(design),
-             "README.md": mjcf_text.readme(design, source, eps),
+             "README.md": mjcf_text.readme(design, source, eps, step_note(design)),
              f"{design.name}.toml": Path(table).read_text(encoding="utf-8")}
     _check(design, files, table)
     return design, files

@@ -173,7 +173,7 @@ def scene_xml(d: Design) -> str:
 """
 
 
-def readme(d: Design, source: str, v_eps: float) -> str:
+def readme(d: Design, source: str, v_eps: float, step_note: str | None = None) -> str:
     """The folder's README: what it holds, the parameters with units and where each is declared."""
     v = d.vehicle
     r, l = v.right, v.left
@@ -189,8 +189,8 @@ def readme(d: Design, source: str, v_eps: float) -> str:
         ("xw (left)", ", ".join(num(x) for x in l.wheel_x) + " m", "x of `shoe_left_i`"),
         ("pl, pw", f"{num(v.shoe_length)} m, {num(v.shoe_width)} m", "shoe site half-sizes [m]"),
         ("kx × ky", f"{v.cells[0]} × {v.cells[1]}", "`tf_cells`"),
-        ("θf (right, left)", f"{num(r.approach_deg)}°, {num(l.approach_deg)}°", "`tf_approach_deg` [deg]"),
-        ("θr (right, left)", f"{num(r.departure_deg)}°, {num(l.departure_deg)}°", "`tf_departure_deg` [deg]"),
+        ("θf (right, left)", f"{r.approach_deg:.4g}°, {l.approach_deg:.4g}°", "`tf_approach_deg` [deg]"),
+        ("θr (right, left)", f"{r.departure_deg:.4g}°, {l.departure_deg:.4g}°", "`tf_departure_deg` [deg]"),
         ("r_s", f"{num(v.sprocket_radius)} m", "`tf_sprocket_radius` [m]"),
         ("μ, K, f_r", f"{num(d.terrain.friction)}, {num(d.terrain.shear_modulus)} m, {num(d.terrain.motion_resistance)}",
          "`tf_terrain` [-, m, -]"),
@@ -205,7 +205,7 @@ def readme(d: Design, source: str, v_eps: float) -> str:
     if d.slip is not None:
         rows.append(("slip model", d.slip, "`<text name=\"tf_slip\">` (when the options name none)"))
     table = "\n".join(f"| {a} | {b} | {c} |" for a, b, c in rows)
-    notes = "".join(f"- {n}\n" for n in d.notes)
+    notes = "".join(f"- {n}\n" for n in d.notes + ((step_note,) if step_note else ()) + _angle_notes(d))
     return f"""# `{d.name}`: a tracked vehicle for trackforce
 
 Written by `trackforce vehicle new {source}`. Laid out like a MuJoCo Menagerie model:
@@ -227,10 +227,13 @@ scene's time step the default v_ε is {v_eps:.3g} m/s (MODEL.md §6 and its note
 {notes}"""
 
 
-def angle_note(d: Design) -> str | None:
-    """A README line on the track angles when they follow from the shapes."""
-    r = d.vehicle.right
-    if math.isclose(r.approach_deg, 0.0) and math.isclose(r.departure_deg, 0.0):
-        return None
-    return ("θf and θr are the angles of the approach and departure runs of the track from the "
-            "first and last road wheels to the front and rear wheels of its loop.")
+def _angle_notes(d: Design) -> tuple[str, ...]:
+    """A README line on the track angles, as ``design.track_angles`` finds them from the shapes."""
+    from .design import track_angles
+
+    shapes = [track_angles(d, side) for side in SIDES]
+    declared = [(tr.approach_deg, tr.departure_deg) for tr in (d.vehicle.right, d.vehicle.left)]
+    if all(math.isclose(a, b) for s, t in zip(shapes, declared) for a, b in zip(s, t)):
+        return ("θf and θr are the angles of the track's runs from the first and last road wheels to the "
+                "front and rear wheels of its loop (its outer tangents).",)
+    return ()

@@ -225,6 +225,24 @@ def default_timestep(vehicle, terrain) -> float:
     return TIMESTEPS[-1]
 
 
+def step_note(design) -> str | None:
+    """A note when the design's time step lifts its default v_eps above the vehicle's floor (its
+    mild turns then biased by more than 0.5 %, MODEL.md section 6 notes), with the step that
+    keeps the floor; None when it does not."""
+    from trackforce.physics.stability import EPS_SHARE, safe_time_step
+
+    floor = slip_speed_floor(design.vehicle)
+    eps = default_eps(design)
+    if eps <= floor * (1.0 + 1e-9):
+        return None
+    length = floor / (EPS_SHARE * 0.1) if floor < 0.01 else None
+    slowest = f"{eps / (EPS_SHARE * length):.2g} rad/s" if length else "its mild turns"
+    step = safe_time_step(design.vehicle, design.terrain, floor, design.timestep)
+    return (f"[run] timestep = {design.timestep:g} s makes the default v_eps {eps:.3g} m/s (1.5 v_min), above the "
+            f"vehicle's floor {floor:.3g} m/s: turns slower than {slowest} are biased by more than 0.5 %; "
+            f"a time step of {step:.3g} s or less keeps the floor")
+
+
 def default_eps(design) -> float:
     """The default v_eps [m/s] of a design at its own time step (kinematic tracks)."""
     return default_slip_speed_eps(design.vehicle, design.terrain, design.timestep)

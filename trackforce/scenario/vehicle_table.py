@@ -13,11 +13,9 @@ import difflib
 import math
 import os
 import re
-import tomllib
 
 from trackforce.physics.params import SLIP_MODELS, Terrain, Track, Vehicle
 from trackforce.physics.stability import default_slip_speed_eps, slip_speed_floor, stability_speed
-from trackforce.scenario.files import decode_utf8, open_regular, os_reason
 from trackforce.scenario.messages import describe, show
 from trackforce.scenario.reader import Reader
 from trackforce.scenario.spec import ScenarioError
@@ -93,18 +91,9 @@ class _TableReader(Reader):
 def load_vehicle_table(path: str | os.PathLike, name: str | None = None):
     """Read and validate the vehicle table at ``path`` into a ``mj.design.Design`` (``name``: the
     folder's, when the table names none). Raises ScenarioError naming the file and key."""
-    shown = os.fspath(path)
-    try:
-        with open_regular(path) as fh:
-            raw = fh.read()
-    except OSError as err:
-        raise ScenarioError(f"cannot read the vehicle table: {os_reason(err)}", file=shown) from None
-    try:
-        data = tomllib.loads(decode_utf8(raw))
-    except (tomllib.TOMLDecodeError, ValueError) as err:
-        raise ScenarioError(f"not valid TOML: {err}", file=shown) from None
-    except RecursionError:
-        raise ScenarioError("not valid TOML: nested too deep", file=shown) from None
+    from trackforce.scenario.load import read_toml
+
+    data = read_toml(path, "the vehicle table")
     return design_from_table(data, path, name)
 
 

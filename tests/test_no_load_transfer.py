@@ -13,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from conftest import make_paper_vehicle
-from kernels import Kernel, kernel_loads, kernel_simulate
+from kernels import kernel_loads, kernel_simulate
 from trackforce.cli import main
 from trackforce.physics import reference as ref
 from trackforce.physics.params import Options, Terrain

@@ -87,6 +87,14 @@ def test_the_angles_follow_from_the_shapes():
     assert track_angles(flat, "right")[0] == pytest.approx(0.0, abs=1e-9)
 
 
+def test_the_3d_numerics_may_be_given_as_their_numerics():
+    import tomllib
+
+    text = GOOD.replace("wheel_radius = 0.08", "wheel = [0.08, 2.5]\nsuspension = [2e4, 800.0, 0.05]")
+    d = design_from_table(tomllib.loads(text), None, "r")
+    assert d.suspension == (2e4, 800.0, 0.05) and (d.wheel_radius, d.wheel_mass) == (0.08, 2.5)
+
+
 def test_defaults_are_documented_values():
     d = design_from_table(__import__("tomllib").loads(GOOD), None, "r")
     n = 8
@@ -128,6 +136,10 @@ BAD = {
                     "[vehicle] track_thickness: must be below wheel_radius"),
     "bad name": (GOOD.replace("mass = 250.0", 'mass = 250.0\nname = "my robot/"'), "[vehicle] name: must be a file name"),
     "cells": (GOOD.replace("mass = 250.0", "mass = 250.0\ncells = [2]"), "[vehicle] cells: must be two integers"),
+    "suspension twice": (GOOD.replace("mass = 250.0", "mass = 250.0\nsuspension = [1e4, 100, 0.05]\nsuspension_travel = 0.1"),
+                         "[vehicle] suspension: give either suspension = [k_s N/m, c_s N s/m, travel m] or"),
+    "suspension zero": (GOOD.replace("mass = 250.0", "mass = 250.0\nsuspension = [0, 100, 0.05]"),
+                        "[vehicle] suspension: value 1 of 3: must be > 0"),
 }
 BAD["inertia triangle"] = (GOOD.replace("yaw_inertia = 40.0", "yaw_inertia = 40.0\nroll_inertia = 1.0\npitch_inertia = 1.0"),
                            "[vehicle] roll_inertia:")

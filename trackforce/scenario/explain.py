@@ -38,7 +38,6 @@ def lines(scn: Scenario, prep: Prepared) -> list[str]:
     name = _model_name(scn)
     base_spec = mujoco.MjSpec.from_file(str(_model_path(scn)))
     prefix = _vehicle_prefixes(base_spec)[0]
-    base = resize.base_values(base_spec, prefix)
     given = set(resize.set_keys(scn.vehicle))
     resized = any(k in resize.GEOMETRY_KEYS for k in given)
     vehicle = f"vehicle {name}"

@@ -89,6 +89,6 @@ def kept_note(model: str, base: dict, given: list[str]) -> str | None:
     kept = [f"{k} = {shown(k, base[k])}" for k in VEHICLE_KEYS if k not in given and base.get(k) is not None]
     follows = ("its hull box, visuals and sensor follow the new size; " if any(k in GEOMETRY_KEYS for k in resized)
                else "")
-    keeps = f" and keeps from it " + ", ".join(kept) if kept else ""
+    keeps = " and keeps from it " + ", ".join(kept) if kept else ""
     return (f"trackforce: [vehicle] resizes {model} ({', '.join(resized)}){keeps}; {follows}"
             f"'trackforce check --explain' lists every value and where it comes from")

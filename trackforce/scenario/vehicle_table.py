@@ -18,14 +18,13 @@ from trackforce.physics.params import SLIP_MODELS, Terrain, Track, Vehicle
 from trackforce.physics.stability import default_slip_speed_eps, slip_speed_floor, stability_speed
 from trackforce.scenario.messages import describe, show
 from trackforce.scenario.reader import Reader
-from trackforce.scenario.spec import ScenarioError
 from trackforce.scenario.tables import read_track
 
 __all__ = ["TABLE_KEYS", "TIMESTEPS", "design_from_table", "load_vehicle_table"]
 
 SHAPE_KEYS = ("name", "roll_inertia", "pitch_inertia", "hull_size", "hull_x", "hull_bottom", "wheel_radius",
               "sprocket", "idler", "idler_radius", "track_thickness", "suspension_stiffness",
-              "suspension_damping", "suspension_travel", "wheel_mass")
+              "suspension_damping", "suspension_travel", "wheel_mass", "suspension", "wheel")
 TABLE_KEYS: dict[str, tuple[str, ...]] = {
     "": ("run", "vehicle", "terrain", "model", "output"),
     "run": ("timestep",),
@@ -133,7 +132,9 @@ def design_from_table(data: dict, path=None, name: str | None = None):
     for i, v in enumerate(size):
         if not v > 0.0:
             raise r.error("vehicle.hull_size", f"value {i + 1} of 3: must be > 0, got {show(v)}")
-    r_w = r.number(veh, "vehicle.wheel_radius", gt=0.0, **req, hint="the road wheels' axle height above the ground, m")
+    wheel = _array_form(r, veh, "wheel", ("wheel_radius", "wheel_mass"), "[r_w m, m_w kg]", (0.0, 0.0))
+    r_w = wheel[0] if wheel else r.number(veh, "vehicle.wheel_radius", gt=0.0, **req,
+                                          hint="the road wheels' axle height above the ground, m")
     ends = {}
     for k in ("sprocket", "idler"):
         if k not in veh:
@@ -167,10 +168,15 @@ def design_from_table(data: dict, path=None, name: str | None = None):
     box = default_inertias(iz, size)
     ixx = r.number(veh, "vehicle.roll_inertia", gt=0.0, default=box[0])
     iyy = r.number(veh, "vehicle.pitch_inertia", gt=0.0, default=box[1])
-    k_s = r.number(veh, "vehicle.suspension_stiffness", gt=0.0, default=mass * 9.81 / n_shoes / (r_w / 8.0))
-    c_s = r.number(veh, "vehicle.suspension_damping", ge=0.0, default=1.4 * math.sqrt(k_s * mass / n_shoes))
-    travel = r.number(veh, "vehicle.suspension_travel", gt=0.0, default=0.5 * r_w)
-    m_w = r.number(veh, "vehicle.wheel_mass", gt=0.0, default=0.05 * mass / n_shoes)
+    susp = _array_form(r, veh, "suspension", ("suspension_stiffness", "suspension_damping", "suspension_travel"),
+                       "[k_s N/m, c_s N s/m, travel m]", (0.0, None, 0.0))
+    if susp:
+        k_s, c_s, travel = susp
+    else:
+        k_s = r.number(veh, "vehicle.suspension_stiffness", gt=0.0, default=mass * 9.81 / n_shoes / (r_w / 8.0))
+        c_s = r.number(veh, "vehicle.suspension_damping", ge=0.0, default=1.4 * math.sqrt(k_s * mass / n_shoes))
+        travel = r.number(veh, "vehicle.suspension_travel", gt=0.0, default=0.5 * r_w)
+    m_w = wheel[1] if wheel else r.number(veh, "vehicle.wheel_mass", gt=0.0, default=0.05 * mass / n_shoes)
     name = _name(r, veh, name)
     hull_x = r.number(veh, "vehicle.hull_x", default=0.0)
     bottom = r.number(veh, "vehicle.hull_bottom", ge=0.0, default=1.5 * r_w)
@@ -203,6 +209,23 @@ def design_from_table(data: dict, path=None, name: str | None = None):
         return build(vehicle, dt)
     except ValueError as e:
         raise r.error(_key_of(str(e)), str(e)) from None
+
+
+def _array_form(r, veh: dict, key: str, names: tuple[str, ...], what: str, floors) -> tuple[float, ...] | None:
+    """``key = [...]``, the numbers of the tf_* numeric of that name at once (``suspension``:
+    k_s, c_s, travel; ``wheel``: r_w, m_w), instead of the keys ``names``; None when absent.
+    ``floors``: each value must be > it (None: >= 0)."""
+    if key not in veh:
+        return None
+    both = [n for n in names if n in veh]
+    if both:
+        raise r.error(f"vehicle.{key}", f"give either {key} = {what} or {', '.join(names)}, not both (found {both[0]})")
+    values = r.pair(veh, f"vehicle.{key}", len(names), what)
+    for i, (v, low) in enumerate(zip(values, floors)):
+        if not (v >= 0.0 if low is None else v > low):
+            raise r.error(f"vehicle.{key}", f"value {i + 1} of {len(names)}: must be {'>= 0' if low is None else '> 0'}, "
+                                            f"got {show(v)}")
+    return values
 
 
 def default_timestep(vehicle, terrain) -> float:

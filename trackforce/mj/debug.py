@@ -14,7 +14,8 @@ stage the plugin runs (``plugin.force.force_stage``: inputs from qpos, qvel and 
 sprockets, outputs into the force body's ``xfrc_applied`` row, ``qfrc_passive`` and the state's
 row) for every such vehicle, and ``step`` puts it where the plugin's actuator stage would be, between
 ``mj_step1`` (position, velocity, passive forces) and ``mj_step2`` (actuation, acceleration,
-integration): the same numbers as the plugin's ``mj_step``. Run with ``NUMBA_DISABLE_JIT=1`` and
+integration), and after it what the plugin's ``advance`` does (a 3-D hull's contact loads): the
+same numbers as the plugin's ``mj_step``. Run with ``NUMBA_DISABLE_JIT=1`` and
 the kernels are plain Python (``physics.ptr``): a breakpoint in ``physics/step.py`` stops there,
 and the numbers are the compiled ones. (The engine plugin cannot run then: its callbacks are
 compiled C functions, so models that name it do not load.)
@@ -25,7 +26,7 @@ from __future__ import annotations
 import mujoco
 
 from .declare import check_data, find_prefixes
-from .plugin.force import force_stage_at
+from .plugin.force import force_stage_at, read_contacts_at
 from .plugin.layout import PAR_STATE_NUM, ST_STATUS
 from .plugin.params import pack
 from .plugin.state import has_plugin, parameters, vehicle_state
@@ -87,3 +88,10 @@ class Driver:
             mujoco.mj_step1(self.model, data)
             self._apply(data)
             mujoco.mj_step2(self.model, data)
+            self._advance(data)
+
+    def _advance(self, data: mujoco.MjData) -> None:
+        """What the plugin's ``advance`` does after a step: a 3-D hull's contact loads."""
+        for prefix in self.prefixes:
+            read_contacts_at(self.model._address, data._address, parameters(self.model, prefix).ctypes.data,
+                             vehicle_state(self.model, data, prefix).ctypes.data)

@@ -91,7 +91,7 @@ class Stepping:
                              f"(add it with trackforce.add_vehicle or trackforce.mj.plugin.attach)")
         self.model, self.data, self.prefix = model, data, prefix
         self.decl = read_vehicle(model, prefix) if decl is None else decl
-        self.columns = outputs.column_names(self.decl.vehicle.right.n, self.decl.vehicle.left.n)
+        self.columns = self.decl.columns()
         self._adr = int(model.sensor_adr[sid])
         self._ncol = len(self.columns)
         self._status = self._adr + sensor_status(self._ncol)     # the plugin's Status, after the row

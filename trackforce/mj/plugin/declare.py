@@ -124,7 +124,7 @@ def detach(spec: mujoco.MjSpec, prefix: str = "") -> None:
 def output_columns(model: mujoco.MjModel, prefix: str = "") -> list[str]:
     """Names of the values of the sensor ``<p>tf_outputs``: ``Tracks.columns``, then "plugin_status"."""
     vehicle = declare.read_vehicle(model, prefix).vehicle
-    return outputs.column_names(vehicle.right.n, vehicle.left.n) + ["plugin_status"]
+    return declare.read_vehicle(model, prefix).columns() + ["plugin_status"]
 
 
 def without_plugin(spec: mujoco.MjSpec) -> mujoco.MjSpec:

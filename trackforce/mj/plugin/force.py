@@ -28,12 +28,14 @@ import math
 from numba import njit
 
 from ...physics import outputs, step
-from ...physics.layout import G_F1, G_F2, G_FX, G_FY, G_MZ, G_STATUS, G_VX, G_VY, P_RS, P_YAW0
+from ...physics.layout import BODY_3D, G_F1, G_F2, G_FX, G_FY, G_MZ, G_STATUS, G_VX, G_VY, P_BODY, P_RS, P_YAW0
 from ...physics.ptr import address, f64_ptr, i32_ptr
 from . import fields
 from .fields import DATA
-from .layout import (PAR_ACTUATOR, PAR_BODY, PAR_CACHE_ADR, PAR_DIAG_NUM, PAR_DOF, PAR_HEADER, PAR_HISTORY_ADR,
-                     PAR_QPOS, PAR_ROW_ADR, PAR_SENSED, PAR_SPROCKET, Status)
+from .contacts import read_contacts
+from .force3d import force_stage_3d
+from .layout import (PAR_ACTUATOR, PAR_BODY, PAR_CACHE_ADR, PAR_DIAG_NUM, PAR_DOF, PAR_HISTORY_ADR, PAR_KERNEL_ADR,
+                     PAR_CONTACT_NUM, PAR_QPOS, PAR_ROW_ADR, PAR_SENSED, PAR_SPROCKET, Status)
 from .raw import mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at, size_at
 
 fields.require("mjData", {"time": "mjtNum", "qpos": "mjtNum*", "qvel": "mjtNum*", "ctrl": "mjtNum*",
@@ -84,15 +86,30 @@ def track_speeds(d, p, qvel, r_s):
 @njit(cache=True)
 def force_stage(m, d, p, st):
     """Evaluate the vehicle of ``tf_par`` block ``p`` (a pointer) with state ``st`` (a pointer) in
-    the model and data at addresses ``m``, ``d`` (see the module docstring); returns a Status."""
+    the model and data at addresses ``m``, ``d`` (see the module docstring); returns a Status.
+    The 3-D hull's stage is ``force3d.force_stage_3d``."""
     ndiag = int(p[PAR_DIAG_NUM])
     if stack_room(d) < 8 * ndiag + STACK_MARGIN:
         return Status.NO_STACK
-    par = f64_ptr(address(p) + 8 * PAR_HEADER)
+    par = f64_ptr(address(p) + 8 * int(p[PAR_KERNEL_ADR]))
+    qvel = f64_ptr(pointer_at(d, _D_QVEL))
+    vt1, vt2 = track_speeds(d, p, qvel, par[P_RS])
+    mj_markStack(d)
+    diag = f64_ptr(mj_stackAllocNum(d, ndiag))
+    if int(par[P_BODY]) == BODY_3D:
+        status = force_stage_3d(m, d, p, st, par, vt1, vt2, diag)
+    else:
+        status = _planar(d, p, st, par, vt1, vt2, diag)
+    mj_freeStack(d)
+    return status
+
+
+@njit(cache=True)
+def _planar(d, p, st, par, vt1, vt2, diag):
+    """The planar hull's stage: MODEL.md sections 2-9 on the hull's three planar joints."""
     qpos = f64_ptr(pointer_at(d, _D_QPOS))
     qvel = f64_ptr(pointer_at(d, _D_QVEL))
     r_s = par[P_RS]
-    vt1, vt2 = track_speeds(d, p, qvel, r_s)
     row = f64_ptr(address(st) + 8 * int(p[PAR_ROW_ADR]))
     hist = f64_ptr(address(st) + 8 * int(p[PAR_HISTORY_ADR]))
     cache = i32_ptr(address(st) + 8 * int(p[PAR_CACHE_ADR]))
@@ -100,15 +117,12 @@ def force_stage(m, d, p, st):
     x, y = qpos[int(p[PAR_QPOS])], qpos[int(p[PAR_QPOS + 1])]
     psi = qpos[int(p[PAR_QPOS + 2])] + par[P_YAW0]
     om = qvel[int(p[PAR_DOF + 2])]
-    mj_markStack(d)
-    diag = f64_ptr(mj_stackAllocNum(d, ndiag))
     step.evaluate_p(par, hist, cache, diag, t, x, y, psi, qvel[int(p[PAR_DOF])], qvel[int(p[PAR_DOF + 1])], om,
                     vt1, vt2)
     if p[PAR_SENSED] != 0.0:
         outputs.write_row(par, diag, row, t, x, y, psi, diag[G_VX], diag[G_VY], om, r_s)
     kernel = diag[G_STATUS]
     fx, fy, mz, f1, f2 = diag[G_FX], diag[G_FY], diag[G_MZ], diag[G_F1], diag[G_F2]
-    mj_freeStack(d)
     if kernel == step.STATUS_DIVERGED or not (math.isfinite(fx) and math.isfinite(fy) and math.isfinite(mz)):
         clear_force(d, p)
         return Status.DIVERGED
@@ -133,3 +147,12 @@ def force_stage_at(m, d, p_adr, st_adr):
     """``force_stage`` with the ``tf_par`` block and the state at integer addresses (from Python:
     the debug path)."""
     return force_stage(m, d, f64_ptr(p_adr), f64_ptr(st_adr))
+
+
+@njit(cache=True)
+def read_contacts_at(m, d, p_adr, st_adr):
+    """``contacts.read_contacts`` with the ``tf_par`` block and the state at integer addresses
+    (the debug path: after ``mj_step2``, where the plugin's ``advance`` would run)."""
+    p = f64_ptr(p_adr)
+    if p[PAR_CONTACT_NUM] > 0:
+        read_contacts(m, d, p, f64_ptr(st_adr))

@@ -84,8 +84,9 @@ def register() -> bool:
     plugin.init = ctypes.cast(init, ctypes.c_void_p)
     plugin.reset = callbacks.reset.address
     plugin.compute = callbacks.compute.address
+    plugin.advance = callbacks.advance.address
     lib.mjp_registerPlugin.restype = ctypes.c_int
     _KEEP.extend([struct, plugin, attributes, init, callbacks.nstate, callbacks.nsensordata, callbacks.reset,
-                  callbacks.compute])
+                  callbacks.compute, callbacks.advance])
     _SLOT = lib.mjp_registerPlugin(ctypes.byref(plugin))
     return True

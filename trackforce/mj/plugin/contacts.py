@@ -1,0 +1,122 @@
+"""The 3-D hull's normal loads from MuJoCo's contacts (MODEL.md section 13), once per step.
+
+``read_contacts(m, d, p, st)`` runs in the plugin's ``advance`` callback, which MuJoCo calls
+exactly once per ``mj_step`` (``mj_advance``, after the integration, whatever the integrator;
+never in ``mj_forward`` or its RK4 stages), when ``d->contact`` and ``d->efc_force`` still hold
+the step's contacts and constraint forces, and ``d->xpos``/``d->xmat`` the pose they were found
+at. For each road wheel and each track nose of the vehicle it sums the normal force of its
+contacts, P = sum f, and keeps the force-weighted mean contact point and normal (out of the
+ground), in hull coordinates so that they move with the hull during the one-step lag, and the
+other geom of its strongest contact (for its terrain): the state's CONTACT rows
+(``layout.CR_*``), read by the next step's force stage. No contact: P = 0.
+
+The wheels' and noses' geoms are frictionless (condim 1): a contact's normal force is its one
+constraint row. Should a ground geom's priority give a contact more dimensions, the normal force
+is read as MuJoCo's ``mj_contactForce`` reads it (elliptic: the first row; pyramidal: the sum of
+the pyramid's rows).
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from ...physics.ptr import f64_ptr, i32_ptr
+from . import fields
+from .fields import CONTACT, CONTACT_SIZE, DATA, MODEL, OPTION
+from .layout import (CONTACT_ROW, CR_C, CR_GEOM, CR_LOAD, CR_N, PAR_CONTACT_ADR, PAR_CONTACT_NUM, PAR_HULL,
+                     PAR_NOSE_GEOM, PAR_WHEEL_ADR, WHEEL_GEOM, WHEEL_ROW)
+from .raw import mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at
+
+fields.require("mjData", {"ncon": "int", "contact": "mjContact*", "efc_force": "mjtNum*", "xpos": "mjtNum*",
+                          "xmat": "mjtNum*"})
+fields.require("mjContact", {"pos": "mjtNum[3]", "frame": "mjtNum[9]", "dim": "int", "geom1": "int", "geom2": "int",
+                             "exclude": "int", "efc_address": "int"})
+
+_D_NCON, _D_CONTACT, _D_EFC_FORCE = DATA["ncon"], DATA["contact"], DATA["efc_force"]
+_D_XPOS, _D_XMAT = DATA["xpos"], DATA["xmat"]
+_C_POS, _C_FRAME, _C_DIM = CONTACT["pos"], CONTACT["frame"], CONTACT["dim"]
+_C_GEOM1, _C_GEOM2, _C_EXCLUDE, _C_EFC = CONTACT["geom1"], CONTACT["geom2"], CONTACT["exclude"], CONTACT["efc_address"]
+_M_CONE = MODEL["opt"] + OPTION["cone"]
+_ELLIPTIC = 1                       # mjCONE_ELLIPTIC
+_NOSES = 4
+
+
+@njit(cache=True, inline="always")
+def _row_of(p, nwheel, g):
+    """The CONTACT row of geom ``g`` (a wheel's sphere, then a nose), or -1."""
+    wheels = int(p[PAR_WHEEL_ADR])
+    for k in range(nwheel):
+        if int(p[wheels + WHEEL_ROW * k + WHEEL_GEOM]) == g:
+            return k
+    for k in range(_NOSES):
+        if int(p[PAR_NOSE_GEOM + k]) == g:
+            return nwheel + k
+    return -1
+
+
+@njit(cache=True)
+def read_contacts(m, d, p, st):
+    """The wheels' and noses' loads of the step's last constraint solve into the state's CONTACT
+    rows (see the module docstring). ``p``: the vehicle's tf_par block, ``st``: its state."""
+    rows = int(p[PAR_CONTACT_ADR])
+    nrow = int(p[PAR_CONTACT_NUM])
+    nwheel = nrow - _NOSES
+    mj_markStack(d)
+    strongest = f64_ptr(mj_stackAllocNum(d, nrow))        # per row: its strongest contact's force
+    for r in range(nrow):
+        strongest[r] = 0.0
+        row = rows + CONTACT_ROW * r
+        for k in range(CONTACT_ROW):
+            st[row + k] = 0.0
+        st[row + CR_GEOM] = -1.0
+    elliptic = i32_ptr(m + _M_CONE)[0] == _ELLIPTIC
+    efc = f64_ptr(pointer_at(d, _D_EFC_FORCE))
+    base = pointer_at(d, _D_CONTACT)
+    ncon = i32_ptr(d + _D_NCON)[0]
+    for i in range(ncon):
+        c = base + CONTACT_SIZE * i
+        ints = i32_ptr(c)
+        adr = ints[_C_EFC // 4]
+        if ints[_C_EXCLUDE // 4] != 0 or adr < 0:
+            continue
+        g1, g2 = ints[_C_GEOM1 // 4], ints[_C_GEOM2 // 4]
+        r, other, sign = _row_of(p, nwheel, g2), g1, 1.0        # the frame's normal points from geom1 to geom2
+        if r < 0:
+            r, other, sign = _row_of(p, nwheel, g1), g2, -1.0
+            if r < 0:
+                continue
+        dim = ints[_C_DIM // 4]
+        f = efc[adr]
+        if dim > 1 and not elliptic:
+            for k in range(1, 2 * (dim - 1)):
+                f += efc[adr + k]
+        if not f > 0.0:
+            continue
+        pos = f64_ptr(c + _C_POS)
+        frame = f64_ptr(c + _C_FRAME)
+        row = rows + CONTACT_ROW * r
+        st[row + CR_LOAD] += f
+        for k in range(3):
+            st[row + CR_C + k] += f * pos[k]
+            st[row + CR_N + k] += f * sign * frame[k]
+        if f > strongest[r]:
+            st[row + CR_GEOM] = other
+            strongest[r] = f
+    mj_freeStack(d)
+    hull = int(p[PAR_HULL])
+    o = f64_ptr(pointer_at(d, _D_XPOS) + 8 * 3 * hull)
+    rm = f64_ptr(pointer_at(d, _D_XMAT) + 8 * 9 * hull)
+    for r in range(nrow):
+        row = rows + CONTACT_ROW * r
+        load = st[row + CR_LOAD]
+        if not load > 0.0:
+            continue
+        cx, cy, cz = st[row + CR_C] / load - o[0], st[row + CR_C + 1] / load - o[1], st[row + CR_C + 2] / load - o[2]
+        nx, ny, nz = st[row + CR_N], st[row + CR_N + 1], st[row + CR_N + 2]
+        norm = math.sqrt(nx * nx + ny * ny + nz * nz)
+        nx, ny, nz = nx / norm, ny / norm, nz / norm
+        for k in range(3):                                    # world -> hull: R^T
+            st[row + CR_C + k] = rm[k] * cx + rm[3 + k] * cy + rm[6 + k] * cz
+            st[row + CR_N + k] = rm[k] * nx + rm[3 + k] * ny + rm[6 + k] * nz

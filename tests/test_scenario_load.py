@@ -153,7 +153,7 @@ def test_minimal_file_takes_defaults(tmp_path):
     scn = load_scenario(write(tmp_path, RUN + INPUT))
     assert scn.timestep is None and scn.vehicle.model == "paper"
     assert scn.vehicle.mass is None and scn.vehicle.drivetrain == "kinematic"
-    assert scn.model.slip == "paper" and scn.model.history == 30.0 and scn.model.slip_speed_eps is None
+    assert scn.model.slip is None and scn.model.history == 30.0 and scn.model.slip_speed_eps is None
     assert scn.initial.yaw == 0.0 and scn.input.unit == "m/s"
     assert scn.output.sensor is None and scn.output.rate is None
     assert scn.expect.final == {} and scn.expect.max == {} and scn.expect.min == {}
@@ -271,7 +271,7 @@ BAD = {
     "missing input": (RUN, "input", "[input] table is required"),
     "mass negative": (_v("mass = -5"), "vehicle.mass", "must be > 0, got -5"),
     "yaw_inertia zero": (_v("yaw_inertia = 0.0"), "vehicle.yaw_inertia", "must be > 0"),
-    "cog_height zero": (_v("cog_height = 0"), "vehicle.cog_height", "must be > 0"),
+    "cog_height negative": (_v("cog_height = -0.1"), "vehicle.cog_height", "must be >= 0, got -0.1"),
     "pretension negative": (_v("pretension = -1.0"), "vehicle.pretension", "must be >= 0, got -1.0"),
     "shoe_length zero": (_v("shoe_length = 0"), "vehicle.shoe_length", "must be > 0"),
     "shoe_width negative": (_v("shoe_width = -0.05"), "vehicle.shoe_width", "must be > 0"),

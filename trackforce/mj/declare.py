@@ -23,7 +23,7 @@ import numpy as np
 
 from ..physics.named import Fields
 from ..physics import outputs
-from ..physics.params import Terrain, Track, Vehicle
+from ..physics.params import SLIP_MODELS, Terrain, Track, Vehicle
 from .declare3d import Body3D, hull_inertia, is_3d, read_body3d
 
 MARKER = "tf_vehicle"
@@ -62,6 +62,10 @@ NUMERICS = {
     "tf_track_ends": (6, "x_front z_front r_front x_rear z_rear r_rear [m, hull frame] of the track loop's end "
                          "wheels, both tracks (or 12: right then left)"),
 }
+TEXTS = {
+    # name: meaning (optional <custom><text> entries)
+    "tf_slip": "the vehicle's slip model when the options name none: 'paper' or 'material' (MODEL.md section 5)",
+}
 
 
 class DeclarationError(ValueError):
@@ -84,6 +88,7 @@ class Declared:
     sprockets: tuple[int, int]  # dof addresses of the sprocket joints (-1, -1: kinematic tracks)
     body: str = "planar"       # "planar" (qpos, dof: the three planar joints) or "3d" (qpos, dof: -1; see body3d)
     body3d: Body3D | None = None  # the 3-D vehicle's free joint, wheels, noses and suspension (None: planar)
+    slip: str | None = None     # the declared slip model (``tf_slip``), None: the options' default
 
     def columns(self) -> list[str]:
         """The vehicle's output columns (SCENARIO.md; the 3-D hull's after the planar ones)."""
@@ -113,6 +118,18 @@ def _numeric(model, prefix, name):
     if not np.all(np.isfinite(data)):
         raise DeclarationError(f"numeric {prefix + name} must be finite")
     return data
+
+
+def declared_slip(model: mujoco.MjModel, prefix: str = "") -> str | None:
+    """The slip model the vehicle under ``prefix`` declares (``<text name="<p>tf_slip">``), or None."""
+    i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TEXT, prefix + "tf_slip")
+    if i < 0:
+        return None
+    start = int(model.text_adr[i])
+    value = bytes(model.text_data[start:start + int(model.text_size[i])]).split(b"\0")[0].decode()
+    if value not in SLIP_MODELS:
+        raise DeclarationError(f"text {prefix}tf_slip must be one of {', '.join(SLIP_MODELS)}, got {value!r}")
+    return value
 
 
 def _id(model, objtype, name, what):
@@ -304,7 +321,8 @@ def read_vehicle(model: mujoco.MjModel, prefix: str = "") -> Declared:
                     yaw0=float(math.atan2(xm[1, 0], xm[0, 0])), sprockets=tuple(sprockets),
                     qpos=tuple(int(model.jnt_qposadr[j]) for j in joints) if joints else (-1, -1, -1),
                     dof=tuple(int(model.jnt_dofadr[j]) for j in joints) if joints else (-1, -1, -1),
-                    actuators=acts, body="3d" if three_d else "planar", body3d=body3d)
+                    actuators=acts, body="3d" if three_d else "planar", body3d=body3d,
+                    slip=declared_slip(model, prefix))
 
 
 def check_data(model: mujoco.MjModel, data, prefixes: list[str]) -> None:

@@ -21,13 +21,13 @@ from typing import NamedTuple
 import mujoco
 import numpy as np
 
-from ..mj import body3d, declare, edit, placement, plugin
+from ..mj import body3d, declare, edit, placement, plugin, refit
 from ..mj.declare import DeclarationError
 from ..mj.plugin import layout as plugin_layout
 from ..mj.scene import set_drivetrain
 from ..mj.vehicles import builtin_names, scene_path
 from ..physics import outputs
-from . import ground3d
+from . import ground3d, resize
 from .spec import InputProfile, Scenario, ScenarioError, TerrainSpec
 
 
@@ -65,7 +65,12 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
     p = prefixes[0]
     if spec.joint(p + "free") is not None:
         _saved_3d(scn, path, p)
+    overridden = resize.set_keys(vs)
     try:
+        moved = any(k in resize.GEOMETRY_KEYS for k in overridden)
+        before = refit.gear(spec, p) if moved else None
+        note = (resize.kept_note(_model_name(scn), resize.base_values(spec, p), overridden)
+                if any(k in resize.SIZE_KEYS for k in overridden) else None)
         if vs.mass is not None:
             edit.set_mass(spec, p, vs.mass)
         if vs.yaw_inertia is not None:
@@ -89,6 +94,8 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
                 edit.set_angle(spec, p, "tf_departure_deg", side, tr.departure_deg)
         t = scn.terrain
         edit.set_terrain(spec, p, t.friction, t.shear_modulus, t.motion_resistance)
+        if moved:
+            refit.refit_shapes(spec, p, before, refit.gear(spec, p), move_sensor=scn.output.sensor is None)
         if scn.output.sensor is not None:
             edit.set_sensor(spec, p, scn.output.sensor)
         if vs.body == "3d" and spec.joint(p + "free") is None:
@@ -107,7 +114,15 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
         raise _err(scn, "vehicle.model", str(e)) from None
     if scn.timestep is not None:
         spec.option.timestep = scn.timestep
+    if note is not None:
+        warnings.warn(note, stacklevel=2)
     return spec
+
+
+def _model_name(scn: Scenario) -> str:
+    """How notes name the scenario's vehicle: 'paper', or the MJCF file's name."""
+    model = scn.vehicle.model
+    return f"'{model}'" if model in builtin_names() else f"'{Path(model).name}'"
 
 
 _BUILT_FROM = ("mass", "yaw_inertia", "cog_height", "pretension", "shoe_length", "shoe_width",

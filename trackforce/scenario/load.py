@@ -46,6 +46,7 @@ __all__ = [
     "output_notes",
     "load_scenario",
     "parse_scenario",
+    "read_toml",
 ]
 
 
@@ -57,12 +58,18 @@ def load_scenario(path: str | os.PathLike) -> Scenario:
     unreadable file, one that is not a regular file (a FIFO or device is never read), and text
     that is not TOML. A UTF-8 byte-order mark at the start is accepted.
     """
+    return parse_scenario(read_toml(path, "the scenario"), path)
+
+
+def read_toml(path: str | os.PathLike, what: str = "the scenario") -> dict:
+    """The parsed TOML of the regular file ``path``, or ScenarioError naming it: ``what`` it is
+    for the message when it cannot be read (``load_scenario``, ``vehicle_table``)."""
     shown = os.fspath(path)
     try:
         with open_regular(path) as fh:
             raw = fh.read()
     except OSError as err:
-        raise ScenarioError(f"cannot read the scenario: {os_reason(err)}", file=shown) from None
+        raise ScenarioError(f"cannot read {what}: {os_reason(err)}", file=shown) from None
     try:
         text = decode_utf8(raw)
     except ValueError as err:
@@ -76,7 +83,7 @@ def load_scenario(path: str | os.PathLike) -> Scenario:
                             "of levels)", file=shown) from None
     except ValueError as err:  # e.g. an integer of more than 4300 digits
         raise ScenarioError(f"not valid TOML: {shorten(str(err), 100)}", file=shown) from None
-    return parse_scenario(data, path)
+    return data
 
 
 def parse_scenario(data: dict, path: str | os.PathLike | None = None) -> Scenario:

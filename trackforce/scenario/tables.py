@@ -30,7 +30,8 @@ from trackforce.scenario.spec import (Expectations, GroundSpec, InitialState, In
                                       TrackOverrides, VehicleSpec)
 
 __all__ = ["builtin_vehicle_names", "check_expect_columns", "read_expect", "read_ground",
-           "read_initial", "read_input", "read_model", "read_output", "read_terrain", "read_vehicle"]
+           "read_initial", "read_input", "read_model", "read_output", "read_terrain", "read_track",
+           "read_vehicle"]
 
 _FALLBACK_BUILTINS = ("paper",)
 """The built-in vehicles named when ``trackforce.mj`` cannot be imported."""
@@ -67,10 +68,11 @@ def read_vehicle(r: Reader, tbl: dict) -> VehicleSpec:
     """[vehicle]: the model, the overrides of its parameters and of each track (right, left)."""
     model = _model_ref(r, tbl)
     values: dict[str, Any] = {}
-    for key in ("mass", "yaw_inertia", "cog_height", "shoe_length", "shoe_width",
+    for key in ("mass", "yaw_inertia", "shoe_length", "shoe_width",
                 "sprocket_radius", "sprocket_inertia", "servo_gain", "torque_limit"):
         values[key] = r.number(tbl, f"vehicle.{key}", gt=0.0)
-    values["pretension"] = r.number(tbl, "vehicle.pretension", ge=0.0)
+    for key in ("cog_height", "pretension"):       # cog_height = 0: no load transfer
+        values[key] = r.number(tbl, f"vehicle.{key}", ge=0.0)
     if "cells" in tbl:
         cells = r.int_array(tbl, "vehicle.cells", ge=1)
         if len(cells) != 2:
@@ -85,8 +87,8 @@ def read_vehicle(r: Reader, tbl: dict) -> VehicleSpec:
         values[key] = r.number(tbl, f"vehicle.{key}", **({"ge": 0.0} if key == "suspension_damping" else {"gt": 0.0}))
         if values[key] is not None and values["body"] != "3d":
             raise r.error(f"vehicle.{key}", 'applies to body = "3d" only (the planar hull has no suspension)')
-    right = _track(r, r.table(tbl, "right", "vehicle.right"), "vehicle.right")
-    left = _track(r, r.table(tbl, "left", "vehicle.left"), "vehicle.left")
+    right = read_track(r, r.table(tbl, "right", "vehicle.right"), "vehicle.right")
+    left = read_track(r, r.table(tbl, "left", "vehicle.left"), "vehicle.left")
     return VehicleSpec(model=model, right=right, left=left, **values)
 
 
@@ -123,7 +125,8 @@ def _model_ref(r: Reader, tbl: dict) -> str:
                        "or give the path of an MJCF file)")
 
 
-def _track(r: Reader, tbl: dict, dotted: str) -> TrackOverrides:
+def read_track(r: Reader, tbl: dict, dotted: str) -> TrackOverrides:
+    """[vehicle.right] or [vehicle.left] (``dotted``): y, wheel_x and the track angles, None when absent."""
     y = r.number(tbl, f"{dotted}.y")
     if y is not None:
         side = dotted.rsplit(".", 1)[1]
@@ -210,7 +213,7 @@ def read_model(r: Reader, tbl: dict) -> ModelSpec:
     slip = r.choice(tbl, "model.slip", SLIP_MODELS)
     history = r.number(tbl, "model.history", gt=0.0)
     iterations = r.integer(tbl, "model.load_iterations", ge=0)
-    return ModelSpec(slip=default.slip if slip is None else slip,
+    return ModelSpec(slip=slip,
                      slip_speed_eps=r.number(tbl, "model.slip_speed_eps", ge=0.0),
                      history=default.history if history is None else history,
                      load_iterations=default.load_iterations if iterations is None else iterations)

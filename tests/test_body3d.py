@@ -230,7 +230,7 @@ def test_the_noses_clear_flat_ground_and_meet_a_kerb_first(flat):
     for g in decl.body3d.noses:       # lowest point of each capsule: its lower end's centre minus its radius
         axis = data.geom_xmat[g].reshape(3, 3)[:, 2]
         ends = data.geom_xpos[g] + np.outer((-1, 1), model.geom_size[g][1] * axis)
-        assert min(ends[:, 2]) - model.geom_size[g][0] == pytest.approx(body3d.NOSE_CLEARANCE, abs=1e-5)
+        assert min(ends[:, 2]) - model.geom_size[g][0] == pytest.approx(body3d.NOSE_CLEARANCE * decl.body3d.wheel_radius, abs=1e-5)
     for height in (0.12, 0.2, 0.3):
         spec = scene()
         spec.worldbody.add_geom(name="kerb", type=mujoco.mjtGeom.mjGEOM_BOX, size=[1, 3, height / 2],

@@ -25,7 +25,12 @@ from trackforce.mj.geometry import vehicle_geometry
 from trackforce.mj.vehicles import BUILTIN, builtin_names, mjcf_root, scene_path, vehicle_path
 from trackforce.record import shapes
 from trackforce.scenario.load import load_scenario
+from trackforce.scenario.expect import evaluate
 from trackforce.scenario.runner import run_scenario
+from trackforce.mj.declare import read_vehicle
+from trackforce.mj.scene import add_vehicle
+from trackforce.mj.tracks import Tracks
+from trackforce.physics.reference import normal_loads
 
 ROOT = Path(__file__).resolve().parent.parent
 NAMES = builtin_names()
@@ -180,6 +185,36 @@ def test_example_manoeuvres_run_and_pass(name, tmp_path):
     for path in paths:
         assert load_scenario(path).expect.final, f"{path.name} has no [expect.final]"
         assert main(["run", str(path), "-q", "--csv", str(tmp_path / f"{path.stem}.csv")]) == 0, path.name
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_example_manoeuvres_hold_on_the_3d_hull(name):
+    """Issue 25 item 5: the vehicle's manoeuvres hold on both body modes (MODEL.md section 13)."""
+    for path in sorted(EXAMPLES.glob(f"{name}_*.toml")):
+        scn = load_scenario(path)
+        scn = dataclasses.replace(scn, vehicle=dataclasses.replace(scn.vehicle, body="3d"))
+        result = run_scenario(scn)
+        assert evaluate(scn.expect, result.stats) == [], path.name
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_at_rest_on_the_3d_hull_the_loads_are_section_8s(name):
+    """The 3-D hull of each vehicle settles on its springs with MODEL.md section 8's loads (the
+    spring references are set for them) within 1 %, summing to m g."""
+    spec = mujoco.MjSpec()
+    spec.option.timestep = 2.5e-4 if name == "ugv" else 1e-3
+    spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
+    add_vehicle(spec, name, prefix="a/", body="3d")
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_step(model, data, nstep=int(round(2.0 / model.opt.timestep)))
+    tracks = Tracks(model)
+    out = tracks.outputs(data, "a/")
+    v = read_vehicle(model, "a/").vehicle
+    loads = np.array([out[f"load_right_{i}"] for i in range(1, v.right.n + 1)] +
+                     [out[f"load_left_{i}"] for i in range(1, v.left.n + 1)])
+    np.testing.assert_allclose(loads, np.concatenate(normal_loads(v, 0.0, 0.0, (0.0, 0.0)).P), rtol=0.01)
+    assert loads.sum() == pytest.approx(v.mass * v.gravity, rel=5e-4)     # 2 s after release: settled to 1e-4
 
 
 @pytest.mark.parametrize("name", NAMES)

@@ -17,7 +17,7 @@ turns the planar hull of a vehicle MJCF (``declare``: hull on slide_x, slide_y, 
   cylinder ``<p>wheel_<side>_<i>_visual`` (group 1, no collision);
 * the track noses ``<p>nose_<side>_front`` and ``<p>nose_<side>_rear``: frictionless capsules on
   the hull along the approach and departure runs (``noses``), clear of flat ground at rest by
-  NOSE_CLEARANCE, so that a kerb or a step meets the track before the wheel;
+  NOSE_CLEARANCE road-wheel radii, so that a kerb or a step meets the track before the wheel;
 * mass properties: the hull's declared ``<inertial>`` is the whole vehicle's (m, CoG, Ixx, Iyy,
   Izz); the hull keeps the composite minus the wheels (``inertia.remove``), so hull plus wheels
   have the declared values.
@@ -55,14 +55,14 @@ WHEEL_DEFAULT = (0.3, 120.0)
 no wheel mass); 120 kg is an estimate of what moves with one wheel station of a 13 t vehicle: a
 dual road wheel with its hub (about 60 kg), half its road arm (25 kg) and the track shoes under it
 (35 kg)."""
-NOSE_CLEARANCE = 0.10
-"""[m] height of a track nose's lowest point above flat ground at rest. The noses are rigid with
-the hull, so a wheel compressed by more than this (about 36 kN above its static load with the
-Table 1 springs) lets its nose touch the ground, where the nose's inclined run drags: at 0.05 m
-the rear noses touched down in the step steer's 0.57 g run-up (the rear squats by the load
-transfer and by the tight track's pull on the last wheel) and braked it, 4.4 % of the path behind
-the planar model after 1 s; at 0.10 m, 0.8 %. Lower it and small kerbs meet the noses sooner,
-raise it and they meet the wheel spheres."""
+NOSE_CLEARANCE = 1.0 / 3.0
+"""Height of a track nose's lowest point above flat ground at rest, in road-wheel radii (0.10 m
+for the paper's 0.3 m wheels). The noses are rigid with the hull, so a wheel compressed by more
+than this (about 36 kN above its static load with the Table 1 springs) lets its nose touch the
+ground, where the nose's inclined run drags: at 0.05 m the rear noses touched down in the step
+steer's 0.57 g run-up (the rear squats by the load transfer and by the tight track's pull on the
+last wheel) and braked it, 4.4 % of the path behind the planar model after 1 s; at 0.10 m, 0.8 %.
+Lower it and small kerbs meet the noses sooner, raise it and they meet the wheel spheres."""
 WHEEL_CONTYPE, WHEEL_CONAFFINITY, WHEEL_PRIORITY = 2, 1, 1
 """Contact bits of the wheel spheres and noses: they meet ordinary geoms (contype 1 /
 conaffinity 1: the ground, walls, other hulls) but never each other; priority 1 beats the
@@ -139,7 +139,7 @@ def make_3d(spec: mujoco.MjSpec, prefix: str = "", gravity: float | None = None)
                                f"CoG height ({h:g} m)")
     wheels = _wheel_stations(vehicle, gear)
     ends = track_ends(spec, prefix, vehicle, gear, wheels)
-    noses = [nose_capsule(wheels[side][k], ends[side][k], r_w, NOSE_CLEARANCE)
+    noses = [nose_capsule(wheels[side][k], ends[side][k], r_w, NOSE_CLEARANCE * r_w)
              for side in SIDES for k in (0, -1)]
     declared = inertia.body_spec(hull)       # the whole vehicle's, about its CoG (the new frame origin)
     own = _hull_own(inertia.MassProperties(declared.mass, np.zeros(3), declared.inertia), wheels, gear, prefix)

@@ -13,7 +13,7 @@ import pytest
 from trackforce.mj import declare
 from trackforce.mj.scene import add_vehicle
 from trackforce.mj.tracks import Tracks
-from trackforce.mj.vehicles import scene_path
+from trackforce.mj.vehicles import bare_scene_path as scene_path
 from trackforce.physics.params import Terrain
 from trackforce.physics.stability import shear_damping, stability_speed
 from trackforce.scenario.runner import run_scenario

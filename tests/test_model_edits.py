@@ -215,7 +215,10 @@ def test_a_model_without_tf_par_values_gets_no_force_and_says_so():
         _drive(model, data, 50)
     assert status_code(model, data, "a/") == Status.UNPACKED and not data.xfrc_applied.any()
     assert len(seen) == 1 and "no parameters" in seen[0]
-    assert _readers(model, data, tracks)["sensor"] == Status.UNPACKED
+    sensor = model.sensor("a/tf_outputs")
+    assert data.sensordata[sensor.adr[0] + sensor.dim[0] - 1] == Status.UNPACKED
+    with pytest.raises(ValueError, match="keeps no output row"):    # nothing to read: said, not zeros
+        tracks.outputs(data, "a/")
 
 
 def test_status_is_one_word_when_ok_and_the_sensor_row_is_nan_when_refused():

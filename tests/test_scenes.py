@@ -8,8 +8,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from trackforce.mj import declare, edit
-from trackforce.mj.plugin import register, status
+from trackforce.mj import declare
+from trackforce.mj.debug import Driver
+from trackforce.mj.plugin import attach, register, status
 from trackforce.mj.tracks import Tracks
 from trackforce.mj.vehicles import bare_scene_path, builtin_names, mjcf_root, scene_path, scene_xml
 
@@ -17,19 +18,25 @@ SCENES = sorted(mjcf_root().glob("*/scene*.xml"))
 
 
 def test_there_is_a_scene_per_vehicle():
-    assert builtin_names() == ("paper",)
+    assert builtin_names() == ("paper", "m113", "ugv")
     assert {p.parent.name for p in SCENES} >= set(builtin_names())
 
 
-def _step(model, data, tracks=None, steps=500):
-    data.ctrl[:] = 2.0
-    for _ in range(steps):
-        if tracks is not None:
-            tracks.apply(data)
-        mujoco.mj_step(model, data)
+def _steps_clean(model, data) -> None:
     assert all(w.number == 0 for w in data.warning), [(i, w.number) for i, w in enumerate(data.warning)]
-    assert np.all(np.isfinite(data.qpos)) and data.qpos[0] > 0.5
+    assert np.all(np.isfinite(data.qpos)) and data.qpos[0] > 0.4
     assert data.ncon == 0  # the hull rides above the floor
+
+
+@pytest.mark.parametrize("name", builtin_names())
+def test_bare_scene_steps_with_the_debug_path(name):
+    spec = mujoco.MjSpec.from_file(str(bare_scene_path(name)))
+    attach(spec, "", plugin=False)             # the debug path: the same force stage as the plugin's
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    data.ctrl[:] = 2.0
+    Driver(model).step(data, nstep=round(0.5 / model.opt.timestep))   # half a second at the scene's own step
+    _steps_clean(model, data)
 
 
 @pytest.mark.parametrize("name", builtin_names())
@@ -37,16 +44,10 @@ def test_shipped_scene_steps_with_the_plugin_as_it_is(name):
     assert register()
     model = mujoco.MjModel.from_xml_path(str(scene_path(name)))
     data = mujoco.MjData(model)
-    _step(model, data)
+    data.ctrl[:] = 2.0
+    mujoco.mj_step(model, data, nstep=round(0.5 / model.opt.timestep))
+    _steps_clean(model, data)
     assert status(model, data) == "tf_plugin: OK"
-
-
-@pytest.mark.parametrize("name", builtin_names())
-def test_bare_scene_steps_with_tracks_apply(name):
-    spec = mujoco.MjSpec.from_file(str(bare_scene_path(name)))
-    edit.ensure_userdata(spec, Tracks(spec.compile()).userdata_size)
-    model = spec.compile()
-    _step(model, mujoco.MjData(model), Tracks(model))
 
 
 @pytest.mark.parametrize("name", builtin_names())

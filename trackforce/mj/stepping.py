@@ -20,7 +20,7 @@ from numba import njit
 
 from ..physics import outputs
 from .declare import Declared, read_vehicle
-from .plugin.layout import SENSOR_SUFFIX, Status
+from .plugin.layout import SENSOR_SUFFIX, Status, sensor_status
 
 STOP_NONE, STOP_DIVERGED, STOP_ROLLOVER, STOP_MUJOCO_WARNING = range(4)
 """Why ``Stepping.advance`` stopped early: the state or the forces diverged (the kernel's
@@ -91,10 +91,10 @@ class Stepping:
                              f"(add it with trackforce.add_vehicle or trackforce.mj.plugin.attach)")
         self.model, self.data, self.prefix = model, data, prefix
         self.decl = read_vehicle(model, prefix) if decl is None else decl
-        self.columns = outputs.column_names(self.decl.vehicle.right.n, self.decl.vehicle.left.n)
+        self.columns = self.decl.columns()
         self._adr = int(model.sensor_adr[sid])
         self._ncol = len(self.columns)
-        self._status = self._adr + self._ncol             # the plugin's Status, after the row
+        self._status = self._adr + sensor_status(self._ncol)     # the plugin's Status, after the row
         self._acts = self.decl.actuators
         self._prof = np.ascontiguousarray(prof, dtype=np.float64)
         self._dt = float(model.opt.timestep)

@@ -6,7 +6,7 @@ hull, (sum Qx + R)/m, sum Qy/m and sum Mz/Iz (in a free run, exactly MuJoCo's); 
 MuJoCo's own contacts (walls, crates) are not in them. ``beta`` and ``kappa`` (the direction
 of travel and its rate of turn) are NaN, undefined, below ``V_DIRECTION`` (MODEL.md section 2,
 Decision). ``status`` is the evaluation's ``step.STATUS_*``: 0 ok, 1 rolling over (a track
-unloaded for 0.1 s), 2 diverged.
+unloaded for ``step.ROLLOVER_TIME``), 2 diverged.
 """
 
 from __future__ import annotations
@@ -34,7 +34,8 @@ _UNITS = (("t", "s"), ("x", "m"), ("y", "m"), ("yaw", "rad"), ("vx", "m/s"), ("v
           ("ax", "m/s²"), ("ay", "m/s²"), ("omega_dot", "rad/s²"), ("speed", "m/s"), ("beta", "rad"),
           ("kappa", "1/m"), ("vt_", "m/s"), ("force_", "N"), ("tension_", "N"), ("load_", "N"),
           ("sensor_", "m"), ("resistance_", "N"), ("liftoff_", ""), ("qx_", "N"), ("qy_", "N"), ("mz_", "N m"),
-          ("slip_", "m"), ("sprocket_torque_", "N m"), ("power_", "W"), ("status", ""))
+          ("slip_", "m"), ("sprocket_torque_", "N m"), ("power_", "W"), ("status", ""), ("z", "m"), ("roll", "rad"),
+          ("pitch", "rad"), ("vz", "m/s"), ("deflection_", "m"), ("contact_", ""))
 """(column or column prefix, SI unit), SCENARIO.md's; "" for a count or a code."""
 
 
@@ -46,8 +47,18 @@ def unit(column: str) -> str:
     raise KeyError(f"no output column {column!r}")
 
 
-def column_names(n_right: int, n_left: int) -> list[str]:
-    """Output columns in order: SCENARIO.md's required ones, then the optional ones it names."""
+THREE_D_COLUMNS = ("z", "roll", "pitch", "vz", "sensor_z")
+"""The 3-D hull's further columns (MODEL.md section 13), after the planar ones: the CoG's height
+[m], the hull's roll and pitch [rad] (Z-Y-X angles: roll about x, right side down positive;
+pitch about y, nose down positive), the CoG's hull-frame vertical velocity [m/s], the sensor's
+height [m]; then per road wheel its suspension deflection ``deflection_<side>_<i>`` [m] (the
+slide from its rest position, positive up towards the hull) and ``contact_<side>_<i>`` (1 while
+it touches the ground)."""
+
+
+def column_names(n_right: int, n_left: int, three_d: bool = False) -> list[str]:
+    """Output columns in order: SCENARIO.md's required ones, then the optional ones it names
+    (and the 3-D hull's, ``THREE_D_COLUMNS`` and per wheel)."""
     names = list(BASE_COLUMNS)
     names += [f"load_right_{i}" for i in range(1, n_right + 1)]
     names += [f"load_left_{i}" for i in range(1, n_left + 1)]
@@ -56,11 +67,17 @@ def column_names(n_right: int, n_left: int) -> list[str]:
         names += [f"{q}_right_{i}" for i in range(1, n_right + 1)]
         names += [f"{q}_left_{i}" for i in range(1, n_left + 1)]
     names += ["sprocket_torque_right", "sprocket_torque_left", "power_right", "power_left", "status"]
+    if three_d:
+        names += list(THREE_D_COLUMNS)
+        for q in ("deflection", "contact"):
+            names += [f"{q}_right_{i}" for i in range(1, n_right + 1)]
+            names += [f"{q}_left_{i}" for i in range(1, n_left + 1)]
     return names
 
 
-def column_count(n_right: int, n_left: int) -> int:
-    return len(BASE_COLUMNS) + 5 * (n_right + n_left) + 11
+def column_count(n_right: int, n_left: int, three_d: bool = False) -> int:
+    base = len(BASE_COLUMNS) + 5 * (n_right + n_left) + 11
+    return base + (len(THREE_D_COLUMNS) + 2 * (n_right + n_left) if three_d else 0)
 
 
 @njit(cache=True, error_model="numpy")
@@ -111,3 +128,28 @@ def write_row(par, diag, row, t, x, y, psi, vx, vy, om, r_s):
     row[k + 2] = diag[G_F1] * diag[G_VT1]
     row[k + 3] = diag[G_F2] * diag[G_VT2]
     row[k + 4] = diag[G_STATUS]
+
+
+@njit(cache=True, error_model="numpy")
+def write_row_3d(par, diag, row, t, x, y, z, yaw, roll, pitch, vx, vy, vz, om, r_s, sx, sy, sz, deflection):
+    """The 3-D hull's row (``column_names(..., three_d=True)``): the planar columns at the CoG's
+    ground position (x, y) [m] and continuous heading ``yaw`` [rad], with the hull-frame velocity
+    (vx, vy) [m/s] and yaw rate ``om`` [rad/s], the sensor at its ground position (sx, sy); then
+    z, roll, pitch [m, rad], vz [m/s], the sensor's height sz [m], each wheel's suspension
+    deflection (``deflection``: ntot values [m]) and whether it touches the ground (its load > 0)."""
+    ntot = shoes_num(par)
+    write_row(par, diag, row, t, x - par[P_X0], y - par[P_Y0], yaw, vx, vy, om, r_s)
+    k = len(BASE_COLUMNS) + ntot                     # sensor_x, sensor_y
+    row[k] = sx
+    row[k + 1] = sy
+    k = len(BASE_COLUMNS) + 5 * ntot + 11           # after the planar columns
+    row[k] = z
+    row[k + 1] = roll
+    row[k + 2] = pitch
+    row[k + 3] = vz
+    row[k + 4] = sz
+    k += len(THREE_D_COLUMNS)
+    loads = shoe_adr(par, SHOE_LOAD)
+    for i in range(ntot):
+        row[k + i] = deflection[i]
+        row[k + ntot + i] = 1.0 if diag[loads + i] > 0.0 else 0.0

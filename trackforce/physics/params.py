@@ -95,7 +95,8 @@ class Vehicle:
     Attributes:
       mass: m, mass of the hull's whole subtree [kg].
       yaw_inertia: Iz about the CoG [kg m^2].
-      cog_height: H, CoG height above the ground [m].
+      cog_height: H, CoG height above the ground [m]; 0 is allowed (no load transfer, Eqs. 23-27:
+        a model without it, such as a robot simulator with uniform track pressure).
       pretension: Tp, static track tension [N].
       shoe_length: pl, shoe length along x [m].
       shoe_width: pw, shoe width along y [m].
@@ -121,10 +122,10 @@ class Vehicle:
 
     def __post_init__(self):
         o = "Vehicle"
-        for name in ("mass", "yaw_inertia", "cog_height", "shoe_length", "shoe_width", "gravity",
-                     "sprocket_radius"):
+        for name in ("mass", "yaw_inertia", "shoe_length", "shoe_width", "gravity", "sprocket_radius"):
             object.__setattr__(self, name, positive(o, name, getattr(self, name)))
-        object.__setattr__(self, "pretension", non_negative(o, "pretension", self.pretension))
+        for name in ("cog_height", "pretension"):
+            object.__setattr__(self, name, non_negative(o, name, getattr(self, name)))
         cells = tuple(self.cells)
         if len(cells) != 2 or any(isinstance(c, bool) or int(c) != c or int(c) < 1 for c in cells):
             raise ValueError(f"{o}.cells must be two integers >= 1 (kx, ky), got {list(self.cells)}")
@@ -204,6 +205,32 @@ class Options:
         if isinstance(li, bool) or int(li) != li or int(li) < 0:
             raise ValueError(f"Options.load_iterations must be an integer >= 0, got {li!r}")
         object.__setattr__(self, "load_iterations", int(li))
+
+
+NOSE_NAMES = ("right_front", "right_rear", "left_front", "left_rear")
+"""The 3-D hull's track noses, in the kernels' order (MODEL.md section 13)."""
+
+
+@dataclass(frozen=True)
+class Noses:
+    """The 3-D hull's track noses (MODEL.md section 13), in ``NOSE_NAMES`` order.
+
+    Attributes:
+      directions: per nose, the unit vector [-] (hull frame) along which the track's material
+        runs over the nose when its track speed is positive: backwards, down the approach run
+        (front) and up the departure run (rear).
+    """
+
+    directions: tuple[tuple[float, float, float], ...]
+
+    def __post_init__(self):
+        dirs = tuple(tuple(float(v) for v in d) for d in self.directions)
+        if len(dirs) != len(NOSE_NAMES) or any(len(d) != 3 for d in dirs):
+            raise ValueError(f"Noses.directions must hold {len(NOSE_NAMES)} 3-vectors ({', '.join(NOSE_NAMES)})")
+        for name, d in zip(NOSE_NAMES, dirs):
+            if not all(math.isfinite(v) for v in d) or abs(math.sqrt(sum(v * v for v in d)) - 1.0) > 1e-9:
+                raise ValueError(f"Noses.directions: the {name} nose's direction must be a unit vector, got {d}")
+        object.__setattr__(self, "directions", dirs)
 
 
 def cell_geometry(vehicle: Vehicle):

@@ -120,9 +120,9 @@ def columns_geometry(columns):
     import mujoco
 
     from ..mj.tracks import Tracks
-    from ..mj.vehicles import scene_path
+    from ..mj.vehicles import bare_scene_path
 
-    paper = Tracks(mujoco.MjModel.from_xml_path(str(scene_path("paper")))).geometry("")
+    paper = Tracks(mujoco.MjModel.from_xml_path(str(bare_scene_path("paper")))).geometry("")
     changes = {}
     for side in SIDES:
         n = len(numbered(columns, f"load_{side}_"))

@@ -26,10 +26,10 @@ from trackforce.scenario.keys import (DRIVETRAINS, INPUT_UNITS, SLIP_MODELS, SPE
                                       TORQUE_UNIT)
 from trackforce.scenario.messages import describe, shorten, show
 from trackforce.scenario.reader import Reader
-from trackforce.scenario.spec import Scenario, ScenarioError
+from trackforce.scenario.spec import GroundSpec, Scenario, ScenarioError
 from trackforce.scenario.tables import (builtin_vehicle_names, check_expect_columns, read_expect,
-                                        read_initial, read_input, read_model, read_output,
-                                        read_terrain, read_vehicle)
+                                        read_ground, read_initial, read_input, read_model,
+                                        read_output, read_terrain, read_vehicle)
 
 __all__ = [
     "BOUNDS",
@@ -46,6 +46,7 @@ __all__ = [
     "output_notes",
     "load_scenario",
     "parse_scenario",
+    "read_toml",
 ]
 
 
@@ -57,12 +58,18 @@ def load_scenario(path: str | os.PathLike) -> Scenario:
     unreadable file, one that is not a regular file (a FIFO or device is never read), and text
     that is not TOML. A UTF-8 byte-order mark at the start is accepted.
     """
+    return parse_scenario(read_toml(path, "the scenario"), path)
+
+
+def read_toml(path: str | os.PathLike, what: str = "the scenario") -> dict:
+    """The parsed TOML of the regular file ``path``, or ScenarioError naming it: ``what`` it is
+    for the message when it cannot be read (``load_scenario``, ``vehicle_table``)."""
     shown = os.fspath(path)
     try:
         with open_regular(path) as fh:
             raw = fh.read()
     except OSError as err:
-        raise ScenarioError(f"cannot read the scenario: {os_reason(err)}", file=shown) from None
+        raise ScenarioError(f"cannot read {what}: {os_reason(err)}", file=shown) from None
     try:
         text = decode_utf8(raw)
     except ValueError as err:
@@ -76,7 +83,7 @@ def load_scenario(path: str | os.PathLike) -> Scenario:
                             "of levels)", file=shown) from None
     except ValueError as err:  # e.g. an integer of more than 4300 digits
         raise ScenarioError(f"not valid TOML: {shorten(str(err), 100)}", file=shown) from None
-    return parse_scenario(data, path)
+    return data
 
 
 def parse_scenario(data: dict, path: str | os.PathLike | None = None) -> Scenario:
@@ -102,6 +109,7 @@ def parse_scenario(data: dict, path: str | os.PathLike | None = None) -> Scenari
 
     vehicle = read_vehicle(r, r.table(data, "vehicle"))
     terrain = read_terrain(r, r.table(data, "terrain"))
+    ground = read_ground(r, r.table(data, "ground"), vehicle) if "ground" in data else GroundSpec()
     model = read_model(r, r.table(data, "model"))
     initial = read_initial(r, r.table(data, "initial"))
     if "input" not in data:
@@ -111,7 +119,7 @@ def parse_scenario(data: dict, path: str | os.PathLike | None = None) -> Scenari
     output = read_output(r, r.table(data, "output"), duration)
     expect = read_expect(r, r.table(data, "expect"))
     scn = Scenario(duration=duration, input=inp, timestep=timestep, vehicle=vehicle,
-                   terrain=terrain, model=model, initial=initial, output=output, expect=expect,
+                   terrain=terrain, ground=ground, model=model, initial=initial, output=output, expect=expect,
                    path=None if path is None else Path(path))
     if timestep is not None:
         check_timestep(scn, timestep)

@@ -10,9 +10,10 @@
 
 Modules: ``registration`` (``register``), ``declare`` (``attach``, ``without_plugin``,
 ``output_columns``), ``params`` (the parameters stored in the model; ``pack``, ``refresh``), ``callbacks``
-(the compiled callbacks), ``checks`` (theirs: may the vehicle get a force?), ``layout`` (named slots shared by all of them), ``fields`` and
-``mjplugin`` (MuJoCo's struct layouts, from the installed package), ``watch`` (what the packed
-parameters depend on in the model), ``report`` (``status``, ``status_code``).
+(the compiled callbacks), ``checks`` (theirs: may the vehicle get a force?), ``layout`` (named
+slots shared by all of them), ``fields`` and ``mjplugin`` (MuJoCo's struct layouts, from the
+installed package), ``watch`` (what the packed parameters depend on in the model), ``report``
+(``status``, ``status_code``).
 
 A vehicle's status is one number everywhere (``Status``: the sensor's last value, the row's
 ``status`` column, ``status_code``): 0 OK, 1 ROLLOVER, 2 DIVERGED, 3 PENDING, and from 4 on the
@@ -23,9 +24,10 @@ MjData packs it again), INVALID, GRAVITY, UNDERSIZED, NOSTACK, SKIPPED.
 
 from .declare import attach, detach, output_columns, plugin_sizes, without_plugin
 from .layout import Status
-from .params import pack, packed, refresh, slip_speed_eps
+from .params import pack, refresh
 from .registration import register, registered
-from .report import history_state, status, status_code
+from .report import status, status_code
+from .state import history_state, packed, slip_speed_eps
 
 __all__ = ["Status", "attach", "detach", "history_state", "output_columns", "pack", "packed", "plugin_sizes", "refresh",
            "register", "registered", "slip_speed_eps", "status", "status_code", "without_plugin"]

@@ -1,129 +1,64 @@
 """The engine plugin's callbacks, compiled by numba as C functions (no Python, no GIL).
 
-``compute`` evaluates each vehicle once per force evaluation, in the stage that sees all its
-inputs: for kinematic tracks (the track speeds are the ctrl of ``<p>track_right``/``_left``) in
-the actuator stage (``mj_fwdActuation``, after ``mjcb_control``, so a speed set there acts at
-once, and finite differences of ctrl see the forces change); for a drivetrain (the track speed
-is r_s times the sprocket's speed, MODEL.md section 9a; ctrl does not enter) in the passive stage
-(``mj_passive``), whose ``qfrc_passive`` takes the sprocket reactions ``-r_s F_j``.
+``compute`` evaluates each vehicle once per force evaluation through the force stage
+(``force.force_stage``), in the stage that sees all its inputs: for kinematic tracks (the track
+speeds are the ctrl of ``<p>track_right``/``_left``) in the actuator stage (``mj_fwdActuation``,
+after ``mjcb_control``, so a speed set there acts at once, and finite differences of ctrl see
+the forces change); for a drivetrain (the track speed is r_s times the sprocket's speed, MODEL.md
+section 9a; ctrl does not enter) in the passive stage (``mj_passive``), whose ``qfrc_passive``
+takes the sprocket reactions ``-r_s F_j``. ``xfrc_applied``, where the wrench goes, is read in
+``mj_fwdAcceleration``, after both stages.
 
 Each evaluation finds the vehicle's parameters in the model it is given (the numeric
-``<p>tf_par``, packed by ``params``), checks that they were packed for this model as it is now
-(time step, gravity, integrator, sizes, and every other value the packing read: the watch
-list of ``layout.WATCHED``, so an edit of the terrain, a mass or the geometry is seen at the
-next step), evaluates the vehicle (``physics.step.evaluate_p``) from qpos and
-qvel, and writes the world-frame wrench at the CoG (MODEL.md section 9) into the
-``xfrc_applied`` row of the vehicle's force body, a child of the hull that nothing else writes
-(``xfrc_applied`` is read in ``mj_fwdAcceleration``, after both stages). It keeps the SCENARIO.md
-row of the evaluation (``physics.outputs.write_row``) in the state; the sensor stage
-(acceleration) copies it, and the Status, into the plugin sensor ``<p>tf_outputs``. The history
-lives in the instance's ``plugin_state``, the scratch on the mjData stack. A problem is
-reported in the state's ``State.STATUS`` (``layout.Status``), the sensor and the row's
-``status`` column alike, with no force applied; a refusal (``layout.REFUSALS``: the model keeps
-the vehicle from any force) is also one line in MuJoCo's own log (``mju_warning``, once per
-model). The callbacks never call ``mju_error``.
+``<p>tf_par``, packed by ``params``) and checks that they were packed for this model as it is now
+(``checks``: the time step, gravity, integrator, sizes, and every other value the packing read,
+the watch list of ``layout.WATCHED``, so an edit of the terrain, a mass or the geometry is seen
+at the next step). The sensor stage (acceleration) copies the row the force stage kept in the
+state, and the Status, into the plugin sensor ``<p>tf_outputs``. The history lives in the
+instance's ``plugin_state``, the scratch on the mjData stack. A problem is reported in the state's
+``ST_STATUS`` (``layout.Status``), the sensor and the row's ``status`` column alike, with no force
+applied; a refusal (``layout.REFUSALS``: the model keeps the vehicle from any force) is also one
+line in MuJoCo's own log (``mju_warning``, once per model). The callbacks never call
+``mju_error``.
 
 The history commits itself when time has moved on by one step (``physics.history.sync``), so
 the four evaluations of an RK4 step, ``mj_forward`` and finite differences are harmless, and
-no ``advance`` callback is needed. ``reset`` zeroes the state: the next evaluation rebuilds the
-steady pre-history (MODEL.md section 5, Decision 3).
+no ``advance`` callback is needed for them (a 3-D hull's contact loads are read there).
+``reset`` zeroes the state (status PENDING): the next evaluation rebuilds the steady pre-history
+(MODEL.md section 5, Decision 3).
 """
 
 from __future__ import annotations
 
-import math
-
 from numba import cfunc, njit, types
 
-from ...physics import outputs, step
-from ...physics.layout import G_F1, G_F2, G_FX, G_FY, G_MZ, G_STATUS, G_VX, G_VY, P_RS, P_YAW0, S_VALID
-from ...physics.ptr import address, f64_ptr, i32_ptr
+import math
+
+from ...physics.layout import S_VALID
+from ...physics.ptr import address, f64_ptr
 from . import fields, mjplugin
-from .checks import block_of, clear_force, parameters_fit, refuse, stage_of, stage_skipped
+from .checks import block_of, instance_name, mark_row, parameters_fit, refuse, stage_of, stage_skipped
+from .contacts import read_contacts
 from .fields import DATA, MODEL
-from .layout import FORMAT, PAR_HEADER, STATE_HEADER, Config, Par, State, Status
-from .raw import int_elem, mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at, size_at, u8_ptr, void_address
+from .force import force_stage
+from .layout import (CONFIG_NOUTPUT, CONFIG_NSTATE, FORMAT, PAR_BODY, PAR_CONTACT_NUM, PAR_FORMAT, PAR_HEADER,
+                     PAR_HISTORY_ADR, PAR_HISTORY_NUM, PAR_REFUSED, PAR_ROW_ADR, PAR_ROW_NUM, PAR_STATE_NUM,
+                     ST_FORCED, ST_HEADER, ST_LAYOUT, ST_STATUS, Status)
+from .raw import int_elem, pointer_at, size_at, u8_ptr, void_address
 
 fields.require("mjModel", {"plugin_stateadr": "int*", "plugin_statenum": "int*", "plugin_attr": "char*",
                            "plugin_attradr": "int*", "nsensor": "mjtSize", "sensor_plugin": "int*",
-                           "sensor_adr": "int*", "sensor_dim": "int*"})
-fields.require("mjData", {"time": "mjtNum", "qpos": "mjtNum*", "qvel": "mjtNum*", "ctrl": "mjtNum*",
-                          "xfrc_applied": "mjtNum*", "qfrc_passive": "mjtNum*", "plugin_state": "mjtNum*",
-                          "sensordata": "mjtNum*",
-                          "narena": "mjtSize", "pstack": "size_t", "parena": "size_t"})
+                           "sensor_adr": "int*", "sensor_dim": "int*", "nnumeric": "mjtSize",
+                           "numeric_adr": "int*", "numeric_size": "int*", "numeric_data": "mjtNum*"})
+fields.require("mjData", {"time": "mjtNum", "plugin_state": "mjtNum*", "sensordata": "mjtNum*"})
 
+_M_NNUMERIC, _M_NUMADR, _M_NUMSIZE, _M_NUMDATA = (MODEL[k] for k in ("nnumeric", "numeric_adr", "numeric_size",
+                                                                      "numeric_data"))
 _M_STATEADR, _M_STATENUM = MODEL["plugin_stateadr"], MODEL["plugin_statenum"]
 _M_ATTR, _M_ATTRADR = MODEL["plugin_attr"], MODEL["plugin_attradr"]
 _M_NSENSOR, _M_SENSOR_PLUGIN = MODEL["nsensor"], MODEL["sensor_plugin"]
 _M_SENSOR_ADR, _M_SENSOR_DIM = MODEL["sensor_adr"], MODEL["sensor_dim"]
-_D_TIME, _D_QPOS, _D_QVEL, _D_CTRL = DATA["time"], DATA["qpos"], DATA["qvel"], DATA["ctrl"]
-_D_XFRC, _D_QFRC_PASSIVE, _D_STATE = DATA["xfrc_applied"], DATA["qfrc_passive"], DATA["plugin_state"]
-_D_NARENA, _D_PSTACK, _D_PARENA = DATA["narena"], DATA["pstack"], DATA["parena"]
-_D_SENSORDATA = DATA["sensordata"]
-
-_T_COLUMN = outputs.BASE_COLUMNS.index("t")
-_STACK_MARGIN = 4096
-"""[bytes] room kept free on the mjData stack beyond the scratch (frame mark, red zones, alignment)."""
-_EPOCH = 1
-"""History tag: the cache lives in plugin_state beside the history, so copies carry both alike."""
-
-
-@njit(cache=True)
-def _stack_room(d):
-    """Free bytes on the mjData stack (between the arena's and the stack's used parts)."""
-    return size_at(d, _D_NARENA) - size_at(d, _D_PSTACK) - size_at(d, _D_PARENA)   # size_t: 64 bits
-
-
-@njit(cache=True)
-def _evaluate(m, d, p, st, par):
-    """Evaluate the vehicle described by tf_par ``p`` into its force body; returns a Status."""
-    ndiag = int(p[Par.DIAG_NUM])
-    if _stack_room(d) < 8 * ndiag + _STACK_MARGIN:
-        return Status.NOSTACK
-    qpos = f64_ptr(pointer_at(d, _D_QPOS))
-    qvel = f64_ptr(pointer_at(d, _D_QVEL))
-    r_s = par[P_RS]
-    spr1 = int(p[Par.SPROCKET_RIGHT])
-    spr2 = int(p[Par.SPROCKET_LEFT])
-    if spr1 >= 0:
-        # Drivetrain (MODEL.md section 9a): the track speed is r_s times the sprocket's speed.
-        vt1 = r_s * qvel[spr1]
-        vt2 = r_s * qvel[spr2]
-    else:
-        ctrl = f64_ptr(pointer_at(d, _D_CTRL))
-        vt1 = ctrl[int(p[Par.ACT_RIGHT])]
-        vt2 = ctrl[int(p[Par.ACT_LEFT])]
-    row = f64_ptr(address(st) + 8 * STATE_HEADER)
-    hist = f64_ptr(address(row) + 8 * int(p[Par.ROW_NUM]))
-    cache = i32_ptr(address(hist) + 8 * int(p[Par.HISTORY_NUM]))
-    t = f64_ptr(d + _D_TIME)[0]
-    x, y, psi = qpos[int(p[Par.QX])], qpos[int(p[Par.QY])], qpos[int(p[Par.QYAW])] + par[P_YAW0]
-    om = qvel[int(p[Par.DYAW])]
-    mj_markStack(d)
-    diag = f64_ptr(mj_stackAllocNum(d, ndiag))
-    step.evaluate_p(par, hist, cache, diag, t, x, y, psi, qvel[int(p[Par.DX])], qvel[int(p[Par.DY])], om,
-                    vt1, vt2, _EPOCH)
-    if p[Par.SENSED] != 0.0:
-        outputs.write_row(par, diag, row, t, x, y, psi, diag[G_VX], diag[G_VY], om, r_s)
-    kernel = diag[G_STATUS]
-    fx, fy, mz, f1, f2 = diag[G_FX], diag[G_FY], diag[G_MZ], diag[G_F1], diag[G_F2]
-    mj_freeStack(d)
-    if kernel == step.STATUS_DIVERGED or not (math.isfinite(fx) and math.isfinite(fy) and math.isfinite(mz)):
-        clear_force(d, p)
-        return Status.DIVERGED
-    xfrc = f64_ptr(pointer_at(d, _D_XFRC) + 48 * int(p[Par.BODY]))
-    xfrc[0] = fx
-    xfrc[1] = fy
-    xfrc[2] = 0.0
-    xfrc[3] = 0.0
-    xfrc[4] = 0.0
-    xfrc[5] = mz
-    if spr1 >= 0:
-        # The ground's tractive force reacts on each sprocket as the torque -r_s F_j.
-        qfrc = f64_ptr(pointer_at(d, _D_QFRC_PASSIVE))
-        qfrc[spr1] += -r_s * f1
-        qfrc[spr2] += -r_s * f2
-    return Status.ROLLOVER if kernel == step.STATUS_ROLLOVER else Status.OK
+_D_STATE, _D_SENSORDATA = DATA["plugin_state"], DATA["sensordata"]
 
 
 @njit(cache=True)
@@ -133,72 +68,73 @@ def compute_instance(m, d, instance, capability):
     a drivetrain). Every refusal is a ``layout.REFUSALS`` status with no force applied."""
     st = f64_ptr(pointer_at(d, _D_STATE) + 8 * int_elem(m, _M_STATEADR, instance))
     nstate = int_elem(m, _M_STATENUM, instance)
-    if nstate < STATE_HEADER:
+    if nstate < ST_HEADER:
         return
+    name = instance_name(m, instance)
     adr, size = block_of(m, st, instance)
     p = f64_ptr(adr)
-    if adr == 0 or size <= PAR_HEADER or p[Par.FORMAT] != FORMAT:
-        refuse(m, d, instance, st, f64_ptr(0), Status.UNPACKED)
+    if adr == 0 or size <= PAR_HEADER or p[PAR_FORMAT] != FORMAT:
+        refuse(m, d, name, st, f64_ptr(0), Status.UNPACKED)
         return
     stage = stage_of(p)
     if stage_skipped(m, stage):
-        refuse(m, d, instance, st, p, Status.SKIPPED)
+        refuse(m, d, name, st, p, Status.SKIPPED)
         return
     if capability != stage:
         return                              # the vehicle's own force stage does the rest
     if not parameters_fit(m, p, size):
-        refuse(m, d, instance, st, p, Status.STALE)
-    elif p[Par.REFUSED] != 0.0:
-        refuse(m, d, instance, st, p, int(p[Par.REFUSED]))
-    elif nstate < p[Par.STATE_NUM]:
-        refuse(m, d, instance, st, p, Status.UNDERSIZED)
+        refuse(m, d, name, st, p, Status.STALE)
+    elif p[PAR_REFUSED] != 0.0:
+        refuse(m, d, name, st, p, int(p[PAR_REFUSED]))
+    elif nstate < p[PAR_STATE_NUM]:
+        refuse(m, d, name, st, p, Status.UNDERSIZED)
     else:
-        if st[State.LAYOUT] != p[Par.HISTORY_NUM]:
+        if st[ST_LAYOUT] != p[PAR_HISTORY_NUM]:
             # Packed anew with another history layout (refresh after a time step change): the
             # history restarts, as after a reset.
-            f64_ptr(address(st) + 8 * (STATE_HEADER + int(p[Par.ROW_NUM])))[S_VALID] = 0.0
-            st[State.LAYOUT] = p[Par.HISTORY_NUM]
-        code = _evaluate(m, d, p, st, f64_ptr(address(p) + 8 * PAR_HEADER))
-        st[State.FORCED] = p[Par.BODY] + 1.0
+            f64_ptr(address(st) + 8 * int(p[PAR_HISTORY_ADR]))[S_VALID] = 0.0
+            st[ST_LAYOUT] = p[PAR_HISTORY_NUM]
+        code = force_stage(m, d, p, st)
+        st[ST_FORCED] = p[PAR_BODY] + 1.0
         if code == Status.NOSTACK:
-            refuse(m, d, instance, st, p, code)
+            refuse(m, d, name, st, p, code)
         else:
-            st[State.STATUS] = code
+            st[ST_STATUS] = code
+            mark_row(d, st, p, code)        # the row's status column: the stage's, not the kernel's
 
 
 @njit(cache=True)
 def report_instance(m, d, instance):
-    """The sensor-stage work: the last evaluation's row and the status into each sensor of the
-    instance (as many values as the sensor has): the status also in the row's ``status`` column,
-    and, when nothing was evaluated (a refusal, PENDING), NaN for every column but ``t``. A
+    """The sensor-stage work: the last evaluation's row (its status column and, when nothing was
+    evaluated, its NaN: ``checks.mark_row``) and the status into each sensor of the instance
+    (``layout.sensor_size``: the row, then the status; as many values as the sensor has). A
     model whose flags skip both force stages is refused here."""
     st = f64_ptr(pointer_at(d, _D_STATE) + 8 * int_elem(m, _M_STATEADR, instance))
     nstate = int_elem(m, _M_STATENUM, instance)
-    if nstate <= State.STATUS:
+    if nstate <= ST_STATUS:
         return
+    adr, size = block_of(m, st, instance)
+    p = f64_ptr(adr)
+    packed = adr != 0 and size > PAR_HEADER and p[PAR_FORMAT] == FORMAT
     if stage_skipped(m, mjplugin.PLUGIN_ACTUATOR) and stage_skipped(m, mjplugin.PLUGIN_PASSIVE):
-        adr, size = block_of(m, st, instance)
-        fit = adr != 0 and size > PAR_HEADER and f64_ptr(adr)[Par.FORMAT] == FORMAT
-        refuse(m, d, instance, st, f64_ptr(adr if fit else 0), Status.SKIPPED)
-    code = st[State.STATUS]
-    evaluated = code == Status.OK or code == Status.ROLLOVER or code == Status.DIVERGED
+        refuse(m, d, instance_name(m, instance), st, f64_ptr(adr if packed else 0), Status.SKIPPED)
+    row_adr, row_num = ST_HEADER, 0
+    if packed:
+        row_adr, row_num = int(p[PAR_ROW_ADR]), int(p[PAR_ROW_NUM])
     sensordata = f64_ptr(pointer_at(d, _D_SENSORDATA))
-    for k in range(size_at(m, _M_NSENSOR)):
-        if int_elem(m, _M_SENSOR_PLUGIN, k) != instance:
+    for s in range(size_at(m, _M_NSENSOR)):
+        if int_elem(m, _M_SENSOR_PLUGIN, s) != instance:
             continue
-        out = f64_ptr(address(sensordata) + 8 * int_elem(m, _M_SENSOR_ADR, k))
-        dim = int_elem(m, _M_SENSOR_DIM, k)
-        nrow = min(dim - 1, nstate - STATE_HEADER)
+        out = f64_ptr(address(sensordata) + 8 * int_elem(m, _M_SENSOR_ADR, s))
+        dim = int_elem(m, _M_SENSOR_DIM, s)
+        status = dim - 1                   # sensor_status: the last value, after the row
+        nrow = max(min(status, row_num, nstate - row_adr), 0)
         for i in range(nrow):
-            out[i] = st[STATE_HEADER + i] if evaluated else math.nan
-        for i in range(max(nrow, 0), dim - 1):
-            out[i] = 0.0 if evaluated else math.nan
-        if dim > 1:
-            if not evaluated:
-                out[_T_COLUMN] = f64_ptr(d + _D_TIME)[0]
-            out[dim - 2] = code             # the row's status column (its last)
+            out[i] = st[row_adr + i]
+        for i in range(nrow, status):
+            out[i] = math.nan
         if dim > 0:
-            out[dim - 1] = code
+            out[status] = st[ST_STATUS]
 
 
 @cfunc(types.void(types.voidptr, types.voidptr, types.int32, types.int32), cache=True, error_model="numpy")
@@ -209,6 +145,30 @@ def compute(m, d, instance, capability):
         compute_instance(void_address(m), void_address(d), instance, capability)
 
 
+@njit(cache=True)
+def advance_instance(m, d, instance):
+    """The advance-stage work of one instance: a 3-D hull's contact loads of the step just solved
+    (``contacts.read_contacts``), once per ``mj_step``."""
+    st = f64_ptr(pointer_at(d, _D_STATE) + 8 * int_elem(m, _M_STATEADR, instance))
+    nstate = int_elem(m, _M_STATENUM, instance)
+    if nstate < ST_HEADER:
+        return
+    adr, size = block_of(m, st, instance)
+    if adr == 0:
+        return
+    p = f64_ptr(adr)
+    if not parameters_fit(m, p, size) or p[PAR_REFUSED] != 0.0 or nstate < p[PAR_STATE_NUM]:
+        return
+    if p[PAR_CONTACT_NUM] > 0:
+        read_contacts(m, d, p, st)
+
+
+@cfunc(types.void(types.voidptr, types.voidptr, types.int32), cache=True, error_model="numpy")
+def advance(m, d, instance):
+    """After each step's integration (``mj_advance``): the 3-D hulls' contact loads."""
+    advance_instance(void_address(m), void_address(d), instance)
+
+
 @cfunc(types.void(types.voidptr, types.voidptr, types.voidptr, types.int32), cache=True, error_model="numpy")
 def reset(m, plugin_state, plugin_data, instance):
     """Zero the instance's state (the history to be rebuilt), status PENDING."""
@@ -216,8 +176,8 @@ def reset(m, plugin_state, plugin_data, instance):
     nstate = int_elem(void_address(m), _M_STATENUM, instance)
     for k in range(nstate):
         st[k] = 0.0
-    if nstate > State.STATUS:
-        st[State.STATUS] = Status.PENDING
+    if nstate > ST_STATUS:
+        st[ST_STATUS] = Status.PENDING
 
 
 @njit(cache=True)
@@ -225,7 +185,7 @@ def config_int(m, instance, which):
     """Config attribute number ``which`` of the instance as a non-negative integer, -1 if it is not one."""
     s = u8_ptr(pointer_at(m, _M_ATTR) + int_elem(m, _M_ATTRADR, instance))
     i = 0
-    for _ in range(which):                     # attributes: null-terminated strings, in Config order
+    for _ in range(which):                     # attributes: null-terminated strings, in CONFIG order
         while s[i] != 0:
             i += 1
         i += 1
@@ -243,14 +203,12 @@ def config_int(m, instance, which):
 @cfunc(types.int32(types.voidptr, types.int32, types.int32), cache=True, error_model="numpy")
 def nsensordata(m, instance, sensor_id):
     """The sensor's dimension: the ``noutput`` config attribute that ``attach`` writes (0 if absent)."""
-    n = config_int(void_address(m), instance, Config.noutput)
+    n = config_int(void_address(m), instance, CONFIG_NOUTPUT)
     return n if n > 0 else 0
 
 
 @cfunc(types.int32(types.voidptr, types.int32), cache=True, error_model="numpy")
 def nstate(m, instance):
-    """plugin_state doubles: the ``nstate`` config attribute that ``attach`` writes (0 if absent)."""
-    n = config_int(void_address(m), instance, Config.nstate)
+    """The state's doubles: the ``nstate`` config attribute that ``attach`` writes (0 if absent)."""
+    n = config_int(void_address(m), instance, CONFIG_NSTATE)
     return n if n > 0 else 0
-
-

@@ -11,12 +11,20 @@ one line in MuJoCo's own log (``mju_warning``) once per model.
 
 from __future__ import annotations
 
+import math
+
 from numba import njit
 
 from ...physics.ptr import address, f64_ptr, i32_ptr
 from . import fields, mjplugin
+from ...physics.outputs import BASE_COLUMNS
 from .fields import DATA, MODEL, OPTION
-from .layout import FORMAT, INSTANCE_SUFFIX, PAR_HEADER, PAR_SUFFIX, WATCH_SPAN, WATCHED, Par, State, Status
+from .force import WRENCH_SIZE, clear_rows, wrench_row
+from .layout import (FORMAT, INSTANCE_SUFFIX, PAR_BODY, PAR_FORMAT, PAR_GRAVITY, PAR_HEADER, PAR_HULL,
+                     PAR_INTEGRATOR, PAR_NBODY, PAR_NNUMERICDATA, PAR_NQ, PAR_NSITE, PAR_NU, PAR_NV, PAR_ROW_ADR,
+                     PAR_ROW_NUM, PAR_SPROCKET, PAR_STATUS_COLUMN, PAR_SUFFIX, PAR_TIMESTEP, PAR_WARNED, PAR_WATCH_ADR,
+                     PAR_WATCH_END, PAR_WATCH_NUM, PAR_WATCH_VALUES, ST_FORCED, ST_HEADER, ST_NUMERIC, ST_STATUS,
+                     ST_WARNED, WATCH_SPAN, WATCHED, Status)
 from .raw import i64_ptr, int_elem, log_warning, pointer_at, size_at, u8_ptr
 
 fields.require("mjModel", {"nq": "mjtSize", "nv": "mjtSize", "nu": "mjtSize", "nbody": "mjtSize",
@@ -25,7 +33,7 @@ fields.require("mjModel", {"nq": "mjtSize", "nv": "mjtSize", "nu": "mjtSize", "n
                            "names": "char*", "opt": "mjOption", "buffer": "void*", "nbuffer": "mjtSize",
                            **{name: "mjtNum*" for name, _, _ in WATCHED}, **{count: "mjtSize" for _, count, _ in WATCHED}})
 fields.require("mjOption", {"timestep": "mjtNum", "integrator": "int", "disableflags": "int"})
-fields.require("mjData", {"xfrc_applied": "mjtNum*"})
+fields.require("mjData", {"time": "mjtNum"})
 
 _M_NQ, _M_NV, _M_NU, _M_NBODY, _M_NNUMERIC = (MODEL[k] for k in ("nq", "nv", "nu", "nbody", "nnumeric"))
 _M_NSITE, _M_NNUMERICDATA = MODEL["nsite"], MODEL["nnumericdata"]
@@ -36,8 +44,9 @@ _M_TIMESTEP = MODEL["opt"] + OPTION["timestep"]
 _M_GRAVITY = MODEL["opt"] + OPTION["gravity"]
 _M_INTEGRATOR = MODEL["opt"] + OPTION["integrator"]
 _M_DISABLE = MODEL["opt"] + OPTION["disableflags"]
-_D_XFRC = DATA["xfrc_applied"]
 
+_D_TIME = DATA["time"]
+_T_COLUMN = BASE_COLUMNS.index("t")
 _SUFFIX = tuple(INSTANCE_SUFFIX.encode())
 _PAR = tuple(PAR_SUFFIX.encode())
 
@@ -98,12 +107,12 @@ def _watched_unchanged(m, p, size):
     the model holds now (NaN included: a refused NaN stays refused, it does not turn stale).
     The spans are byte offsets into the model's buffer (one block of memory for all its arrays),
     checked against its size once; no branch per value or span, so the loops vectorise."""
-    table = int(p[Par.WATCH_ADR])
-    nspan = int(p[Par.WATCH_NUM])
+    table = int(p[PAR_WATCH_ADR])
+    nspan = int(p[PAR_WATCH_NUM])
     n = table + WATCH_SPAN * nspan
     if nspan == 0:
         return True                             # nothing watched (a refusal too large to list)
-    if table < PAR_HEADER or nspan < 0 or n + p[Par.WATCH_VALUES] > size or p[Par.WATCH_END] > size_at(m, _M_NBUFFER):
+    if table < PAR_HEADER or nspan < 0 or n + p[PAR_WATCH_VALUES] > size or p[PAR_WATCH_END] > size_at(m, _M_NBUFFER):
         return False
     buffer = pointer_at(m, _M_BUFFER)
     differ = 0
@@ -121,18 +130,19 @@ def _watched_unchanged(m, p, size):
 @njit(cache=True)
 def parameters_fit(m, p, size):
     """Whether the tf_par block at ``p`` (``size`` doubles) was packed (or refused) for model
-    ``m`` as it is now: its ``Par`` signature (time step, gravity, integrator, the model's sizes)
-    and its watch list (the terrain, masses, geometry the packing read)."""
-    if size <= PAR_HEADER or p[Par.FORMAT] != FORMAT:
+    ``m`` as it is now: its signature (time step, gravity, integrator, the model's sizes) and its
+    watch list (the terrain, masses, geometry the packing read)."""
+    if size <= PAR_HEADER or p[PAR_FORMAT] != FORMAT:
         return False
     g = f64_ptr(m + _M_GRAVITY)
-    hull = int(p[Par.HULL])
+    hull = int(p[PAR_HULL])
     nbody = size_at(m, _M_NBODY)
-    return (p[Par.TIMESTEP] == f64_ptr(m + _M_TIMESTEP)[0] and p[Par.GX] == g[0] and p[Par.GY] == g[1]
-            and p[Par.GZ] == g[2] and p[Par.INTEGRATOR] == i32_ptr(m + _M_INTEGRATOR)[0]
-            and p[Par.NQ] == size_at(m, _M_NQ) and p[Par.NV] == size_at(m, _M_NV)
-            and p[Par.NU] == size_at(m, _M_NU) and p[Par.NBODY] == nbody and 0 <= hull < nbody
-            and p[Par.NSITE] == size_at(m, _M_NSITE) and p[Par.NNUMERICDATA] == size_at(m, _M_NNUMERICDATA)
+    return (p[PAR_TIMESTEP] == f64_ptr(m + _M_TIMESTEP)[0] and p[PAR_GRAVITY] == g[0]
+            and p[PAR_GRAVITY + 1] == g[1] and p[PAR_GRAVITY + 2] == g[2]
+            and p[PAR_INTEGRATOR] == i32_ptr(m + _M_INTEGRATOR)[0]
+            and p[PAR_NQ] == size_at(m, _M_NQ) and p[PAR_NV] == size_at(m, _M_NV)
+            and p[PAR_NU] == size_at(m, _M_NU) and p[PAR_NBODY] == nbody and 0 <= hull < nbody
+            and p[PAR_NSITE] == size_at(m, _M_NSITE) and p[PAR_NNUMERICDATA] == size_at(m, _M_NNUMERICDATA)
             and _watched_unchanged(m, p, size))
 
 
@@ -150,7 +160,7 @@ def stage_skipped(m, stage):
 @njit(cache=True)
 def stage_of(p):
     """The force stage of the vehicle of block ``p``: PASSIVE for a drivetrain, else ACTUATOR."""
-    return mjplugin.PLUGIN_PASSIVE if p[Par.SPROCKET_RIGHT] >= 0 else mjplugin.PLUGIN_ACTUATOR
+    return mjplugin.PLUGIN_PASSIVE if p[PAR_SPROCKET] >= 0 else mjplugin.PLUGIN_ACTUATOR
 
 
 @njit(cache=True)
@@ -180,48 +190,66 @@ def log_refusal(name, code):
 
 
 @njit(cache=True)
-def refuse(m, d, instance, st, p, code):
+def refuse(m, d, name, st, p, code):
     """No force for the instance, for the reason ``code``: its status, its force body's row
     cleared (when the block still names this model's bodies), and MuJoCo's log told once per
-    model (``Par.WARNED``; in the state when the model has no block)."""
-    st[State.STATUS] = code
-    name = pointer_at(m, _M_NAMES) + int_elem(m, _M_NAME_PLUGIN, instance)
+    model (``PAR_WARNED``; in the state when the model has no block). ``name``: the address of
+    the vehicle's name as a C string (its plugin instance's)."""
+    st[ST_STATUS] = code
+    if address(p) != 0:
+        mark_row(d, st, p, code)
     if address(p) == 0:
-        forced = int(st[State.FORCED]) - 1       # no block to name the force body: the row last written
+        forced = int(st[ST_FORCED]) - 1          # no block to name the force body: the row last written
         if 0 <= forced < size_at(m, _M_NBODY):
             clear_row(d, forced)
-        if st[State.WARNED] != code:
-            st[State.WARNED] = code
+        if st[ST_WARNED] != code:
+            st[ST_WARNED] = code
             log_refusal(name, code)
         return
-    if p[Par.NBODY] == size_at(m, _M_NBODY) and 0 <= p[Par.BODY] < p[Par.NBODY]:
-        clear_force(d, p)
-    if p[Par.WARNED] != code:
-        p[Par.WARNED] = code             # the model's own block: a flag, the same from any thread
+    if p[PAR_NBODY] == size_at(m, _M_NBODY) and 0 <= p[PAR_BODY] < p[PAR_NBODY]:
+        clear_rows(d, p)
+    if p[PAR_WARNED] != code:
+        p[PAR_WARNED] = code             # the model's own block: a flag, the same from any thread
         log_refusal(name, code)
+
+
+@njit(cache=True)
+def mark_row(d, st, p, code):
+    """The status ``code`` into the ``status`` column of the row the block keeps in the state
+    (``PAR_STATUS_COLUMN``), and, for no evaluation (a refusal, PENDING), NaN in every other
+    column but ``t`` (the data's time): the sensor and ``Tracks.outputs`` read this row."""
+    row_adr, row_num, col = int(p[PAR_ROW_ADR]), int(p[PAR_ROW_NUM]), int(p[PAR_STATUS_COLUMN])
+    if row_adr < ST_HEADER or not 0 <= col < row_num:
+        return
+    row = f64_ptr(address(st) + 8 * row_adr)
+    if not (code == Status.OK or code == Status.ROLLOVER or code == Status.DIVERGED):
+        for i in range(row_num):
+            row[i] = math.nan
+        row[_T_COLUMN] = f64_ptr(d + _D_TIME)[0]
+    row[col] = code
 
 
 @njit(cache=True)
 def clear_row(d, body):
     """Zero the ``xfrc_applied`` row of ``body``."""
-    xfrc = f64_ptr(pointer_at(d, _D_XFRC) + 48 * body)
-    for k in range(6):
-        xfrc[k] = 0.0
+    row = wrench_row(d, body)
+    for k in range(WRENCH_SIZE):
+        row[k] = 0.0
 
 
 @njit(cache=True)
-def clear_force(d, p):
-    """Zero the ``xfrc_applied`` row of the force body of block ``p``."""
-    clear_row(d, int(p[Par.BODY]))
+def instance_name(m, instance):
+    """The address of the plugin instance's name (a C string in the model's names)."""
+    return pointer_at(m, _M_NAMES) + int_elem(m, _M_NAME_PLUGIN, instance)
 
 
 @njit(cache=True)
 def block_of(m, st, instance):
     """The address and size of the instance's <p>tf_par block (0, 0 if it has none)."""
-    k = find_parameters(m, instance, int(st[State.NUMERIC]))
+    k = find_parameters(m, instance, int(st[ST_NUMERIC]))
     if k < 0:
         return 0, 0
-    st[State.NUMERIC] = k
+    st[ST_NUMERIC] = k
     return pointer_at(m, _M_NUMDATA) + 8 * int_elem(m, _M_NUMADR, k), int_elem(m, _M_NUMSIZE, k)
 
 
@@ -233,3 +261,15 @@ def parameters_fit_numeric(m, instance):
         return False
     p = f64_ptr(pointer_at(m, _M_NUMDATA) + 8 * int_elem(m, _M_NUMADR, k))
     return parameters_fit(m, p, int_elem(m, _M_NUMSIZE, k))
+
+
+@njit(cache=True)
+def parameters_fit_at(m, p_adr, size):
+    """``parameters_fit`` of the block at integer address ``p_adr`` (from Python: the debug path)."""
+    return parameters_fit(m, f64_ptr(p_adr), size)
+
+
+@njit(cache=True)
+def mark_row_at(d, st_adr, p_adr, code):
+    """``mark_row`` with the state and the block at integer addresses (the debug path)."""
+    mark_row(d, f64_ptr(st_adr), f64_ptr(p_adr), code)

@@ -2,11 +2,11 @@
 
 The plugin's compute callback has no Python, so the kernel parameters (``physics.packing.pack``
 of the vehicle that ``mj.declare.read_vehicle`` reads) are packed here, in Python, and stored in
-the model itself, in the custom numeric ``<p>tf_par`` that ``attach`` declares: a ``layout.Par``
+the model itself, in the custom numeric ``<p>tf_par`` that ``attach`` declares: the ``layout.PAR_*``
 header (the signature of the model they were packed for, the vehicle's addresses, the sizes of
-state and scratch), the packed parameters, then the watch list (``watch``: every other model
-value the packing read). A model copied, saved or passed to another MjData carries them;
-``compute`` checks them against the model it is given at every evaluation.
+state and scratch), the 3-D hull's rows, the packed parameters, then the watch list (``watch``:
+every other model value the packing read). A model copied, saved or passed to another MjData
+carries them; ``compute`` checks them against the model it is given at every evaluation.
 
 They are packed by the plugin's ``init`` callback (``init_instance``), which MuJoCo calls when an
 MjData is made (the compiler makes one at the end of every compile, so every compiled or loaded
@@ -14,11 +14,12 @@ model is packed before it is returned), and by ``refresh`` and ``pack``. An edit
 model that the parameters depend on (the terrain in ``<p>tf_terrain``, ``opt.timestep``,
 gravity, the integrator, a mass or inertia, a shoe or the sensor site) is thus honoured from
 the next MjData or ``refresh`` on, and refused until then (``Status.STALE``: no force, one line
-in MuJoCo's log). A model the parameters cannot be packed from (a value out of range: ValueError
-from ``pack`` and ``refresh``; gravity that does not point down) gets a refusal block instead:
-the signature and watch list of the model as it is, and ``Par.REFUSED``, so ``compute`` applies
-no force and reports why, until the model is changed and packed again. Nothing is kept outside
-the model: ``status`` packs again (without writing) to say why packing failed.
+in MuJoCo's log); the debug path (``mj.debug``) packs again at its next step. A model the
+parameters cannot be packed from (a value out of range: ValueError from ``pack`` and
+``refresh``; gravity that does not point down) gets a refusal block instead: the signature and
+watch list of the model as it is, and ``PAR_REFUSED``, so ``compute`` applies no force and says
+why, until the model is changed and packed again. Nothing is kept outside the model: ``status``
+packs again (without writing) to say why packing failed.
 """
 
 from __future__ import annotations
@@ -29,14 +30,25 @@ import mujoco
 import numpy as np
 
 from ...physics import history, outputs
-from ...physics.layout import P_VEPS, diag_size, wheels_num
+from ...physics.layout import diag_size, wheels_num
 from ...physics.params import Options
+from ...physics.params import NOSE_NAMES
 from ..declare import GravityError, read_vehicle, signature
+from ..ground import terrains
 from ..parameters import implicit_integrator, vehicle_parameters
 from ..native import library
 from ..probe import idle, packing_idle
 from .fields import MODEL
-from .layout import FORMAT, FORCE_BODY_SUFFIX, INSTANCE_SUFFIX, PAR_HEADER, PAR_SUFFIX, Config, Par, Status, state_num
+from .layout import (CONFIG, FORCE_BODY_SUFFIX, FORMAT, INSTANCE_SUFFIX, OPTION_KEYS, OPTIONS_SUFFIX, PAR_ACTUATOR,
+                     PAR_BODY, PAR_CACHE_ADR, PAR_CACHE_NUM, PAR_DIAG_NUM, PAR_DOF, PAR_FORMAT, PAR_GRAVITY,
+                     PAR_HEADER, PAR_HISTORY_ADR, PAR_HISTORY_NUM, PAR_HULL, PAR_NBODY,
+                     PAR_NQ, PAR_NU, PAR_NV, PAR_QPOS, PAR_ROW_ADR, PAR_ROW_NUM, PAR_SENSED, PAR_SPROCKET,
+                     PAR_STATE_NUM, PAR_SUFFIX, PAR_TIMESTEP, state_blocks, PAR_CONTACT_ADR,
+                     PAR_CONTACT_NUM, PAR_GROUND_ADR, PAR_GROUND_NUM, PAR_KERNEL_ADR, PAR_NOSE_GEOM, PAR_WHEEL_ADR,
+                     GROUND_FR, GROUND_GEOM, GROUND_K, GROUND_MU, GROUND_ROW, WHEEL_BODY, WHEEL_DOF, WHEEL_GEOM,
+                     WHEEL_QPOS, WHEEL_ROW, PAR_SENSOR_Z, PAR_INTEGRATOR, PAR_NNUMERICDATA, PAR_NSITE, PAR_REFUSED,
+                     PAR_STATUS_COLUMN, PAR_WARNED, PAR_WATCH_ADR, PAR_WATCH_END, PAR_WATCH_NUM, PAR_WATCH_VALUES,
+                     Status)
 from .watch import watch_list
 
 _lib = library()
@@ -44,84 +56,162 @@ _lib.mj_copyModel.restype = ctypes.c_void_p
 _lib.mj_copyModel.argtypes = (ctypes.c_void_p, ctypes.c_void_p)
 
 
-def options_of(model: mujoco.MjModel, instance: int) -> Options:
-    """The kernel options from the instance's config attributes (an absent one: Options' default)."""
-    start = int(model.plugin_attradr[instance])
-    raw = bytes(np.asarray(model.plugin_attr[start:], np.uint8)).split(b"\0")[:len(Config)]
-    given = {name: raw[slot].decode() for name, slot in Config._asdict().items() if raw[slot]}
-    kwargs = {}
-    if "history" in given:
-        kwargs["history"] = float(given["history"])
-    if "slip" in given:
-        kwargs["slip"] = given["slip"]
-    if "slip_speed_eps" in given:
-        kwargs["slip_speed_eps"] = float(given["slip_speed_eps"])
-    if "load_iterations" in given:
-        kwargs["load_iterations"] = int(given["load_iterations"])
-    return Options(**kwargs)
+USERDATA_KEY = "userdata"
+"""The key in ``<p>tf_options`` (a vehicle without the plugin) of its state's offset in
+``userdata``; ``nstate`` beside it is the state's size, as in the plugin's config."""
 
 
-def _header(model: mujoco.MjModel, prefix: str, refused: int = 0) -> np.ndarray:
-    """The ``layout.Par`` header's signature and addresses for the vehicle under ``prefix`` (found
-    by name: -1 for what is missing), ``Par.REFUSED`` = ``refused``."""
-    hull, qpos, dof, actuators, sprockets = signature(model, prefix)
-    head = np.zeros(PAR_HEADER)
-    head[Par.FORMAT] = FORMAT
-    head[Par.REFUSED] = refused
-    head[Par.TIMESTEP] = model.opt.timestep
-    head[[Par.GX, Par.GY, Par.GZ]] = model.opt.gravity
-    head[Par.INTEGRATOR] = int(model.opt.integrator)
-    head[[Par.NQ, Par.NV, Par.NU, Par.NBODY, Par.NSITE, Par.NNUMERICDATA]] = (
-        model.nq, model.nv, model.nu, model.nbody, model.nsite, model.nnumericdata)
-    head[Par.HULL] = hull
-    head[Par.BODY] = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, prefix + FORCE_BODY_SUFFIX)
-    head[[Par.QX, Par.QY, Par.QYAW]] = qpos
-    head[[Par.DX, Par.DY, Par.DYAW]] = dof
-    head[[Par.ACT_RIGHT, Par.ACT_LEFT]] = actuators
-    head[[Par.SPROCKET_RIGHT, Par.SPROCKET_LEFT]] = sprockets
-    return head
+def options_words(model: mujoco.MjModel, prefix: str) -> dict[str, str]:
+    """The ``key=value`` words of the vehicle's ``<p>tf_options`` ({} if it has none)."""
+    k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TEXT, prefix + OPTIONS_SUFFIX)
+    if k < 0:
+        return {}
+    adr = int(model.text_adr[k])
+    words = bytes(model.text_data[adr:adr + int(model.text_size[k])]).rstrip(b"\0").decode().split()
+    return dict(w.split("=", 1) for w in words if "=" in w)
 
 
-def _with_watch(head: np.ndarray, par: np.ndarray, model: mujoco.MjModel, prefix: str) -> np.ndarray:
-    table, values = watch_list(model, prefix)
-    head[Par.WATCH_ADR] = PAR_HEADER + par.size
-    head[Par.WATCH_NUM] = len(table)
-    head[Par.WATCH_VALUES] = len(values)
-    head[Par.WATCH_END] = max((offset + 8 * count for _, offset, count in table), default=0)
-    return np.concatenate([head, par, table.reshape(-1), values])
+def options_of(model: mujoco.MjModel, prefix: str) -> Options:
+    """The kernel options of the vehicle under ``prefix``: its plugin instance's config attributes,
+    or for a vehicle without the plugin its custom text ``<p>tf_options`` (``key=value`` words);
+    an absent one is Options' default."""
+    instance = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, prefix + INSTANCE_SUFFIX)
+    if instance >= 0:
+        start = int(model.plugin_attradr[instance])
+        raw = bytes(np.asarray(model.plugin_attr[start:], np.uint8)).split(b"\0")[:len(CONFIG)]
+        given = {name: raw[slot].decode() for slot, name in enumerate(OPTION_KEYS) if raw[slot]}
+    else:
+        given = options_words(model, prefix)
+    kinds = {"history": float, "slip": str, "slip_speed_eps": float, "load_iterations": int}
+    return Options(**{k: kinds[k](v) for k, v in given.items() if k in kinds})
 
 
-def parameter_block(model: mujoco.MjModel, prefix: str, options: Options, instance: int = -1) -> np.ndarray:
+def options_text(options: dict) -> str:
+    """``<p>tf_options`` for the options given (None: the default, left out)."""
+    return " ".join(f"{k}={v}" for k, v in options.items() if v is not None)
+
+
+def parameter_block(model: mujoco.MjModel, prefix: str, options: Options, sensed: bool = True) -> np.ndarray:
     """The contents of ``<p>tf_par`` for the vehicle under ``prefix`` of a compiled model: the
-    ``layout.Par`` header, ``physics.packing.pack`` as ``Tracks`` packs it, the watch list.
-    ``instance``: the vehicle's plugin instance (-1 before it is declared). Raises ValueError
-    (``DeclarationError``, ``declare.GravityError``, a bad config value) saying why not."""
+    header (``layout.PAR_*``), then ``physics.packing.pack``. ``sensed``: the force stage keeps the
+    output row (the vehicle has the plugin sensor, or no plugin: the debug path reads the row)."""
     decl = read_vehicle(model, prefix)
     dt = float(model.opt.timestep)
     par, _ = vehicle_parameters(model, decl, decl.terrain, options, dt, implicit_integrator(model))
+    wheels, grounds = _body3d_rows(model, decl)
     head = _header(model, prefix)
-    head[Par.ROW_NUM] = outputs.column_count(wheels_num(par, 0), wheels_num(par, 1))
-    head[Par.HISTORY_NUM] = history.state_size(par)
-    head[Par.CACHE_NUM] = history.cache_size(par)
-    head[Par.DIAG_NUM] = diag_size(par)
-    head[Par.SENSED] = instance >= 0 and bool(np.any(model.sensor_plugin == instance))
-    head[Par.STATE_NUM] = state_num(int(head[Par.ROW_NUM]), history.state_size(par), history.cache_size(par))
-    return _with_watch(head, par, model, prefix)
+    if decl.body3d is None:
+        head[PAR_QPOS:PAR_QPOS + 3] = decl.qpos
+        head[PAR_DOF:PAR_DOF + 3] = decl.dof
+    else:
+        head[PAR_QPOS:PAR_QPOS + 3] = decl.body3d.free_qpos[0], -1, -1
+        head[PAR_DOF:PAR_DOF + 3] = decl.body3d.free_dof[0], -1, -1
+        head[PAR_NOSE_GEOM:PAR_NOSE_GEOM + len(NOSE_NAMES)] = decl.body3d.noses
+    head[PAR_ACTUATOR:PAR_ACTUATOR + 2] = decl.actuators
+    head[PAR_SPROCKET:PAR_SPROCKET + 2] = decl.sprockets
+    three_d = decl.body3d is not None
+    row_num = outputs.column_count(wheels_num(par, 0), wheels_num(par, 1), three_d)
+    head[PAR_STATUS_COLUMN] = outputs.column_names(wheels_num(par, 0), wheels_num(par, 1), three_d).index("status")
+    history_num, cache_num = history.state_size(par), history.cache_size(par)
+    contact_num = wheels.shape[0] + len(NOSE_NAMES) if three_d else 0
+    row_adr, history_adr, cache_adr, contact_adr, state_num = state_blocks(row_num, history_num, cache_num,
+                                                                           contact_num)
+    head[PAR_ROW_ADR], head[PAR_ROW_NUM] = row_adr, row_num
+    head[PAR_HISTORY_ADR], head[PAR_HISTORY_NUM] = history_adr, history_num
+    head[PAR_CACHE_ADR], head[PAR_CACHE_NUM] = cache_adr, cache_num
+    head[PAR_CONTACT_ADR], head[PAR_CONTACT_NUM] = contact_adr, contact_num
+    head[PAR_STATE_NUM] = state_num
+    head[PAR_DIAG_NUM] = diag_size(par)
+    head[PAR_SENSED] = sensed
+    sensor = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, prefix + "sensor")
+    if sensor >= 0 and decl.body3d is not None:         # the hull frame's origin is the CoG
+        head[PAR_SENSOR_Z] = model.site_pos[sensor][2]
+    head[PAR_WHEEL_ADR] = PAR_HEADER
+    head[PAR_GROUND_ADR] = PAR_HEADER + wheels.size
+    head[PAR_GROUND_NUM] = grounds.shape[0]
+    head[PAR_KERNEL_ADR] = PAR_HEADER + wheels.size + grounds.size
+    return _with_watch(np.concatenate([head, wheels.ravel(), grounds.ravel(), par]), model, prefix)
 
 
-def refusal_block(model: mujoco.MjModel, prefix: str, error: Exception, size: int) -> np.ndarray:
-    """What ``<p>tf_par`` (``size`` values) holds for a vehicle whose parameters cannot be packed
-    (``error``): the header of the model as it is with ``Par.REFUSED`` (GRAVITY or INVALID), and
-    the watch list if it fits (then an edit that may mend it is seen as STALE)."""
-    head = _header(model, prefix, Status.GRAVITY if isinstance(error, GravityError) else Status.INVALID)
+def _header(model: mujoco.MjModel, prefix: str, refused: int = 0) -> np.ndarray:
+    """The ``layout.PAR_*`` header's signature and the planar addresses of the vehicle under
+    ``prefix`` (found by name: -1 for what is missing), ``PAR_REFUSED`` = ``refused``."""
+    hull, qpos, dof, actuators, sprockets = signature(model, prefix)
+    head = np.zeros(PAR_HEADER)
+    head[PAR_FORMAT] = FORMAT
+    head[PAR_REFUSED] = refused
+    head[PAR_TIMESTEP] = model.opt.timestep
+    head[PAR_GRAVITY:PAR_GRAVITY + 3] = model.opt.gravity
+    head[PAR_INTEGRATOR] = int(model.opt.integrator)
+    head[[PAR_NQ, PAR_NV, PAR_NU, PAR_NBODY, PAR_NSITE, PAR_NNUMERICDATA]] = (
+        model.nq, model.nv, model.nu, model.nbody, model.nsite, model.nnumericdata)
+    head[PAR_HULL] = hull
+    head[PAR_BODY] = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, prefix + FORCE_BODY_SUFFIX)
+    head[PAR_QPOS:PAR_QPOS + 3] = qpos
+    head[PAR_DOF:PAR_DOF + 3] = dof
+    head[PAR_ACTUATOR:PAR_ACTUATOR + 2] = actuators
+    head[PAR_SPROCKET:PAR_SPROCKET + 2] = sprockets
+    return head
+
+
+def _with_watch(block: np.ndarray, model: mujoco.MjModel, prefix: str) -> np.ndarray:
+    """``block`` with the watch list (``watch.watch_list``) after it, its place in the header."""
+    table, values = watch_list(model, prefix)
+    block = block.copy()
+    block[PAR_WATCH_ADR] = block.size
+    block[PAR_WATCH_NUM] = len(table)
+    block[PAR_WATCH_VALUES] = len(values)
+    block[PAR_WATCH_END] = max((offset + 8 * count for _, offset, count in table), default=0)
+    return np.concatenate([block, table.reshape(-1), values])
+
+
+def refusal_block(model: mujoco.MjModel, prefix: str, error: Exception, old: np.ndarray) -> np.ndarray:
+    """What ``<p>tf_par`` holds for a vehicle whose parameters cannot be packed (``error``; ``old``:
+    its block now): the header of the model as it is with ``PAR_REFUSED`` (GRAVITY or INVALID) and
+    the watch list (an edit that may mend it is then seen as STALE). The last packing's addresses
+    and rows stay (if it was of this model's bodies), so that the force stage's rows can be
+    cleared; without them, the watch list goes where they would be, if it fits."""
+    code = Status.GRAVITY if isinstance(error, GravityError) else Status.INVALID
+    kept = old.size > PAR_HEADER and old[PAR_FORMAT] == FORMAT and old[PAR_NBODY] == model.nbody \
+        and PAR_HEADER <= old[PAR_WATCH_ADR] <= old.size
+    block = old.copy() if kept else np.zeros(old.size)
+    head = _header(model, prefix, code)
+    if kept:
+        for slot in (PAR_FORMAT, PAR_REFUSED, PAR_TIMESTEP, PAR_INTEGRATOR, PAR_NQ, PAR_NV, PAR_NU, PAR_NBODY,
+                     PAR_NSITE, PAR_NNUMERICDATA):
+            block[slot] = head[slot]
+        block[PAR_GRAVITY:PAR_GRAVITY + 3] = head[PAR_GRAVITY:PAR_GRAVITY + 3]
+        block[PAR_WARNED] = 0.0
+        body = block[:int(old[PAR_WATCH_ADR])]
+    else:
+        body = head
     try:
-        block = _with_watch(head, np.zeros(0), model, prefix)
-    except Exception:                   # noqa: BLE001 - a vehicle too broken to list: the header says it
-        block = head
-    if block.size > size:
-        head[[Par.WATCH_ADR, Par.WATCH_NUM, Par.WATCH_VALUES, Par.WATCH_END]] = 0
-        block = head
-    return block[:size]
+        full = _with_watch(body, model, prefix)
+    except Exception:                   # noqa: BLE001 - a vehicle too broken to list: nothing watched
+        full = body
+    if full.size > old.size:
+        full = body.copy()
+        full[[PAR_WATCH_ADR, PAR_WATCH_NUM, PAR_WATCH_VALUES, PAR_WATCH_END]] = PAR_HEADER, 0, 0, 0
+    return full[:old.size]
+
+
+def _body3d_rows(model: mujoco.MjModel, decl) -> tuple[np.ndarray, np.ndarray]:
+    """The 3-D hull's WHEEL_* rows (one per road wheel, right track first) and GROUND_* rows (the
+    ground geoms with their own terrain, ``mj.ground.terrains``); empty for the planar hull."""
+    gear = decl.body3d
+    if gear is None:
+        return np.zeros((0, WHEEL_ROW)), np.zeros((0, GROUND_ROW))
+    wheels = np.zeros((gear.wheels, WHEEL_ROW))
+    wheels[:, WHEEL_BODY] = gear.wheel_body
+    wheels[:, WHEEL_GEOM] = gear.wheel_geom
+    wheels[:, WHEEL_DOF] = gear.wheel_dof
+    wheels[:, WHEEL_QPOS] = gear.wheel_qpos
+    own = terrains(model)
+    grounds = np.zeros((len(own), GROUND_ROW))
+    for row, (geom, t) in zip(grounds, sorted(own.items())):
+        row[GROUND_GEOM], row[GROUND_MU], row[GROUND_K], row[GROUND_FR] = geom, t.friction, t.shear_modulus, \
+            t.motion_resistance
+    return wheels, grounds
 
 
 def instance_name(model: mujoco.MjModel, instance: int) -> str:
@@ -129,14 +219,17 @@ def instance_name(model: mujoco.MjModel, instance: int) -> str:
     return model.names[start:model.names.index(b"\0", start)].decode()
 
 
-def _block(model: mujoco.MjModel, instance: int, prefix: str) -> tuple[int, np.ndarray]:
-    """The numeric ``<p>tf_par`` of the instance and its contents packed from ``model``;
-    ValueError (DeclarationError, a bad config value, a size that does not fit) says why not."""
+def _block(model: mujoco.MjModel, prefix: str) -> tuple[int, np.ndarray]:
+    """The numeric ``<p>tf_par`` of the vehicle under ``prefix`` and its contents packed from
+    ``model``; ValueError (DeclarationError, GravityError, a bad option, a size that does not
+    fit) says why not."""
     k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, prefix + PAR_SUFFIX)
     if k < 0:
         raise ValueError(f"no <numeric name=\"{prefix + PAR_SUFFIX}\"> (declare the vehicle with "
                          f"trackforce.mj.plugin.attach)")
-    block = parameter_block(model, prefix, options_of(model, instance), instance)
+    instance = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, prefix + INSTANCE_SUFFIX)
+    sensed = instance < 0 or bool(np.any(model.sensor_plugin == instance))
+    block = parameter_block(model, prefix, options_of(model, prefix), sensed)
     size = int(model.numeric_size[k])
     if block.size != size:
         raise ValueError(f"numeric {prefix + PAR_SUFFIX} has {size} values, the vehicle needs {block.size} "
@@ -144,54 +237,47 @@ def _block(model: mujoco.MjModel, instance: int, prefix: str) -> tuple[int, np.n
     return k, block
 
 
-def _write(model: mujoco.MjModel, instance: int, numeric_data: int) -> Exception | None:
-    """Pack the instance's parameters from ``model`` into the numeric data at ``numeric_data``
-    (the address of the numeric_data array of the model to write: ``model`` or its original),
-    or, when they cannot be packed, a refusal block; returns why not (None: packed)."""
-    name = instance_name(model, instance)
-    if not name.endswith(INSTANCE_SUFFIX):
-        return None
-    prefix = name[:-len(INSTANCE_SUFFIX)]
+def _write(model: mujoco.MjModel, prefix: str, numeric_data: int) -> Exception | None:
+    """Pack the parameters of the vehicle under ``prefix`` from ``model`` into the numeric data at
+    ``numeric_data`` (the address of the numeric_data array of the model to write: ``model`` or
+    its original), or, when they cannot be packed, a refusal block; returns why not (None: packed)."""
     k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, prefix + PAR_SUFFIX)
-    error = None
     try:
-        k, block = _block(model, instance, prefix)
+        with idle():                    # the packing makes MjData of the model: they pack nothing
+            k, block = _block(model, prefix)
+        error = None
     except Exception as e:              # noqa: BLE001 - refused in the model, said by status() and refresh()
-        error = e
         if k < 0 or int(model.numeric_size[k]) < PAR_HEADER:
-            return error
-        block = refusal_block(model, prefix, e, int(model.numeric_size[k]))
+            return e
+        adr, size = int(model.numeric_adr[k]), int(model.numeric_size[k])
+        old = np.ctypeslib.as_array((ctypes.c_double * size).from_address(numeric_data + 8 * adr)).copy()
+        block, error = refusal_block(model, prefix, e, old), e
     ctypes.memmove(numeric_data + 8 * int(model.numeric_adr[k]), block.ctypes.data, 8 * block.size)
     return error
 
 
-def _packing(function, *args):
-    """Run ``function(*args)`` with the plugin's ``init`` idle on this thread (``probe.idle``: the
-    packing makes MjData of the model it packs, and those need no packing of their own)."""
-    with idle():
-        return function(*args)
+def _as_value_error(error: Exception) -> ValueError:
+    return error if isinstance(error, ValueError) else ValueError(f"{type(error).__name__}: {error}")
 
 
 def pack(model: mujoco.MjModel, prefix: str = "") -> None:
-    """Pack the vehicle's parameters into ``model`` now (e.g. after writing its ``tf_terrain``);
-    raises ValueError saying why they cannot be (the model then holds a refusal: no force, its
-    ``status`` says why). Thread-safe for distinct models: nothing global is read or written."""
-    instance = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, prefix + INSTANCE_SUFFIX)
-    if instance < 0:
-        raise ValueError(f"the model has no trackforce plugin instance {prefix + INSTANCE_SUFFIX!r}")
-    error = _packing(_write, model, instance, model.numeric_data.ctypes.data)
+    """Pack the vehicle's parameters into ``model`` now (e.g. after writing its ``tf_terrain``;
+    a vehicle without the plugin: before the debug path steps it); raises ValueError saying why
+    they cannot be (the model then holds a refusal: no force, its ``status`` says why).
+    Thread-safe for distinct models: nothing global is read or written."""
+    error = _write(model, prefix, model.numeric_data.ctypes.data)
     if error is not None:
-        raise error if isinstance(error, ValueError) else ValueError(f"{type(error).__name__}: {error}")
+        raise _as_value_error(error)
 
 
 def packing_error(model: mujoco.MjModel, prefix: str = "") -> str | None:
     """Why the vehicle's parameters cannot be packed from ``model`` as it is (None: they can);
     writes nothing."""
-    instance = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_PLUGIN, prefix + INSTANCE_SUFFIX)
     try:
-        _packing(_block, model, instance, prefix)
+        with idle():
+            _block(model, prefix)
     except Exception as e:              # noqa: BLE001 - the reason, as text
-        return str(e) if isinstance(e, ValueError) else f"{type(e).__name__}: {e}"
+        return str(_as_value_error(e))
     return None
 
 
@@ -207,7 +293,9 @@ def init_instance(m_ptr: int, instance: int) -> None:
     if packing_idle() or parameters_fit_numeric(m_ptr, instance):
         return
     copy = mujoco.MjModel._from_model_ptr(_lib.mj_copyModel(None, m_ptr))
-    _packing(_write, copy, instance, ctypes.c_void_p.from_address(m_ptr + MODEL["numeric_data"]).value)
+    name = instance_name(copy, instance)
+    if name.endswith(INSTANCE_SUFFIX):
+        _write(copy, name[:-len(INSTANCE_SUFFIX)], ctypes.c_void_p.from_address(m_ptr + MODEL["numeric_data"]).value)
 
 
 def refresh(model: mujoco.MjModel) -> None:
@@ -217,31 +305,11 @@ def refresh(model: mujoco.MjModel) -> None:
     (that vehicle then gets no force, and its ``status`` says why); the others are packed."""
     errors = []
     for instance in range(model.nplugin):
-        error = _packing(_write, model, instance, model.numeric_data.ctypes.data)
+        name = instance_name(model, instance)
+        if not name.endswith(INSTANCE_SUFFIX):
+            continue
+        error = _write(model, name[:-len(INSTANCE_SUFFIX)], model.numeric_data.ctypes.data)
         if error is not None:
-            errors.append(f"{instance_name(model, instance)}: {error}")
+            errors.append(f"{name}: {_as_value_error(error)}")
     if errors:
         raise ValueError("trackforce.mj.plugin.refresh: " + "; ".join(errors))
-
-
-def block_of(model: mujoco.MjModel, prefix: str = "") -> np.ndarray:
-    """The vehicle's whole ``<p>tf_par`` block (a view): header, parameters, watch list."""
-    k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, prefix + PAR_SUFFIX)
-    if k < 0:
-        raise KeyError(f"the model has no numeric {prefix + PAR_SUFFIX!r} (see trackforce.mj.plugin.attach)")
-    adr = int(model.numeric_adr[k])
-    return model.numeric_data[adr:adr + int(model.numeric_size[k])]
-
-
-def packed(model: mujoco.MjModel, prefix: str = "") -> np.ndarray:
-    """The kernel parameters packed into the vehicle's ``<p>tf_par`` (``physics.packing.pack``'s
-    layout; a view, empty when the model holds a refusal)."""
-    block = block_of(model, prefix)
-    if block.size <= PAR_HEADER or block[Par.FORMAT] != FORMAT or block[Par.REFUSED] != 0:
-        return block[PAR_HEADER:PAR_HEADER]
-    return block[PAR_HEADER:int(block[Par.WATCH_ADR])]
-
-
-def slip_speed_eps(model: mujoco.MjModel, prefix: str = "") -> float:
-    """v_eps [m/s] the vehicle's parameters were packed with (its default: ``Tracks.info``)."""
-    return float(packed(model, prefix)[P_VEPS])

@@ -1,6 +1,6 @@
 """What a vehicle's packed parameters depend on in the model, kept beside them: the watch list.
 
-The packing (``params``) reads more of a compiled model than the ``layout.Par`` signature names:
+The packing (``params``) reads more of a compiled model than the ``layout.PAR_*`` signature names:
 the vehicle's ``tf_*`` numerics (terrain, CoG height, pretension, cells, angles), the masses,
 inertias and frames of the hull's subtree, the shoe and sensor sites, the planar joints' qpos0,
 the sprockets' armature and the track actuators' gear and bias. Each of those is a span of an
@@ -22,16 +22,17 @@ import ctypes
 
 from ..declare import NUMERICS, signature, subtree
 from .fields import MODEL
-from .layout import PAR_HEADER, WATCH_SPAN, WATCHED, Par
+from .layout import (PAR_GRAVITY, PAR_HEADER, PAR_INTEGRATOR, PAR_NBODY, PAR_NNUMERICDATA, PAR_NQ, PAR_NSITE, PAR_NU,
+                     PAR_NV, PAR_TIMESTEP, PAR_WATCH_ADR, PAR_WATCH_NUM, WATCH_SPAN, WATCHED)
 
 _FIELD = {name: k for k, (name, _, _) in enumerate(WATCHED)}
 _BODY_FIELDS = ("body_mass", "body_inertia", "body_ipos", "body_iquat", "body_pos", "body_quat")
 _SITE_FIELDS = ("site_pos", "site_size")
 _OBJECT = {"numeric_data": None, "body": mujoco.mjtObj.mjOBJ_BODY, "site": mujoco.mjtObj.mjOBJ_SITE,
            "qpos0": None, "dof": None, "actuator": mujoco.mjtObj.mjOBJ_ACTUATOR}
-_SIGNATURE = (("opt.timestep", Par.TIMESTEP), ("opt.gravity[0]", Par.GX), ("opt.gravity[1]", Par.GY),
-              ("opt.gravity[2]", Par.GZ), ("opt.integrator", Par.INTEGRATOR), ("nq", Par.NQ), ("nv", Par.NV),
-              ("nu", Par.NU), ("nbody", Par.NBODY), ("nsite", Par.NSITE), ("nnumericdata", Par.NNUMERICDATA))
+_SIGNATURE = (("opt.timestep", PAR_TIMESTEP), ("opt.gravity[0]", PAR_GRAVITY), ("opt.gravity[1]", PAR_GRAVITY + 1),
+              ("opt.gravity[2]", PAR_GRAVITY + 2), ("opt.integrator", PAR_INTEGRATOR), ("nq", PAR_NQ), ("nv", PAR_NV),
+              ("nu", PAR_NU), ("nbody", PAR_NBODY), ("nsite", PAR_NSITE), ("nnumericdata", PAR_NNUMERICDATA))
 
 
 def _vehicle_sites(model: mujoco.MjModel, prefix: str) -> list[int]:
@@ -60,7 +61,7 @@ def _merged(spans: list[tuple[int, int, int]]) -> list[tuple[int, int, int]]:
 def watch_list(model: mujoco.MjModel, prefix: str) -> tuple[np.ndarray, np.ndarray]:
     """The spans (rows: index in ``layout.WATCHED``, byte offset of the first value in the
     model's ``buffer``, count of values) and their values now, of everything the packing of the
-    vehicle under ``prefix`` reads beyond the ``Par`` signature. Found by name, so it works for a
+    vehicle under ``prefix`` reads beyond the ``PAR_*`` signature. Found by name, so it works for a
     vehicle whose values are bad."""
     spans = []
 
@@ -131,7 +132,7 @@ def changes(model: mujoco.MjModel, block: np.ndarray, most: int = 3) -> list[str
            if block[slot] != float(now[what])]
     if out and any(w in out[-1] for w in ("nq", "nv", "nu", "nbody", "nsite", "nnumericdata")):
         return out[:most] + ["(another model: its sizes differ)"]
-    table_at, nspan = int(block[Par.WATCH_ADR]), int(block[Par.WATCH_NUM])
+    table_at, nspan = int(block[PAR_WATCH_ADR]), int(block[PAR_WATCH_NUM])
     if table_at < PAR_HEADER:
         return out
     table = block[table_at:table_at + WATCH_SPAN * nspan].reshape(-1, WATCH_SPAN).astype(int)

@@ -261,3 +261,17 @@ def test_saved_xml_steps_the_same_in_a_new_process(tmp_path):
     """)], capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
     np.testing.assert_allclose(eval(res.stdout), data.qpos, rtol=0, atol=1e-9)
+
+
+def test_a_ground_geom_with_its_own_terrain():
+    """``tf_ground_<geom>`` gives a ground geom its own mu, K, f_r (docs/SCENARIO.md): on 20 deg
+    the vehicle's own mu 0.9 holds, the floor's 0.3 slides at g (sin(theta) - 0.3 cos(theta))."""
+    th = np.radians(20.0)
+    spec = _scene(_tilted(20.0))
+    ground.set_terrain(spec, "floor", trackforce.Terrain(0.3, 0.075, 0.0))
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_step(model, data, nstep=3000)
+    v0, t0 = data.qvel[0], data.time
+    mujoco.mj_step(model, data, nstep=2000)
+    assert (data.qvel[0] - v0) / (data.time - t0) == pytest.approx(-G * (np.sin(th) - 0.3 * np.cos(th)), rel=0.02)

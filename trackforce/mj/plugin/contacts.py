@@ -7,7 +7,8 @@ the step's contacts and constraint forces, and ``d->xpos``/``d->xmat`` the pose 
 at. For each road wheel and each track nose of the vehicle it sums the normal force of its
 contacts, P = sum f, and keeps the force-weighted mean contact point and normal (out of the
 ground), in hull coordinates so that they move with the hull during the one-step lag, and the
-other geom of its strongest contact (for its terrain): the state's CONTACT rows
+other geom of its strongest contact and that geom's own terrain (the numeric
+``tf_ground_<geom>``, looked up when the geom changes): the state's CONTACT rows
 (``layout.CR_*``), read by the next step's force stage. No contact: P = 0.
 
 Before the first step's constraint solve (a new MjData, a reset) the rows hold nothing yet:
@@ -31,12 +32,15 @@ from ...physics.ptr import f64_ptr, i32_ptr
 from . import fields
 from .fields import CONTACT, CONTACT_SIZE, DATA, MODEL, OPTION
 from ...physics.layout import LOAD_REST, LOAD_TERMS, P_LOAD_ADR
-from .layout import (CONTACT_ROW, CR_C, CR_GEOM, CR_LOAD, CR_N, PAR_CONTACT_ADR, PAR_CONTACT_NUM, PAR_HULL,
+from .layout import (CONTACT_ROW, CR_C, CR_GEOM, CR_LOAD, CR_N, CR_TERRAIN, PAR_CONTACT_ADR, PAR_CONTACT_NUM, PAR_HULL,
                      PAR_NOSE_GEOM, PAR_WHEEL_ADR, ST_CONTACTS, WHEEL_GEOM, WHEEL_ROW)
-from .raw import mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at
+from .raw import int_elem, mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at, size_at, u8_ptr
 
 fields.require("mjData", {"ncon": "int", "contact": "mjContact*", "efc_force": "mjtNum*", "xpos": "mjtNum*",
                           "xmat": "mjtNum*"})
+fields.require("mjModel", {"names": "char*", "name_geomadr": "int*", "name_numericadr": "int*",
+                           "nnumeric": "mjtSize", "numeric_size": "int*", "numeric_adr": "int*",
+                           "numeric_data": "mjtNum*"})
 fields.require("mjContact", {"pos": "mjtNum[3]", "frame": "mjtNum[9]", "dim": "int", "geom1": "int", "geom2": "int",
                              "exclude": "int", "efc_address": "int"})
 
@@ -45,8 +49,40 @@ _D_XPOS, _D_XMAT = DATA["xpos"], DATA["xmat"]
 _C_POS, _C_FRAME, _C_DIM = CONTACT["pos"], CONTACT["frame"], CONTACT["dim"]
 _C_GEOM1, _C_GEOM2, _C_EXCLUDE, _C_EFC = CONTACT["geom1"], CONTACT["geom2"], CONTACT["exclude"], CONTACT["efc_address"]
 _M_CONE = MODEL["opt"] + OPTION["cone"]
+_M_NAMES, _M_NAME_GEOM, _M_NAME_NUMERIC = MODEL["names"], MODEL["name_geomadr"], MODEL["name_numericadr"]
+_M_NNUMERIC, _M_NUMSIZE = MODEL["nnumeric"], MODEL["numeric_size"]
 _ELLIPTIC = 1                       # mjCONE_ELLIPTIC
 _NOSES = 4
+
+
+_TERRAIN = tuple("tf_ground_".encode())
+"""A ground geom's own terrain: the custom numeric ``tf_ground_<geom name>`` (``mj.ground``)."""
+
+
+@njit(cache=True)
+def ground_terrain(m, geom):
+    """Id of the numeric ``tf_ground_<name of geom>`` (3 values), or -1 (the vehicle's terrain)."""
+    names = pointer_at(m, _M_NAMES)
+    gname = u8_ptr(names + int_elem(m, _M_NAME_GEOM, geom))
+    if gname[0] == 0:
+        return -1
+    for k in range(size_at(m, _M_NNUMERIC)):
+        if int_elem(m, _M_NUMSIZE, k) != 3:
+            continue
+        nm = u8_ptr(names + int_elem(m, _M_NAME_NUMERIC, k))
+        same = True
+        for i in range(len(_TERRAIN)):
+            if nm[i] != _TERRAIN[i]:
+                same = False
+                break
+        if not same:
+            continue
+        i = 0
+        while gname[i] != 0 and nm[len(_TERRAIN) + i] == gname[i]:
+            i += 1
+        if gname[i] == 0 and nm[len(_TERRAIN) + i] == 0:
+            return k
+    return -1
 
 
 @njit(cache=True, inline="always")
@@ -69,14 +105,18 @@ def _accumulate(m, d, p, st, weights, rest):
     rows = int(p[PAR_CONTACT_ADR])
     nrow = int(p[PAR_CONTACT_NUM])
     nwheel = nrow - _NOSES
+    mj_markStack(d)
+    strongest = f64_ptr(mj_stackAllocNum(d, nrow))        # per row: its strongest contact's weight
+    known = f64_ptr(mj_stackAllocNum(d, 2 * nrow))        # the last step's (geom, terrain) per row
     for r in range(nrow):
         row = rows + CONTACT_ROW * r
+        known[2 * r], known[2 * r + 1] = -1.0, -1.0       # a seed starts from rows that hold nothing yet
+        if not rest:
+            known[2 * r], known[2 * r + 1] = st[row + CR_GEOM], st[row + CR_TERRAIN]
         for k in range(CONTACT_ROW):
             st[row + k] = 0.0
         st[row + CR_GEOM] = -1.0
-    mj_markStack(d)
-    strongest = f64_ptr(mj_stackAllocNum(d, nrow))        # per row: its strongest contact's weight
-    for r in range(nrow):
+        st[row + CR_TERRAIN] = -1.0
         strongest[r] = 0.0
     elliptic = i32_ptr(m + _M_CONE)[0] == _ELLIPTIC
     efc = f64_ptr(pointer_at(d, _D_EFC_FORCE))
@@ -114,6 +154,11 @@ def _accumulate(m, d, p, st, weights, rest):
         if f > strongest[r]:
             st[row + CR_GEOM] = other
             strongest[r] = f
+    for r in range(nrow):                                 # each row's ground terrain, looked up once
+        row = rows + CONTACT_ROW * r
+        geom = st[row + CR_GEOM]
+        if geom >= 0.0:
+            st[row + CR_TERRAIN] = known[2 * r + 1] if geom == known[2 * r] else ground_terrain(m, int(geom))
     mj_freeStack(d)
     hull = int(p[PAR_HULL])
     o = f64_ptr(pointer_at(d, _D_XPOS) + 8 * 3 * hull)

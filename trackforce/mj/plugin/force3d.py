@@ -30,13 +30,13 @@ from ...physics.layout import (CONTACT_C, CONTACT_F, CONTACT_FR, CONTACT_INVK, C
                                head_adr, nose_adr, shoe_adr, shoes_num, wheels_num)
 from ...physics.ptr import address, f64_ptr, i32_ptr
 from . import fields
-from .fields import DATA
-from .layout import (CONTACT_ROW, CR_C, CR_GEOM, CR_LOAD, CR_N, GROUND_FR, GROUND_GEOM, GROUND_K, GROUND_MU,
-                     GROUND_ROW, PAR_BODY, PAR_CACHE_ADR, PAR_CONTACT_ADR, PAR_DIAG_NUM, PAR_DOF, PAR_GROUND_ADR,
-                     PAR_GROUND_NUM, PAR_HISTORY_ADR, PAR_HULL, PAR_ROW_ADR, PAR_SENSED, PAR_SENSOR_Z, PAR_SPROCKET,
+from .fields import DATA, MODEL
+from ..declare import TERRAIN_FRICTION, TERRAIN_MOTION_RESISTANCE, TERRAIN_SHEAR_MODULUS
+from .layout import (CONTACT_ROW, CR_C, CR_LOAD, CR_N, CR_TERRAIN, PAR_BODY, PAR_CACHE_ADR, PAR_CONTACT_ADR,
+                     PAR_DIAG_NUM, PAR_DOF, PAR_HISTORY_ADR, PAR_HULL, PAR_ROW_ADR, PAR_SENSED, PAR_SENSOR_Z, PAR_SPROCKET,
                      PAR_WHEEL_ADR, ST_CONTACTS, WHEEL_BODY, WHEEL_QPOS, WHEEL_ROW, Status)
 from .contacts import seed_contacts
-from .raw import mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at
+from .raw import int_elem, mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at
 
 fields.require("mjData", {"xpos": "mjtNum*", "xmat": "mjtNum*", "xipos": "mjtNum*", "qpos": "mjtNum*",
                           "qvel": "mjtNum*", "time": "mjtNum", "qfrc_passive": "mjtNum*", "xfrc_applied": "mjtNum*"})
@@ -44,6 +44,7 @@ fields.require("mjData", {"xpos": "mjtNum*", "xmat": "mjtNum*", "xipos": "mjtNum
 _D_XPOS, _D_XMAT, _D_XIPOS = DATA["xpos"], DATA["xmat"], DATA["xipos"]
 _D_QPOS, _D_QVEL, _D_TIME, _D_QFRC_PASSIVE = DATA["qpos"], DATA["qvel"], DATA["time"], DATA["qfrc_passive"]
 _D_XFRC = DATA["xfrc_applied"]
+_M_NUMADR, _M_NUMDATA = MODEL["numeric_adr"], MODEL["numeric_data"]
 
 
 @njit(cache=True, inline="always")
@@ -52,14 +53,13 @@ def _wrench(d, body):
 
 
 @njit(cache=True, inline="always")
-def _terrain(p, par, geom):
-    """(mu, 1/K, f_r) of ground geom ``geom``: its own (GROUND_* rows), else the vehicle's."""
-    rows = int(p[PAR_GROUND_ADR])
-    for k in range(int(p[PAR_GROUND_NUM])):
-        row = rows + GROUND_ROW * k
-        if p[row + GROUND_GEOM] == geom:
-            return p[row + GROUND_MU], 1.0 / p[row + GROUND_K], p[row + GROUND_FR]
-    return par[P_MU], 1.0 / par[P_K], par[P_FR]
+def _terrain(m, par, numeric):
+    """(mu, 1/K, f_r) of a contact row's ground: its numeric tf_ground_<geom> (id ``numeric``,
+    ``contacts.ground_terrain``; the order of ``mj.declare``'s TERRAIN_*), else the vehicle's."""
+    if numeric < 0.0:
+        return par[P_MU], 1.0 / par[P_K], par[P_FR]
+    t = f64_ptr(pointer_at(m, _M_NUMDATA) + 8 * int_elem(m, _M_NUMADR, int(numeric)))
+    return t[TERRAIN_FRICTION], 1.0 / t[TERRAIN_SHEAR_MODULUS], t[TERRAIN_MOTION_RESISTANCE]
 
 
 @njit(cache=True, inline="always")
@@ -68,7 +68,7 @@ def _to_world(rm, x, y, z):
 
 
 @njit(cache=True)
-def _contact_inputs(p, par, st, diag):
+def _contact_inputs(m, p, par, st, diag):
     """The last step's contact rows and the terrain there into the kernel's inputs in diag."""
     ntot = shoes_num(par)
     rows = int(p[PAR_CONTACT_ADR])
@@ -80,7 +80,7 @@ def _contact_inputs(p, par, st, diag):
         for a in range(3):
             diag[oc + a * ntot + k] = st[row + CR_C + a]
             diag[on + a * ntot + k] = st[row + CR_N + a]
-        mu, inv_k, fr = _terrain(p, par, st[row + CR_GEOM])
+        mu, inv_k, fr = _terrain(m, par, st[row + CR_TERRAIN])
         diag[omu + k], diag[oik + k], diag[ofr + k] = mu, inv_k, fr
     nload, nc, nn, nmu = nose_adr(par, NOSEC_LOAD), nose_adr(par, NOSEC_C), nose_adr(par, NOSEC_N), \
         nose_adr(par, NOSEC_MU)
@@ -90,7 +90,7 @@ def _contact_inputs(p, par, st, diag):
         for a in range(3):
             diag[nc + a * NOSES + k] = st[row + CR_C + a]
             diag[nn + a * NOSES + k] = st[row + CR_N + a]
-        diag[nmu + k] = _terrain(p, par, st[row + CR_GEOM])[0]
+        diag[nmu + k] = _terrain(m, par, st[row + CR_TERRAIN])[0]
 
 
 @njit(cache=True)
@@ -210,7 +210,7 @@ def force_stage_3d(m, d, p, st, par, vt1, vt2, diag):
     t = f64_ptr(d + _D_TIME)[0]
     if st[ST_CONTACTS] != 1.0:
         seed_contacts(m, d, p, par, st)              # before the first constraint solve
-    _contact_inputs(p, par, st, diag)
+    _contact_inputs(m, p, par, st, diag)
     hull3d.evaluate_3d(par, hist, cache, diag, t, vx, vy, vz, wx, wy, wz, vt1, vt2, o[0], o[1], o[2], rm[8])
     r_s = par[P_RS]
     if p[PAR_SENSED] != 0.0:

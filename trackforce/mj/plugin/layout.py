@@ -67,8 +67,6 @@ PAR_SENSED = _par.add()          # 1 if the vehicle has the plugin sensor (the r
 PAR_KERNEL_ADR = _par.add()      # offset in tf_par of the packed kernel parameters (physics.packing.pack)
 PAR_WHEEL_ADR = _par.add()       # the 3-D hull: offset in tf_par of its WHEEL_* rows (one per road wheel)
 PAR_NOSE_GEOM = _par.add(4)      # the 3-D hull: geom ids of its noses (physics.params.NOSE_NAMES' order)
-PAR_GROUND_ADR = _par.add()      # the 3-D hull: offset in tf_par of the GROUND_* rows (per-geom terrains)
-PAR_GROUND_NUM = _par.add()      # and their count
 PAR_CONTACT_ADR = _par.add()     # the 3-D hull: the state's block of CONTACT rows (the wheels', then the noses')
 PAR_CONTACT_NUM = _par.add()     # and their count
 PAR_SENSOR_Z = _par.add()        # hull-frame z of the sensor site [m] (its x, y: the kernel's P_SENSOR)
@@ -81,18 +79,12 @@ WHEEL_DOF = _wheel.add()         # dof address of its suspension slide
 WHEEL_QPOS = _wheel.add()        # qpos address of the slide (its deflection)
 WHEEL_ROW = _wheel.size
 
-_ground = Fields()
-GROUND_GEOM = _ground.add()      # a ground geom with its own terrain (the numeric tf_ground_<geom name>)
-GROUND_MU = _ground.add()        # mu [-]
-GROUND_K = _ground.add()         # K [m]
-GROUND_FR = _ground.add()        # f_r [-]
-GROUND_ROW = _ground.size
-
 _contact = Fields()
 CR_LOAD = _contact.add()         # normal force of the last constraint solve, summed over the contacts [N]
 CR_C = _contact.add(3)           # force-weighted mean contact point, hull frame [m]
 CR_N = _contact.add(3)           # force-weighted mean normal out of the ground, hull frame (normalised)
-CR_GEOM = _contact.add()         # the other geom of the strongest contact (its terrain), -1: none
+CR_GEOM = _contact.add()         # the other geom of the strongest contact, -1: none
+CR_TERRAIN = _contact.add()      # that geom's own terrain: the id of its numeric tf_ground_<geom>, -1: the vehicle's
 CONTACT_ROW = _contact.size
 """A row of the 3-D hull's contact block in the state, written once per step by the plugin's
 ``advance`` (``contacts``) and read by the next step's force stage (MODEL.md section 13: the

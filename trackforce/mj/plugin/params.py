@@ -36,8 +36,7 @@ from .layout import (CONFIG, FORCE_BODY_SUFFIX, FORMAT, INSTANCE_SUFFIX, OPTION_
                      PAR_HEADER, PAR_HISTORY_ADR, PAR_HISTORY_NUM, PAR_HULL, PAR_HULL_IZ, PAR_HULL_MASS, PAR_NBODY,
                      PAR_NQ, PAR_NU, PAR_NV, PAR_QPOS, PAR_ROW_ADR, PAR_ROW_NUM, PAR_SENSED, PAR_SPROCKET,
                      PAR_STATE_NUM, PAR_SUBTREEMASS, PAR_SUFFIX, PAR_TIMESTEP, state_blocks, PAR_CONTACT_ADR,
-                     PAR_CONTACT_NUM, PAR_GROUND_ADR, PAR_GROUND_NUM, PAR_KERNEL_ADR, PAR_NOSE_GEOM, PAR_WHEEL_ADR,
-                     GROUND_FR, GROUND_GEOM, GROUND_K, GROUND_MU, GROUND_ROW, WHEEL_BODY, WHEEL_DOF, WHEEL_GEOM,
+                     PAR_CONTACT_NUM, PAR_KERNEL_ADR, PAR_NOSE_GEOM, PAR_WHEEL_ADR, WHEEL_BODY, WHEEL_DOF, WHEEL_GEOM,
                      WHEEL_QPOS, WHEEL_ROW, PAR_SENSOR_Z)
 
 _lib = library()
@@ -90,7 +89,7 @@ def parameter_block(model: mujoco.MjModel, prefix: str, options: Options, sensed
     decl = read_vehicle(model, prefix)
     dt = float(model.opt.timestep)
     par, _ = vehicle_parameters(model, decl, decl.terrain, options, dt, implicit_integrator(model))
-    wheels, grounds = _body3d_rows(model, decl)
+    wheels = _wheel_rows(model, decl)
     head = np.zeros(PAR_HEADER)
     head[PAR_FORMAT] = FORMAT
     head[PAR_TIMESTEP] = dt
@@ -127,29 +126,24 @@ def parameter_block(model: mujoco.MjModel, prefix: str, options: Options, sensed
     if sensor >= 0 and decl.body3d is not None:         # the hull frame's origin is the CoG
         head[PAR_SENSOR_Z] = model.site_pos[sensor][2]
     head[PAR_WHEEL_ADR] = PAR_HEADER
-    head[PAR_GROUND_ADR] = PAR_HEADER + wheels.size
-    head[PAR_GROUND_NUM] = grounds.shape[0]
-    head[PAR_KERNEL_ADR] = PAR_HEADER + wheels.size + grounds.size
-    return np.concatenate([head, wheels.ravel(), grounds.ravel(), par])
+    head[PAR_KERNEL_ADR] = PAR_HEADER + wheels.size
+    return np.concatenate([head, wheels.ravel(), par])
 
 
-def _body3d_rows(model: mujoco.MjModel, decl) -> tuple[np.ndarray, np.ndarray]:
-    """The 3-D hull's WHEEL_* rows (one per road wheel, right track first) and GROUND_* rows (the
-    ground geoms with their own terrain, ``mj.ground.terrains``); empty for the planar hull."""
+def _wheel_rows(model: mujoco.MjModel, decl) -> np.ndarray:
+    """The 3-D hull's WHEEL_* rows (one per road wheel, right track first; none for the planar
+    hull). The ground geoms' own terrains (``tf_ground_<geom>``) are checked here
+    (``mj.ground.terrains`` raises for a bad one) and read by the force stage from the model."""
     gear = decl.body3d
     if gear is None:
-        return np.zeros((0, WHEEL_ROW)), np.zeros((0, GROUND_ROW))
+        return np.zeros((0, WHEEL_ROW))
+    terrains(model)
     wheels = np.zeros((gear.wheels, WHEEL_ROW))
     wheels[:, WHEEL_BODY] = gear.wheel_body
     wheels[:, WHEEL_GEOM] = gear.wheel_geom
     wheels[:, WHEEL_DOF] = gear.wheel_dof
     wheels[:, WHEEL_QPOS] = gear.wheel_qpos
-    own = terrains(model)
-    grounds = np.zeros((len(own), GROUND_ROW))
-    for row, (geom, t) in zip(grounds, sorted(own.items())):
-        row[GROUND_GEOM], row[GROUND_MU], row[GROUND_K], row[GROUND_FR] = geom, t.friction, t.shear_modulus, \
-            t.motion_resistance
-    return wheels, grounds
+    return wheels
 
 
 def instance_name(model: mujoco.MjModel, instance: int) -> str:

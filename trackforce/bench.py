@@ -25,6 +25,9 @@ per-round ratios. The bare scene is the same scene with the vehicle's engine plu
     state_bytes_per_vehicle    the plugin state of one vehicle (the track history and all it
                                remembers: what mj_getState(mjSTATE_FULLPHYSICS) carries for it)
 
+and the 3-D hull's, next to MuJoCo's surfacevel tank (``bench3d``): ``plugin3d_nstep_us``,
+``surfacevel_nstep_us``, ``plugin3d_hfield_nstep_us``, ``surfacevel_hfield_nstep_us``.
+
 Older keys stay as aliases of the nearest figure (``ALIASES``): ``compiled_step_us`` (the
 numba loop calling mj_step, gone: the plugin inside mj_step(nstep) replaced it),
 ``python_step_us``, ``bare_compiled_us``, ``bare_python_us``, ``material_compiled_step_us``,
@@ -98,7 +101,7 @@ def peer_path() -> Path | None:
     return None
 
 
-class _Case:
+class Case:
     """One timed case: its model and data persist, so each slice continues the same run."""
 
     def __init__(self, step_n):
@@ -111,20 +114,20 @@ class _Case:
         return (time.perf_counter() - t0) / n * 1e6
 
 
-def nstep(model: mujoco.MjModel, data: mujoco.MjData) -> _Case:
-    return _Case(lambda n: mujoco.mj_step(model, data, nstep=n))
+def nstep(model: mujoco.MjModel, data: mujoco.MjData) -> Case:
+    return Case(lambda n: mujoco.mj_step(model, data, nstep=n))
 
 
-def python_loop(model: mujoco.MjModel, data: mujoco.MjData) -> _Case:
+def python_loop(model: mujoco.MjModel, data: mujoco.MjData) -> Case:
     step = mujoco.mj_step
 
     def step_n(n):
         for _ in range(n):
             step(model, data)
-    return _Case(step_n)
+    return Case(step_n)
 
 
-def wheel_workaround() -> _Case | None:
+def wheel_workaround() -> Case | None:
     path = peer_path()
     if path is None:
         return None
@@ -210,6 +213,11 @@ def run(steps=2000, repeats=25):
         "bare_python_loop_us": lambda: python_loop(*paper_scene(plugin=False)),
         "plugin_python_loop_us": lambda: python_loop(*paper_scene()),
     }
+    from . import bench3d
+
+    makers.update(bench3d.makers())
+    paired = {**PAIRED, **bench3d.PAIRED}
+    ratios = {**RATIOS, **bench3d.RATIOS}
     cases = {k: f() for k, f in makers.items()}
     samples = {k: [] for k in cases}
     for _ in range(repeats):
@@ -217,16 +225,16 @@ def run(steps=2000, repeats=25):
             samples[k].append(None if case is None else case.us(steps))
     medians = {k: None if v[0] is None else statistics.median(v) for k, v in samples.items()}
     res = dict(medians)
-    for k, ref in PAIRED.items():
-        if medians[k] is not None:
+    for k, ref in paired.items():
+        if medians[k] is not None and medians[ref] is not None:
             res[k] = medians[ref] * statistics.median(x / y for x, y in zip(samples[k], samples[ref]))
     res["rollout_speedup_2_threads"] = rollout_speedup(steps, pairs=repeats)
     res["state_bytes_per_vehicle"] = state_bytes_per_vehicle()
     # The ratios of the goals, as medians of the per-round ratios.
-    for name, (a, b) in RATIOS.items():
+    for name, (a, b) in ratios.items():
         if samples[a][0] is not None and samples[b][0] is not None:
             res[name] = statistics.median(x / y for x, y in zip(samples[a], samples[b]))
-    for k in PAIRED:
+    for k in paired:
         res[k + "_median"] = medians[k]
     for old, new in ALIASES.items():
         res[old] = res.get(new)
@@ -235,9 +243,11 @@ def run(steps=2000, repeats=25):
 
 def report(res) -> str:
     """A readable table with the ratios the goals are about (aliases left out)."""
+    from .bench3d import RATIOS as RATIOS_3D
+
     lines = []
     for k, v in res.items():
-        if k in RATIOS or k in ALIASES:
+        if k in RATIOS or k in RATIOS_3D or k in ALIASES:
             continue
         if v is None:
             lines.append(f"{k:28s} (not available)")
@@ -261,6 +271,8 @@ def report(res) -> str:
         lines.append(f"wheel workaround / plugin       {r('wheels_over_compiled'):.2f}  (goal >= 4)")
     lines.append(f"rollout, two threads over one   {r('rollout_speedup_2_threads'):.2f}  (goal >= 1.8)")
     lines.append(f"state per vehicle               {r('state_bytes_per_vehicle') / 1e3:.1f} kB  (goal <= 65.5 kB)")
+    lines.append(f"3-D hull / surfacevel tank      {r('plugin3d_over_surfacevel'):.2f}  (goal <= 1.5)")
+    lines.append(f"  on the bumps                  {r('plugin3d_over_surfacevel_hfield'):.2f}  (goal <= 1.2)")
     return "\n".join(lines)
 
 

@@ -56,7 +56,8 @@ class Driver:
     def apply(self, data: mujoco.MjData) -> None:
         """The force stage of every vehicle without the plugin, on ``data`` as it is now (after
         ``mj_step1``, or ``mj_forward``): its wrench into the force body's row, a drivetrain's
-        sprocket reactions added to ``qfrc_passive``, its row and status into its state. Data of
+        sprocket reactions (and a 3-D hull's forces along its suspension slides) added to
+        ``qfrc_passive``, its row and status into its state. Data of
         another model is refused (ValueError)."""
         check_data(self.model, data, self.prefixes)
         self._apply(data)

@@ -74,9 +74,10 @@ def read_body3d(model: mujoco.MjModel, prefix: str, hull: int, counts: tuple[int
             b = find(mujoco.mjtObj.mjOBJ_BODY, f"wheel_{side}_{i}", "body")
             j = find(mujoco.mjtObj.mjOBJ_JOINT, f"suspension_{side}_{i}", "joint")
             g = find(mujoco.mjtObj.mjOBJ_GEOM, f"wheel_{side}_{i}", "geom")
-            if model.body_parentid[b] != hull or model.jnt_bodyid[j] != b or model.geom_bodyid[g] != b:
+            if (model.body_parentid[b] != hull or model.jnt_bodyid[j] != b or model.body_jntnum[b] != 1
+                    or model.geom_bodyid[g] != b):
                 raise _Error(f"{prefix}wheel_{side}_{i}: the wheel body must be a child of {prefix}hull holding its "
-                             f"slide {prefix}suspension_{side}_{i} and its sphere")
+                             f"slide {prefix}suspension_{side}_{i} (its only joint) and its sphere")
             if model.jnt_type[j] != mujoco.mjtJoint.mjJNT_SLIDE or model.geom_type[g] != mujoco.mjtGeom.mjGEOM_SPHERE:
                 raise _Error(f"{prefix}suspension_{side}_{i} must be a slide and {prefix}wheel_{side}_{i} a sphere")
             if not np.allclose(model.jnt_axis[j], (0.0, 0.0, 1.0), atol=1e-6) or np.any(model.body_quat[b] != (1, 0, 0, 0)):

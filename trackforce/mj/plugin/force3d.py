@@ -9,12 +9,12 @@ arguments and the same duties:
    ground geom) and the terrain there (the ground's ``tf_ground_<geom>`` if it has one, else the
    vehicle's ``tf_terrain``), written into the kernel's inputs in ``diag``;
 2. ``physics.hull3d.evaluate_3d``;
-3. outputs: each wheel's ``xfrc_applied`` row, its shoe's force at its contact point (with the
-   shoe's moment about the normal) plus the tension's pull towards the hull at the wheel's centre;
-   the force body's row (on the hull): the noses' forces at their contact points and the pulls'
-   reactions; a drivetrain's sprocket reactions added to ``qfrc_passive``; the row. A diverged
-   state clears every one of those rows. trackforce owns the wheels' ``xfrc_applied`` rows (push
-   the hull, not a wheel).
+3. outputs (``_apply``): the force body's ``xfrc_applied`` row, the shoes' forces at their
+   contact points (with their moments about the normals) and the noses', as one wrench; added to
+   ``qfrc_passive`` (computed afresh by MuJoCo each evaluation, before either stage the force
+   stage runs in): each suspension slide's part, its shoe's force along the slide and the
+   tension's pull on an end wheel, and a drivetrain's sprocket reactions; the row. A diverged
+   state clears the wrench and adds nothing. ``qfrc_applied`` stays the user's.
 """
 
 from __future__ import annotations
@@ -26,15 +26,15 @@ from numba import njit
 from ...physics import hull3d, outputs, step
 from ...physics.layout import (CONTACT_C, CONTACT_F, CONTACT_FR, CONTACT_INVK, CONTACT_MN, CONTACT_MU, CONTACT_N,
                                G_F1, G_F2, G_PULL, G_STATUS, NOSEC_C, NOSEC_F, NOSEC_LOAD, NOSEC_MU, NOSEC_N, NOSES,
-                               P_FR, P_K, P_MU, P_RS, P_SENSOR, P_WHEEL_ADR, SHOE_LOAD, SIG_PSI, contact_adr,
+                               P_FR, P_K, P_MU, P_RS, P_SENSOR, SHOE_LOAD, SIG_PSI, contact_adr,
                                head_adr, nose_adr, shoe_adr, shoes_num, wheels_num)
 from ...physics.ptr import address, f64_ptr, i32_ptr
 from . import fields
 from .fields import DATA, MODEL
 from ..declare import TERRAIN_FRICTION, TERRAIN_MOTION_RESISTANCE, TERRAIN_SHEAR_MODULUS
 from .layout import (CONTACT_ROW, CR_C, CR_LOAD, CR_N, CR_TERRAIN, PAR_BODY, PAR_CACHE_ADR, PAR_CONTACT_ADR,
-                     PAR_DIAG_NUM, PAR_DOF, PAR_HISTORY_ADR, PAR_HULL, PAR_ROW_ADR, PAR_SENSED, PAR_SENSOR_Z, PAR_SPROCKET,
-                     PAR_WHEEL_ADR, ST_CONTACTS, WHEEL_BODY, WHEEL_QPOS, WHEEL_ROW, Status)
+                     PAR_DOF, PAR_HISTORY_ADR, PAR_HULL, PAR_ROW_ADR, PAR_SENSED, PAR_SENSOR_Z, PAR_SPROCKET,
+                     PAR_WHEEL_ADR, ST_CONTACTS, WHEEL_DOF, WHEEL_QPOS, WHEEL_ROW, Status)
 from .contacts import seed_contacts
 from .raw import int_elem, mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at
 
@@ -95,12 +95,8 @@ def _contact_inputs(m, p, par, st, diag):
 
 @njit(cache=True)
 def _clear(d, p, par):
-    """Zero every row the 3-D force stage writes: the wheels' and the force body's."""
-    wheels = int(p[PAR_WHEEL_ADR])
-    for k in range(shoes_num(par)):
-        w = _wrench(d, int(p[wheels + WHEEL_ROW * k + WHEEL_BODY]))
-        for a in range(6):
-            w[a] = 0.0
+    """Zero the force body's row (the slides' forces are added to qfrc_passive, which MuJoCo
+    computes afresh each evaluation: there is nothing of them to clear)."""
     w = _wrench(d, int(p[PAR_BODY]))
     for a in range(6):
         w[a] = 0.0
@@ -108,27 +104,37 @@ def _clear(d, p, par):
 
 @njit(cache=True)
 def _apply(d, p, par, diag, o, rm):
-    """The evaluation's forces into the wheels' and the force body's xfrc_applied rows (world)."""
+    """The evaluation's forces into MuJoCo (world frame). A road wheel moves relative to the hull
+    only along its slide, so a force F at a point c of the wheel is the same generalised force as
+    F at c on the hull plus F . z (the slide's axis, the hull's z) on the slide: every shoe's force
+    and moment and every nose's force go into the force body's ``xfrc_applied`` row (one wrench
+    about its centre of mass, for MuJoCo to apply), and each slide's part, with the tension's pull
+    on the end wheels towards the hull (internal: it acts on the slide alone), added to the
+    slide's ``qfrc_passive``."""
     ntot = shoes_num(par)
     n1 = wheels_num(par, 0)
     wheels = int(p[PAR_WHEEL_ADR])
     xipos = f64_ptr(pointer_at(d, _D_XIPOS))
+    qfrc = f64_ptr(pointer_at(d, _D_QFRC_PASSIVE))
     oc, of, on, omn = contact_adr(par, CONTACT_C), contact_adr(par, CONTACT_F), contact_adr(par, CONTACT_N), \
         contact_adr(par, CONTACT_MN)
-    ux, uy, uz = rm[2], rm[5], rm[8]                    # the hull's z axis, world frame
     body = int(p[PAR_BODY])
     hx, hy, hz = xipos[3 * body], xipos[3 * body + 1], xipos[3 * body + 2]
-    hf0 = hf1 = hf2 = ht0 = ht1 = ht2 = 0.0             # the force body's wrench about its xipos
+    fx = fy = fz = tx = ty = tz = 0.0           # the hull's wrench about the force body's xipos, hull frame
+    px, py, pz = hx - o[0], hy - o[1], hz - o[2]
+    px, py, pz = (rm[0] * px + rm[3] * py + rm[6] * pz, rm[1] * px + rm[4] * py + rm[7] * pz,
+                  rm[2] * px + rm[5] * py + rm[8] * pz)
     for k in range(ntot):
-        wb = int(p[wheels + WHEEL_ROW * k + WHEEL_BODY])
-        fx, fy, fz = _to_world(rm, diag[of + k], diag[of + ntot + k], diag[of + 2 * ntot + k])
-        cx, cy, cz = _to_world(rm, diag[oc + k], diag[oc + ntot + k], diag[oc + 2 * ntot + k])
-        nx, ny, nz = _to_world(rm, diag[on + k], diag[on + ntot + k], diag[on + 2 * ntot + k])
-        cx, cy, cz = cx + o[0], cy + o[1], cz + o[2]
-        wx, wy, wz = xipos[3 * wb], xipos[3 * wb + 1], xipos[3 * wb + 2]
-        rx, ry, rz = cx - wx, cy - wy, cz - wz
+        gx, gy, gz = diag[of + k], diag[of + ntot + k], diag[of + 2 * ntot + k]
+        rx, ry, rz = diag[oc + k] - px, diag[oc + ntot + k] - py, diag[oc + 2 * ntot + k] - pz
         mn = diag[omn + k]
-        pull = 0.0                                     # the tensions' pulls on the end wheels
+        fx += gx
+        fy += gy
+        fz += gz
+        tx += ry * gz - rz * gy + mn * diag[on + k]
+        ty += rz * gx - rx * gz + mn * diag[on + ntot + k]
+        tz += rx * gy - ry * gx + mn * diag[on + 2 * ntot + k]
+        pull = 0.0                             # the tensions' pulls on the end wheels
         if k == 0:
             pull = diag[G_PULL]
         elif k == n1 - 1:
@@ -137,36 +143,20 @@ def _apply(d, p, par, diag, o, rm):
             pull = diag[G_PULL + 2]
         elif k == ntot - 1:
             pull = diag[G_PULL + 3]
-        w = _wrench(d, wb)
-        w[0] = fx + pull * ux
-        w[1] = fy + pull * uy
-        w[2] = fz + pull * uz
-        w[3] = ry * fz - rz * fy + mn * nx
-        w[4] = rz * fx - rx * fz + mn * ny
-        w[5] = rx * fy - ry * fx + mn * nz
-        if pull != 0.0:                                # its reaction on the hull, at the wheel's centre
-            hf0 -= pull * ux
-            hf1 -= pull * uy
-            hf2 -= pull * uz
-            ax, ay, az = wx - hx, wy - hy, wz - hz
-            ht0 -= pull * (ay * uz - az * uy)
-            ht1 -= pull * (az * ux - ax * uz)
-            ht2 -= pull * (ax * uy - ay * ux)
+        qfrc[int(p[wheels + WHEEL_ROW * k + WHEEL_DOF])] += gz + pull
     nc, nf = nose_adr(par, NOSEC_C), nose_adr(par, NOSEC_F)
     for k in range(NOSES):
-        fx, fy, fz = _to_world(rm, diag[nf + k], diag[nf + NOSES + k], diag[nf + 2 * NOSES + k])
-        if fx == 0.0 and fy == 0.0 and fz == 0.0:
-            continue
-        cx, cy, cz = _to_world(rm, diag[nc + k], diag[nc + NOSES + k], diag[nc + 2 * NOSES + k])
-        ax, ay, az = cx + o[0] - hx, cy + o[1] - hy, cz + o[2] - hz
-        hf0 += fx
-        hf1 += fy
-        hf2 += fz
-        ht0 += ay * fz - az * fy
-        ht1 += az * fx - ax * fz
-        ht2 += ax * fy - ay * fx
+        gx, gy, gz = diag[nf + k], diag[nf + NOSES + k], diag[nf + 2 * NOSES + k]
+        rx, ry, rz = diag[nc + k] - px, diag[nc + NOSES + k] - py, diag[nc + 2 * NOSES + k] - pz
+        fx += gx
+        fy += gy
+        fz += gz
+        tx += ry * gz - rz * gy
+        ty += rz * gx - rx * gz
+        tz += rx * gy - ry * gx
     w = _wrench(d, body)
-    w[0], w[1], w[2], w[3], w[4], w[5] = hf0, hf1, hf2, ht0, ht1, ht2
+    w[0], w[1], w[2] = _to_world(rm, fx, fy, fz)
+    w[3], w[4], w[5] = _to_world(rm, tx, ty, tz)
 
 
 @njit(cache=True)

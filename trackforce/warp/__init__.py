@@ -1,0 +1,25 @@
+"""Thousands of vehicles at once: the force stage as Warp kernels inside MuJoCo Warp (issue 27).
+
+    import trackforce, trackforce.warp
+    batch = trackforce.warp.Batch(spec, nworld=4096)     # spec: a scene built with add_vehicle
+    batch.set_ctrl(speeds)                               # (nworld, 2) track speeds [m/s]
+    batch.step(100)
+    batch.outputs()["yaw"]                               # (nworld,) rad
+
+The extra ``warp`` (``pip install 'trackforce[warp]'``: mujoco-warp 4.0.x and warp-lang)
+provides MuJoCo Warp; without it importing this package raises ``WarpUnavailable`` (an
+ImportError) saying how to install it. The planar mode (MODEL.md sections 2-9) runs here.
+
+Modules, one per stage as the reference model (``physics.reference``) and the numba kernels
+name them: ``kinematics`` (body and slip velocity), ``history`` (the knots), ``window``
+(``contact_window``), ``displacement`` (``slip_displacement``), ``loads`` (``normal_loads``),
+``shear`` (``shear_stress``, ``shoe_forces``, ``motion_resistance``, ``wrench``), ``model``
+(``evaluate``, ``write_row``); ``kernels`` (the Warp kernels), ``params`` (per-world
+parameters), ``batch`` (``Batch``), ``scenarios`` (scenario files as worlds of one batch).
+"""
+
+from .device import INSTALL, WarpUnavailable, wp
+
+from .batch import Batch  # noqa: E402
+
+__all__ = ["INSTALL", "Batch", "WarpUnavailable", "wp"]

@@ -35,6 +35,8 @@ from .device import mjw, resolve, wp
 from .loads import MAX_WHEELS
 from .params import WorldVehicle, changed, hull_mass_properties, pack_row
 
+GRAPH_STEPS = 64
+"""Steps per recorded graph of ``step`` (recording costs about three plain steps per step, once)."""
 SHADOW_INTEGRATORS = (mujoco.mjtIntegrator.mjINT_EULER, mujoco.mjtIntegrator.mjINT_IMPLICIT,
                       mujoco.mjtIntegrator.mjINT_IMPLICITFAST)
 """Integrators whose position update is qpos += dt qvel, for which the pose is kept in float64."""
@@ -83,12 +85,14 @@ class Batch:
       nworld: worlds in the batch.
       device: a Warp device ("cpu", "cuda:0"); None: Warp's default.
       options: the vehicles' model options (``physics.Options``), replacing the spec's.
+      graphs: step by replaying recorded graphs (``step``); False: from Python, step by step.
 
     Attributes: ``model`` (the host MjModel put on the device), ``mjw_model``, ``data`` (MuJoCo
     Warp's), ``prefixes`` (the vehicles), ``nworld``, ``device``.
     """
 
-    def __init__(self, spec_or_model, nworld: int, device=None, *, options: Options | None = None):
+    def __init__(self, spec_or_model, nworld: int, device=None, *, options: Options | None = None,
+                 graphs: bool = True):
         if int(nworld) != nworld or nworld < 1:
             raise ValueError(f"Batch: nworld must be an integer >= 1, got {nworld!r}")
         self.nworld = int(nworld)
@@ -115,6 +119,10 @@ class Batch:
         with wp.ScopedDevice(self.device):
             self._allocate(first)
         self._calls = {"control": 0, "passive": 0}
+        self.graphs = bool(graphs)
+        """Whether ``step`` replays recorded graphs (False: launches every step from Python)."""
+        self._graphs: dict = {}
+        self._record: dict = {}
         self._rk4 = self.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
         self._shadow = int(self.model.opt.integrator in SHADOW_INTEGRATORS)
         self._target = (self._rows, 0)
@@ -186,27 +194,64 @@ class Batch:
                           self.data.ctrl, advance])
 
     # -------------------------------------------------------------------------------------- stepping
-    def step(self, n: int = 1, record=None) -> None:
-        """Advance every world by ``n`` steps. ``record``: a (n, rows, columns) float64 Warp array
-        that gets each step's SCENARIO.md rows (the state before the step, as ``mujoco.rollout``'s
-        sensordata); ``record_steps`` makes one and returns it."""
-        with wp.ScopedDevice(self.device):
-            for k in range(int(n)):
-                self._target = (self._rows, 0) if record is None else (record, k)
-                self._calls["control"] = self._calls["passive"] = 0
-                mjw.step(self.mjw_model, self.data)
-                self._end_step(1)
-            self._target = (self._rows, 0)
+    def _step_plain(self, n: int, record=None) -> None:
+        """n steps launched from Python (what a graph records): MuJoCo Warp's step, whose callbacks
+        launch the force stage, then the end of the step; ``record``: rows into record[k]."""
+        for k in range(int(n)):
+            self._target = (self._rows, 0) if record is None else (record, k)
             self._calls["control"] = self._calls["passive"] = 0
+            mjw.step(self.mjw_model, self.data)
+            self._end_step(1)
+        self._target = (self._rows, 0)
+        self._calls["control"] = self._calls["passive"] = 0
 
-    def record_steps(self, n: int, out=None) -> np.ndarray:
+    def _graph(self, n: int, record=None):
+        """The cached graph of ``_step_plain(n, record)`` (None: this device cannot record one)."""
+        key = (n, None if record is None else id(record))
+        if key not in self._graphs:
+            try:
+                with wp.ScopedCapture() as cap:
+                    self._step_plain(n, record)
+                self._graphs[key] = cap.graph
+            except Exception:              # e.g. an integrator that allocates inside its step
+                self.graphs = False
+                self._graphs.clear()
+                return None
+        return self._graphs[key]
+
+    def _run(self, n: int, record=None) -> None:
+        graph = self._graph(n, record) if self.graphs else None
+        if graph is None:
+            self._step_plain(n, record)
+        else:
+            wp.capture_launch(graph)
+
+    def step(self, n: int = 1) -> None:
+        """Advance every world by ``n`` steps: replays of recorded graphs of GRAPH_STEPS steps and
+        of one step (``graphs``; launching a step from Python costs more than the step on the CPU)."""
+        with wp.ScopedDevice(self.device):
+            full, rest = divmod(int(n), GRAPH_STEPS)
+            for _ in range(full):
+                self._run(GRAPH_STEPS)
+            for _ in range(rest):
+                self._run(1)
+
+    def record_steps(self, n: int) -> np.ndarray:
         """``step(n)`` with every step's rows: a (n, nworld, nvehicle, columns) numpy array (the
-        state before each step and the forces applied over it). ``out``: a Warp array of at least
-        (n, rows, columns) to use as the device buffer."""
-        buf = out if out is not None and out.shape[0] >= n else wp.zeros((n, *self._rows.shape[1:]), dtype=wp.float64,
-                                                                            device=self.device)
-        self.step(n, record=buf)
-        return buf.numpy()[:n].reshape(n, self.nworld, self.nveh, -1)
+        state before each step and the forces applied over it, as ``mujoco.rollout``'s sensordata
+        rows; copied to the host every GRAPH_STEPS steps)."""
+        out = np.empty((int(n), self.nworld, self.nveh, self._rows.shape[2]))
+        k = 0
+        with wp.ScopedDevice(self.device):
+            while k < n:
+                size = GRAPH_STEPS if n - k >= GRAPH_STEPS else 1
+                if size not in self._record:
+                    self._record[size] = wp.zeros((size, *self._rows.shape[1:]), dtype=wp.float64)
+                buf = self._record[size]
+                self._run(size, buf)
+                out[k:k + size] = buf.numpy().reshape(size, self.nworld, self.nveh, -1)
+                k += size
+        return out
 
     def forward(self) -> None:
         """MuJoCo Warp's ``forward`` (the force evaluation does not advance the history)."""
@@ -215,10 +260,10 @@ class Batch:
             mjw.forward(self.mjw_model, self.data)
 
     def capture(self, n: int = 1):
-        """Record ``step(n)`` as a graph to ``replay`` (each replay steps every world n times)."""
+        """Record ``n`` steps as a graph to ``replay`` (each replay steps every world n times)."""
         with wp.ScopedDevice(self.device):
             with wp.ScopedCapture() as cap:
-                self.step(n)
+                self._step_plain(n)
         return cap.graph
 
     def replay(self, graph) -> None:
@@ -310,7 +355,12 @@ class Batch:
                 host[k][r, :p.shape[1]] = p[k]
             plen[r] = p.shape[1]
         with wp.ScopedDevice(self.device):
-            self._prof = [wp.array(h, dtype=wp.float64) for h in host]
+            if width > self._prof[0].shape[1]:     # new arrays: the recorded graphs used the old
+                self._prof = [wp.array(h, dtype=wp.float64) for h in host]
+                self._graphs.clear()
+            else:
+                for a, h in zip(self._prof, host):
+                    a.assign(h)
             self._plen.assign(plen)
             self._end_step(0)
 

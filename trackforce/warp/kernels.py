@@ -24,6 +24,8 @@ from .arrays import Hints, Rows, f64
 from .device import wp
 from .model import evaluate, write_row
 
+wp.set_module_options({"enable_backward": False})   # no adjoints: half the compile time
+
 STAGE_FIRST, STAGE_RK4_MID, STAGE_RK4_LAST = 0, 1, 2
 """Which force evaluation of a step a callback is: the first (``mj_forward``'s, or the only one
 of Euler and the implicit integrators), one of RK4's two midpoint stages (between the step's

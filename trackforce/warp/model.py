@@ -32,6 +32,8 @@ from .window import contact_window
 __all__ = ["evaluate", "write_row"]
 
 _NBASE = len(BASE_COLUMNS)
+_ROLLOVER = wp.constant(wp.float64(ROLLOVER_TIME - 1e-9))
+"""[s] a track unloaded this long rolls the vehicle over (``physics.step``'s test, in float64)."""
 
 
 @wp.func
@@ -174,7 +176,7 @@ def evaluate(par: Rows, st: Rows, dq: Hints, diag: Rows, r: int, when: int, t: f
         st[r, S_HEADU] = u
     diag[r, G_UNLOADED] = st[r, S_HEADU]
     status = STATUS_OK
-    if st[r, S_HEADU] >= f64(ROLLOVER_TIME - 1e-9):
+    if st[r, S_HEADU] >= _ROLLOVER:
         status = STATUS_ROLLOVER
     finite = wp.abs(fxb) + wp.abs(fyb) + wp.abs(mzb) < f64(1e308)
     if not (finite and wp.sqrt(vx * vx + vy * vy) <= f64(DIVERGED_SPEED) and wp.abs(om) <= f64(DIVERGED_YAW_RATE)

@@ -8,6 +8,8 @@ per shoe (independent of the loads) and scales each shoe's sum by its load once.
 
 from __future__ import annotations
 
+import math
+
 from ..physics.layout import (G_F1, G_F2, G_R1, G_R2, P_FR, P_KX, P_KY, P_MU, P_VEPS, P_WHEEL_NUM, P_Y, SHOE_LOAD,
                               SHOE_MZ, SHOE_QX, SHOE_QY, SHOE_UMZ, SHOE_UX, SHOE_UY)
 from ..physics.shear import V_ZERO
@@ -17,18 +19,21 @@ from .device import wp
 __all__ = ["motion_resistance", "one_minus_exp", "shear_stress", "shear_weight", "shoe_forces", "slip_speed",
            "wrench"]
 
-_SERIES = 1.0 / 16.0
+_SERIES = wp.constant(wp.float64(1.0 / 16.0))
 """Below this j/K, 1 - e^(-x) by its Taylor series to x^8 (truncation < 1e-15 relative), as the
 numba kernel; above, 1 - exp(-x) loses nothing to cancellation."""
+_C3, _C4, _C5, _C6, _C7, _C8 = (wp.constant(wp.float64(1.0 / math.factorial(k))) for k in range(3, 9))
+"""1/k!, the series' coefficients (constants, computed in float64: arithmetic on literals inside a
+Warp function is float32)."""
+_V_ZERO = wp.constant(wp.float64(V_ZERO))
 
 
 @wp.func
 def one_minus_exp(x: f64) -> f64:
     """1 - e^(-x) for x >= 0 (the shear-stress factor of Eq. 56), to about 1e-15 relative."""
-    if x < f64(_SERIES):
+    if x < _SERIES:
         x2 = x * x
-        p = (f64(1.0) - x * f64(0.5)) + x2 * (f64(1.0 / 6.0) - x * f64(1.0 / 24.0)) \
-            + x2 * x2 * ((f64(1.0 / 120.0) - x * f64(1.0 / 720.0)) + x2 * (f64(1.0 / 5040.0) - x * f64(1.0 / 40320.0)))
+        p = (f64(1.0) - x * f64(0.5)) + x2 * (_C3 - x * _C4) + x2 * x2 * ((_C5 - x * _C6) + x2 * (_C7 - x * _C8))
         return x * p
     return f64(1.0) - wp.exp(-x)
 
@@ -50,7 +55,7 @@ def slip_speed(vsx: f64, vsy: f64, veps: f64) -> f64:
 def shear_weight(j: f64, inv_k: f64, denom: f64) -> f64:
     """w = (1 - e^(-j/K)) / |Vs|_reg [s/m] (the cell's force is -mu P_cell w (Vsx, Vsy)); zero
     below the slip speed V_ZERO (no direction, no force)."""
-    if denom < f64(V_ZERO):
+    if denom < _V_ZERO:
         return f64(0.0)
     return shear_stress(f64(1.0), f64(1.0), j, inv_k) / denom
 
@@ -61,7 +66,7 @@ def motion_resistance(fr: f64, load: f64, vx: f64, omega: f64, y: f64, veps: f64
     -f_r load u / sqrt(u^2 + v_eps^2), u = Vx - y omega (section 7's Decision)."""
     u = vx - y * omega
     denom = wp.sqrt(u * u + veps * veps)
-    if fr == f64(0.0) or denom < f64(V_ZERO):
+    if fr == f64(0.0) or denom < _V_ZERO:
         return f64(0.0)
     return -fr * load * u / denom
 

@@ -27,6 +27,7 @@ import numpy as np
 from ..mj import plugin
 from ..mj.declare import find_prefixes, read_vehicle
 from ..mj.plugin.layout import INSTANCE_SUFFIX, PLUGIN_NAME
+from ..mj.plugin.params import instance_name
 from ..physics import history, layout, outputs
 from ..physics.params import Options
 from ..physics.window import cache_size
@@ -67,7 +68,7 @@ def bare_model(source, options: Options | None = None) -> tuple[mujoco.MjModel, 
         return model, {p: options or (_options(config[p]) if p in config else Options()) for p in prefixes}
     if not isinstance(source, mujoco.MjModel):
         raise TypeError(f"Batch: expected a mujoco.MjSpec or MjModel, got {type(source).__name__}")
-    names = [source.plugin(i).name for i in range(source.nplugin)]
+    names = [instance_name(source, i) for i in range(source.nplugin)]
     ours = [n for n in names if n.endswith(INSTANCE_SUFFIX)]
     if ours or np.any(source.sensor_plugin >= 0) or np.any(source.body_plugin >= 0):
         raise ValueError(f"Batch: the model still has engine plugin instances ({', '.join(ours or names)}) or "
@@ -124,6 +125,7 @@ class Batch:
         self._graphs: dict = {}
         self._record: dict = {}
         self._rk4 = self.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
+        self.graphs = self.graphs and not self._rk4   # MuJoCo Warp's RK4 allocates inside its step
         self._shadow = int(self.model.opt.integrator in SHADOW_INTEGRATORS)
         self._target = (self._rows, 0)
         driven = [d.sprockets[0] >= 0 for d in self._base]

@@ -137,6 +137,7 @@ def force_stage(par: Rows, st: Rows, dq: Hints, diag: Rows, rows: wp.array3d(dty
                       f64(qvel[w, adr[v, A_DY]]), om, vt1, vt2)
     if stage != STAGE_RK4_MID:
         heads[r] = now
+    if stage == STAGE_FIRST:   # the row of the state the step starts from (C: the sensor stage's copy)
         write_row(par, diag, r, rows, slot, f64(now) * dt, x, y, psi, om, r_s)
     if apply == APPLY_NONE:
         return

@@ -82,15 +82,17 @@ def run_sweep(source, grid: Mapping | None = None, *, backend: str = "local",
               out_dir: str | os.PathLike | None = None, each=(), resume: bool = False,
               plot: bool = False, plot_x: str | None = None, plot_by: str | None = None,
               settings: list[str] = (), zip_mode: bool = False, table_format: str = "numpy",
-              progress: Callable[[int, int], None] | None = None):
+              progress: Callable[[int, int], None] | None = None, device: str | None = None):
     """Run a parameter sweep and return its summary (``table``: one row per case).
 
     Args:
       source: a sweep file (a scenario file with a ``[sweep]`` table), or its tables as a dict.
       grid: more swept keys, ``{"terrain.friction": [0.3, 0.5]}`` (replacing the file's list
         of the same key); combined as the file's ``mode`` says, or side by side if ``zip_mode``.
-      backend: "local" (``jobs`` threads, or processes with ``workers="processes"``) or "ray"
-        (the cluster at ``ray_address``, or a local Ray instance of ``jobs`` CPUs).
+      backend: "local" (``jobs`` threads, or processes with ``workers="processes"``), "ray"
+        (the cluster at ``ray_address``, or a local Ray instance of ``jobs`` CPUs) or "warp"
+        (the cases of a vehicle layout as the worlds of one MuJoCo Warp batch on ``device``, a
+        Warp device name; None: Warp's default; the extra ``warp``).
       out_dir: where ``summary.csv`` (and ``summary.parquet`` with pyarrow) go; with ``each``
         ("csv", "rrd") also ``case-<index>.csv/.rrd``; with ``plot`` ``summary.png`` (axes
         ``plot_x``, ``plot_by``) and ``paths.rrd``. None: nothing is written.
@@ -103,6 +105,9 @@ def run_sweep(source, grid: Mapping | None = None, *, backend: str = "local",
     """
     each = tuple(each)
     _check_options(backend, workers, each, out_dir, resume, plot, table_format)
+    if backend == "warp":
+        from .warp_backend import require_warp
+        require_warp()
     sweep, cases, steps = load_cases(source, grid, settings=settings, zip_mode=zip_mode)
     folder = None if out_dir is None else Path(out_dir)
     if plot:
@@ -137,6 +142,9 @@ def run_sweep(source, grid: Mapping | None = None, *, backend: str = "local",
         progress(len(rows), len(cases))
     if backend == "ray":
         run_ray(tasks, on_result, ray_address, jobs)
+    elif backend == "warp":
+        from .warp_backend import run_warp
+        run_warp(tasks, on_result, device)
     else:
         run_local(tasks, on_result, jobs, workers)
     columns = table.columns_of(names, list(rows.values()))

@@ -5,6 +5,9 @@ each case finishes, in whatever order they finish; the summary orders rows by ca
 it is the same whatever the backend and the number of workers. A case that raises, or whose
 worker is lost, comes back as a row of status 3 with the reason: never a lost sweep.
 
+``warp`` (``warp_backend``, the extra ``warp``) runs the cases that share a vehicle layout as the
+worlds of one MuJoCo Warp batch.
+
 Threads are the local default: the run loop releases the GIL, and a thread needs no process
 start nor a second load of the compiled kernels (README, "Sweeps", has the measurement).
 """
@@ -20,7 +23,7 @@ from .run import STATUS_DIVERGED, CaseResult, Task, run_case
 
 __all__ = ["BACKENDS", "LOCAL_WORKERS", "run_local", "run_ray"]
 
-BACKENDS = ("local", "ray")
+BACKENDS = ("local", "ray", "warp")
 LOCAL_WORKERS = ("threads", "processes")
 
 OnResult = Callable[[Task, CaseResult], None]

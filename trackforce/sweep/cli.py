@@ -50,7 +50,10 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--plot-by", metavar="KEY", help="the swept key drawn as one line per value "
                                                     "(default: the second, in grid mode)")
     p.add_argument("--backend", choices=BACKENDS, default="local",
-                   help="local (default): this machine's cores; ray: a Ray cluster")
+                   help="local (default): this machine's cores; ray: a Ray cluster; warp: the cases of "
+                        "a vehicle layout as the worlds of one MuJoCo Warp batch (extra warp)")
+    p.add_argument("--device", metavar="DEV", help="warp backend: the Warp device, e.g. cpu or cuda:0 "
+                                                   "(default: Warp's, the first GPU if there is one)")
     p.add_argument("--jobs", type=_positive, metavar="N",
                    help="parallel cases (default: the cores; with ray and no address, its CPUs)")
     p.add_argument("--workers", choices=LOCAL_WORKERS, default="threads",
@@ -77,6 +80,9 @@ def main(args: argparse.Namespace) -> int:
     if args.ray_address is not None and args.backend != "ray":
         _error("--ray-address needs --backend ray")
         return EXIT_BAD_INPUT
+    if args.device is not None and args.backend != "warp":
+        _error("--device needs --backend warp")
+        return EXIT_BAD_INPUT
     os.environ.setdefault("RUST_LOG", "off")
     bar = None
     if not args.quiet and _is_tty(sys.stderr):
@@ -88,7 +94,8 @@ def main(args: argparse.Namespace) -> int:
                             out_dir=args.out_dir, each=args.each, resume=args.resume,
                             plot=args.plot, plot_x=args.plot_x, plot_by=args.plot_by,
                             settings=args.settings, zip_mode=args.zip,
-                            progress=None if bar is None else lambda done, total: bar(done / total))
+                            progress=None if bar is None else lambda done, total: bar(done / total),
+                            device=args.device)
     except ScenarioError as err:
         _error(str(err))
         return EXIT_BAD_INPUT

@@ -24,8 +24,8 @@ from trackforce.scenario.spec import DEFAULT_OUTPUT_RATE, ScenarioError, output_
 from .cases import Case
 from .metrics import METRICS, Metrics
 
-__all__ = ["EACH_KINDS", "STATUS_DIVERGED", "STATUS_EXPECT_FAILED", "STATUS_OK", "CaseResult",
-           "Task", "case_file", "expect_keys", "run_case"]
+__all__ = ["EACH_KINDS", "STATUS_BAD_INPUT", "STATUS_DIVERGED", "STATUS_EXPECT_FAILED", "STATUS_OK", "CaseResult",
+           "CaseRun", "Task", "case_file", "expect_keys", "run_case"]
 
 STATUS_OK, STATUS_EXPECT_FAILED, STATUS_BAD_INPUT, STATUS_DIVERGED = 0, 1, 2, 3
 """A case's status, as ``trackforce run`` of its scenario would exit (SCENARIO.md)."""
@@ -73,41 +73,64 @@ def run_case(task: Task) -> CaseResult:
     """Run one case; its row has status 0 (finished, every [expect] held), 1 (an [expect]
     failed), 3 (the run diverged or rolled over) or 2 (bad input found while building)."""
     from trackforce.scenario import runner
-    from trackforce.scenario.expect import evaluate
 
-    case, dt = task.case, task.timestep
-    scn = case.scenario
-    steps = max(1, int(round(scn.duration / dt)))
-    stride = output_stride(DEFAULT_OUTPUT_RATE if scn.output.rate is None else scn.output.rate, dt)
-    every_step = dataclasses.replace(scn, output=dataclasses.replace(scn.output, rate=1.0 / dt))
-    metrics = Metrics(scn.duration, steps)
-    outputs = _CaseOutputs(task, stride, steps)
-    row = {name: math.nan for name in METRICS}
-    row.update({k: math.nan for k in expect_keys(case)})
-    start = time.perf_counter()
+    scn = task.case.scenario
+    every_step = dataclasses.replace(scn, output=dataclasses.replace(scn.output, rate=1.0 / task.timestep))
+    case = CaseRun(task)
     try:
-        def sink(names, rows):
-            metrics.add(names, rows)
-            outputs.write(names, rows)
-
-        result = runner.run_scenario(every_step, sink=sink, keep=False, start=outputs.start)
+        result = runner.run_scenario(every_step, sink=case.sink, keep=False, start=case.outputs.start)
     except (runner.DivergedError, ScenarioError) as err:
-        outputs.discard()
         status = STATUS_DIVERGED if isinstance(err, runner.DivergedError) else STATUS_BAD_INPUT
-        row.update(status=status, message=_one_line(str(err), scn),
-                   wall_time=time.perf_counter() - start)
-        return CaseResult(row=row)
+        return case.failed(status, _one_line(str(err), scn))
     except BaseException:
-        outputs.discard()
+        case.outputs.discard()
         raise
-    outputs.close()
-    row.update(metrics.summary(result.stats))
-    failures = evaluate(scn.expect, result.stats)
-    failed = {f.split(":", 1)[0] for f in failures}
-    row.update({k: float(k not in failed) for k in expect_keys(case)})
-    row.update(status=STATUS_EXPECT_FAILED if failures else STATUS_OK,
-               message="; ".join(failures), wall_time=time.perf_counter() - start)
-    return CaseResult(row=row, path=outputs.path_columns(), geometry=result.geometry)
+    return case.finished(result.stats, result.geometry)
+
+
+class CaseRun:
+    """One case on its way to its summary row: its metrics and per-case files, fed every step's
+    rows (``sink``), and with ``own_stats`` its [expect] statistics too (a backend whose runs do
+    not gather them, ``warp_backend``); ``finished`` or ``failed`` makes the row."""
+
+    def __init__(self, task: Task, own_stats: bool = False):
+        from trackforce.scenario.expect import ColumnStats
+
+        scn, dt = task.case.scenario, task.timestep
+        self.task = task
+        steps = max(1, int(round(scn.duration / dt)))
+        stride = output_stride(DEFAULT_OUTPUT_RATE if scn.output.rate is None else scn.output.rate, dt)
+        self.metrics = Metrics(scn.duration, steps)
+        self.outputs = _CaseOutputs(task, stride, steps)
+        self.stats = ColumnStats() if own_stats else None
+        self.row = {name: math.nan for name in METRICS}
+        self.row.update({k: math.nan for k in expect_keys(task.case)})
+        self.start = time.perf_counter()
+
+    def sink(self, names, rows) -> None:
+        self.metrics.add(names, rows)
+        self.outputs.write(names, rows)
+        if self.stats is not None:
+            self.stats.update(names, rows)
+
+    def failed(self, status: int, message: str) -> CaseResult:
+        """The row of a case that stopped (status 3) or could not be built (2)."""
+        self.outputs.discard()
+        self.row.update(status=status, message=message, wall_time=time.perf_counter() - self.start)
+        return CaseResult(row=self.row)
+
+    def finished(self, stats, geometry) -> CaseResult:
+        """The row of a case that ran to its end, from its [expect] statistics ``stats``."""
+        from trackforce.scenario.expect import evaluate
+
+        self.outputs.close()
+        self.row.update(self.metrics.summary(stats))
+        failures = evaluate(self.task.case.scenario.expect, stats)
+        failed = {f.split(":", 1)[0] for f in failures}
+        self.row.update({k: float(k not in failed) for k in expect_keys(self.task.case)})
+        self.row.update(status=STATUS_EXPECT_FAILED if failures else STATUS_OK, message="; ".join(failures),
+                        wall_time=time.perf_counter() - self.start)
+        return CaseResult(row=self.row, path=self.outputs.path_columns(), geometry=geometry)
 
 
 def _one_line(text: str, scn) -> str:

@@ -45,14 +45,7 @@ def _unit_forces(par: Rows, r: int, diag: Rows, vx: f64, vy: f64, om: f64, vt1: 
     geom = int(par[r, P_CELL_ADR])
     veps = par[r, P_VEPS]
     inv_k = f64(1.0) / par[r, P_K]
-    ojx = cell_adr(par, r, CELL_JX)
-    ojy = cell_adr(par, r, CELL_JY)
-    oj = cell_adr(par, r, CELL_SLIP)
-    ovx = cell_adr(par, r, CELL_VSX)
-    ovy = cell_adr(par, r, CELL_VSY)
-    oux = cell_adr(par, r, CELL_UX)
-    ouy = cell_adr(par, r, CELL_UY)
-    oum = cell_adr(par, r, CELL_UMZ)
+    o = cell_adr(par, r, 0)                     # cell block b of cell cc: o + b ncell + cc
     for cc in range(ncell):
         xc = par[r, geom + GEOM_XC * ncell + cc]
         yc = par[r, geom + GEOM_YC * ncell + cc]
@@ -60,18 +53,18 @@ def _unit_forces(par: Rows, r: int, diag: Rows, vx: f64, vy: f64, om: f64, vt1: 
         if par[r, geom + GEOM_TRACK * ncell + cc] != f64(0.0):
             vt = vt2
         vsx, vsy = slip_velocity(vx, vy, om, vt, xc, yc)
-        jx = diag[r, ojx + cc]
-        jy = diag[r, ojy + cc]
+        jx = diag[r, o + CELL_JX * ncell + cc]
+        jy = diag[r, o + CELL_JY * ncell + cc]
         j = wp.sqrt(jx * jx + jy * jy)
         w = shear_weight(j, inv_k, slip_speed(vsx, vsy, veps))
         ux = -w * vsx
         uy = -w * vsy
-        diag[r, oj + cc] = j
-        diag[r, ovx + cc] = vsx
-        diag[r, ovy + cc] = vsy
-        diag[r, oux + cc] = ux
-        diag[r, ouy + cc] = uy
-        diag[r, oum + cc] = xc * uy - yc * ux
+        diag[r, o + CELL_SLIP * ncell + cc] = j
+        diag[r, o + CELL_VSX * ncell + cc] = vsx
+        diag[r, o + CELL_VSY * ncell + cc] = vsy
+        diag[r, o + CELL_UX * ncell + cc] = ux
+        diag[r, o + CELL_UY * ncell + cc] = uy
+        diag[r, o + CELL_UMZ * ncell + cc] = xc * uy - yc * ux
     nper = int(par[r, P_KX]) * int(par[r, P_KY])
     for shoe in range(shoes_num(par, r)):
         sj = f64(0.0)
@@ -79,10 +72,10 @@ def _unit_forces(par: Rows, r: int, diag: Rows, vx: f64, vy: f64, om: f64, vt1: 
         sy = f64(0.0)
         sm = f64(0.0)
         for cc in range(shoe * nper, shoe * nper + nper):
-            sj = sj + diag[r, oj + cc]
-            sx = sx + diag[r, oux + cc]
-            sy = sy + diag[r, ouy + cc]
-            sm = sm + diag[r, oum + cc]
+            sj = sj + diag[r, o + CELL_SLIP * ncell + cc]
+            sx = sx + diag[r, o + CELL_UX * ncell + cc]
+            sy = sy + diag[r, o + CELL_UY * ncell + cc]
+            sm = sm + diag[r, o + CELL_UMZ * ncell + cc]
         diag[r, shoe_adr(par, r, SHOE_SLIP) + shoe] = sj / f64(nper)
         diag[r, shoe_adr(par, r, SHOE_UX) + shoe] = sx
         diag[r, shoe_adr(par, r, SHOE_UY) + shoe] = sy

@@ -113,19 +113,14 @@ def shoe_forces(par: Rows, r: int, diag: Rows, vx: f64, om: f64):
     """Shoe forces and moments Q_ij = mu P_ij / (kx ky) times the shoe's unit sums (Eqs. 55-64;
     a lifted shoe makes none) into diag's SHOE_QX, SHOE_QY, SHOE_MZ, then ``wrench``."""
     scale = par[r, P_MU] / f64(int(par[r, P_KX]) * int(par[r, P_KY]))
-    op = shoe_adr(par, r, SHOE_LOAD)
-    oqx = shoe_adr(par, r, SHOE_QX)
-    oqy = shoe_adr(par, r, SHOE_QY)
-    omz = shoe_adr(par, r, SHOE_MZ)
-    osx = shoe_adr(par, r, SHOE_UX)
-    osy = shoe_adr(par, r, SHOE_UY)
-    osm = shoe_adr(par, r, SHOE_UMZ)
-    for i in range(shoes_num(par, r)):
-        load = diag[r, op + i]
+    n = shoes_num(par, r)
+    o = shoe_adr(par, r, 0)                     # shoe block b of shoe i: o + b n + i
+    for i in range(n):
+        load = diag[r, o + SHOE_LOAD * n + i]
         k = f64(0.0)
         if load > f64(0.0):
             k = scale * load
-        diag[r, oqx + i] = k * diag[r, osx + i]
-        diag[r, oqy + i] = k * diag[r, osy + i]
-        diag[r, omz + i] = k * diag[r, osm + i]
+        diag[r, o + SHOE_QX * n + i] = k * diag[r, o + SHOE_UX * n + i]
+        diag[r, o + SHOE_QY * n + i] = k * diag[r, o + SHOE_UY * n + i]
+        diag[r, o + SHOE_MZ * n + i] = k * diag[r, o + SHOE_UMZ * n + i]
     return wrench(par, r, diag, vx, om)

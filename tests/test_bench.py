@@ -26,3 +26,17 @@ def test_bench_json_has_every_figure_and_the_old_keys_as_aliases(capsys):
 def test_bench_rejects_bad_arguments(capsys):
     assert main(["bench", "--steps", "5"]) == 2
     assert "steps" in capsys.readouterr().err
+
+
+def test_bench_warp_figure_is_keyed_by_nworld_with_the_device(monkeypatch, capsys):
+    import pytest
+
+    pytest.importorskip("mujoco_warp", reason="the extra warp (mujoco-warp, warp-lang) is not installed")
+    from trackforce import bench
+
+    monkeypatch.setattr(bench, "run", lambda steps, repeats: {})     # the plugin's figures: the test above
+    assert main(["bench", "--json", "--warp", "--warp-device", "cpu", "--warp-worlds", "1,3"]) == 0
+    res = json.loads(capsys.readouterr().out)["warp_vehicle_steps_per_s"]
+    assert res["device"] == "cpu" and set(res) == {"device", "1", "3"}
+    assert all(res[k] > 0 for k in ("1", "3"))
+    assert main(["bench", "--warp-worlds", "1"]) == 2 and "need --warp" in capsys.readouterr().err

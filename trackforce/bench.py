@@ -24,6 +24,8 @@ per-round ratios. The bare scene is the same scene with the vehicle's engine plu
                                ``repeats`` adjacent pairs, order alternating
     state_bytes_per_vehicle    the plugin state of one vehicle (the track history and all it
                                remembers: what mj_getState(mjSTATE_FULLPHYSICS) carries for it)
+    warp_vehicle_steps_per_s   with ``--warp`` (the extra warp): the Warp batch's vehicle-steps
+                               per second by nworld, on its device (``warp.bench``)
 
 Older keys stay as aliases of the nearest figure (``ALIASES``): ``compiled_step_us`` (the
 numba loop calling mj_step, gone: the plugin inside mj_step(nstep) replaced it),
@@ -245,6 +247,9 @@ def report(res) -> str:
             lines.append(f"{k:28s} {v:8.3f} µs/step")
         elif k == "state_bytes_per_vehicle":
             lines.append(f"{k:28s} {v / 1e3:8.1f} kB")
+        elif k == "warp_vehicle_steps_per_s":
+            per = ", ".join(f"{n}: {s:.3g}" for n, s in v.items() if n != "device")
+            lines.append(f"{k:28s} on {v['device']}, by nworld: {per}")
         else:
             lines.append(f"{k:28s} {v:8.3f}")
 
@@ -264,10 +269,16 @@ def report(res) -> str:
     return "\n".join(lines)
 
 
-def main(steps=2000, repeats=25, as_json=False):
+def main(steps=2000, repeats=25, as_json=False, warp=None):
     """``trackforce bench``: the table on stdout; with ``as_json``, the JSON object of the figures
-    alone on stdout (so ``trackforce bench --json > figures.json`` works) and the table on stderr."""
+    alone on stdout (so ``trackforce bench --json > figures.json`` works) and the table on stderr.
+    ``warp``: also ``warp_vehicle_steps_per_s`` (``warp.bench``; a dict of its ``device`` and
+    ``nworlds``, None for the defaults)."""
     res = run(steps, repeats)
+    if warp is not None:
+        from .warp.bench import NWORLDS, vehicle_steps_per_s
+
+        res["warp_vehicle_steps_per_s"] = vehicle_steps_per_s(warp.get("device"), warp.get("nworlds") or NWORLDS)
     print(report(res), file=sys.stderr if as_json else sys.stdout)
     if as_json:
         print(json.dumps(res), flush=True)

@@ -166,7 +166,11 @@ class Batch:
         self._cmd = wp.zeros((self.nworld, 2), dtype=wp.float32)
         self._mask = wp.zeros(self.nworld, dtype=wp.bool)
         self.state_bytes_per_vehicle = 8 * nstate + 4 * nhint
-        """The history's float64 state and int32 hints of one vehicle [bytes] (65 040 + 80 for Table 1 at 30 s)."""
+        """The history's float64 state and int32 search hints of one vehicle [bytes] (Table 1 at
+        the default 30 s: 64 208 + 160; the plugin's 65 040 add its status and output row)."""
+        self.bytes_per_vehicle = self.state_bytes_per_vehicle + 8 * (self._npar + ndiag + ncol + 4)
+        """Everything the batch keeps per vehicle on the device [bytes]: the state, the parameters,
+        the scratch and outputs, the row, the pose (Table 1: 71 896 B; 4 096 vehicles in 294 MB)."""
 
     # -------------------------------------------------------------------------------------- callbacks
     def _stage(self, kind: str) -> int:

@@ -3,8 +3,8 @@
 The same knots, kept by the same rule (a knot per delta_j of travel, or every dt_max), in the
 same per-track rings with their monotone deques of suffix minima and maxima, in the same
 float64 layout (``physics.layout``: S_*, K_*), so a row of the batch's state equals the numba
-kernel's state slot for slot; see ``physics.history`` for what is kept and why. 65 040 bytes
-per vehicle at the default 30 s horizon, as the engine plugin's.
+kernel's state slot for slot; see ``physics.history`` for what is kept and why. 64 208 bytes
+per vehicle at the default 30 s horizon (the engine plugin's 65 040 add its status and row).
 
 What differs is only how an evaluation knows where it is in time: the batch counts the steps
 of each world (an integer), and the caller says what the evaluation is (``when``: the same

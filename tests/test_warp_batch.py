@@ -173,3 +173,29 @@ def test_a_model_with_the_plugin_is_refused():
     model = _scene().compile()
     with pytest.raises(ValueError, match="plugin"):
         Batch(model, 1, "cpu")
+
+
+def test_reset_restarts_its_worlds_only():
+    spec = _scene()
+    batch = _driven(Batch(spec, 3, "cpu"))
+    untouched = _driven(Batch(spec, 3, "cpu"))
+    fresh = Batch(spec, 3, "cpu")
+    batch.step(200)
+    batch.reset([1])
+    assert batch.steps().tolist() == [200, 0, 200]
+    from trackforce.warp import wp
+    command = wp.array(np.tile(np.float32([2.2, 3.1]), (3, 1)), dtype=wp.float32, device="cpu")
+    for b in (batch, fresh):
+        b.set_ctrl(np.array([[2.2, 3.1]]), worlds=[1])
+    batch.step(100)
+    fresh.set_ctrl(command)                        # a device array: every world
+    fresh.step(100)
+    untouched.step(300)
+
+    def live(b):   # what the next steps depend on (a rebuilt ring leaves old knots beyond its end)
+        st, qpos, qvel, pose = _state(b)
+        return (st[:, :L.S_HEADER], qpos, qvel, pose, np.column_stack(list(b.outputs().values())))
+
+    for now, new, old in zip(live(batch), live(fresh), live(untouched)):
+        assert np.array_equal(now[1], new[1])      # the reset world runs as a new batch's
+        assert np.array_equal(now[[0, 2]], old[[0, 2]])

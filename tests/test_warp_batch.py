@@ -144,7 +144,7 @@ def test_rk4_commits_once_per_step_and_matches_the_plugin():
     data.ctrl[:] = [2.5, 4.0]
     batch = Batch(spec, 1, "cpu")
     batch.set_ctrl([[2.5, 4.0]])
-    n = 600
+    n = 1000
     rows = batch.record_steps(n)[:, 0, 0]
     sensor = model.sensor_adr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, "a/tf_outputs")]
     c = np.empty_like(rows)

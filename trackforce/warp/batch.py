@@ -125,7 +125,6 @@ class Batch:
         self._graphs: dict = {}
         self._record: dict = {}
         self._rk4 = self.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
-        self.graphs = self.graphs and not self._rk4   # MuJoCo Warp's RK4 allocates inside its step
         self._shadow = int(self.model.opt.integrator in SHADOW_INTEGRATORS)
         self._target = (self._rows, 0)
         driven = [d.sprockets[0] >= 0 for d in self._base]
@@ -219,8 +218,8 @@ class Batch:
                 with wp.ScopedCapture() as cap:
                     self._step_plain(n, record)
                 self._graphs[key] = cap.graph
-            except Exception:              # e.g. an integrator that allocates inside its step
-                self.graphs = False
+            except Exception:              # a device that cannot record an allocation inside a step
+                self.graphs = False        # (MuJoCo Warp's RK4 clones arrays; the CPU records it)
                 self._graphs.clear()
                 return None
         return self._graphs[key]

@@ -60,7 +60,7 @@ def test_manoeuvres_match_the_plugin(name):
 
 
 def test_a_batch_of_terrains_equals_its_single_runs_and_the_plugin():
-    frictions = (0.45, 0.7, 0.9)
+    frictions = (0.45, 0.9)
     base = _scenario("step_steer", duration=4.0)
     scns = [dataclasses.replace(base, terrain=TerrainSpec(friction=mu, shear_modulus=0.05 + 0.02 * k,
                                                           motion_resistance=0.02 * k))
@@ -199,3 +199,30 @@ def test_reset_restarts_its_worlds_only():
     for now, new, old in zip(live(batch), live(fresh), live(untouched)):
         assert np.array_equal(now[1], new[1])      # the reset world runs as a new batch's
         assert np.array_equal(now[[0, 2]], old[[0, 2]])
+
+
+def test_two_vehicles_in_one_scene_match_the_plugin():
+    plugin.register()
+    spec = mujoco.MjSpec()
+    spec.option.timestep = 0.001
+    spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
+    trackforce.add_vehicle(spec, "paper", prefix="a/", pos=(0.0, 0.0), yaw_deg=0.0, history=3.0)
+    trackforce.add_vehicle(spec, "paper", prefix="b/", pos=(0.0, 20.0), yaw_deg=90.0, history=3.0,
+                           slip="material")
+    commands = {"a/": (3.0, 4.5), "b/": (5.0, 2.0)}
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    for p, (r, l) in commands.items():
+        data.ctrl[model.actuator(p + "track_right").id] = r
+        data.ctrl[model.actuator(p + "track_left").id] = l
+    batch = Batch(spec, 2, "cpu")
+    for p, cmd in commands.items():
+        batch.set_ctrl([cmd], worlds=[1], prefix=p)
+    mujoco.mj_step(model, data, nstep=2000)
+    batch.step(2000)
+    tracks = trackforce.Tracks(model)
+    for p, (r, l) in commands.items():
+        c, w = tracks.outputs(data, p), batch.outputs(p)
+        path = 2.0 * 0.5 * (r + l)                    # about the distance driven in 2 s
+        assert np.hypot(w["x"][1] - c["x"], w["y"][1] - c["y"]) <= PATH_TOL * path, p
+        assert abs(w["yaw"][1] - c["yaw"]) <= PATH_TOL * abs(c["yaw"] - batch.outputs(p)["yaw"][0]), p

@@ -14,8 +14,9 @@ Modules, one per stage as the reference model (``physics.reference``) and the nu
 name them: ``kinematics`` (body and slip velocity), ``history`` (the knots), ``window``
 (``contact_window``), ``displacement`` (``slip_displacement``), ``loads`` (``normal_loads``),
 ``shear`` (``shear_stress``, ``shoe_forces``, ``motion_resistance``, ``wrench``), ``model``
-(``evaluate``, ``write_row``); ``kernels`` (the Warp kernels), ``params`` (per-world
-parameters), ``batch`` (``Batch``), ``scenarios`` (scenario files as worlds of one batch).
+(``evaluate``, ``write_row``); ``kernels`` (the Warp kernels), ``scene`` (the spec without the
+plugin), ``params`` (per-world parameters), ``inputs`` (commands, profiles, states, parameters),
+``batch`` (``Batch``), ``scenarios`` (scenario files as worlds of one batch), ``bench``.
 """
 
 from .device import INSTALL, WarpUnavailable, wp

@@ -24,17 +24,16 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from ..mj import plugin
-from ..mj.declare import find_prefixes, read_vehicle
-from ..mj.plugin.layout import INSTANCE_SUFFIX, PLUGIN_NAME
-from ..mj.plugin.params import instance_name
+from ..mj.declare import read_vehicle
 from ..physics import history, layout, outputs
 from ..physics.params import Options
 from ..physics.window import cache_size
 from . import kernels as K
 from .device import mjw, resolve, wp
+from .inputs import Inputs
 from .loads import MAX_WHEELS
-from .params import WorldVehicle, changed, hull_mass_properties, pack_row
+from .params import WorldVehicle, pack_row
+from .scene import bare_model
 
 GRAPH_STEPS = 64
 """Steps per recorded graph of ``step`` (recording costs about three plain steps per step, once)."""
@@ -43,41 +42,7 @@ SHADOW_INTEGRATORS = (mujoco.mjtIntegrator.mjINT_EULER, mujoco.mjtIntegrator.mjI
 """Integrators whose position update is qpos += dt qvel, for which the pose is kept in float64."""
 
 
-def _options(config: dict) -> Options:
-    kw = {k: config[k] for k in ("history", "slip", "slip_speed_eps", "load_iterations") if k in config}
-    for k in ("history", "slip_speed_eps"):
-        if k in kw:
-            kw[k] = float(kw[k])
-    if "load_iterations" in kw:
-        kw["load_iterations"] = int(kw["load_iterations"])
-    return Options(**kw)
-
-
-def bare_model(source, options: Options | None = None) -> tuple[mujoco.MjModel, dict[str, Options]]:
-    """The compiled scene without the trackforce plugin, and each vehicle's options (the
-    plugin's config of a spec, else ``options``, else the defaults). A compiled model must not
-    have the plugin any more: MuJoCo Warp cannot run it."""
-    if isinstance(source, mujoco.MjSpec):
-        config = {p.name[:-len(INSTANCE_SUFFIX)]: dict(p.config) for p in source.plugins
-                  if p.plugin_name == PLUGIN_NAME}
-        plugin.register()                 # the spec still activates the plugin's extension
-        bare = plugin.without_plugin(source)
-        bare.nuserdata = int(source.nuserdata)   # no room for Tracks.apply's histories: not used
-        model = bare.compile()
-        prefixes = find_prefixes(model)
-        return model, {p: options or (_options(config[p]) if p in config else Options()) for p in prefixes}
-    if not isinstance(source, mujoco.MjModel):
-        raise TypeError(f"Batch: expected a mujoco.MjSpec or MjModel, got {type(source).__name__}")
-    names = [instance_name(source, i) for i in range(source.nplugin)]
-    ours = [n for n in names if n.endswith(INSTANCE_SUFFIX)]
-    if ours or np.any(source.sensor_plugin >= 0) or np.any(source.body_plugin >= 0):
-        raise ValueError(f"Batch: the model still has engine plugin instances ({', '.join(ours or names)}) or "
-                         f"their sensors, which MuJoCo Warp cannot run: pass the MjSpec (the batch removes them) "
-                         f"or compile trackforce.mj.plugin.without_plugin(spec)")
-    return source, {p: options or Options() for p in find_prefixes(source)}
-
-
-class Batch:
+class Batch(Inputs):
     """``nworld`` copies of a scene with trackforce vehicles, stepped together by MuJoCo Warp.
 
     Args:
@@ -318,136 +283,6 @@ class Batch:
         mask[idx] = True
         self._mask.assign(mask)
         return self._mask
-
-    # -------------------------------------------------------------------------------------- inputs
-    def set_ctrl(self, ctrl, worlds=None, prefix: str | None = None) -> None:
-        """The track actuators' ctrl of vehicle ``prefix`` in ``worlds`` (None: all): ``ctrl`` of
-        shape (len(worlds), 2) (right, left) in the actuators' units (track speeds [m/s], or a torque
-        drivetrain's sprocket torques [N m]), a numpy array or a float32 Warp array on the device
-        (of all worlds, then ``worlds`` is None)."""
-        v = self._vehicle(prefix)
-        idx = self._world_list(worlds)
-        with wp.ScopedDevice(self.device):
-            if isinstance(ctrl, wp.array):
-                cmd = ctrl
-            else:
-                values = np.broadcast_to(np.asarray(ctrl, dtype=np.float32), (len(idx), 2))
-                full = np.zeros((self.nworld, 2), dtype=np.float32)
-                full[idx] = values
-                self._cmd.assign(full)
-                cmd = self._cmd
-            wp.launch(K.set_commands, dim=self.nworld, inputs=[cmd, self._upload_mask(idx), v, self._adr,
-                                                                self.data.ctrl])
-
-    def set_profile(self, profile, worlds=None, prefix: str | None = None) -> None:
-        """Drive vehicle ``prefix`` in ``worlds`` through an input profile: a (3, k) array of rows
-        time [s], right, left (the actuators' units; ``scenario.build.track_speeds``), the same for
-        all or a list with one per world; applied before every step at the world's time (None: stop)."""
-        v = self._vehicle(prefix)
-        idx = self._world_list(worlds)
-        profs = [profile] * len(idx) if profile is None or np.ndim(profile) == 2 else list(profile)
-        host = [a.numpy() for a in self._prof]
-        plen = self._plen.numpy()
-        width = max([host[0].shape[1]] + [np.shape(p)[1] for p in profs if p is not None])
-        host = [np.pad(h, ((0, 0), (0, width - h.shape[1]))) for h in host]
-        for w, p in zip(idx, profs):
-            r = w * self.nveh + v
-            if p is None:
-                plen[r] = 0
-                continue
-            p = np.asarray(p, dtype=np.float64)
-            for k in range(3):
-                host[k][r, :p.shape[1]] = p[k]
-            plen[r] = p.shape[1]
-        with wp.ScopedDevice(self.device):
-            if width > self._prof[0].shape[1]:     # new arrays: the recorded graphs used the old
-                self._prof = [wp.array(h, dtype=wp.float64) for h in host]
-                self._graphs.clear()
-            else:
-                for a, h in zip(self._prof, host):
-                    a.assign(h)
-            self._plen.assign(plen)
-            self._end_step(0)
-
-    def set_state(self, worlds=None, prefix: str | None = None, *, x=None, y=None, yaw=None, vx=None, vy=None,
-                  omega=None, track_speeds=None) -> None:
-        """The hull state of vehicle ``prefix`` in ``worlds`` (SCENARIO.md's [initial]: ground-frame
-        CoG position x, y [m], yaw [rad], body-frame velocity vx, vy [m/s], yaw rate [rad/s];
-        scalars or one per world; None keeps the value), and with a drivetrain the sprockets'
-        speeds from ``track_speeds`` (right, left) [m/s]. Call after ``reset``: the history is
-        rebuilt at this state at the next evaluation."""
-        v = self._vehicle(prefix)
-        d = self._base[v]
-        idx = self._world_list(worlds)
-        qpos, qvel = self.data.qpos.numpy(), self.data.qvel.numpy()
-        pose = self._pose.numpy()
-        rows = idx * self.nveh + v
-        qx, qy, qyaw = d.qpos
-        dx, dy, dyaw = d.dof
-
-        def coordinate(value, q, offset):
-            if value is None:
-                return qpos[idx, q].astype(np.float64)
-            return np.broadcast_to(np.asarray(value, float), idx.shape) - offset
-
-        gx, gy = coordinate(x, qx, d.origin[0]), coordinate(y, qy, d.origin[1])
-        gyaw = coordinate(yaw, qyaw, d.yaw0)
-        pose[rows, 0], pose[rows, 1], pose[rows, 2], pose[rows, K.POSE_VALID] = gx, gy, gyaw, 1.0
-        qpos[idx, qx], qpos[idx, qy], qpos[idx, qyaw] = gx, gy, gyaw
-        psi = gyaw + d.yaw0
-        bvx = np.broadcast_to(np.asarray(0.0 if vx is None else vx, float), idx.shape)
-        bvy = np.broadcast_to(np.asarray(0.0 if vy is None else vy, float), idx.shape)
-        c, s = np.cos(psi), np.sin(psi)
-        if vx is not None or vy is not None:
-            qvel[idx, dx] = c * bvx - s * bvy
-            qvel[idx, dy] = s * bvx + c * bvy
-        if omega is not None:
-            qvel[idx, dyaw] = omega
-        if track_speeds is not None and d.sprockets[0] >= 0:
-            vt = np.broadcast_to(np.asarray(track_speeds, float), (len(idx), 2))
-            r_s = self._par[rows, layout.P_RS]
-            qvel[idx, d.sprockets[0]] = vt[:, 0] / r_s
-            qvel[idx, d.sprockets[1]] = vt[:, 1] / r_s
-        with wp.ScopedDevice(self.device):
-            self.data.qpos.assign(qpos)
-            self.data.qvel.assign(qvel)
-            self._pose.assign(pose)
-
-    def set_parameters(self, worlds=None, prefix: str | None = None, **fields) -> None:
-        """Per-world parameters of vehicle ``prefix`` in ``worlds`` (None: all), each a scalar for all
-        or one value per world: the terrain (``friction``, ``shear_modulus``, ``motion_resistance``,
-        or ``terrain=`` a ``Terrain``), the vehicle (``mass``, ``yaw_inertia``, ``cog_height``,
-        ``pretension``, ``shoe_length``, ``shoe_width``, ``sensor``, ``sprocket_radius``, or
-        ``vehicle=`` a ``physics.Vehicle`` of the same wheels and cells). Mass and yaw inertia go to
-        MuJoCo Warp's hull too. v_eps follows each world's default unless the options set it."""
-        v = self._vehicle(prefix)
-        idx = self._world_list(worlds)
-        new = changed([self._worlds[w][v] for w in idx], fields)
-        base = self._base[v]
-        m = self.mjw_model
-        mass, inertia, subtree = m.body_mass.numpy(), m.body_inertia.numpy(), m.body_subtreemass.numpy()
-        for w, wv in zip(idx, new):
-            self._worlds[w][v] = wv
-            self._par[w * self.nveh + v] = pack_row(self.model, wv, self._npar)
-            hm, hiz = hull_mass_properties(self.model, base, wv)
-            delta = hm - mass[w, base.hull]
-            mass[w, base.hull], inertia[w, base.hull, 2] = hm, hiz
-            body = base.hull
-            while True:                    # the subtree masses of the hull and its ancestors
-                subtree[w, body] += delta
-                if body == 0:
-                    break
-                body = int(self.model.body_parentid[body])
-        with wp.ScopedDevice(self.device):
-            self._par_wp.assign(self._par)
-            m.body_mass.assign(mass)
-            m.body_inertia.assign(inertia)
-            m.body_subtreemass.assign(subtree)
-
-    def parameters(self, prefix: str | None = None) -> np.ndarray:
-        """Each world's packed parameters of vehicle ``prefix`` (``physics.layout``'s par; a copy)."""
-        v = self._vehicle(prefix)
-        return self._par.reshape(self.nworld, self.nveh, -1)[:, v].copy()
 
     def reset(self, worlds=None) -> None:
         """MuJoCo Warp's ``reset_data`` for ``worlds`` (None: all): step 0, qpos0, zero velocities,

@@ -12,7 +12,7 @@ from __future__ import annotations
 from ..physics.layout import (CELL_JX, CELL_JY, CELL_SLIP, CELL_UMZ, CELL_UX, CELL_UY, CELL_VSX, CELL_VSY, COL_SIZE,
                               COL_TRACK, G_AX, G_AY, G_F1, G_F2, G_FX, G_FXB, G_FY, G_FYB, G_LIFT1, G_LIFT2, G_MZ, G_R1,
                               G_R2, G_STATUS, G_SYNC, G_T, G_UNLOADED, G_VT1, G_VT2, G_VX, G_VY, GEOM_TRACK, GEOM_XC,
-                              GEOM_YC, NSIG, P_CELL_ADR, P_CELL_NUM, P_COL_ADR, P_COL_NUM, P_DT, P_FR, P_ITER, P_IZ, P_K,
+                              GEOM_YC, P_CELL_ADR, P_CELL_NUM, P_COL_ADR, P_COL_NUM, P_DT, P_ITER, P_IZ, P_K,
                               P_KX, P_KY, P_MASS, P_SENSOR, P_SLIP, P_VEPS, P_WHEEL_NUM, P_X0, P_Y0, S_FRESH, S_HEAD,
                               S_HEADA, S_HEADCS, S_HEADF, S_HEADU, S_PREVCS, S_PREVF, S_PREVU, S_PREVV, SHOE_LOAD,
                               SHOE_MZ, SHOE_QX, SHOE_QY, SHOE_SLIP, SHOE_UMZ, SHOE_UX, SHOE_UY)

@@ -169,10 +169,14 @@ def test_per_world_mass_moves_the_hull_as_the_plugin_does():
     _same_path({k: rows[:, i] for i, k in enumerate(names)}, trackforce.run_scenario(heavy).columns, "mass")
 
 
-def test_a_model_with_the_plugin_is_refused():
+def test_a_model_with_the_plugin_or_without_the_callbacks_stage_is_refused():
     model = _scene().compile()
     with pytest.raises(ValueError, match="plugin"):
         Batch(model, 1, "cpu")
+    spec = _scene()
+    spec.option.disableflags = int(mujoco.mjtDisableBit.mjDSBL_ACTUATION)
+    with pytest.raises(ValueError, match="enable actuation"):
+        Batch(spec, 1, "cpu")
 
 
 def test_reset_restarts_its_worlds_only():

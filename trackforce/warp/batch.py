@@ -42,6 +42,19 @@ SHADOW_INTEGRATORS = (mujoco.mjtIntegrator.mjINT_EULER, mujoco.mjtIntegrator.mjI
 """Integrators whose position update is qpos += dt qvel, for which the pose is kept in float64."""
 
 
+def _check_stages(model: mujoco.MjModel, decls) -> None:
+    """The callbacks the vehicles need are called: MuJoCo Warp skips the control callback with
+    actuation disabled, and the passive one with both spring and damper disabled (ValueError)."""
+    flags, bit = int(model.opt.disableflags), mujoco.mjtDisableBit
+    for d in decls:
+        if d.sprockets[0] < 0 and flags & bit.mjDSBL_ACTUATION:
+            raise ValueError(f"Batch: vehicle {d.prefix!r} (kinematic tracks) gets its forces in MuJoCo Warp's control "
+                             f"callback, which <option><flag actuation=\"disable\"/> skips: enable actuation")
+        if d.sprockets[0] >= 0 and flags & bit.mjDSBL_SPRING and flags & bit.mjDSBL_DAMPER:
+            raise ValueError(f"Batch: vehicle {d.prefix!r} (a drivetrain) gets its forces in MuJoCo Warp's passive "
+                             f"callback, which <option><flag spring=\"disable\" damper=\"disable\"/> skips: enable one")
+
+
 class Batch(Inputs):
     """``nworld`` copies of a scene with trackforce vehicles, stepped together by MuJoCo Warp.
 
@@ -93,6 +106,7 @@ class Batch(Inputs):
         self._shadow = int(self.model.opt.integrator in SHADOW_INTEGRATORS)
         self._target = (self._rows, 0)
         driven = [d.sprockets[0] >= 0 for d in self._base]
+        _check_stages(self.model, self._base)
         if not all(driven):
             self.mjw_model.callback.control = self._on_control
         if any(driven):

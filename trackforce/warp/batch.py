@@ -67,7 +67,12 @@ class Batch(Inputs):
       graphs: step by replaying recorded graphs (``step``); False: from Python, step by step.
 
     Attributes: ``model`` (the host MjModel put on the device), ``mjw_model``, ``data`` (MuJoCo
-    Warp's), ``prefixes`` (the vehicles), ``nworld``, ``device``.
+    Warp's), ``prefixes`` (the vehicles), ``nworld``, ``device``, ``state_bytes_per_vehicle``,
+    ``bytes_per_vehicle``.
+
+    Step with ``step`` (or ``record_steps``, ``replay``): they advance each world's step counter,
+    on which the histories commit; MuJoCo Warp's own ``mujoco_warp.step`` on ``data`` does not
+    (its force evaluations then all count as the same instant). Reset worlds with ``reset``.
     """
 
     def __init__(self, spec_or_model, nworld: int, device=None, *, options: Options | None = None,

@@ -108,7 +108,7 @@ def test_graph_replay_equals_stepping():
     plain = _driven(Batch(spec, 2, "cpu", graphs=False))
     plain.step(150)
     stepped = _driven(Batch(spec, 2, "cpu"))
-    stepped.step(150)                                 # two 64-step graphs and 22 one-step replays
+    stepped.step(150)                                 # nine 16-step graphs and six one-step replays
     replayed = _driven(Batch(spec, 2, "cpu", graphs=False))
     graph = replayed.capture(50)
     for _ in range(3):

@@ -35,7 +35,7 @@ from .loads import MAX_WHEELS
 from .params import WorldVehicle, pack_row
 from .scene import bare_model
 
-GRAPH_STEPS = 64
+GRAPH_STEPS = 16
 """Steps per recorded graph of ``step`` (recording costs about three plain steps per step, once)."""
 SHADOW_INTEGRATORS = (mujoco.mjtIntegrator.mjINT_EULER, mujoco.mjtIntegrator.mjINT_IMPLICIT,
                       mujoco.mjtIntegrator.mjINT_IMPLICITFAST)

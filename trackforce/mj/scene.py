@@ -20,12 +20,13 @@ from pathlib import Path
 
 import mujoco
 
-from ..physics import layout
-from ..physics.params import Options, history_knots
-from . import declare, edit, mujoco_warnings
+from . import body3d, declare, edit, mujoco_warnings
 from .vehicles import builtin_names, vehicle_path
 
 DRIVETRAINS = ("kinematic", "servo", "torque")
+BODIES = ("planar", "3d")
+"""add_vehicle's ``body``: the paper's planar hull (MODEL.md section 9) or the 3-D hull on sprung
+road wheels (section 13, ``body3d``)."""
 _SPROCKET_MASS = 1e-3   # kg: a sprocket body needs a mass; it is taken off the hull's
 
 
@@ -76,10 +77,13 @@ def _saved_exactly(c: float, s: float) -> tuple[float, float]:
     return best[1], best[2]
 
 
-def state_doubles(timestep: float, history: float = Options.history) -> int:
-    """userdata doubles one vehicle's track history takes at this time step [s] and horizon [s]
-    (``history.state_size`` of the vehicle's parameters: the layout of ``physics.layout``)."""
-    return layout.state_doubles(history_knots(history, timestep))
+def load_model(path) -> mujoco.MjModel:
+    """A compiled model from an MJCF file (e.g. one saved with trackforce vehicles in it), with
+    the engine plugin registered first (``register``), so MuJoCo finds ``trackforce.tracks``."""
+    from .plugin.registration import register
+
+    register()
+    return mujoco.MjModel.from_xml_path(str(path))
 
 
 def set_drivetrain(spec: mujoco.MjSpec, prefix: str, mode: str, sprocket_inertia: float = 40.0,
@@ -145,7 +149,8 @@ def set_drivetrain(spec: mujoco.MjSpec, prefix: str, mode: str, sprocket_inertia
                 act.forcerange = [-torque_limit, torque_limit]
 
 
-def _plugin_sizes(vehicle: mujoco.MjSpec, scene: mujoco.MjSpec, prefix: str, options: dict) -> tuple[int, int, int]:
+def _plugin_sizes(vehicle: mujoco.MjSpec, scene: mujoco.MjSpec, prefix: str, options: dict,
+                  plugin: bool) -> tuple[int, int, int]:
     """The engine plugin's sizes for the vehicle (``plugin.plugin_sizes``), measured on the
     vehicle alone with the scene's time step, gravity and integrator: it checks the vehicle's
     stability limits (ValueError) before the scene is changed, and compiles the vehicle rather
@@ -158,7 +163,7 @@ def _plugin_sizes(vehicle: mujoco.MjSpec, scene: mujoco.MjSpec, prefix: str, opt
     with warnings.catch_warnings(), mujoco_warnings.recording():
         warnings.simplefilter("ignore")        # MuJoCo's empty-prefix note: the real attach gives it
         probe.attach(vehicle.copy(), frame=probe.worldbody.add_frame(), prefix=prefix)
-    attach(probe, prefix, **options)
+    attach(probe, prefix, plugin=plugin, **options)
     return plugin_sizes(probe, prefix)
 
 
@@ -166,7 +171,7 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
                 drivetrain: str = "kinematic", sprocket_inertia: float = 40.0, servo_gain: float = 2.0e4,
                 torque_limit: float | None = 1.5e4, history: float | None = None, slip: str | None = None,
                 slip_speed_eps: float | None = None, load_iterations: int | None = None,
-                plugin: bool = True, sensor: bool = True) -> str:
+                plugin: bool = True, sensor: bool = True, body: str = "planar") -> str:
     """Attach a tracked vehicle to ``spec`` and return its prefix.
 
     Args:
@@ -177,23 +182,35 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
       drivetrain, sprocket_inertia, servo_gain, torque_limit: see ``set_drivetrain``.
       history, slip, slip_speed_eps, load_iterations: the model's options (``physics.Options``:
         T_h [s], "paper" or "material", v_eps [m/s], extra load passes; None: the default).
-      plugin: give the vehicle the engine plugin (the default). False: no plugin, but room in
-        ``userdata`` for the history that ``Tracks.apply`` keeps (the debug path, ``mj.debug``).
+      plugin: give the vehicle the engine plugin (the default). False: no plugin, its state in
+        ``userdata``: the debug path (``mj.debug.Driver`` steps it; no numba JIT needed).
       sensor: with the plugin, add its sensor ``<p>tf_outputs`` (the SCENARIO.md columns in
         ``sensordata``; ``Tracks.outputs`` and ``trackforce run`` read it). A large
         ``mujoco.rollout`` batch that records sensordata is lighter without it.
+      body: "planar" (the default: the hull on slide X, slide Y and yaw joints, MODEL.md section 9)
+        or "3d" (a free hull on sprung road wheels that meet the scene's ground through MuJoCo's
+        contacts, section 13: ``body3d.make_3d``, with the spring references for the scene's
+        gravity; its CoG H above the ground z = 0 at ``pos``). Its force stage is not in this
+        version yet: "3d" needs ``plugin=False`` (ValueError otherwise).
     """
     if not isinstance(prefix, str):
         raise TypeError(f"add_vehicle: prefix must be a string, got {prefix!r}")
     if spec.numeric(prefix + declare.MARKER) is not None:
         raise ValueError(f"add_vehicle: the scene already has a vehicle with prefix {prefix!r}")
+    if body not in BODIES:
+        raise ValueError(f"add_vehicle: body must be one of {', '.join(BODIES)}, got {body!r}")
     child = _load_vehicle(vehicle)
     if child.numeric(declare.MARKER) is None:
         raise declare.DeclarationError(f"add_vehicle: {vehicle!r} declares no trackforce vehicle "
                                        f"(no <numeric name=\"tf_vehicle\">)")
+    if body == "3d":
+        body3d.make_3d(child, "", gravity=float(math.hypot(*spec.option.gravity)))
     set_drivetrain(child, "", drivetrain, sprocket_inertia, servo_gain, torque_limit)
     yaw = math.radians(float(yaw_deg))
-    if yaw != 0.0:
+    if yaw != 0.0 and body == "3d":
+        qw, qz = _saved_exactly(math.cos(yaw / 2), math.sin(yaw / 2))
+        child.body("hull").quat = [qw, 0, 0, qz]
+    elif yaw != 0.0:
         # Turn the hull, and its slide axes back, so they still run along world X and Y.
         qw, qz = _saved_exactly(math.cos(yaw / 2), math.sin(yaw / 2))
         child.body("hull").quat = [qw, 0, 0, qz]
@@ -202,16 +219,11 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
         child.joint("slide_x").axis = [c, -s, 0]
         child.joint("slide_y").axis = [s, c, 0]
     options = dict(history=history, slip=slip, slip_speed_eps=slip_speed_eps, load_iterations=load_iterations)
-    if plugin:
-        sizes = _plugin_sizes(child, spec, prefix, options)        # raises before the scene changes
+    sizes = _plugin_sizes(child, spec, prefix, options, plugin)        # raises before the scene changes
     frame = spec.worldbody.add_frame(pos=[float(pos[0]), float(pos[1]), 0.0])
     with mujoco_warnings.recording():          # MuJoCo's notes as Python warnings only: no MUJOCO_LOG.TXT
         spec.attach(child, frame=frame, prefix=prefix)
-    if plugin:
-        from .plugin import attach
+    from .plugin import attach
 
-        attach(spec, prefix, sensor=sensor, sizes=sizes, **options)
-    else:
-        horizon = Options.history if history is None else history
-        spec.nuserdata = int(spec.nuserdata) + state_doubles(float(spec.option.timestep), horizon)
+    attach(spec, prefix, sensor=sensor, sizes=sizes, plugin=plugin, **options)
     return prefix

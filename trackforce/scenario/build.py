@@ -2,7 +2,10 @@
 plugin with the scenario's model options, and an MjData at the initial state.
 
 The overrides edit the vehicle's MJCF (an ``MjSpec``) before it is compiled, so the compiled
-model stays the single source of truth for mass properties and geometry.
+model stays the single source of truth for mass properties and geometry. With ``[vehicle]
+body = "3d"`` the vehicle becomes the 3-D hull of MODEL.md section 13 (``mj.body3d``) on the
+scenario's ``[ground]`` (``ground3d``), placed on it at the initial state (``mj.placement``);
+its force stage is not in this version yet, so its model has no engine plugin.
 """
 
 from __future__ import annotations
@@ -18,12 +21,13 @@ from typing import NamedTuple
 import mujoco
 import numpy as np
 
-from ..mj import declare, edit, plugin
+from ..mj import body3d, declare, edit, placement, plugin
 from ..mj.declare import DeclarationError
 from ..mj.plugin import layout as plugin_layout
 from ..mj.scene import set_drivetrain
 from ..mj.vehicles import builtin_names, scene_path
 from ..physics import outputs
+from . import ground3d
 from .spec import InputProfile, Scenario, ScenarioError, TerrainSpec
 
 
@@ -59,6 +63,8 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
         raise _err(scn, "vehicle.model", f"{str(path)!r} must declare exactly one trackforce vehicle "
                    f"(a <numeric name=\"tf_vehicle\">), found {len(prefixes)}")
     p = prefixes[0]
+    if spec.joint(p + "free") is not None:
+        _saved_3d(scn, path, p)
     try:
         if vs.mass is not None:
             edit.set_mass(spec, p, vs.mass)
@@ -85,6 +91,15 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
         edit.set_terrain(spec, p, t.friction, t.shear_modulus, t.motion_resistance)
         if scn.output.sensor is not None:
             edit.set_sensor(spec, p, scn.output.sensor)
+        if vs.body == "3d" and spec.joint(p + "free") is None:
+            edit.set_running_gear(spec, p, vs.suspension_stiffness, vs.suspension_damping, vs.suspension_travel,
+                                  vs.wheel_radius, vs.wheel_mass)
+            body3d.make_3d(spec, p)
+    except (DeclarationError, ValueError) as e:
+        raise _err(scn, "vehicle.model", str(e)) from None
+    if vs.body == "3d":
+        ground3d.build(scn, spec)
+    try:
         given = {"sprocket_inertia": vs.sprocket_inertia, "servo_gain": vs.servo_gain,
                  "torque_limit": vs.torque_limit}   # the rest: set_drivetrain's defaults
         set_drivetrain(spec, p, vs.drivetrain, **{k: v for k, v in given.items() if v is not None})
@@ -93,6 +108,25 @@ def build_spec(scn: Scenario) -> mujoco.MjSpec:
     if scn.timestep is not None:
         spec.option.timestep = scn.timestep
     return spec
+
+
+_BUILT_FROM = ("mass", "yaw_inertia", "cog_height", "pretension", "shoe_length", "shoe_width",
+               "suspension_stiffness", "suspension_damping", "suspension_travel", "wheel_radius", "wheel_mass")
+"""[vehicle] keys that the 3-D body is built from (its inertia split, wheel stations, springs)."""
+
+
+def _saved_3d(scn: Scenario, path: Path, prefix: str) -> None:
+    """A model file holding a 3-D vehicle already (a saved model): it runs as saved, with
+    ``body = "3d"``; the keys it was built from cannot change it (edit its planar declaration)."""
+    vs = scn.vehicle
+    if vs.body != "3d":
+        raise _err(scn, "vehicle.body", f"{str(path)!r} holds a 3-D vehicle (the free joint {prefix}free): "
+                   f'set body = "3d"')
+    given = [k for k in _BUILT_FROM if getattr(vs, k) is not None]
+    given += [f"{side}.{k}" for side in ("right", "left") for k, v in vars(getattr(vs, side)).items() if v is not None]
+    if given:
+        raise _err(scn, f"vehicle.{given[0]}", f"{str(path)!r} holds a 3-D vehicle already built: the keys it was "
+                   f"built from cannot change it (override its planar declaration instead)")
 
 
 def mujoco_message(err: Exception) -> str:
@@ -132,18 +166,24 @@ def prepare(scn: Scenario) -> Prepared:
     model, prefix = _compiled(scn)
     data = mujoco.MjData(model)               # packed in _compiled: the plugin's init finds them fit
     decl = declare.read_vehicle(model, prefix)
-    columns = outputs.column_names(decl.vehicle.right.n, decl.vehicle.left.n)
+    columns = decl.columns()
     check_expect_columns(scn, columns)
     ini = scn.initial
-    qx, qy, qyaw = decl.qpos
-    dx, dy, dyaw = decl.dof
-    data.qpos[qx] = ini.x - decl.origin[0]
-    data.qpos[qy] = ini.y - decl.origin[1]
-    data.qpos[qyaw] = ini.yaw - decl.yaw0
-    c, s = math.cos(ini.yaw), math.sin(ini.yaw)
-    data.qvel[dx] = c * ini.vx - s * ini.vy
-    data.qvel[dy] = s * ini.vx + c * ini.vy
-    data.qvel[dyaw] = ini.omega
+    if decl.body == "3d":
+        try:
+            placement.place(model, data, decl, ini.x, ini.y, ini.yaw, ini.vx, ini.vy, ini.omega)
+        except placement.PlacementError as e:
+            raise _err(scn, "initial.x", f"{e} (the vehicle must start on the [ground])") from None
+    else:
+        qx, qy, qyaw = decl.qpos
+        dx, dy, dyaw = decl.dof
+        data.qpos[qx] = ini.x - decl.origin[0]
+        data.qpos[qy] = ini.y - decl.origin[1]
+        data.qpos[qyaw] = ini.yaw - decl.yaw0
+        c, s = math.cos(ini.yaw), math.sin(ini.yaw)
+        data.qvel[dx] = c * ini.vx - s * ini.vy
+        data.qvel[dy] = s * ini.vx + c * ini.vy
+        data.qvel[dyaw] = ini.omega
     if decl.sprockets[0] >= 0:
         # Sprockets start turning with their tracks: at the commanded speed (servo) or rolling
         # without slip (torque).
@@ -185,9 +225,11 @@ def _compiled(scn: Scenario) -> tuple[mujoco.MjModel, str]:
     model = copy.copy(compiled)               # mj_copyModel: each run its own model
     t = scn.terrain
     terrain = model.numeric(prefix + "tf_terrain").data
-    for k, v in enumerate((t.friction, t.shear_modulus, t.motion_resistance)):
+    for k, v in enumerate(declare.terrain_values(t.friction, t.shear_modulus, t.motion_resistance)):
         if v is not None:
             terrain[k] = float(v)
+    if scn.vehicle.body == "3d":
+        ground3d.fill_terrains(model, prefix)
     try:
         plugin.pack(model, prefix)     # the parameters for this terrain
     except ValueError as e:
@@ -212,9 +254,12 @@ def _compile(scn: Scenario, spec: mujoco.MjSpec) -> tuple[mujoco.MjModel, str]:
         warnings.simplefilter("ignore")       # packed here for the file's terrain: the run's packing warns
         try:
             plugin.attach(target, prefix, sizes=sizes, **options)
-            model = target.compile()
+            if scn.vehicle.body != "3d":
+                model = target.compile()
         except (DeclarationError, ValueError) as e:
             raise _err(scn, "vehicle.model", mujoco_message(e)) from None
+        if scn.vehicle.body == "3d":
+            model = ground3d.compile_checked(scn, target, prefix)
         if sizes is not None:
             try:
                 plugin.pack(model, prefix)
@@ -233,7 +278,10 @@ def _model_key(scn: Scenario) -> tuple:
     built in code may hold lists; ``repr`` writes floats exactly)."""
     path = _model_path(scn)
     stamp = path.stat().st_mtime_ns if path.is_file() else None
-    return (str(path), stamp, repr(scn.vehicle), repr(scn.model), repr(scn.timestep), repr(scn.output.sensor))
+    ground = scn.ground.mjcf
+    ground_stamp = Path(ground).stat().st_mtime_ns if ground and Path(ground).is_file() else None
+    return (str(path), stamp, repr(scn.vehicle), repr(scn.model), repr(scn.timestep), repr(scn.output.sensor),
+            repr(scn.ground), ground_stamp)
 
 
 MODEL_CACHE = 8

@@ -69,6 +69,9 @@ def _offsets(name: str) -> dict[str, int]:
 MODEL = _offsets("mjModel")
 DATA = _offsets("mjData")
 OPTION = _offsets("mjOption")
+CONTACT = _offsets("mjContact")
+CONTACT_SIZE = ctypes.sizeof(struct("mjContact"))
+"""Bytes of one ``mjContact`` in ``mjData.contact``."""
 
 
 def check() -> None:
@@ -100,11 +103,17 @@ def check() -> None:
 
 def require(name: str, kinds: dict[str, str]) -> None:
     """Check that struct ``name`` declares each field with the given C type (``"int*"`` for a
-    pointer to int): the compiled callbacks read them with these widths."""
+    pointer to int, ``"mjtNum[3]"`` for an array): the compiled callbacks read them with these
+    widths."""
     declared = {f.name: f.type for f in structs.STRUCTS[name].fields}
     for field, kind in kinds.items():
         t = declared.get(field)
-        got = (t.inner_type.name + "*" if isinstance(t, ast_nodes.PointerType) else getattr(t, "name", None)) if t else None
+        if isinstance(t, ast_nodes.PointerType):
+            got = t.inner_type.name + "*"
+        elif isinstance(t, ast_nodes.ArrayType):
+            got = t.inner_type.name + "".join(f"[{n}]" for n in t.extents)
+        else:
+            got = getattr(t, "name", None)
         if got != kind:
             raise FieldLayoutError(f"trackforce: MuJoCo {mujoco.__version__} declares {name}.{field} as {got}, "
                                    f"the engine plugin reads it as {kind}; this MuJoCo version is not supported")

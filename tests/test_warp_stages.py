@@ -13,13 +13,15 @@ import pytest
 pytest.importorskip("mujoco_warp", reason="the extra warp (mujoco-warp, warp-lang) is not installed")
 
 from conftest import make_paper_vehicle  # noqa: E402
+from trackforce.physics import fastmath  # noqa: E402
 from trackforce.physics import layout as L  # noqa: E402
 from trackforce.physics import loads as nloads  # noqa: E402
 from trackforce.physics import reference as ref  # noqa: E402
 from trackforce.physics import shear as nshear  # noqa: E402
 from trackforce.physics import slip as nslip  # noqa: E402
 from trackforce.physics import step as nstep  # noqa: E402
-from trackforce.physics.history import SYNC_ADVANCED, SYNC_INTERMEDIATE, SYNC_REBUILT, SYNC_SAME, new_state  # noqa: E402
+from trackforce.physics.history import (SYNC_ADVANCED, SYNC_INTERMEDIATE, SYNC_REBUILT, SYNC_SAME,  # noqa: E402
+                                        new_state)
 from trackforce.physics.packing import pack  # noqa: E402
 from trackforce.physics.params import Options, Terrain  # noqa: E402
 
@@ -46,13 +48,13 @@ def test_scalar_stages_equal_numba():
     veps = np.where(rng.random(n) < 0.2, 0.0, 0.01)
     vx, om = rng.normal(0, 5, n), rng.normal(0, 1, n)
     out = ws.scalars_of(np.column_stack([x, vsx, vsy, veps, vx, om]))
-    close(out[:, 0], [nshear.one_minus_exp(v) for v in x], "one_minus_exp", 0.0)
-    close(out[:, 1], [nshear.shear_weight(a, nshear.slip_speed(b, c, e)) for a, b, c, e in zip(x, vsx, vsy, veps)],
-          "shear_weight", 0.0)
-    close(out[:, 2], [nshear.motion_resistance(0.1, 1e4, a, b, 1.1, e) for a, b, e in zip(vx, om, veps)],
-          "motion_resistance", 0.0)
-    sv = np.array([nslip.slip_velocity(a, b, c, 1.5, 0.7, -1.1) for a, b, c in zip(vx, vsx, om)])
-    close(out[:, 3:5], sv, "slip_velocity")
+    close(out[:, 0], [fastmath.one_minus_exp(v) for v in x], "one_minus_exp", 0.0)
+    close(out[:, 1], [nshear.unit_weight(fastmath.one_minus_exp(a), nshear.slip_speed(b, c, e))
+                      for a, b, c, e in zip(x, vsx, vsy, veps)], "unit_weight", 0.0)
+    close(out[:, 2], [nshear.track_resistance(0.1, 1e4, a, b, 1.1, e) for a, b, e in zip(vx, om, veps)],
+          "track_resistance", 0.0)
+    sv = np.array([nslip.cell_slip_velocity(a, b, c, 1.5, 0.7, -1.1) for a, b, c in zip(vx, vsx, om)])
+    close(out[:, 3:5], sv, "cell_slip_velocity")
     close(out[:, 5:7], [ref.kinematics.body_velocity(a, b, c) for a, b, c in zip(x, vx, vsy)], "body_velocity")
     close(out[:, 7:9], [nloads.track_tensions(7770.0, 1e4 * v) for v in vsx], "track_tensions")
     close(out[:, 9], ref.shear_stress(2.0e5, 0.8, x, 0.075), "shear_stress (reference)", 0.0)
@@ -138,7 +140,7 @@ def test_evaluations_along_a_trajectory_equal_numba(slip, iterations):
         if k % 700 == 350:                          # mj_forward twice, then RK4's midpoint stages
             calls += [(SYNC_SAME, tt), (SYNC_SAME, tt), (SYNC_INTERMEDIATE, tt + 0.5 * dt)]
         for code, time in calls:
-            nstep.evaluate(par, st, dq, diag, time, x, y, psi, vxw, vyw, om, vt1, vt2, 1)
+            nstep.evaluate(par, st, dq, diag, time, x, y, psi, vxw, vyw, om, vt1, vt2)
             wdiag, wst = warp.evaluate(code, time, x, y, psi, vxw, vyw, om, vt1, vt2)
             assert wdiag[L.G_SYNC] == diag[L.G_SYNC] == code, f"step {k}: sync"
             close(wst, st, f"step {k}: state", sscale)

@@ -34,15 +34,16 @@ def k_loads(par: Rows, inp: Rows, diag: Rows, lifts: wp.array2d(dtype=int), o: i
 
 @wp.kernel
 def k_scalars(inp: Rows, out: Rows):
-    """The scalar stages at inp[r] = (x, vsx, vsy, veps, vx, om): one_minus_exp(x), shear_weight,
-    motion_resistance (f_r 0.1, load 1e4 N, y 1.1 m), slip_velocity (vt 1.5, xc 0.7, yc -1.1),
-    body_velocity (psi x), track_tensions (Tp 7770, F 1e4 vsx)."""
+    """The scalar stages at inp[r] = (x, vsx, vsy, veps, vx, om): one_minus_exp(x), unit_weight,
+    track_resistance (f_r 0.1, load 1e4 N, y 1.1 m), cell_slip_velocity (vt 1.5, xc 0.7, yc -1.1),
+    body_velocity (psi x), track_tensions (Tp 7770, F 1e4 vsx), the shear stress (p 2e5 Pa, mu 0.8,
+    K 0.075 m, j x)."""
     r = wp.tid()
     x = inp[r, 0]
     out[r, 0] = shear.one_minus_exp(x)
-    out[r, 1] = shear.shear_weight(x, f64(1.0), shear.slip_speed(inp[r, 1], inp[r, 2], inp[r, 3]))
-    out[r, 2] = shear.motion_resistance(f64(0.1), f64(1e4), inp[r, 4], inp[r, 5], f64(1.1), inp[r, 3])
-    a, b = kinematics.slip_velocity(inp[r, 4], inp[r, 1], inp[r, 5], f64(1.5), f64(0.7), f64(-1.1))
+    out[r, 1] = shear.unit_weight(shear.one_minus_exp(x), shear.slip_speed(inp[r, 1], inp[r, 2], inp[r, 3]))
+    out[r, 2] = shear.track_resistance(f64(0.1), f64(1e4), inp[r, 4], inp[r, 5], f64(1.1), inp[r, 3])
+    a, b = kinematics.cell_slip_velocity(inp[r, 4], inp[r, 1], inp[r, 5], f64(1.5), f64(0.7), f64(-1.1))
     out[r, 3] = a
     out[r, 4] = b
     c, d = kinematics.body_velocity(x, inp[r, 4], inp[r, 2])
@@ -51,7 +52,7 @@ def k_scalars(inp: Rows, out: Rows):
     t1, t2 = loads.track_tensions(f64(7770.0), f64(1e4) * inp[r, 1])
     out[r, 7] = t1
     out[r, 8] = t2
-    out[r, 9] = shear.shear_stress(f64(2.0e5), f64(0.8), x, _INV_K)
+    out[r, 9] = f64(2.0e5) * f64(0.8) * shear.one_minus_exp(x * _INV_K)     # tau of Eq. 56 [Pa]
 
 
 class WarpKernel:

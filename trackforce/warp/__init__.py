@@ -11,10 +11,11 @@ provides MuJoCo Warp; without it importing this package raises ``WarpUnavailable
 ImportError) saying how to install it. The planar mode (MODEL.md sections 2-9) runs here.
 
 Modules, one per stage as the reference model (``physics.reference``) and the numba kernels
-name them: ``kinematics`` (body and slip velocity), ``history`` (the knots), ``window``
-(``contact_window``), ``displacement`` (``slip_displacement``), ``loads`` (``normal_loads``),
-``shear`` (``shear_stress``, ``shoe_forces``, ``motion_resistance``, ``wrench``), ``model``
-(``evaluate``, ``write_row``); ``kernels`` (the Warp kernels), ``scene`` (the spec without the
+(``physics.step``) name them: ``kinematics`` (``body_velocity``, ``slip_velocity``), ``history``
+(the knots, ``sync``), ``window`` (``contact_window``), ``displacement`` (``slip_displacement``),
+``loads`` (``normal_loads``), ``shear`` (``shear_stress``, ``shoe_forces``, ``motion_resistance``),
+``model`` (``load_inputs``, ``wrench``, ``rollover``, ``diverged``, ``evaluate``, ``write_row``);
+``kernels`` (the Warp kernels), ``scene`` (the spec without the
 plugin), ``params`` (per-world parameters), ``inputs`` (commands, profiles, states, parameters),
 ``batch`` (``Batch``), ``scenarios`` (scenario files as worlds of one batch), ``bench``.
 """

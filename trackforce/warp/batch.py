@@ -92,6 +92,10 @@ class Batch(Inputs):
         self.dt = float(self.model.opt.timestep)
         first = [pack_row(self.model, WorldVehicle(d, d.terrain, opts[d.prefix]))
                  for d in self._base]
+        for d, p in zip(self._base, first):
+            if int(p[layout.P_BODY]) != layout.BODY_PLANAR:
+                raise ValueError(f"Batch: vehicle {d.prefix!r} has the 3-D hull (MODEL.md section 13); the Warp batch "
+                                 f"runs the planar hull so far")
         self._npar = max(p.size for p in first)
         self._worlds = [[WorldVehicle(d, d.terrain, opts[d.prefix]) for d in self._base] for _ in range(self.nworld)]
         self._par = np.zeros((self.nworld * self.nveh, self._npar))

@@ -7,12 +7,13 @@ As the numba kernel (``physics.slip``) does it: a cell column's window gives fou
 
 from __future__ import annotations
 
-from ..physics.layout import SIG_A, SIG_B, SIG_PSI, SIG_S1
-from ..physics.slip import SLIP_PAPER
-from .arrays import Signals, f64
+from ..physics.layout import (CELL_JX, CELL_JY, CELL_SLIP, COL_SIZE, COL_TRACK, GEOM_XC, GEOM_YC, P_CELL_ADR,
+                              P_CELL_NUM, P_COL_ADR, P_COL_NUM, P_KY, P_SLIP, S_HEADCS, SIG_A, SIG_B, SIG_PSI, SIG_S1)
+from ..physics.slip import SLIP_MATERIAL, SLIP_PAPER
+from .arrays import Rows, Signals, cell_adr, f64, get_signals, window_adr
 from .device import wp
 
-__all__ = ["displacement_coefficients", "slip_displacement"]
+__all__ = ["cell_displacement", "displacement_coefficients", "slip_displacement"]
 
 
 @wp.func
@@ -34,7 +35,37 @@ def displacement_coefficients(model: int, head: Signals, ch: f64, sh: f64, start
 
 
 @wp.func
-def slip_displacement(u: f64, v: f64, p: f64, q: f64, xc: f64, yc: f64):
+def cell_displacement(u: f64, v: f64, p: f64, q: f64, xc: f64, yc: f64):
     """The slip displacement vector (jx, jy) [m] of the cell at (xc, yc) [m] of a column with
     coefficients (u, v, p, q): jx = u + xc p - yc q, jy = v + xc q + yc p (its length is Eq. 56's j)."""
     return u + xc * p - yc * q, v + xc * q + yc * p
+
+
+@wp.func
+def slip_displacement(par: Rows, st: Rows, r: int, head: Signals, diag: Rows):
+    """Section 5 for every cell (``physics.slip.slip_displacement``): its slip displacement vector
+    (CELL_JX, CELL_JY) and j = |(jx, jy)| (CELL_SLIP) from the signals now (``head``) and at its
+    column's window start (``window.contact_window``, in diag at ``window_adr``)."""
+    model = int(par[r, P_SLIP])
+    ch = f64(1.0)
+    sh = f64(0.0)
+    if model == SLIP_MATERIAL:
+        ch = st[r, S_HEADCS]
+        sh = st[r, S_HEADCS + 1]
+    ncell = int(par[r, P_CELL_NUM])
+    geom = int(par[r, P_CELL_ADR])
+    ky = int(par[r, P_KY])
+    o = cell_adr(par, r, 0)                     # cell block b of cell cc: o + b ncell + cc
+    for col in range(int(par[r, P_COL_NUM])):
+        j = int(par[r, int(par[r, P_COL_ADR]) + COL_SIZE * col + COL_TRACK])
+        start = get_signals(diag, r, window_adr(par, r, col))
+        u, v, p, q = displacement_coefficients(model, head, ch, sh, start, j)
+        for cc in range(col * ky, col * ky + ky):
+            jx, jy = cell_displacement(u, v, p, q, par[r, geom + GEOM_XC * ncell + cc],
+                                       par[r, geom + GEOM_YC * ncell + cc])
+            diag[r, o + CELL_JX * ncell + cc] = jx
+            diag[r, o + CELL_JY * ncell + cc] = jy
+    for cc in range(ncell):
+        jx = diag[r, o + CELL_JX * ncell + cc]
+        jy = diag[r, o + CELL_JY * ncell + cc]
+        diag[r, o + CELL_SLIP * ncell + cc] = wp.sqrt(jx * jx + jy * jy)

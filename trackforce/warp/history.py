@@ -15,14 +15,27 @@ instant again, one step on, an RK4 stage in between), where the plugin compares 
 from __future__ import annotations
 
 from ..physics.history import SYNC_ADVANCED, SYNC_INTERMEDIATE, SYNC_REBUILT, SYNC_SAME, TIME_TOL
-from ..physics.layout import (DEQUES, K_A, K_B, K_PSI, K_S, K_T, KNOT_SIZE, P_DT, P_KNOT_CAP, P_KNOT_DS,
-                              P_KNOT_DT, P_LEAD, P_NH, P_SLIP, P_TRAIL, S_COUNT, S_DEQUE_LO, S_DEQUE_NUM, S_FRESH,
-                              S_HEAD, S_HEADCS, S_HEADF, S_HEADU, S_HEADV, S_KNOT_LO, S_KNOT_NUM, S_LAST, S_PREVCS,
-                              S_PREVF, S_PREVU, S_PREVV, S_TIME, S_VALID, S_HEADER, SIG_A, SIG_B, SIG_PSI, SIG_S1)
+from ..physics.layout import (BODY_3D, DEQUES, K_A, K_B, K_PSI, K_S, K_T, KNOT_SIZE, P_BODY, P_DT, P_KNOT_CAP,
+                              P_KNOT_DS, P_KNOT_DT, P_LEAD, P_NH, P_SLIP, P_TRAIL, S_COUNT, S_DEQUE_LO, S_DEQUE_NUM,
+                              S_FRESH, S_HEAD, S_HEADCS, S_HEADER, S_HEADF, S_HEADU, S_HEADV, S_HEADW, S_KNOT_LO,
+                              S_KNOT_NUM, S_LAST, S_PREVCS, S_PREVF, S_PREVU, S_PREVV, S_PREVW, S_TIME, S_VALID, SIG_A,
+                              SIG_B, SIG_PSI, SIG_S1)
 from .arrays import Rows, Signals, f64, get_signals, put_signals, wrap
 from .device import wp
 
 __all__ = ["SYNC_ADVANCED", "SYNC_INTERMEDIATE", "SYNC_REBUILT", "SYNC_SAME", "sync"]
+
+
+_NO_CAP = wp.constant(wp.float64(1.0e300))
+"""[s] the 3-D hull's window cap: none (``physics.window.horizon``)."""
+
+
+@wp.func
+def horizon(par: Rows, r: int) -> f64:
+    """The window's cap in time [s]: T_h = N dt (Decision 4); none for the 3-D hull."""
+    if int(par[r, P_BODY]) == BODY_3D:
+        return _NO_CAP
+    return par[r, P_NH] * par[r, P_DT]
 
 
 @wp.func
@@ -102,7 +115,7 @@ def _trim(par: Rows, st: Rows, r: int, j: int, t: f64, s_now: f64):
     m = knots_num(par, r)
     kb = knots_adr(par, r, j)
     dt = par[r, P_DT]
-    t_cut = t - par[r, P_NH] * dt + f64(TIME_TOL) * dt
+    t_cut = t - horizon(par, r) + f64(TIME_TOL) * dt
     reach = par[r, P_LEAD + j] - par[r, P_TRAIL + j] + par[r, P_KNOT_DS + j]
     while st[r, S_KNOT_NUM + j] >= f64(2.0):
         k1 = kb + KNOT_SIZE * wrap(int(st[r, S_KNOT_LO + j]) + 1, m)
@@ -114,12 +127,16 @@ def _trim(par: Rows, st: Rows, r: int, j: int, t: f64, s_now: f64):
 
 @wp.func
 def _knot_due(par: Rows, st: Rows, r: int, j: int, t: f64, s: f64) -> bool:
-    """The knot rule: travelled delta_j since the newest knot, or dt_max has passed since it."""
+    """The knot rule: travelled delta_j since the newest knot, or dt_max has passed since it (for
+    the 3-D hull only if the track has moved since: a stopped track keeps its knots)."""
     m = knots_num(par, r)
     newest = wrap(int(st[r, S_KNOT_LO + j]) + int(st[r, S_KNOT_NUM + j]) - 1, m)
     k = knots_adr(par, r, j) + KNOT_SIZE * newest
-    return (wp.abs(s - st[r, k + K_S]) >= par[r, P_KNOT_DS + j]
-            or t - st[r, k + K_T] >= par[r, P_KNOT_DT] - f64(TIME_TOL) * par[r, P_DT])
+    travelled = wp.abs(s - st[r, k + K_S])
+    if travelled >= par[r, P_KNOT_DS + j]:
+        return True
+    late = t - st[r, k + K_T] >= par[r, P_KNOT_DT] - f64(TIME_TOL) * par[r, P_DT]
+    return late and (travelled > f64(0.0) or int(par[r, P_BODY]) != BODY_3D)
 
 
 @wp.func
@@ -192,6 +209,8 @@ def rebuild(par: Rows, st: Rows, r: int, t: f64, x: f64, y: f64, psi: f64, vx: f
     st[r, S_PREVF + 1] = f64(0.0)
     st[r, S_HEADU] = f64(0.0)
     st[r, S_PREVU] = f64(0.0)
+    st[r, S_HEADW] = om
+    st[r, S_PREVW] = om
     st[r, S_HEADCS] = wp.cos(psi)
     st[r, S_HEADCS + 1] = wp.sin(psi)
     st[r, S_PREVCS] = wp.cos(psi - om * dt)
@@ -203,17 +222,29 @@ def rebuild(par: Rows, st: Rows, r: int, t: f64, x: f64, y: f64, psi: f64, vx: f
 
 
 @wp.func
-def head_sample(par: Rows, st: Rows, r: int, x: f64, y: f64, psi: f64, vx: f64, vy: f64, vt1: f64,
+def head_sample(par: Rows, st: Rows, r: int, x: f64, y: f64, psi: f64, vx: f64, vy: f64, om: f64, vt1: f64,
                 vt2: f64) -> Signals:
-    """Signals at the current instant, one step after the last committed one (trapezoid rule)."""
+    """Signals at the current instant, one step after the last committed one (trapezoid rule).
+    The planar hull's yaw and (material model) ground position are its pose (x, y, psi); the 3-D
+    hull's are integrated in its own plane (``physics.history.head_sample``)."""
     h = f64(0.5) * par[r, P_DT]
-    a = st[r, S_LAST + SIG_A] + h * (st[r, S_PREVV] + vx)
-    b = st[r, S_LAST + SIG_B] + h * (st[r, S_PREVV + 1] + vy)
+    pv = S_PREVV
+    if int(par[r, P_BODY]) == BODY_3D:
+        psi = st[r, S_LAST + SIG_PSI] + h * (st[r, S_PREVW] + om)
+        if int(par[r, P_SLIP]) != 0:
+            c0 = st[r, S_PREVCS]
+            s0 = st[r, S_PREVCS + 1]
+            c1 = wp.cos(psi)
+            s1 = wp.sin(psi)
+            x = st[r, S_LAST + SIG_A] + h * ((c0 * st[r, pv] - s0 * st[r, pv + 1]) + (c1 * vx - s1 * vy))
+            y = st[r, S_LAST + SIG_B] + h * ((s0 * st[r, pv] + c0 * st[r, pv + 1]) + (s1 * vx + c1 * vy))
+    a = st[r, S_LAST + SIG_A] + h * (st[r, pv] + vx)
+    b = st[r, S_LAST + SIG_B] + h * (st[r, pv + 1] + vy)
     if int(par[r, P_SLIP]) != 0:
         a = x
         b = y
-    return Signals(a, b, psi, st[r, S_LAST + SIG_S1] + h * (st[r, S_PREVV + 2] + vt1),
-                   st[r, S_LAST + SIG_S1 + 1] + h * (st[r, S_PREVV + 3] + vt2))
+    return Signals(a, b, psi, st[r, S_LAST + SIG_S1] + h * (st[r, pv + 2] + vt1),
+                   st[r, S_LAST + SIG_S1 + 1] + h * (st[r, pv + 3] + vt2))
 
 
 @wp.func
@@ -234,6 +265,7 @@ def commit_head(par: Rows, st: Rows, r: int, t: f64):
     st[r, S_PREVCS] = st[r, S_HEADCS]
     st[r, S_PREVCS + 1] = st[r, S_HEADCS + 1]
     st[r, S_PREVU] = st[r, S_HEADU]
+    st[r, S_PREVW] = st[r, S_HEADW]
     st[r, S_COUNT] = st[r, S_COUNT] + f64(1.0)
     st[r, S_FRESH] = f64(0.0)
 
@@ -256,7 +288,8 @@ def sync(par: Rows, st: Rows, r: int, when: int, t: f64, x: f64, y: f64, psi: f6
         commit_head(par, st, r, t)
         st[r, S_TIME] = t
     if code == SYNC_SAME or code == SYNC_ADVANCED:
-        put_signals(st, r, S_HEAD, head_sample(par, st, r, x, y, psi, vx, vy, vt1, vt2))
+        put_signals(st, r, S_HEAD, head_sample(par, st, r, x, y, psi, vx, vy, om, vt1, vt2))
+        st[r, S_HEADW] = om
         st[r, S_HEADV] = vx
         st[r, S_HEADV + 1] = vy
         st[r, S_HEADV + 2] = vt1

@@ -1,35 +1,42 @@
-"""One force evaluation in Warp, in the order of MODEL.md: kinematics -> history and contact
-windows -> slip displacement -> loads -> shear -> wrench (``physics.step.evaluate_p``, stage by
-stage: ``kinematics``, ``history``, ``window``, ``displacement``, ``loads``, ``shear``), float64,
-one vehicle (a row ``r`` of the batch's arrays) per call; and its SCENARIO.md row (``write_row``).
+"""One force evaluation of the planar vehicle in Warp, in MODEL.md's order, stage by stage as the
+numba kernel (``physics.step.evaluate_p``) and the reference model name them:
 
-The outputs go into the row's ``diag`` (``physics.layout``: G_*, SHOE_*, CELL_*, the window
-starts and the head), as the numba kernel writes them.
+    evaluate:  body velocity (section 2: kinematics.body_velocity)
+               -> the track history now (section 5: history.sync)
+               -> the loads' inputs (section 8, Decision 1: load_inputs)
+               -> contact windows, slip displacement (section 5: window.contact_window,
+                  displacement.slip_displacement)
+               -> slip velocity (section 4: kinematics.slip_velocity)
+               -> shear stress (section 6: shear.shear_stress)
+               -> normal loads, shoe forces, motion resistance, wrench (sections 8, 6, 7, 9:
+                  loaded_forces: loads.normal_loads, shear.shoe_forces, shear.motion_resistance, wrench)
+               -> checks: rollover (section 8, Decision 2) and divergence (diverged)
+
+float64, one vehicle (a row ``r`` of the batch's arrays) per call; the stages pass their results
+through the row's ``diag`` (``physics.layout``: G_*, SHOE_*, CELL_*, the window starts and the
+head), as the numba kernel's do. ``write_row`` makes the SCENARIO.md row of an evaluation.
 """
 
 from __future__ import annotations
 
-from ..physics.layout import (CELL_JX, CELL_JY, CELL_SLIP, CELL_UMZ, CELL_UX, CELL_UY, CELL_VSX, CELL_VSY, COL_SIZE,
-                              COL_TRACK, G_AX, G_AY, G_F1, G_F2, G_FX, G_FXB, G_FY, G_FYB, G_LIFT1, G_LIFT2, G_MZ, G_R1,
-                              G_R2, G_STATUS, G_SYNC, G_T, G_UNLOADED, G_VT1, G_VT2, G_VX, G_VY, GEOM_TRACK, GEOM_XC,
-                              GEOM_YC, P_CELL_ADR, P_CELL_NUM, P_COL_ADR, P_COL_NUM, P_DT, P_ITER, P_IZ, P_K,
-                              P_KX, P_KY, P_MASS, P_SENSOR, P_SLIP, P_VEPS, P_WHEEL_NUM, P_X0, P_Y0, S_FRESH, S_HEAD,
-                              S_HEADA, S_HEADCS, S_HEADF, S_HEADU, S_PREVCS, S_PREVF, S_PREVU, S_PREVV, SHOE_LOAD,
-                              SHOE_MZ, SHOE_QX, SHOE_QY, SHOE_SLIP, SHOE_UMZ, SHOE_UX, SHOE_UY)
+from ..physics.layout import (G_AX, G_AY, G_F1, G_F2, G_FX, G_FXB, G_FY, G_FYB, G_LIFT1, G_LIFT2, G_MZ, G_R1, G_R2,
+                              G_STATUS, G_SYNC, G_T, G_UNLOADED, G_VT1, G_VT2, G_VX, G_VY, P_DT, P_ITER, P_IZ, P_MASS,
+                              P_SENSOR, P_WHEEL_NUM, P_X0, P_Y, P_Y0, S_FRESH, S_HEAD, S_HEADA, S_HEADCS, S_HEADF,
+                              S_HEADU, S_PREVCS, S_PREVF, S_PREVU, S_PREVV, SHOE_LOAD, SHOE_MZ, SHOE_QX, SHOE_QY,
+                              SHOE_SLIP)
 from ..physics.outputs import BASE_COLUMNS, V_STILL
-from ..physics.slip import SLIP_MATERIAL
 from ..physics.step import (DIVERGED_POSITION, DIVERGED_SPEED, DIVERGED_YAW_RATE, ROLLOVER_TIME, STATUS_DIVERGED,
                             STATUS_OK, STATUS_ROLLOVER)
-from .arrays import Hints, Rows, f64, get_signals, put_signals, cell_adr, head_adr, shoe_adr, shoes_num, window_adr
+from .arrays import Hints, Rows, f64, get_signals, head_adr, put_signals, shoe_adr, shoes_num
 from .device import wp
-from .displacement import displacement_coefficients, slip_displacement
+from .displacement import slip_displacement
 from .history import SYNC_INTERMEDIATE, sync
 from .kinematics import body_velocity, ground_vector, slip_velocity
 from .loads import normal_loads
-from .shear import shear_weight, shoe_forces, slip_speed
+from .shear import motion_resistance, shear_stress, shoe_forces
 from .window import contact_window
 
-__all__ = ["evaluate", "write_row"]
+__all__ = ["diverged", "evaluate", "load_inputs", "loaded_forces", "rollover", "wrench", "write_row"]
 
 _NBASE = len(BASE_COLUMNS)
 _ROLLOVER = wp.constant(wp.float64(ROLLOVER_TIME - 1e-9))
@@ -37,93 +44,10 @@ _ROLLOVER = wp.constant(wp.float64(ROLLOVER_TIME - 1e-9))
 
 
 @wp.func
-def _unit_forces(par: Rows, r: int, diag: Rows, vx: f64, vy: f64, om: f64, vt1: f64, vt2: f64):
-    """Every cell's slip displacement j = |(jx, jy)| and slip velocity (sections 4-5), its unit
-    force -w (Vsx, Vsy) and moment (section 6), and per shoe the sums of those and the mean slip
-    displacement (SHOE_UX, SHOE_UY, SHOE_UMZ, SHOE_SLIP): all that the loads then scale."""
-    ncell = int(par[r, P_CELL_NUM])
-    geom = int(par[r, P_CELL_ADR])
-    veps = par[r, P_VEPS]
-    inv_k = f64(1.0) / par[r, P_K]
-    o = cell_adr(par, r, 0)                     # cell block b of cell cc: o + b ncell + cc
-    for cc in range(ncell):
-        xc = par[r, geom + GEOM_XC * ncell + cc]
-        yc = par[r, geom + GEOM_YC * ncell + cc]
-        vt = vt1
-        if par[r, geom + GEOM_TRACK * ncell + cc] != f64(0.0):
-            vt = vt2
-        vsx, vsy = slip_velocity(vx, vy, om, vt, xc, yc)
-        jx = diag[r, o + CELL_JX * ncell + cc]
-        jy = diag[r, o + CELL_JY * ncell + cc]
-        j = wp.sqrt(jx * jx + jy * jy)
-        w = shear_weight(j, inv_k, slip_speed(vsx, vsy, veps))
-        ux = -w * vsx
-        uy = -w * vsy
-        diag[r, o + CELL_SLIP * ncell + cc] = j
-        diag[r, o + CELL_VSX * ncell + cc] = vsx
-        diag[r, o + CELL_VSY * ncell + cc] = vsy
-        diag[r, o + CELL_UX * ncell + cc] = ux
-        diag[r, o + CELL_UY * ncell + cc] = uy
-        diag[r, o + CELL_UMZ * ncell + cc] = xc * uy - yc * ux
-    nper = int(par[r, P_KX]) * int(par[r, P_KY])
-    for shoe in range(shoes_num(par, r)):
-        sj = f64(0.0)
-        sx = f64(0.0)
-        sy = f64(0.0)
-        sm = f64(0.0)
-        for cc in range(shoe * nper, shoe * nper + nper):
-            sj = sj + diag[r, o + CELL_SLIP * ncell + cc]
-            sx = sx + diag[r, o + CELL_UX * ncell + cc]
-            sy = sy + diag[r, o + CELL_UY * ncell + cc]
-            sm = sm + diag[r, o + CELL_UMZ * ncell + cc]
-        diag[r, shoe_adr(par, r, SHOE_SLIP) + shoe] = sj / f64(nper)
-        diag[r, shoe_adr(par, r, SHOE_UX) + shoe] = sx
-        diag[r, shoe_adr(par, r, SHOE_UY) + shoe] = sy
-        diag[r, shoe_adr(par, r, SHOE_UMZ) + shoe] = sm
-
-
-@wp.func
-def _displacements(par: Rows, st: Rows, dq: Hints, diag: Rows, r: int):
-    """Each column's contact window (section 5, its signals into diag) and each cell's slip
-    displacement vector (Eqs. 13-14) into CELL_JX, CELL_JY."""
-    head = get_signals(st, r, S_HEAD)
-    model = int(par[r, P_SLIP])
-    ch = f64(1.0)
-    sh = f64(0.0)
-    if model == SLIP_MATERIAL:
-        ch = st[r, S_HEADCS]
-        sh = st[r, S_HEADCS + 1]
-    put_signals(diag, r, head_adr(par, r), head)
-    ncell = int(par[r, P_CELL_NUM])
-    geom = int(par[r, P_CELL_ADR])
-    ky = int(par[r, P_KY])
-    ojx = cell_adr(par, r, CELL_JX)
-    ojy = cell_adr(par, r, CELL_JY)
-    for col in range(int(par[r, P_COL_NUM])):
-        tau0, start = contact_window(par, st, dq, r, col, head)
-        put_signals(diag, r, window_adr(par, r, col), start)
-        j = int(par[r, int(par[r, P_COL_ADR]) + COL_SIZE * col + COL_TRACK])
-        u, v, p, q = displacement_coefficients(model, head, ch, sh, start, j)
-        for cc in range(col * ky, col * ky + ky):
-            jx, jy = slip_displacement(u, v, p, q, par[r, geom + GEOM_XC * ncell + cc],
-                                       par[r, geom + GEOM_YC * ncell + cc])
-            diag[r, ojx + cc] = jx
-            diag[r, ojy + cc] = jy
-
-
-@wp.func
-def evaluate(par: Rows, st: Rows, dq: Hints, diag: Rows, r: int, when: int, t: f64, x: f64, y: f64, psi: f64,
-             vxw: f64, vyw: f64, om: f64, vt1: f64, vt2: f64) -> int:
-    """The model at time t [s] for a hull at (x, y, psi) [m, m, rad] moving at ground-frame
-    (vxw, vyw) [m/s] and om [rad/s], tracks at vt1 (right), vt2 (left) [m/s]: the numba
-    kernel's ``evaluate_p`` with the history told ``when`` (``history.sync``). Everything goes
-    into diag's row; returns the kernel status (STATUS_*)."""
-    c = wp.cos(psi)
-    s = wp.sin(psi)
-    vx, vy = body_velocity(psi, vxw, vyw)                          # section 2
-    code = sync(par, st, r, when, t, x, y, psi, vx, vy, om, vt1, vt2)
-
-    # The loads' inputs: the previous step's acceleration and tractive forces (Decision 1).
+def load_inputs(par: Rows, st: Rows, r: int, code: int, c: f64, s: f64, vxw: f64, vyw: f64):
+    """Section 8, Decision 1: (a_x, a_y, F_1, F_2), the previous step's body-frame acceleration
+    [m/s^2] (the velocity change over it, in its frame) and tractive forces [N]; zero after a
+    (re)build; an RK4 stage reuses its step's. (c, s) of the current yaw become the head's."""
     ax = f64(0.0)
     ay = f64(0.0)
     f1 = f64(0.0)
@@ -145,37 +69,92 @@ def evaluate(par: Rows, st: Rows, dq: Hints, diag: Rows, r: int, when: int, t: f
         st[r, S_HEADA + 1] = ay
         st[r, S_HEADCS] = c
         st[r, S_HEADCS + 1] = s
+    return ax, ay, f1, f2
 
-    _displacements(par, st, dq, diag, r)                          # section 5
-    n1 = int(par[r, P_WHEEL_NUM])
-    ntot = shoes_num(par, r)
-    lift1, lift2 = normal_loads(par, r, ax, ay, f1, f2, diag, shoe_adr(par, r, SHOE_LOAD), G_T)   # section 8
-    _unit_forces(par, r, diag, vx, vy, om, vt1, vt2)              # sections 4, 6
-    fxb, fyb, mzb = shoe_forces(par, r, diag, vx, om)             # sections 6, 7, 9
-    m = par[r, P_MASS]
-    for it in range(int(par[r, P_ITER])):                         # Decision 1's option
-        ax = fxb / m
-        ay = fyb / m
-        lift1, lift2 = normal_loads(par, r, ax, ay, diag[r, G_F1], diag[r, G_F2], diag, shoe_adr(par, r, SHOE_LOAD),
-                                    G_T)
-        fxb, fyb, mzb = shoe_forces(par, r, diag, vx, om)
-    diag[r, G_LIFT1] = f64(lift1)
-    diag[r, G_LIFT2] = f64(lift2)
-    if code != SYNC_INTERMEDIATE:                                 # Decision 2: rolling over
-        unloaded = lift1 == n1 or lift2 == ntot - n1
+
+@wp.func
+def wrench(par: Rows, r: int, diag: Rows):
+    """Section 9 (Eqs. 66-68): the body-frame (Fx, Fy, Mz) [N, N, N m] at the CoG from the shoe
+    forces and the resistances: Fx = sum Qx + R_1 + R_2, Fy = sum Qy, Mz = sum Mz_ij - y_1 R_1 - y_2 R_2."""
+    oqy = shoe_adr(par, r, SHOE_QY)
+    omz = shoe_adr(par, r, SHOE_MZ)
+    fyb = f64(0.0)
+    mzb = f64(0.0)
+    for i in range(shoes_num(par, r)):
+        fyb = fyb + diag[r, oqy + i]
+        mzb = mzb + diag[r, omz + i]
+    r1 = diag[r, G_R1]
+    r2 = diag[r, G_R2]
+    return diag[r, G_F1] + diag[r, G_F2] + r1 + r2, fyb, mzb - par[r, P_Y] * r1 - par[r, P_Y + 1] * r2
+
+
+@wp.func
+def loaded_forces(par: Rows, r: int, diag: Rows, ax: f64, ay: f64, f1: f64, f2: f64, vx: f64, om: f64):
+    """Sections 8, 6, 7, 9 for given load inputs: the normal loads, the shoe forces, the motion
+    resistances and the wrench. Returns (liftoff_right, liftoff_left, Fx, Fy, Mz)."""
+    lift1, lift2 = normal_loads(par, r, ax, ay, f1, f2, diag, shoe_adr(par, r, SHOE_LOAD), G_T)
+    shoe_forces(par, r, diag)
+    motion_resistance(par, r, diag, vx, om)
+    fxb, fyb, mzb = wrench(par, r, diag)
+    return lift1, lift2, fxb, fyb, mzb
+
+
+@wp.func
+def rollover(par: Rows, st: Rows, r: int, code: int, lift1: int, lift2: int) -> f64:
+    """Section 8, Decision 2: how long [s] a track has carried no load, up to this step (kept in
+    the head; an RK4 stage changes nothing)."""
+    if code != SYNC_INTERMEDIATE:
+        n1 = int(par[r, P_WHEEL_NUM])
         u = f64(0.0)
-        if unloaded:
+        if lift1 == n1 or lift2 == shoes_num(par, r) - n1:
             u = st[r, S_PREVU] + par[r, P_DT]
         st[r, S_HEADU] = u
-    diag[r, G_UNLOADED] = st[r, S_HEADU]
+    return st[r, S_HEADU]
+
+
+@wp.func
+def diverged(fxb: f64, fyb: f64, mzb: f64, vx: f64, vy: f64, om: f64, x: f64, y: f64, psi: f64) -> bool:
+    """Whether the state or the forces left finite, physically meaningful ranges (``physics.step``)."""
+    finite = wp.isfinite(wp.abs(fxb) + wp.abs(fyb) + wp.abs(mzb))
+    return not (finite and wp.sqrt(vx * vx + vy * vy) <= f64(DIVERGED_SPEED) and wp.abs(om) <= f64(DIVERGED_YAW_RATE)
+                and wp.abs(x) <= f64(DIVERGED_POSITION) and wp.abs(y) <= f64(DIVERGED_POSITION)
+                and wp.abs(psi) <= f64(DIVERGED_POSITION))
+
+
+@wp.func
+def evaluate(par: Rows, st: Rows, dq: Hints, diag: Rows, r: int, when: int, t: f64, x: f64, y: f64, psi: f64,
+             vxw: f64, vyw: f64, om: f64, vt1: f64, vt2: f64) -> int:
+    """The model at time t [s] for a hull at (x, y, psi) [m, m, rad] moving at ground-frame
+    (vxw, vyw) [m/s] and om [rad/s], tracks at vt1 (right), vt2 (left) [m/s]: the numba
+    kernel's ``evaluate_p`` with the history told ``when`` (``history.sync``). Everything goes
+    into diag's row; returns the kernel status (STATUS_*)."""
+    c = wp.cos(psi)
+    s = wp.sin(psi)
+    vx, vy = body_velocity(psi, vxw, vyw)                                  # section 2
+    code = sync(par, st, r, when, t, x, y, psi, vx, vy, om, vt1, vt2)       # section 5: the history now
+    head = get_signals(st, r, S_HEAD)
+    put_signals(diag, r, head_adr(par, r), head)
+    ax, ay, f1, f2 = load_inputs(par, st, r, code, c, s, vxw, vyw)          # section 8, Decision 1
+    contact_window(par, st, dq, r, head, diag)                             # section 5
+    slip_displacement(par, st, r, head, diag)                              # section 5
+    slip_velocity(par, r, diag, vx, vy, om, vt1, vt2)                      # section 4
+    shear_stress(par, r, diag)                                             # section 6
+    lift1, lift2, fxb, fyb, mzb = loaded_forces(par, r, diag, ax, ay, f1, f2, vx, om)   # sections 8, 6, 7, 9
+    m = par[r, P_MASS]
+    for it in range(int(par[r, P_ITER])):                                  # Decision 1's option
+        ax = fxb / m
+        ay = fyb / m
+        lift1, lift2, fxb, fyb, mzb = loaded_forces(par, r, diag, ax, ay, diag[r, G_F1], diag[r, G_F2], vx, om)
+
+    unloaded = rollover(par, st, r, code, lift1, lift2)
     status = STATUS_OK
-    if st[r, S_HEADU] >= _ROLLOVER:
+    if unloaded >= _ROLLOVER:
         status = STATUS_ROLLOVER
-    finite = wp.abs(fxb) + wp.abs(fyb) + wp.abs(mzb) < f64(1e308)
-    if not (finite and wp.sqrt(vx * vx + vy * vy) <= f64(DIVERGED_SPEED) and wp.abs(om) <= f64(DIVERGED_YAW_RATE)
-            and wp.abs(x) <= f64(DIVERGED_POSITION) and wp.abs(y) <= f64(DIVERGED_POSITION)
-            and wp.abs(psi) <= f64(DIVERGED_POSITION)):
+    if diverged(fxb, fyb, mzb, vx, vy, om, x, y, psi):
         status = STATUS_DIVERGED
+    diag[r, G_LIFT1] = f64(lift1)
+    diag[r, G_LIFT2] = f64(lift2)
+    diag[r, G_UNLOADED] = unloaded
     diag[r, G_STATUS] = f64(status)
     diag[r, G_AX] = ax
     diag[r, G_AY] = ay
@@ -186,7 +165,7 @@ def evaluate(par: Rows, st: Rows, dq: Hints, diag: Rows, r: int, when: int, t: f
     diag[r, G_SYNC] = f64(code)
     diag[r, G_FXB] = fxb
     diag[r, G_FYB] = fyb
-    fx, fy = ground_vector(psi, fxb, fyb)                         # body -> world at the current yaw
+    fx, fy = ground_vector(psi, fxb, fyb)                                  # body -> world at the current yaw
     diag[r, G_FX] = fx
     diag[r, G_FY] = fy
     diag[r, G_MZ] = mzb

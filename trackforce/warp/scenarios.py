@@ -74,8 +74,11 @@ def build(scenarios: list[Scenario], device=None) -> Batch:
     except ValueError as e:
         raise ScenarioError(str(e), file=first.path, key="vehicle.model") from None
     base = batch._base[0]
-    terrains = [Terrain(**{f: getattr(base.terrain, f) if getattr(s.terrain, f) is None else float(getattr(s.terrain, f))
-                           for f in ("friction", "shear_modulus", "motion_resistance")}) for s in scenarios]
+    def terrain(scn: Scenario) -> Terrain:      # the scenario's values over the model file's
+        given = {f: getattr(scn.terrain, f) for f in ("friction", "shear_modulus", "motion_resistance")}
+        return Terrain(**{f: getattr(base.terrain, f) if v is None else float(v) for f, v in given.items()})
+
+    terrains = [terrain(s) for s in scenarios]
     try:
         batch.set_parameters(terrain=terrains)
     except ValueError as e:

@@ -1,23 +1,24 @@
-"""Shear stress, shoe forces, motion resistance and the wrench in Warp: MODEL.md sections 6, 7, 9
-(Eqs. 55-68), as the numba kernel computes them (``physics.shear``, ``physics.step``).
-
-A cell's force is mu P_cell times its unit force -w (Vsx, Vsy), w = (1 - e^(-j/K)) / |Vs|_reg,
-and P_cell is the same for the kx ky cells of a shoe, so ``shoe_forces`` sums the unit forces
-per shoe (independent of the loads) and scales each shoe's sum by its load once.
+"""Shear stress, shoe forces and motion resistance in Warp: MODEL.md sections 6-7 (Eqs. 55-65),
+stage by stage as the numba kernel (``physics.shear``): ``shear_stress`` (per cell the shear
+factor s = tau / (mu p) = 1 - e^(-j/K) and the unit force -s (Vsx, Vsy) / |Vs|_reg, summed per
+shoe: none of it depends on the loads), ``shoe_forces`` (the sums scaled by mu P_ij / (kx ky),
+and the tractive forces F_j), ``motion_resistance`` (R_j).
 """
 
 from __future__ import annotations
 
 import math
 
-from ..physics.layout import (G_F1, G_F2, G_R1, G_R2, P_FR, P_KX, P_KY, P_MU, P_VEPS, P_WHEEL_NUM, P_Y, SHOE_LOAD,
-                              SHOE_MZ, SHOE_QX, SHOE_QY, SHOE_UMZ, SHOE_UX, SHOE_UY)
+from ..physics.layout import (CELL_SHEAR, CELL_SLIP, CELL_UMZ, CELL_UX, CELL_UY, CELL_VSX, CELL_VSY, G_F1, G_F2, G_R1,
+                              G_R2, GEOM_XC, GEOM_YC, P_CELL_ADR, P_CELL_NUM, P_FR, P_K, P_KX, P_KY, P_MU, P_VEPS,
+                              P_WHEEL_NUM, P_Y, SHOE_LOAD, SHOE_MZ, SHOE_QX, SHOE_QY, SHOE_SLIP, SHOE_UMZ, SHOE_UX,
+                              SHOE_UY)
 from ..physics.shear import V_ZERO
-from .arrays import Rows, f64, shoe_adr, shoes_num
+from .arrays import Rows, cell_adr, f64, shoe_adr, shoes_num
 from .device import wp
 
-__all__ = ["motion_resistance", "one_minus_exp", "shear_stress", "shear_weight", "shoe_forces", "slip_speed",
-           "wrench"]
+__all__ = ["motion_resistance", "one_minus_exp", "shear_stress", "shoe_forces", "shoe_sums", "slip_speed",
+           "track_resistance", "unit_weight"]
 
 _SERIES = wp.constant(wp.float64(1.0 / 16.0))
 """Below this j/K, 1 - e^(-x) by its Taylor series to x^8 (truncation < 1e-15 relative), as the
@@ -39,29 +40,99 @@ def one_minus_exp(x: f64) -> f64:
 
 
 @wp.func
-def shear_stress(p: f64, mu: f64, j: f64, inv_k: f64) -> f64:
-    """tau = p mu (1 - exp(-j/K)) [Pa] under normal pressure p [Pa] after slip displacement j [m]
-    on ground of friction mu and shear modulus K = 1/inv_k [m] (Eq. 56)."""
-    return p * mu * one_minus_exp(j * inv_k)
-
-
-@wp.func
 def slip_speed(vsx: f64, vsy: f64, veps: f64) -> f64:
     """The regularised slip speed sqrt(Vsx^2 + Vsy^2 + v_eps^2) [m/s] of Eqs. 57-61."""
     return wp.sqrt(vsx * vsx + vsy * vsy + veps * veps)
 
 
 @wp.func
-def shear_weight(j: f64, inv_k: f64, denom: f64) -> f64:
-    """w = (1 - e^(-j/K)) / |Vs|_reg [s/m] (the cell's force is -mu P_cell w (Vsx, Vsy)); zero
-    below the slip speed V_ZERO (no direction, no force)."""
-    if denom < _V_ZERO:
+def unit_weight(s: f64, speed: f64) -> f64:
+    """w = s / |Vs|_reg [s/m] for the shear factor s and the regularised slip speed ``speed``: the
+    cell carrying p_cell makes the force -mu p_cell w (Vsx, Vsy); zero below V_ZERO (no direction)."""
+    if speed < _V_ZERO:
         return f64(0.0)
-    return shear_stress(f64(1.0), f64(1.0), j, inv_k) / denom
+    return s / speed
 
 
 @wp.func
-def motion_resistance(fr: f64, load: f64, vx: f64, omega: f64, y: f64, veps: f64) -> f64:
+def shear_stress(par: Rows, r: int, diag: Rows):
+    """Section 6, the part that does not depend on the loads, for every cell: the shear factor
+    s = tau / (mu p) = 1 - e^(-j/K) (Eq. 56) into CELL_SHEAR, the unit force -s (Vsx, Vsy) /
+    |Vs|_reg and moment xc uy - yc ux (CELL_UX, CELL_UY, CELL_UMZ); then their sums per shoe."""
+    ncell = int(par[r, P_CELL_NUM])
+    geom = int(par[r, P_CELL_ADR])
+    veps = par[r, P_VEPS]
+    inv_k = f64(1.0) / par[r, P_K]
+    o = cell_adr(par, r, 0)                     # cell block b of cell cc: o + b ncell + cc
+    oxc = geom + GEOM_XC * ncell
+    oyc = geom + GEOM_YC * ncell
+    for cc in range(ncell):
+        s = one_minus_exp(diag[r, o + CELL_SLIP * ncell + cc] * inv_k)
+        vsx = diag[r, o + CELL_VSX * ncell + cc]
+        vsy = diag[r, o + CELL_VSY * ncell + cc]
+        w = unit_weight(s, slip_speed(vsx, vsy, veps))
+        ux = -w * vsx
+        uy = -w * vsy
+        diag[r, o + CELL_SHEAR * ncell + cc] = s
+        diag[r, o + CELL_UX * ncell + cc] = ux
+        diag[r, o + CELL_UY * ncell + cc] = uy
+        diag[r, o + CELL_UMZ * ncell + cc] = par[r, oxc + cc] * uy - par[r, oyc + cc] * ux
+    shoe_sums(par, r, diag)
+
+
+@wp.func
+def shoe_sums(par: Rows, r: int, diag: Rows):
+    """Per shoe, the sums of its cells' unit forces and moments into SHOE_UX, SHOE_UY, SHOE_UMZ and
+    its cells' mean slip displacement into SHOE_SLIP (``physics.shear.shoe_sums``)."""
+    ncell = int(par[r, P_CELL_NUM])
+    o = cell_adr(par, r, 0)
+    nper = int(par[r, P_KX]) * int(par[r, P_KY])
+    for shoe in range(shoes_num(par, r)):
+        sj = f64(0.0)
+        sx = f64(0.0)
+        sy = f64(0.0)
+        sm = f64(0.0)
+        for cc in range(shoe * nper, shoe * nper + nper):
+            sj = sj + diag[r, o + CELL_SLIP * ncell + cc]
+            sx = sx + diag[r, o + CELL_UX * ncell + cc]
+            sy = sy + diag[r, o + CELL_UY * ncell + cc]
+            sm = sm + diag[r, o + CELL_UMZ * ncell + cc]
+        diag[r, shoe_adr(par, r, SHOE_SLIP) + shoe] = sj / f64(nper)
+        diag[r, shoe_adr(par, r, SHOE_UX) + shoe] = sx
+        diag[r, shoe_adr(par, r, SHOE_UY) + shoe] = sy
+        diag[r, shoe_adr(par, r, SHOE_UMZ) + shoe] = sm
+
+
+@wp.func
+def shoe_forces(par: Rows, r: int, diag: Rows):
+    """Shoe forces and moments Q_ij = mu P_ij / (kx ky) times the shoe's unit sums (Eqs. 57-64; a
+    lifted shoe makes none) into SHOE_QX, SHOE_QY, SHOE_MZ, and each track's tractive force
+    F_j = sum_i Qx_ij into G_F1, G_F2 (``physics.shear.shoe_forces``)."""
+    scale = par[r, P_MU] / f64(int(par[r, P_KX]) * int(par[r, P_KY]))
+    n = shoes_num(par, r)
+    n1 = int(par[r, P_WHEEL_NUM])
+    o = shoe_adr(par, r, 0)                     # shoe block b of shoe i: o + b n + i
+    f1 = f64(0.0)
+    f2 = f64(0.0)
+    for i in range(n):
+        load = diag[r, o + SHOE_LOAD * n + i]
+        k = f64(0.0)
+        if load > f64(0.0):
+            k = scale * load
+        qx = k * diag[r, o + SHOE_UX * n + i]
+        diag[r, o + SHOE_QX * n + i] = qx
+        diag[r, o + SHOE_QY * n + i] = k * diag[r, o + SHOE_UY * n + i]
+        diag[r, o + SHOE_MZ * n + i] = k * diag[r, o + SHOE_UMZ * n + i]
+        if i < n1:
+            f1 = f1 + qx
+        else:
+            f2 = f2 + qx
+    diag[r, G_F1] = f1
+    diag[r, G_F2] = f2
+
+
+@wp.func
+def track_resistance(fr: f64, load: f64, vx: f64, omega: f64, y: f64, veps: f64) -> f64:
     """R_j [N] along x of a track at lateral position y [m] carrying ``load`` [N] (Eq. 65):
     -f_r load u / sqrt(u^2 + v_eps^2), u = Vx - y omega (section 7's Decision)."""
     u = vx - y * omega
@@ -72,55 +143,18 @@ def motion_resistance(fr: f64, load: f64, vx: f64, omega: f64, y: f64, veps: f64
 
 
 @wp.func
-def wrench(par: Rows, r: int, diag: Rows, vx: f64, om: f64):
-    """Track forces F_j, resistances R_j (into diag's G_F1, G_F2, G_R1, G_R2) and the body-frame
-    wrench (Fx, Fy, Mz) [N, N, N m] at the CoG from the shoe forces in diag (Eqs. 65-68):
-    Fx = sum Qx + R_1 + R_2, Fy = sum Qy, Mz = sum Mz_ij - y_1 R_1 - y_2 R_2."""
-    n1 = int(par[r, P_WHEEL_NUM])
+def motion_resistance(par: Rows, r: int, diag: Rows, vx: f64, omega: f64):
+    """Section 7 (Eq. 65): R_1, R_2 [N] of the two tracks from their shoe loads at body-frame Vx
+    [m/s] and yaw rate omega [rad/s], into G_R1, G_R2 (``physics.shear.motion_resistance``)."""
     op = shoe_adr(par, r, SHOE_LOAD)
-    oqx = shoe_adr(par, r, SHOE_QX)
-    oqy = shoe_adr(par, r, SHOE_QY)
-    omz = shoe_adr(par, r, SHOE_MZ)
-    fyb = f64(0.0)
-    mzb = f64(0.0)
-    f1 = f64(0.0)
-    f2 = f64(0.0)
+    n1 = int(par[r, P_WHEEL_NUM])
     load1 = f64(0.0)
     load2 = f64(0.0)
     for i in range(shoes_num(par, r)):
-        fyb = fyb + diag[r, oqy + i]
-        mzb = mzb + diag[r, omz + i]
         if i < n1:
-            f1 = f1 + diag[r, oqx + i]
             load1 = load1 + diag[r, op + i]
         else:
-            f2 = f2 + diag[r, oqx + i]
             load2 = load2 + diag[r, op + i]
-    y1 = par[r, P_Y]
-    y2 = par[r, P_Y + 1]
     veps = par[r, P_VEPS]
-    r1 = motion_resistance(par[r, P_FR], load1, vx, om, y1, veps)
-    r2 = motion_resistance(par[r, P_FR], load2, vx, om, y2, veps)
-    diag[r, G_F1] = f1
-    diag[r, G_F2] = f2
-    diag[r, G_R1] = r1
-    diag[r, G_R2] = r2
-    return f1 + f2 + r1 + r2, fyb, mzb - y1 * r1 - y2 * r2
-
-
-@wp.func
-def shoe_forces(par: Rows, r: int, diag: Rows, vx: f64, om: f64):
-    """Shoe forces and moments Q_ij = mu P_ij / (kx ky) times the shoe's unit sums (Eqs. 55-64;
-    a lifted shoe makes none) into diag's SHOE_QX, SHOE_QY, SHOE_MZ, then ``wrench``."""
-    scale = par[r, P_MU] / f64(int(par[r, P_KX]) * int(par[r, P_KY]))
-    n = shoes_num(par, r)
-    o = shoe_adr(par, r, 0)                     # shoe block b of shoe i: o + b n + i
-    for i in range(n):
-        load = diag[r, o + SHOE_LOAD * n + i]
-        k = f64(0.0)
-        if load > f64(0.0):
-            k = scale * load
-        diag[r, o + SHOE_QX * n + i] = k * diag[r, o + SHOE_UX * n + i]
-        diag[r, o + SHOE_QY * n + i] = k * diag[r, o + SHOE_UY * n + i]
-        diag[r, o + SHOE_MZ * n + i] = k * diag[r, o + SHOE_UMZ * n + i]
-    return wrench(par, r, diag, vx, om)
+    diag[r, G_R1] = track_resistance(par[r, P_FR], load1, vx, omega, par[r, P_Y], veps)
+    diag[r, G_R2] = track_resistance(par[r, P_FR], load2, vx, omega, par[r, P_Y + 1], veps)

@@ -12,14 +12,14 @@ search's few loads, and the gallop from a good hint is as short.
 from __future__ import annotations
 
 from ..physics.layout import (COL_A, COL_B, COL_SIZE, COL_TRACK, K_A, K_B, K_PSI, K_S, K_T, KNOT_SIZE, P_COL_ADR,
-                              P_DT, P_NH, P_SLIP, S_DEQUE_LO, S_DEQUE_NUM, S_KNOT_LO, S_KNOT_NUM, S_TIME, SIG_A, SIG_B,
+                              P_COL_NUM, P_SLIP, S_DEQUE_LO, S_DEQUE_NUM, S_KNOT_LO, S_KNOT_NUM, S_TIME, SIG_A, SIG_B,
                               SIG_PSI, SIG_S1)
 from ..physics.window import HINTS
-from .arrays import Hints, Rows, Signals, f64, wrap
+from .arrays import Hints, Rows, Signals, f64, put_signals, window_adr, wrap
 from .device import wp
-from .history import deque_adr, knots_adr, knots_num
+from .history import deque_adr, horizon, knots_adr, knots_num
 
-__all__ = ["contact_window"]
+__all__ = ["contact_window", "window_start"]
 
 
 @wp.func
@@ -124,7 +124,7 @@ def _interpolate(st: Rows, r: int, head: Signals, kb: int, pos: int, newest: int
 
 
 @wp.func
-def contact_window(par: Rows, st: Rows, dq: Hints, r: int, col: int, head: Signals):
+def window_start(par: Rows, st: Rows, dq: Hints, r: int, col: int, head: Signals):
     """(tau0 [s], the signals at tau0) of cell column ``col`` (``physics.window.window_start``):
     the start of the contact window of the material now under its cells (section 5), from the
     history ``st`` with the signals now ``head``; the column's search hints in ``dq`` are updated."""
@@ -133,7 +133,7 @@ def contact_window(par: Rows, st: Rows, dq: Hints, r: int, col: int, head: Signa
     a = par[r, off + COL_A]
     b = par[r, off + COL_B]
     t = st[r, S_TIME]
-    horizon = par[r, P_NH] * par[r, P_DT]
+    cap = horizon(par, r)
     ground = int(par[r, P_SLIP]) != 0
     m = knots_num(par, r)
     lo = int(st[r, S_KNOT_LO + j])
@@ -163,14 +163,23 @@ def contact_window(par: Rows, st: Rows, dq: Hints, r: int, col: int, head: Signa
         if pos != newest:
             s1 = st[r, kb + KNOT_SIZE * wrap(pos + 1, m) + K_S]
         tau0, start = _interpolate(st, r, head, kb, pos, newest, j, (thr - s0) / (s1 - s0), m, t, ground)
-        if tau0 >= t - horizon:
+        if tau0 >= t - cap:
             return tau0, start
     # No exit after t - T_h: the window is the horizon (Decision 4), or reaches the oldest knot.
     t0 = st[r, kb + KNOT_SIZE * lo + K_T]
     f = f64(0.0)
-    if t0 < t - horizon:
+    if t0 < t - cap:
         t1 = t
         if lo != newest:
             t1 = st[r, kb + KNOT_SIZE * wrap(lo + 1, m) + K_T]
-        f = (t - horizon - t0) / (t1 - t0)
+        f = (t - cap - t0) / (t1 - t0)
     return _interpolate(st, r, head, kb, lo, newest, j, f, m, t, ground)
+
+
+@wp.func
+def contact_window(par: Rows, st: Rows, dq: Hints, r: int, head: Signals, diag: Rows):
+    """Section 5, the contact window of every cell column (``physics.window.contact_window``): the
+    signals at its window start (``window_start``), column ``col``'s into diag at ``window_adr``."""
+    for col in range(int(par[r, P_COL_NUM])):
+        tau0, start = window_start(par, st, dq, r, col, head)
+        put_signals(diag, r, window_adr(par, r, col), start)

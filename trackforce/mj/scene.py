@@ -219,10 +219,13 @@ def add_vehicle(spec: mujoco.MjSpec, vehicle="paper", prefix: str = "", pos=(0.0
         child.joint("slide_x").axis = [c, -s, 0]
         child.joint("slide_y").axis = [s, c, 0]
     options = dict(history=history, slip=slip, slip_speed_eps=slip_speed_eps, load_iterations=load_iterations)
-    sizes = _plugin_sizes(child, spec, prefix, options, plugin)        # raises before the scene changes
+    bare = body == "3d" and not plugin        # the 3-D body's force stage is not wired yet: its bodies alone
+    sizes = None if bare else _plugin_sizes(child, spec, prefix, options, plugin)   # raises before the scene changes
     frame = spec.worldbody.add_frame(pos=[float(pos[0]), float(pos[1]), 0.0])
     with mujoco_warnings.recording():          # MuJoCo's notes as Python warnings only: no MUJOCO_LOG.TXT
         spec.attach(child, frame=frame, prefix=prefix)
+    if bare:
+        return prefix
     from .plugin import attach
 
     attach(spec, prefix, sensor=sensor, sizes=sizes, plugin=plugin, **options)

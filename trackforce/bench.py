@@ -66,7 +66,7 @@ PAIRED = {  # figure: the bare loop it is timed next to (same kind of loop)
 RATIOS = {  # the goals of issues #6 and #12, as ratios of the timings
     "plugin_over_bare_nstep": ("plugin_nstep_us", "bare_nstep_us"),                      # <= 1.3
     "plugin_over_bare_python_loop": ("plugin_python_loop_us", "bare_python_loop_us"),    # <= 1.3
-    "material_over_paper": ("material_nstep_us", "plugin_nstep_us"),                     # <= 1.5
+    "material_over_paper": ("material_nstep_us", "plugin_nstep_us"),                     # <= 1.1 (#23)
     "wheels_over_compiled": ("wheel_workaround_us", "plugin_nstep_us"),                  # >= 4
 }
 
@@ -271,7 +271,7 @@ def report(res) -> str:
     lines.append("ratios (medians of the per-round ratios):")
     lines.append(f"plugin / bare, mj_step(nstep)   {r('plugin_over_bare_nstep'):.2f}  (goal <= 1.3)")
     lines.append(f"plugin / bare, Python loop      {r('plugin_over_bare_python_loop'):.2f}  (goal <= 1.3)")
-    lines.append(f"material / paper                {r('material_over_paper'):.2f}  (goal <= 1.5)")
+    lines.append(f"material / paper                {r('material_over_paper'):.2f}  (goal <= 1.1)")
     if res.get("wheels_over_compiled"):
         lines.append(f"wheel workaround / plugin       {r('wheels_over_compiled'):.2f}  (goal >= 4)")
     lines.append(f"rollout, two threads over one   {r('rollout_speedup_2_threads'):.2f}  (goal >= 1.8)")

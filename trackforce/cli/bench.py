@@ -17,7 +17,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
         description="Time, in one process and as medians of repeated runs, bare mj_step of the "
                     "paper's hull in a Python and a compiled loop, a trackforce step in both "
                     "loops (paper and material models), the usual wheel workaround, the batch "
-                    "throughput on two threads over one, and the history memory per vehicle.")
+                    "throughput on two threads over one, the history memory per vehicle, and the "
+                    "3-D hull beside MuJoCo's surfacevel tank on flat ground and on bumps.")
     bench.add_argument("--json", action="store_true",
                        help="print only the JSON object of the figures on stdout (the table goes "
                             "to stderr)")

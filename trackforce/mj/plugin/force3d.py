@@ -24,8 +24,9 @@ import math
 from numba import njit
 
 from ...physics import hull3d, outputs, step
-from ...physics.layout import (CONTACT_C, CONTACT_F, CONTACT_FR, CONTACT_INVK, CONTACT_MN, CONTACT_MU, CONTACT_N,
-                               G_F1, G_F2, G_PULL, G_STATUS, NOSEC_C, NOSEC_F, NOSEC_LOAD, NOSEC_MU, NOSEC_N, NOSES,
+from ...physics.layout import (CONTACT_C, CONTACT_F, CONTACT_FR, CONTACT_INVK, CONTACT_MU, CONTACT_N,
+                               G_F1, G_F2, G_FXB, G_FYB, G_FZB, G_MXB, G_MYB, G_MZ, G_PULL, G_STATUS, NOSEC_C,
+                               NOSEC_LOAD, NOSEC_MU, NOSEC_N, NOSES,
                                P_FR, P_K, P_MU, P_RS, P_SENSOR, SHOE_LOAD, SIG_PSI, contact_adr,
                                head_adr, nose_adr, shoe_adr, shoes_num, wheels_num)
 from ...physics.ptr import address, f64_ptr, i32_ptr
@@ -106,34 +107,17 @@ def _clear(d, p, par):
 def _apply(d, p, par, diag, o, rm):
     """The evaluation's forces into MuJoCo (world frame). A road wheel moves relative to the hull
     only along its slide, so a force F at a point c of the wheel is the same generalised force as
-    F at c on the hull plus F . z (the slide's axis, the hull's z) on the slide: every shoe's force
-    and moment and every nose's force go into the force body's ``xfrc_applied`` row (one wrench
-    about its centre of mass, for MuJoCo to apply), and each slide's part, with the tension's pull
-    on the end wheels towards the hull (internal: it acts on the slide alone), added to the
-    slide's ``qfrc_passive``."""
+    F at c on the hull plus F . z (the slide's axis, the hull's z) on the slide: the wrench of
+    every shoe's and nose's force (``hull3d.hull_wrench``, about the hull's origin ``o``) goes into
+    the force body's ``xfrc_applied`` row, moved to the force body's centre of mass where MuJoCo
+    applies it, and each slide's part, with the tension's pull on the end wheels towards the hull
+    (internal: it acts on the slide alone), is added to the slide's ``qfrc_passive``."""
     ntot = shoes_num(par)
     n1 = wheels_num(par, 0)
     wheels = int(p[PAR_WHEEL_ADR])
-    xipos = f64_ptr(pointer_at(d, _D_XIPOS))
     qfrc = f64_ptr(pointer_at(d, _D_QFRC_PASSIVE))
-    oc, of, on, omn = contact_adr(par, CONTACT_C), contact_adr(par, CONTACT_F), contact_adr(par, CONTACT_N), \
-        contact_adr(par, CONTACT_MN)
-    body = int(p[PAR_BODY])
-    hx, hy, hz = xipos[3 * body], xipos[3 * body + 1], xipos[3 * body + 2]
-    fx = fy = fz = tx = ty = tz = 0.0           # the hull's wrench about the force body's xipos, hull frame
-    px, py, pz = hx - o[0], hy - o[1], hz - o[2]
-    px, py, pz = (rm[0] * px + rm[3] * py + rm[6] * pz, rm[1] * px + rm[4] * py + rm[7] * pz,
-                  rm[2] * px + rm[5] * py + rm[8] * pz)
+    ofz = contact_adr(par, CONTACT_F) + 2 * ntot
     for k in range(ntot):
-        gx, gy, gz = diag[of + k], diag[of + ntot + k], diag[of + 2 * ntot + k]
-        rx, ry, rz = diag[oc + k] - px, diag[oc + ntot + k] - py, diag[oc + 2 * ntot + k] - pz
-        mn = diag[omn + k]
-        fx += gx
-        fy += gy
-        fz += gz
-        tx += ry * gz - rz * gy + mn * diag[on + k]
-        ty += rz * gx - rx * gz + mn * diag[on + ntot + k]
-        tz += rx * gy - ry * gx + mn * diag[on + 2 * ntot + k]
         pull = 0.0                             # the tensions' pulls on the end wheels
         if k == 0:
             pull = diag[G_PULL]
@@ -143,21 +127,15 @@ def _apply(d, p, par, diag, o, rm):
             pull = diag[G_PULL + 2]
         elif k == ntot - 1:
             pull = diag[G_PULL + 3]
-        qfrc[int(p[wheels + WHEEL_ROW * k + WHEEL_DOF])] += gz + pull
-    nc, nf = nose_adr(par, NOSEC_C), nose_adr(par, NOSEC_F)
-    for k in range(NOSES):
-        gx, gy, gz = diag[nf + k], diag[nf + NOSES + k], diag[nf + 2 * NOSES + k]
-        rx, ry, rz = diag[nc + k] - px, diag[nc + NOSES + k] - py, diag[nc + 2 * NOSES + k] - pz
-        fx += gx
-        fy += gy
-        fz += gz
-        tx += ry * gz - rz * gy
-        ty += rz * gx - rx * gz
-        tz += rx * gy - ry * gx
+        qfrc[int(p[wheels + WHEEL_ROW * k + WHEEL_DOF])] += diag[ofz + k] + pull
+    body = int(p[PAR_BODY])
+    xipos = f64_ptr(pointer_at(d, _D_XIPOS))
+    ax, ay, az = xipos[3 * body] - o[0], xipos[3 * body + 1] - o[1], xipos[3 * body + 2] - o[2]
+    fx, fy, fz = _to_world(rm, diag[G_FXB], diag[G_FYB], diag[G_FZB])
+    mx, my, mz = _to_world(rm, diag[G_MXB], diag[G_MYB], diag[G_MZ])
     w = _wrench(d, body)
-    w[0], w[1], w[2] = _to_world(rm, fx, fy, fz)
-    w[3], w[4], w[5] = _to_world(rm, tx, ty, tz)
-
+    w[0], w[1], w[2] = fx, fy, fz
+    w[3], w[4], w[5] = mx - (ay * fz - az * fy), my - (az * fx - ax * fz), mz - (ax * fy - ay * fx)
 
 @njit(cache=True)
 def _write_row(d, p, par, diag, row, t, o, rm, vx, vy, vz, om, r_s):

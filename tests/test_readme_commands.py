@@ -25,7 +25,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 READMES = ("README.md", "examples/README.md", "examples/fit/README.md", "tools/wheel_workaround/README.md")
 NOT_RUN = ("python -m pip install", "python -m pytest")
-LONG = ("trackforce bench", "--backend ray", "tests/test_wheel_workaround.py")
+LONG = ("trackforce bench", "--backend ray", "--backend warp", "tests/test_wheel_workaround.py")
 LONG_VARIABLE = "TRACKFORCE_LONG"
 
 

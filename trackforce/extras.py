@@ -9,6 +9,7 @@ anything runs or is written.
 | plot | matplotlib | ``summary.png`` of ``sweep --plot``, ``fit.png`` of ``fit --report`` |
 | ray | ray | ``sweep --backend ray`` |
 | fit | scipy | ``fit`` |
+| warp | warp-lang, mujoco-warp | ``sweep --backend warp``, ``bench --warp``, ``trackforce.warp`` (checked there: ``WarpUnavailable``) |
 
 Each check imports the package (a broken install fails here, not after the work is done); the
 callers turn ``ExtraMissing`` into their own bad-input error (exit status 2), one line naming the

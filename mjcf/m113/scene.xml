@@ -129,6 +129,6 @@
     <plugin instance="tf_plugin" name="tf_outputs" />
   </sensor>
   <custom>
-    <numeric name="tf_par" size="576" />
+    <numeric name="tf_par" size="574" />
   </custom>
 </mujoco>

@@ -131,6 +131,6 @@
     <plugin instance="tf_plugin" name="tf_outputs" />
   </sensor>
   <custom>
-    <numeric name="tf_par" size="1016" />
+    <numeric name="tf_par" size="1014" />
   </custom>
 </mujoco>

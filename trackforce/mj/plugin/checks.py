@@ -19,7 +19,7 @@ from ...physics.ptr import address, f64_ptr, i32_ptr
 from . import fields, mjplugin
 from ...physics.outputs import BASE_COLUMNS
 from .fields import DATA, MODEL, OPTION
-from .force import WRENCH_SIZE, clear_rows, wrench_row
+from .force import WRENCH_SIZE, clear_force, wrench_row
 from .layout import (FORMAT, INSTANCE_SUFFIX, PAR_BODY, PAR_FORMAT, PAR_GRAVITY, PAR_HEADER, PAR_HULL,
                      PAR_INTEGRATOR, PAR_NBODY, PAR_NNUMERICDATA, PAR_NQ, PAR_NSITE, PAR_NU, PAR_NV, PAR_ROW_ADR,
                      PAR_ROW_NUM, PAR_SPROCKET, PAR_STATUS_COLUMN, PAR_SUFFIX, PAR_TIMESTEP, PAR_WARNED, PAR_WATCH_ADR,
@@ -207,7 +207,7 @@ def refuse(m, d, name, st, p, code):
             log_refusal(name, code)
         return
     if p[PAR_NBODY] == size_at(m, _M_NBODY) and 0 <= p[PAR_BODY] < p[PAR_NBODY]:
-        clear_rows(d, p)
+        clear_force(d, p)
     if p[PAR_WARNED] != code:
         p[PAR_WARNED] = code             # the model's own block: a flag, the same from any thread
         log_refusal(name, code)

@@ -33,9 +33,9 @@ from ...physics.ptr import address, f64_ptr, i32_ptr
 from . import fields
 from .fields import DATA
 from .contacts import read_contacts
-from .force3d import clear_3d, force_stage_3d
-from .layout import (PAR_ACTUATOR, PAR_BODY, PAR_CACHE_ADR, PAR_CONTACT_NUM, PAR_DIAG_NUM, PAR_DOF, PAR_HEADER,
-                     PAR_HISTORY_ADR, PAR_KERNEL_ADR, PAR_QPOS, PAR_ROW_ADR, PAR_SENSED, PAR_SPROCKET, Status)
+from .force3d import force_stage_3d
+from .layout import (PAR_ACTUATOR, PAR_BODY, PAR_CACHE_ADR, PAR_DIAG_NUM, PAR_DOF, PAR_HISTORY_ADR, PAR_KERNEL_ADR,
+                     PAR_CONTACT_NUM, PAR_QPOS, PAR_ROW_ADR, PAR_SENSED, PAR_SPROCKET, Status)
 from .raw import mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at, size_at
 
 fields.require("mjData", {"time": "mjtNum", "qpos": "mjtNum*", "qvel": "mjtNum*", "ctrl": "mjtNum*",
@@ -64,18 +64,6 @@ def clear_force(d, p):
     row = wrench_row(d, int(p[PAR_BODY]))
     for k in range(WRENCH_SIZE):
         row[k] = 0.0
-
-
-@njit(cache=True)
-def clear_rows(d, p):
-    """Zero every ``xfrc_applied`` row the force stage writes for the vehicle of block ``p``: the
-    force body's, and a 3-D hull's wheels' (``force3d.clear_3d``) when ``p`` holds its kernel
-    parameters. For a refusal: no force is left from an earlier evaluation."""
-    kernel = int(p[PAR_KERNEL_ADR])
-    if kernel >= PAR_HEADER and int(f64_ptr(address(p) + 8 * kernel)[P_BODY]) == BODY_3D:
-        clear_3d(d, p, f64_ptr(address(p) + 8 * kernel))
-    else:
-        clear_force(d, p)
 
 
 @njit(cache=True)

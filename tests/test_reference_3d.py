@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from conftest import make_paper_vehicle
@@ -282,6 +282,26 @@ def test_on_level_ground_sliding_it_is_the_planar_model(slip):
         np.testing.assert_allclose(b["contact_force"][:, 2], 0.0, atol=1e-12)
 
 
+@settings(max_examples=80, deadline=None)
+@given(slip=st.sampled_from(["paper", "material"]), vx=st.floats(-6.0, 6.0), vy=st.floats(-3.0, 3.0),
+       wz=st.floats(-1.5, 1.5), vt1=st.floats(-9.0, 9.0), vt2=st.floats(-9.0, 9.0))
+def test_on_level_ground_any_steady_slide_is_the_planar_model(slip, vx, vy, wz, vt1, vt2):
+    """The same at random steady states (section 5's pre-history) whose every cell slips faster
+    than 2.5 m/s: shoe forces to 1e-9 of mu m g, slip displacements to 1e-12 m."""
+    v, eps, terrain = VEHICLES[0], 5e-5, Terrain(0.8, 0.06, 0.04)
+    c = ref.cells(v)
+    assume(np.min(np.hypot(vx - c.yc * wz - np.array([vt1, vt2])[c.track], vy + c.xc * wz)) > 2.5)
+    _, kernel = pair(v, slip, eps, history=30.0, terrain=terrain)
+    p = Kernel(v, terrain, Options(slip=slip, slip_speed_eps=eps, history=30.0), kernel.dt).eval(
+        0.0, vx, vy, wz, vt1, vt2)
+    shoes = tuple(ref.Contact(0.0, (x, y, -v.cog_height), (0.0, 0.0, 1.0)) for x, y in shoe_places(v))
+    noses = tuple(ref.Contact(0.0, q, (0.0, 0.0, 1.0)) for q in nose_places(v))
+    b = kernel.evaluate(level(ref.Hull3d(0.0, (vx, vy, 0.0), (0.0, 0.0, wz), (vt1, vt2), shoes, noses), p["P"]))
+    np.testing.assert_allclose(b["j"], p["j"], rtol=1e-12, atol=1e-12)
+    for q in ("Qx", "Qy", "Mz"):
+        np.testing.assert_allclose(b[q], p[q], rtol=RTOL, atol=RTOL * scale(v))
+
+
 @pytest.mark.parametrize("slip", ["paper", "material"])
 def test_at_zero_slip_speed_the_force_is_along_the_slip_displacement(slip):
     """A turn with slip, then the hull at exactly the tracks' common speed, no turning: every
@@ -314,8 +334,9 @@ def test_at_zero_slip_speed_the_force_is_along_the_slip_displacement(slip):
         [sh.terrain.shear_modulus for sh in still.shoes])[cells.shoe]), rtol=1e-13)   # |u| = s(j), Eq. 56
 
 
-def test_memory_is_one_step():
-    """The memory is one step old: evaluating at another time would integrate the wrong interval."""
+def test_the_twin_rejects_what_it_cannot_evaluate():
+    """The memory is one step old (evaluating at another time would integrate the wrong interval),
+    dt is a step, and a hull names a contact for every shoe."""
     v = VEHICLES[0]
     model, _ = pair(v, "paper", 0.0169)
     hull = trajectory(v, "turn", 1, model.dt, 1)[0]
@@ -325,3 +346,5 @@ def test_memory_is_one_step():
                                                   hull.noses))
     with pytest.raises(ValueError, match="dt must be"):
         ref.Model3d.of(v, model.options, 0.0, model.noses)
+    with pytest.raises(ValueError, match="hull.shoes must hold 10 contacts"):
+        ref.evaluate_3d(model, None, ref.Hull3d(hull.t, hull.v, hull.w, hull.Vt, hull.shoes[:9], hull.noses))

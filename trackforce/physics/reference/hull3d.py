@@ -34,13 +34,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..params import Noses, Options, Terrain, Vehicle
+from ..params import NOSE_NAMES, Noses, Options, Terrain, Vehicle
 from ..stability import default_slip_speed_eps
 from .displacement import slip_displacement
 from .kinematics import Cells, cells, ground_vector, slip_velocity
 from .loads import track_tensions
 from .shear import ShoeForces
-from .window import KnotRule, Sample, contact_window, next_sample, steady_knots, steady_sample
+from .window import TIME_TOL, KnotRule, Sample, contact_window, next_sample, steady_knots, steady_sample
 
 J_ZERO = 1e-12
 """[m] a slip displacement below this has no direction (its shear factor is ~1e-11 anyway)."""
@@ -305,6 +305,10 @@ def evaluate_3d(model: Model3d, memory: Memory3d | None, hull: Hull3d) -> tuple[
     with section 5's steady pre-history of the hull's hull-frame motion, in its plane from
     psi~ = X~ = Y~ = 0). Returns the outputs and the memory for the next step."""
     v, o, c = model.vehicle, model.options, model.cells
+    if len(hull.shoes) != v.right.n + v.left.n or len(hull.noses) != len(NOSE_NAMES):
+        raise ValueError(f"reference.evaluate_3d: hull.shoes must hold {v.right.n + v.left.n} contacts (right track "
+                         f"front to rear, then left) and hull.noses {len(NOSE_NAMES)} ({', '.join(NOSE_NAMES)}); got "
+                         f"{len(hull.shoes)} and {len(hull.noses)}")
     (vx, vy, _), (wx, wy, wz) = hull.v, hull.w          # vz moves only the noses (nose_forces)
     velocity = (vx, vy, *hull.Vt)
     if memory is None:
@@ -312,7 +316,7 @@ def evaluate_3d(model: Model3d, memory: Memory3d | None, hull: Hull3d) -> tuple[
         knots = steady_knots(model.rule, o.slip, hull.t, 0.0, 0.0, 0.0, vx, vy, wz, hull.Vt)
         traction = (0.0, 0.0)
     else:
-        if abs(hull.t - memory.last.t - model.dt) > 1e-6 * model.dt:
+        if abs(hull.t - memory.last.t - model.dt) > TIME_TOL * model.dt:
             raise ValueError(f"reference.evaluate_3d: hull.t = {hull.t!r} s must be one step (dt = {model.dt:g} s) "
                              f"after the memory's {memory.last.t!r} s; pass memory=None to start again")
         now = next_sample_3d(o.slip, memory.last, memory.velocity, memory.omega, hull.t, velocity, wz)

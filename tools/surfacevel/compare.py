@@ -2,6 +2,8 @@
 
     python tools/surfacevel/compare.py             # the markdown table (about 3 minutes)
     python tools/surfacevel/compare.py --json      # the same figures as JSON
+    python tools/surfacevel/compare.py --short     # the main figures in 15 lines
+    python tools/surfacevel/compare.py --from-json res.json --short    # an earlier --json run, formatted
 
 Both vehicles run the examples' setups (rigs.py): the hull (the paper vehicle, ``[vehicle] body =
 "3d"``, MODEL.md section 13) built by the scenario runner's ``prepare`` from the example's TOML,
@@ -271,18 +273,50 @@ def table(res: dict) -> str:
               f"ratio {c['plugin3d_over_surfacevel_hfield']:.2f} (goal ≤ 1.2)")]
     lines = ["| | trackforce 3-D hull | surfacevel tank | notes |", "|---|---:|---:|---|"]
     lines += ["| " + " | ".join(row if len(row) > 1 else (row[0], "", "", "")) + " |" for row in rows]
-    return "\n".join(lines + ["", *NOTES])
+    return "\n".join(lines + [""] + [f"* {note}" for note in NOTES])
+
+
+def short_table(res: dict) -> str:
+    """The table's main figures in 15 lines (for the project's README)."""
+    s, r, p, b, k, c = (res[key] for key in ("step_steer", "ramp", "park", "bumps", "kerb", "cost"))
+    held = [g for g in p if "creep" in p[g]["hull"]]
+    steep = next(g for g in p if "accel" in p[g]["hull"])
+
+    def parks(n):
+        return ", ".join(_mm(p[g][n]["creep"]) + (f" ({_mm(p[g][n]['late'])} at {LONG - CREEP:g}–{LONG:g} s)"
+                                                   if n == "hull" and p[g][n]["window"][0] != SETTLE else "") for g in held)
+    rows = [(f"step steer, yaw rate over t > {STEP_STEER_LATE:g} s: mean (min … max), °/s "
+             f"(trackforce planar: {s['planar']['mean']:.1f})",
+             *(f"{s[n]['mean']:.1f} ({_span(s[n]['min'], s[n]['max'])})" for n in ("hull", "tank"))),
+            (f"step steer, yaw at 12 s, ° (planar: {s['planar']['yaw']:.1f})", *(f"{s[n]['yaw']:.1f}" for n in ("hull", "tank"))),
+            (f"{RAMP_DEG:g}° ramp at {RAMP_SPEED:g} m/s: speed along it, m/s; pitch, °",
+             *(f"{r[n]['speed']:.2f}; {r[n]['pitch']:.1f}" for n in ("hull", "tank"))),
+            (f"stopped on the {RAMP_DEG:g}° ramp: creep, mm/s", _mm(r["hull"]["creep"]), _mm(r["tank"]["creep"])),
+            (f"parked on {', '.join(g + '°' for g in held)}: creep over {SETTLE:g}–{SETTLE + CREEP:g} s, mm/s", parks("hull"), parks("tank")),
+            (f"parked on {steep}°: slides at, m/s² (g (sin θ − μ cos θ) = {p[steep]['coulomb']:.3f})",
+             f"{p[steep]['hull']['accel']:.2f}", f"{p[steep]['tank']['accel']:.2f}"),
+            (f"±0.1 m bumps at {BUMPS_SPEED:g} m/s: forward speed, m/s", *(f"{b[n]['speed']:.2f}" for n in ("hull", "tank"))),
+            ("bumps: total normal force / m g, mean, peak", *(f"{b[n]['fn_mean']:.3f}, {b[n]['fn_peak']:.2f}" for n in ("hull", "tank"))),
+            ("bumps: contacts per step, mean", *(f"{b[n]['ncon']:.1f}" for n in ("hull", "tank"))),
+            ("examples/ground/bumps.xml (8-bit PNG): peak normal force / m g",
+             *(f"{b[n]['fn_peak']:.1f}" for n in ("hull_png", "tank_png"))),
+            ("0.2 m kerb at 2 m/s", *("crosses" if k[n]["crosses"] else "stops at its face" for n in ("hull", "tank"))),
+            ("µs per step, flat (loaded machine)", f"{c['plugin3d_nstep_us']:.1f}", f"{c['surfacevel_nstep_us']:.1f}"),
+            ("µs per step, bumps (loaded machine)", f"{c['plugin3d_hfield_nstep_us']:.0f}", f"{c['surfacevel_hfield_nstep_us']:.0f}")]
+    lines = ["| | trackforce 3-D hull | surfacevel tank |", "|---|---:|---:|"]
+    return "\n".join(lines + ["| " + " | ".join(row) + " |" for row in rows])
 
 
 NOTES = (
     "Both vehicles: 13 200 kg, μ = 0.9, dt = 1 ms (Euler), the same track-speed profile set before every step; the "
     "hull's track speeds are imposed (kinematic drivetrain), the tank's are its boxes' `geom_surfacevel`: neither "
-    "has a motor or a torque limit. The tank settles 0.5 s at rest first (`peer.load`); the hull starts placed on the "
+    "has a motor or a torque limit. Every ground geom of the tank's scene has friction 0.9 (MuJoCo takes the larger of "
+    "two geoms' friction, and the examples' ground files leave theirs at MuJoCo's 1). The tank settles 0.5 s at rest first (`peer.load`); the hull starts placed on the "
     "ground at rest (the scenario runner's placement). On the grades both are released with no slip history.",
     f"Parks: in brackets, the creep over {LONG - CREEP:g}–{LONG:g} s of a vehicle still moving more than 1 cm/min "
     f"at {SETTLE + CREEP:g} s; positive is down the slope.",
-    "Bumps: the hull as `trackforce bench` builds it (`bench3d.hull3d`: dropped from 0.1 m above the ground plane "
-    f"at x = {BUMPS_X:g} m at {BUMPS_SPEED:g} m/s), the tank at the same x and speed after settling there; the "
+    "Bumps: the hull as `trackforce bench` builds it (`bench3d.hull3d`: set down with its wheels level with the bump "
+    f"crests at x = {BUMPS_X:g} m, at {BUMPS_SPEED:g} m/s), the tank at the same x and speed after settling there; the "
     "tank has no suspension, so its boxes ride the bump tops.",
 )
 """What the table's figures mean, printed under it."""
@@ -291,10 +325,16 @@ NOTES = (
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print the figures as JSON instead of the table")
+    ap.add_argument("--short", action="store_true", help="the main figures only, in 15 lines")
+    ap.add_argument("--from-json", metavar="FILE", help="format the figures of an earlier --json run instead of measuring")
     ap.add_argument("--repeats", type=int, default=5, help="rounds of the cost figures (default 5)")
     a = ap.parse_args()
-    res = measure(a.repeats)
-    print(json.dumps(res, indent=1) if a.json else table(res))
+    if a.from_json:
+        with open(a.from_json, encoding="utf-8") as f:
+            res = json.load(f)
+    else:
+        res = measure(a.repeats)
+    print(json.dumps(res, indent=1) if a.json else short_table(res) if a.short else table(res))
 
 
 if __name__ == "__main__":

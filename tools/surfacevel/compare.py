@@ -1,6 +1,6 @@
 """trackforce's 3-D hull and MuJoCo's surfacevel tank side by side, on the same manoeuvres (issue 24, item 8).
 
-    python tools/surfacevel/compare.py             # the markdown table (about 3 minutes)
+    python tools/surfacevel/compare.py             # the markdown table (2.5 minutes on a loaded 2-core machine)
     python tools/surfacevel/compare.py --json      # the same figures as JSON
     python tools/surfacevel/compare.py --short     # the main figures in 15 lines
     python tools/surfacevel/compare.py --from-json res.json --short    # an earlier --json run, formatted
@@ -260,7 +260,8 @@ def table(res: dict) -> str:
              ("contacts per step, mean (max)", *(f"{b[n]['ncon']:.1f} ({b[n]['ncon_max']})" for n in ("hull", "tank")), ""),
              ("the same on examples/ground/bumps.xml (8-bit PNG): normal force / m g, mean, peak",
               *(f"{b[n]['fn_mean']:.3f}, {b[n]['fn_peak']:.1f}" for n in ("hull_png", "tank_png")),
-              "its 0.8 mm steps catch the tank's box corners"),
+              f"the same surface in 0.8 mm steps; 99th percentile {b['hull_png']['fn_p99']:.2f} (hull), "
+              f"{b['tank_png']['fn_p99']:.2f} (tank)"),
              ("**0.2 m kerb at 2 m/s** (examples/kerb.toml)",),
              ("crosses it", *(f"yes: x = {k[n]['x']:.1f} m at {KERB_S:g} s, pitch up to {k[n]['pitch_max']:.1f}°" if k[n]["crosses"]
                               else f"no: stopped at its face, x = {k[n]['x']:.2f} m" for n in ("hull", "tank")),

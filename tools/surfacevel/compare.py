@@ -1,6 +1,6 @@
 """trackforce's 3-D hull and MuJoCo's surfacevel tank side by side, on the same manoeuvres (issue 24, item 8).
 
-    python tools/surfacevel/compare.py             # the markdown table (2.5 minutes on a loaded 2-core machine)
+    python tools/surfacevel/compare.py             # the markdown table (1.5-2.5 minutes on a loaded 2-core machine)
     python tools/surfacevel/compare.py --json      # the same figures as JSON
     python tools/surfacevel/compare.py --short     # the main figures in 15 lines
     python tools/surfacevel/compare.py --from-json res.json --short    # an earlier --json run, formatted

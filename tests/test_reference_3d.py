@@ -150,7 +150,8 @@ def test_the_kernel_is_its_twin_on_random_states(data, vehicle, slip, v_eps, ste
 def trajectory(vehicle, kind: str, seed: int, dt: float, steps: int):
     """``steps`` states dt [s] apart along a smooth random manoeuvre: a turn with pitch and roll
     oscillations (``turn``), a track running backwards through zero (``reversal``), a pivot, or
-    a stop: the tracks at exactly zero from 0.2 s while the hull slides to rest at 0.45 s (``stop``). Loads
+    a stop: the tracks at exactly zero from 0.2 s while the hull slides to rest at 0.45 s (``stop``),
+    or to a creep at 0.1 mm/s (``creep``). Loads
     breathe by 30 %, normals tilt, a shoe leaves the ground now and then, noses touch down."""
     rng = np.random.default_rng(seed)
     h = vehicle.cog_height
@@ -170,9 +171,9 @@ def trajectory(vehicle, kind: str, seed: int, dt: float, steps: int):
             vt = [speed * (1.0 - 2.5 * t / (steps * dt)), speed]
         elif kind == "pivot":
             vt = [2.0 * min(t / 0.1, 1.0), -2.0 * min(t / 0.1, 1.0)]
-        elif kind == "stop":
-            vt = [max(speed * (1.0 - t / 0.2), 0.0)] * 2
-        ramp = max(1.0 - t / 0.45, 0.0) if kind == "stop" else 1.0
+        elif kind in ("stop", "creep"):
+            vt = [max(speed * (1.0 - t / 0.2), 1e-4 if kind == "creep" else 0.0)] * 2
+        ramp = max(1.0 - t / 0.45, 1e-4 / speed if kind == "creep" else 0.0) if kind in ("stop", "creep") else 1.0
         v = ramp * np.array([0.5 * (vt[0] + vt[1]) + 0.2 * wob, 0.15 * math.cos(5 * t), 0.05 * wob])
         w = ramp * np.array([0.3 * math.sin(9 * t), 0.4 * math.cos(7 * t), (vt[0] - vt[1]) / 2.24 * 0.8])
         shoes = tuple(ref.Contact(0.0 if (n // 40 + k) % 7 == 0 else base[k] * (1 + 0.3 * math.sin(11 * t + phase[k, 0])),
@@ -206,6 +207,22 @@ def test_the_kernel_is_its_twin_along_a_trajectory(kind, slip, vehicle, seed):
         assert_same(v, a, b, n)
     if kind == "stop":                                   # the hold acted: slip below v_eps, j > 0
         assert np.all(np.hypot(a.Vsx, a.Vsy) < model.v_eps) and np.all(a.j > 1e-3)
+
+
+def test_a_creeping_track_keeps_its_window_whatever_the_horizon():
+    """Section 13: no horizon, knots by travel alone. A track creeping at 0.1 mm/s for 1.4 s
+    with T_h = 0.5 s: its ring (sized by the contact span, not by T_h) never fills, and every
+    window and force is still the twin's, which keeps every knot (with knots in time every
+    T_h/120 and a ring of N + 2, it filled after 1 s and capped the rear cells' windows)."""
+    v = VEHICLES[0]
+    model, kernel = pair(v, "paper", 0.0169, history=0.5)
+    memory = None
+    for n, hull in enumerate(trajectory(v, "creep", 8, model.dt, 700)):
+        a, memory = ref.evaluate_3d(model, memory, hull)
+        b = kernel.evaluate(hull)
+        assert b["status"] == 0 and b["knots"] < b["knot_cap"], n
+        assert_same(v, a, b, n)
+    assert b["knot_cap"] > model.rule.horizon / model.dt + 2
 
 
 # --------------------------------------------------------------------------------------------

@@ -47,7 +47,7 @@ def flat_parameters(vehicle: Vehicle, terrain: Terrain, options: Options, dt: fl
     par[P_PL], par[P_PW], par[P_KX], par[P_KY] = vehicle.shoe_length, vehicle.shoe_width, kx, ky
     par[P_SLIP] = SLIP_MODELS.index(options.slip)
     par[P_NH] = history_samples(options.history, dt)
-    par[P_KNOT_CAP] = history_knots(options.history, dt)
+    par[P_KNOT_CAP] = history_knots(options.history, dt, noses is not None)
     par[P_KNOT_DT] = knot_interval(options.history, dt)
     par[P_ITER] = options.load_iterations
     for j, tr in enumerate(vehicle.tracks):

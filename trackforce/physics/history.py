@@ -141,14 +141,15 @@ def _trim(par, st, j, t, s_now):
 @njit(cache=True, error_model="numpy")
 def _knot_due(par, st, j, t, s):
     """The knot rule: the step at time t with travel s [m] is a knot of track j if the track has
-    travelled delta_j since its newest knot, or dt_max has passed since it (for the 3-D hull only
-    if the track has moved since: a stopped track keeps its knots, section 13)."""
+    travelled delta_j since its newest knot, or (the planar hull only) dt_max has passed since it.
+    The 3-D hull has no horizon (section 13), which is what the knots in time are for: its knots
+    come by travel alone, so a parked or creeping track keeps the knots its material touched down
+    at (with knots in time a track creeping at 1e-6 m/s filled its ring in 142 s, and its rear
+    cells' slip displacement stopped growing)."""
     k = knots_adr(par, j) + KNOT_SIZE * _newest(st, j, knots_num(par))
-    travelled = abs(s - st[k + K_S])
-    if travelled >= par[P_KNOT_DS + j]:
+    if abs(s - st[k + K_S]) >= par[P_KNOT_DS + j]:
         return True
-    late = t - st[k + K_T] >= par[P_KNOT_DT] - TIME_TOL * par[P_DT]
-    return late and (travelled > 0.0 or int(par[P_BODY]) != BODY_3D)
+    return int(par[P_BODY]) != BODY_3D and t - st[k + K_T] >= par[P_KNOT_DT] - TIME_TOL * par[P_DT]
 
 
 # ------------------------------------------------------------------------------------------

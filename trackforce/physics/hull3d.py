@@ -32,8 +32,8 @@ Decisions of section 13, made here:
   The first term keeps §6's damper mu P / v_eps near zero slip, so the explicit step's stability
   bound is unchanged, and |unit force| <= s still (a convex mix of two unit vectors).
 * **No horizon.** The 3-D hull's windows are found in track travel only (``window.horizon``),
-  and a stopped track adds no knots in time (``history``): the window of a parked track reaches
-  back to when its material touched down. With §5's T_h cap a parked vehicle's slip
+  and its knots come by travel alone, none in time (``history``): the window of a parked or
+  creeping track reaches back to when its material touched down. With §5's T_h cap a parked vehicle's slip
   displacement would be its creep over the last T_h, so it would creep at j_hold / T_h.
 * **Loads, not load transfer.** Section 8's loads are not computed: P_ij is the normal force of
   wheel ij's contacts, so load transfer comes from the sprung hull's own pitch and roll.

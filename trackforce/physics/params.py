@@ -274,12 +274,18 @@ def history_samples(history: float, dt: float) -> int:
     return max(2, int(math.floor(history / dt + 1e-9)))
 
 
-def history_knots(history: float, dt: float) -> int:
+def history_knots(history: float, dt: float, body_3d: bool = False) -> int:
     """Knots the history holds per track: a contact span's worth (HISTORY_SPAN_KNOTS, plus the
     knot beyond each end and HISTORY_SPARE for travel back and forth), the sparse ones in time
     over the horizon (HISTORY_TIME_KNOTS), and never more than the N + 2 that N steps can make.
-    It depends on neither the vehicle nor (beyond that last bound) the time step."""
+    It depends on neither the vehicle nor (beyond that last bound) the time step.
+
+    The 3-D hull (``body_3d``, MODEL.md section 13) has no horizon and makes knots by travel
+    only, so N does not bound its knots: it holds the same number whatever T_h (at T_h = 0.5 s
+    and dt = 2 ms, N + 2 = 252 knots filled in 2.6 m of travel and capped the rear cells' windows)."""
     per_span = HISTORY_SPAN_KNOTS + math.ceil(HISTORY_SPARE * HISTORY_SPAN_KNOTS) + 4
+    if body_3d:
+        return per_span + HISTORY_TIME_KNOTS + 2
     return min(history_samples(history, dt) + 2, per_span + HISTORY_TIME_KNOTS + 2)
 
 

@@ -127,8 +127,8 @@ def _trim(par: Rows, st: Rows, r: int, j: int, t: f64, s_now: f64):
 
 @wp.func
 def _knot_due(par: Rows, st: Rows, r: int, j: int, t: f64, s: f64) -> bool:
-    """The knot rule: travelled delta_j since the newest knot, or dt_max has passed since it (for
-    the 3-D hull only if the track has moved since: a stopped track keeps its knots)."""
+    """The knot rule: travelled delta_j since the newest knot, or (the planar hull only) dt_max
+    has passed since it (``physics.history._knot_due``: the 3-D hull's knots come by travel alone)."""
     m = knots_num(par, r)
     newest = wrap(int(st[r, S_KNOT_LO + j]) + int(st[r, S_KNOT_NUM + j]) - 1, m)
     k = knots_adr(par, r, j) + KNOT_SIZE * newest
@@ -136,7 +136,7 @@ def _knot_due(par: Rows, st: Rows, r: int, j: int, t: f64, s: f64) -> bool:
     if travelled >= par[r, P_KNOT_DS + j]:
         return True
     late = t - st[r, k + K_T] >= par[r, P_KNOT_DT] - f64(TIME_TOL) * par[r, P_DT]
-    return late and (travelled > f64(0.0) or int(par[r, P_BODY]) != BODY_3D)
+    return late and int(par[r, P_BODY]) != BODY_3D
 
 
 @wp.func

@@ -22,7 +22,7 @@ are the outputs (``Outputs3d``) and the memory one step to the next (``Memory3d`
 
 Section 13's decisions (``physics.hull3d`` says why): below v_eps the shear turns towards the
 slip displacement (``holding_shear``); the windows are found in track travel only, never capped
-at T_h, and a stopped track adds no knots in time (``knot_due_3d``; T_h only sets how far back
+at T_h, and knots come by travel alone, none in time (``knot_due_3d``; T_h only sets how far back
 the steady pre-history of section 5, Decision 3, reaches); the loads P_ij are inputs (the
 contacts' normal forces), so section 8 gives only the tensions.
 """
@@ -177,9 +177,9 @@ def next_sample_3d(slip: str, last: Sample, last_velocity, last_omega: float, t:
 
 def knot_due_3d(rule: KnotRule, knot: Sample, sample: Sample, j: int) -> bool:
     """Section 5's knot rule for the 3-D hull: a knot when track j has travelled delta_j since
-    ``knot``, or dt_max has passed and it has moved at all (section 13: a stopped track keeps
-    its knots, so a parked track's window reaches back to when its material touched down)."""
-    return rule.due(knot, sample, j) and sample.S[j] != knot.S[j]
+    ``knot`` (no knots in time: there is no horizon, section 13, so a parked or creeping track's
+    window reaches back to when its material touched down)."""
+    return abs(sample.S[j] - knot.S[j]) >= rule.delta[j]
 
 
 # --------------------------------------------------------------------------------------------

@@ -1,11 +1,13 @@
 """The layout a recording opens on (rerun's default blueprint), sized for a laptop screen.
 
 Top row, in two halves: the map, the paths of every vehicle seen from straight above (the
-paper's X-Y trajectories, Figs. 6b, 8 and 10b), and the 3-D view that follows the vehicle
-(``EyeControls3D(tracking_entity=...)``) from behind and above, its name stating the arrow
-scales. Bottom row: tabs of time series side by side (``PANEL_TABS``): motion (speeds and yaw
-rate; yaw angle; side-slip and curvature), loads per track, tensions and track forces, and the
-sprocket torques and powers. Each plot's legend sits in its top right corner over a band the
+paper's X-Y trajectories, Figs. 6b, 8 and 10b; over a 3-D vehicle's drawn ground), and the 3-D view that follows the vehicle
+(``EyeControls3D(tracking_entity=...)``) from behind and above (a 3-D vehicle: lower and more
+from the side, ``EYE_3D``, over its drawn ground instead of the viewer's grid), its name stating
+the arrow scales. Bottom row: tabs of time series side by side (``PANEL_TABS``): motion (speeds
+and yaw rate; yaw angle; side-slip and curvature), loads per track, tensions and track forces,
+the sprocket torques and powers, and a 3-D vehicle's body (height, roll and pitch, suspension
+deflections; the tab its recording opens on). Each plot's legend sits in its top right corner over a band the
 plot's initial y range leaves free (the curves fill the lower part), or is hidden (the names
 show on hover) when it would need more than ``LEGEND_MAX_ENTRIES`` lines. A scene with several
 vehicles gets one follow view per vehicle (tabs), one map with all of them, and panels that
@@ -36,8 +38,16 @@ PANEL_TABS = (
     ("drivetrain", (
         ("sprocket torque [N m]", ("sprocket_torque_right", "sprocket_torque_left")),
         ("sprocket power [W]", ("power_right", "power_left")))),
+    ("3-D body", (
+        ("height z [m], vertical speed vz [m/s]", ("z", "vz")),
+        ("roll, pitch [rad]", ("roll", "pitch")),
+        ("suspension deflection, right [m]", "deflection_right_"),
+        ("suspension deflection, left [m]", "deflection_left_"))),
 )
-"""(tab, ((panel title, columns), ...)): columns a tuple of names, or a prefix of numbered names."""
+"""(tab, ((panel title, columns), ...)): columns a tuple of names, or a prefix of numbered names.
+A tab or panel whose columns a run lacks is left out (the "3-D body" tab of a planar run)."""
+OPENING_TAB_3D = "3-D body"
+"""The tab a 3-D vehicle's recording opens on (a planar one opens on the first, "motion")."""
 
 SCENE_PANEL_TABS = (
     ("motion", (
@@ -60,7 +70,10 @@ LEGEND_BAND = 0.6
 0.075 per legend line: a line is about 20 px of a plot about 260 px high)."""
 FOLLOW_DISTANCE = 1.6
 """The follow view's eye: this many hull lengths behind the vehicle, half that to its right and
-0.55 of it above the ground."""
+0.55 of it above the ground (``VehicleView.eye``)."""
+EYE_3D = (-0.6, -0.9, 0.4)
+"""The follow eye of a 3-D vehicle, in follow distances: lower and more from the side, where the
+ground's profile, the hull's pitch and the wheels' travel show."""
 MAP_FOV = math.radians(55.0)
 """The viewer's vertical field of view, for the map's eye height."""
 
@@ -77,6 +90,9 @@ class VehicleView:
     bounds: tuple              # (x_min, x_max, y_min, y_max) of its ground paths [m]
     ranges: dict = field(default_factory=dict)   # column -> (min, max) of its finite values
     label: str | None = None   # the vehicle's name in a scene
+    base: float = 0.0          # m: the ground's height under the start (a 3-D vehicle's z - H)
+    grid: bool = True          # the follow view shows the viewer's grid (not over a drawn ground)
+    eye: tuple = (-1.0, -0.5, 0.55)   # the follow eye: behind, left, up [follow distances]
 
 
 def panels(tabs, vehicles) -> list:
@@ -121,17 +137,18 @@ def time_series(title: str, paths, ranges, origin: str):
 
 
 def follow_eye(v: VehicleView):
-    """Orbital eye behind, right of and above the vehicle's start, tracking its CoG point
-    (``<root>/cog``: the viewer follows an entity with something drawn, not a bare transform),
-    so it keeps that offset (in the world frame) as the vehicle moves."""
+    """Orbital eye behind, right of and above the vehicle's start (heights from the ground under
+    it, ``v.base``), tracking its CoG point (``<root>/cog``: the viewer follows an entity with
+    something drawn, not a bare transform), so it keeps that offset (in the world frame) as the
+    vehicle moves, up and down a 3-D vehicle's ground too."""
     import rerun.blueprint as rrb
 
     x, y, yaw = v.start
     d = FOLLOW_DISTANCE * v.length
     c, s = math.cos(yaw), math.sin(yaw)
-    bx, by = -d, -0.5 * d                     # body frame: behind, to the right
-    return rrb.EyeControls3D(kind="Orbital", position=[x + c * bx - s * by, y + s * bx + c * by, 0.55 * d],
-                             look_target=[x, y, 0.5], eye_up=[0.0, 0.0, 1.0],
+    bx, by, up = (d * k for k in v.eye)       # body frame: behind, to the right, above
+    return rrb.EyeControls3D(kind="Orbital", position=[x + c * bx - s * by, y + s * bx + c * by, v.base + up],
+                             look_target=[x, y, v.base + 0.5], eye_up=[0.0, 0.0, 1.0],
                              tracking_entity=f"/{v.root}/cog")
 
 
@@ -160,21 +177,23 @@ def blueprint(vehicles, scene: bool = False, extra_bounds=()):
 
     follow = [rrb.Spatial3DView(
         name=f"{v.label or 'vehicle'} (followed; {SCALES_TEXT})", origin="/world",
-        contents=["+ /world/**"], line_grid=rrb.LineGrid3D(visible=True),
+        contents=["+ /world/**"], line_grid=rrb.LineGrid3D(visible=v.grid),
         eye_controls=follow_eye(v)) for v in vehicles]
-    contents = ["+ /world/path/**", "+ /world/obstacles/**"]
+    contents = ["+ /world/path/**", "+ /world/obstacles/**", "+ /world/ground/**"]
     for v in vehicles:
         contents += [f"+ /{v.root}/**", f"- /{v.root}/shear/**", f"- /{v.root}/load/**"]
     top_down = rrb.Spatial3DView(name="map: ground paths from above (CoG yellow, sensor magenta)",
                                  origin="/world", contents=contents,
-                                 line_grid=rrb.LineGrid3D(visible=True),
+                                 line_grid=rrb.LineGrid3D(visible=all(v.grid for v in vehicles)),
                                  eye_controls=map_eye(union([v.bounds for v in vehicles] + list(extra_bounds))))
-    tabs = []
+    tabs, names = [], []
     for tab, views in panels(SCENE_PANEL_TABS if scene else PANEL_TABS, vehicles):
         plots = [time_series(title, paths, ranges, "plots" if scene else vehicles[0].plots_root)
                  for title, paths, ranges in views]
         tabs.append(rrb.Horizontal(*plots, name=tab))
+        names.append(tab)
     top = rrb.Horizontal(top_down, follow[0] if len(follow) == 1 else rrb.Tabs(*follow))
-    layout = rrb.Vertical(top, rrb.Tabs(*tabs), row_shares=[3, 2]) if tabs else top
+    active = names.index(OPENING_TAB_3D) if OPENING_TAB_3D in names else None
+    layout = rrb.Vertical(top, rrb.Tabs(*tabs, active_tab=active), row_shares=[3, 2]) if tabs else top
     return rrb.Blueprint(layout, rrb.TimePanel(timeline=TIMELINE, play_state="following", state="collapsed"),
                          rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"))

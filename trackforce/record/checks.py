@@ -17,8 +17,9 @@ GEOMETRY_FIELDS = ("wheel_x_right", "wheel_x_left", "y_right", "y_left", "shoe_l
                    "shoe_width", "cells", "cog_height", "sensor", "hull_size")
 """What a drawing geometry must have (``trackforce.mj.geometry.Geometry`` has them all)."""
 
-RESERVED_WORLD = ("path", "obstacles")
-"""Entities directly under ``world`` that a vehicle cannot be: the ground paths, the boxes."""
+RESERVED_WORLD = ("path", "obstacles", "ground")
+"""Entities directly under ``world`` that a vehicle cannot be: the ground paths, the boxes, the
+ground (a 3-D vehicle's)."""
 
 _SEGMENT = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]*")
 

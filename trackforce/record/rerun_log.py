@@ -48,7 +48,7 @@ from .defaults import DEFAULT_LOG_RATE
 from .drawing import LOAD_SCALE, SHEAR_SCALE, TIMELINE
 from .rows import Rows
 from .scene import SceneRecording, geometries_of
-from .stream import APPLICATION_ID, Part, PartStream, Session
+from .stream import APPLICATION_ID, Part, PartStream, Session, log_ground
 
 __all__ = ["write_rrd", "write_columns", "ColumnStream", "columns_geometry", "Recording",
            "SceneRecording", "geometries_of",
@@ -112,7 +112,9 @@ def columns_geometry(columns):
     """A drawing geometry for output columns that came without one (``trackforce.run``): the
     paper vehicle's (``mjcf/paper``), with as many wheels per track as the columns have
     ``load_<side>_i`` (spread evenly over the paper's wheel span when that differs) and the
-    sensor point where ``sensor_x, sensor_y`` put it in the first row."""
+    sensor point where ``sensor_x, sensor_y`` put it in the first row. Columns of a 3-D run
+    (``deflection_<side>_<i>``) get the 3-D paper vehicle's (``mj.body3d``) without a ground
+    (the ground is not in the columns: the wheels' contacts are drawn in the hull's plane)."""
     from dataclasses import replace
 
     import mujoco
@@ -120,7 +122,17 @@ def columns_geometry(columns):
     from ..mj.tracks import Tracks
     from ..mj.vehicles import scene_path
 
-    paper = Tracks(mujoco.MjModel.from_xml_path(str(scene_path("paper")))).geometry("")
+    if "deflection_right_1" in columns:
+        from ..mj.body3d import make_3d
+        from ..mj.declare import read_vehicle
+        from ..mj.geometry import vehicle_geometry
+
+        spec = mujoco.MjSpec.from_file(str(scene_path("paper")))
+        make_3d(spec)
+        model = spec.compile()
+        paper = replace(vehicle_geometry(model, read_vehicle(model, "")), ground=None)
+    else:
+        paper = Tracks(mujoco.MjModel.from_xml_path(str(scene_path("paper")))).geometry("")
     changes = {}
     for side in SIDES:
         n = len(numbered(columns, f"load_{side}_"))
@@ -131,6 +143,11 @@ def columns_geometry(columns):
         x, y, yaw, sx, sy = (float(np.asarray(columns[k])[0]) for k in ("x", "y", "yaw", "sensor_x", "sensor_y"))
         c, s = math.cos(yaw), math.sin(yaw)
         changes["sensor"] = (c * (sx - x) + s * (sy - y), -s * (sx - x) + c * (sy - y))
+    if paper.gear3d is not None and any(k.startswith("wheel_x_") for k in changes):
+        z = paper.gear3d.wheel_rest[0][2]
+        rest = tuple((float(x), float(getattr(paper, f"y_{side}")), z) for side in SIDES
+                     for x in changes.get(f"wheel_x_{side}", getattr(paper, f"wheel_x_{side}")))
+        changes["gear3d"] = replace(paper.gear3d, wheel_rest=rest)
     return replace(paper, **changes)
 
 
@@ -185,7 +202,9 @@ class ColumnStream:
             raise ValueError("columns have no rows")
         try:
             self._part.finish()
-            layout = blueprint([self._part.view()])
+            view = self._part.view()
+            log_ground(self._session.rec, [self._part.part], [view])
+            layout = blueprint([view])
         except BaseException:
             self.discard()
             raise

@@ -101,10 +101,10 @@ def gear(geometry, side: str) -> Gear:
     sprocket, idler = (float(xs.max()) + dx, z_s), (float(xs.min()) - dx, z_s)
     circles = [(x, z_w, r_w - 0.5 * t) for x in xs] + [(*sprocket, r_s), (*idler, r_s)]
     return Gear(float(getattr(geometry, f"y_{side}")), ground, xs, r_w, sprocket, idler, r_s, t,
-                belt_width(geometry), _hull_of_circles(circles))
+                belt_width(geometry), hull_of_circles(circles))
 
 
-def _hull_of_circles(circles, points_per_circle: int = 72) -> np.ndarray:
+def hull_of_circles(circles, points_per_circle: int = 72) -> np.ndarray:
     """Closed convex outline (m+1, 2) round circles (x, z, r), counter-clockwise in x-z
     (Andrew's monotone chain over points on the circles)."""
     a = np.linspace(0.0, 2.0 * np.pi, points_per_circle, endpoint=False)
@@ -131,12 +131,18 @@ def _turn(o, a, b) -> float:
 def links(g: Gear, pitch: float) -> tuple[np.ndarray, np.ndarray]:
     """Centres (k, 2) in x-z and pitch angles (k,) [rad, about body y] of the belt's links,
     spaced about ``pitch`` [m] apart along the pitch line."""
-    seg = np.diff(g.loop, axis=0)
+    length = np.cumsum(np.hypot(*np.diff(g.loop, axis=0).T))[-1]
+    return spaced(g.loop, max(8, int(round(length / pitch))))
+
+
+def spaced(loop: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+    """Centres (k, 2) and pitch angles (k,) [rad, about body y] of ``k`` links spaced evenly
+    along the closed line ``loop`` (m+1, 2) in x-z."""
+    seg = np.diff(loop, axis=0)
     s = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
-    k = max(8, int(round(s[-1] / pitch)))
     at = (np.arange(k) + 0.5) * s[-1] / k
-    x = np.interp(at, s, g.loop[:, 0])
-    z = np.interp(at, s, g.loop[:, 1])
+    x = np.interp(at, s, loop[:, 0])
+    z = np.interp(at, s, loop[:, 1])
     i = np.clip(np.searchsorted(s, at) - 1, 0, seg.shape[0] - 1)
     angle = np.arctan2(-seg[i, 1], seg[i, 0])   # a rotation by angle about y turns x onto the tangent
     return np.column_stack([x, z]), angle

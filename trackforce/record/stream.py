@@ -16,13 +16,14 @@ from pathlib import Path
 import numpy as np
 
 from ..outfile import OutputFile
-from . import drawing
-from .blueprint import VehicleView
+from . import drawing, drawing3d
+from .blueprint import EYE_3D, VehicleView
 from .checks import check_columns
 from .defaults import DEFAULT_LOG_RATE
 
 APPLICATION_ID = "trackforce"
-PATH_COLUMNS = ("x", "y", "sensor_x", "sensor_y")
+PATH_COLUMNS = ("x", "y", "sensor_x", "sensor_y", "z", "yaw", "pitch", "roll")
+"""The columns kept at the 3-D rows for the ground paths (the last four: a 3-D vehicle's)."""
 
 
 @dataclass
@@ -125,14 +126,18 @@ class PartStream:
         self.path = {k: [] for k in PATH_COLUMNS}   # the ground-path columns at the 3-D rows
         self.names = None
         self.start = None           # (x, y, yaw) of row 0
+        self.base = 0.0             # m: the ground's height under the start (3-D: z - H of row 0)
         self.ranges: dict[str, tuple[float, float]] = {}
-        drawing.log_vehicle_shape(rec, part.geometry, part.root)
+        self.three_d = drawing3d.is_3d(part.geometry)
+        (drawing3d.log_vehicle_shape_3d if self.three_d else drawing.log_vehicle_shape)(rec, part.geometry, part.root)
 
     def write(self, cols: dict) -> None:
         """Log a chunk of rows: ``cols`` maps column -> 1-D float64 array (same length, t first
         among ``t, x, y, yaw``), the same columns every chunk, times going on increasing."""
         cols = check_columns(cols)
         if self.names is None:
+            if self.three_d:
+                drawing3d.check_columns_3d(cols)
             self.names = tuple(cols)
         elif tuple(cols) != self.names:
             raise ValueError("columns changed between chunks of the recording")
@@ -145,6 +150,7 @@ class PartStream:
         if self.t_first is None:
             self.t_first = float(t[0])
             self.start = tuple(float(cols[k][0]) for k in ("x", "y", "yaw"))
+            self.base = float(cols["z"][0]) - float(self.part.geometry.cog_height) if self.three_d else 0.0
         if self.every is None and self.n + t.size >= 2:
             t1 = t[1] if self.n == 0 else t[0]
             self.every = max(1, int(round(1.0 / ((t1 - self.t_first) * self.rate))))
@@ -170,7 +176,10 @@ class PartStream:
             self.tail = None
         self._flush()
         self.path = {k: np.concatenate(v) for k, v in self.path.items() if v}
-        drawing.log_paths(self.rec, self.path, self.part.path_root)
+        if self.three_d:
+            drawing3d.log_paths_3d(self.rec, self.path, self.part.geometry, self.part.path_root)
+        else:
+            drawing.log_paths(self.rec, self.path, self.part.path_root)
 
     def view(self) -> VehicleView:
         """What the layout needs of this vehicle (after ``finish``)."""
@@ -180,7 +189,9 @@ class PartStream:
         bounds = (float(x.min()), float(x.max()), float(y.min()), float(y.max()))
         return VehicleView(root=self.part.root, plots_root=self.part.plots_root, names=self.names,
                            start=self.start, length=float(self.part.geometry.hull_size[0]),
-                           bounds=bounds, ranges=dict(self.ranges), label=self.part.label)
+                           bounds=bounds, ranges=dict(self.ranges), label=self.part.label,
+                           base=self.base, grid=getattr(self.part.geometry, "ground", None) is None,
+                           **({"eye": EYE_3D} if self.three_d else {}))
 
     def _widen_ranges(self, cols: dict) -> None:
         for k, a in cols.items():
@@ -208,7 +219,8 @@ class PartStream:
                 buffer.clear()
 
     def _log_3d(self, cols, ns) -> None:
-        drawing.log_vehicle_motion(self.rec, cols, self.part.geometry, ns, self.part.root)
+        log = drawing3d.log_vehicle_motion_3d if self.three_d else drawing.log_vehicle_motion
+        log(self.rec, cols, self.part.geometry, ns, self.part.root)
 
     def _log_plot(self, cols, ns) -> None:
         drawing.log_plots(self.rec, cols, ns, self.part.plots_root, self.part.label)
@@ -228,8 +240,20 @@ def write_parts(path, parts, boxes, *, name, log_rate, plots_every_step, recordi
             views.append(stream.view())
         for box in boxes:
             drawing.log_box(session.rec, box)
+        log_ground(session.rec, parts, views)
         bp = layout(views)
     except BaseException:
         session.discard()
         raise
     return session.close(bp)
+
+
+def log_ground(rec, parts, views) -> None:
+    """The ground of the first part whose geometry has one (a scene's vehicles share it), drawn
+    round every part's paths (``ground``)."""
+    from .blueprint import union
+    from .ground import log_ground as draw
+
+    ground = next((p.geometry.ground for p in parts if getattr(p.geometry, "ground", None) is not None), None)
+    if ground is not None:
+        draw(rec, ground, union([v.bounds for v in views]))

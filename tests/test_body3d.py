@@ -124,7 +124,8 @@ def test_composite_mass_properties_are_the_declared(flat):
     assert data.xpos[hull][2] == pytest.approx(H, abs=1e-12)
     tensor = declare3d.hull_inertia(model, data, hull)
     assert np.allclose(tensor, np.diag([9000.0, 20000.0, 22325.0]), rtol=0, atol=0.05)   # 6 digits as saved
-    assert decl.vehicle.mass == M and decl.vehicle.yaw_inertia == pytest.approx(22325.0, rel=3e-6)
+    # (the plugin's force body adds its 1e-9 kg: plugin.declare.FORCE_BODY_MASS)
+    assert decl.vehicle.mass == pytest.approx(M, rel=1e-12) and decl.vehicle.yaw_inertia == pytest.approx(22325.0, rel=3e-6)
     # By hand: 10 wheels of 120 kg at the shoes, r_w = 0.3 m below the CoG by H - r_w.
     xs = np.array(RIGHT_X + LEFT_X)
     ys = np.array([-1.12] * 5 + [1.12] * 5)
@@ -205,10 +206,8 @@ def test_beside_a_planar_vehicle_with_its_plugin():
     assert all(w.number == 0 for w in data.warning)
 
 
-def test_the_3d_body_waits_for_its_force_stage():
+def test_an_unknown_body_is_named():
     spec = mujoco.MjSpec()
-    with pytest.raises(ValueError, match="plugin=False"):
-        add_vehicle(spec, "paper", prefix="a/", body="3d")
     with pytest.raises(ValueError, match="body must be one of"):
         add_vehicle(spec, "paper", prefix="a/", body="2d")
 
@@ -231,7 +230,7 @@ def test_the_noses_clear_flat_ground_and_meet_a_kerb_first(flat):
     for g in decl.body3d.noses:       # lowest point of each capsule: its lower end's centre minus its radius
         axis = data.geom_xmat[g].reshape(3, 3)[:, 2]
         ends = data.geom_xpos[g] + np.outer((-1, 1), model.geom_size[g][1] * axis)
-        assert min(ends[:, 2]) - model.geom_size[g][0] == pytest.approx(body3d.NOSE_CLEARANCE, abs=1e-5)
+        assert min(ends[:, 2]) - model.geom_size[g][0] == pytest.approx(body3d.NOSE_CLEARANCE * decl.body3d.wheel_radius, abs=1e-5)
     for height in (0.12, 0.2, 0.3):
         spec = scene()
         spec.worldbody.add_geom(name="kerb", type=mujoco.mjtGeom.mjGEOM_BOX, size=[1, 3, height / 2],

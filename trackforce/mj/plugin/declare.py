@@ -38,7 +38,8 @@ def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = Non
            sizes: tuple[int, int, int] | None = None, plugin: bool = True) -> str:
     """Give the vehicle under ``prefix`` (added with ``add_vehicle``) what the force stage needs;
     returns the plugin instance's name. Keywords are the kernel options (``physics.Options``; None:
-    its default); ``history`` [s] sizes the state. ``sensor``: add the sensor ``<p>tf_outputs``
+    its default, and for ``slip`` the vehicle's declared ``tf_slip`` first); ``history`` [s] sizes
+    the state. ``sensor``: add the sensor ``<p>tf_outputs``
     (``output_columns`` values per step in sensordata; a batch that records sensordata and needs
     only a few values is lighter without it). ``sizes``: the ``plugin_sizes`` of an identical
     vehicle attached before (same shoes, cells, options and time step), which saves the compile
@@ -56,6 +57,9 @@ def attach(spec: mujoco.MjSpec, prefix: str = "", *, history: float | None = Non
 
         if not register():
             raise RuntimeError("attach: the engine plugin is not available (NUMBA_DISABLE_JIT is set)")
+    if slip is None:                # the vehicle's own slip model (``tf_slip``), if it declares one
+        text = spec.text(prefix + "tf_slip")
+        slip = text.data if text is not None else None
     given = {"history": history, "slip": slip, "slip_speed_eps": slip_speed_eps, "load_iterations": load_iterations}
     options = Options(**{k: v for k, v in given.items() if v is not None})
     hull = spec.body(prefix + "hull")

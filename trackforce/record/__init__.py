@@ -4,7 +4,11 @@
 The package by job: ``rerun_log`` (the API), ``scene`` (several vehicles, boxes), ``stream``
 (writing the file as rows come), ``drawing`` (what is logged where, colours, arrow scales),
 ``shapes`` (the running gear to scale), ``blueprint`` (the layout the file opens on), ``checks``
-and ``rows``. Open a recording with ``rerun out.rrd``; ``tools/screenshot_rrd.py`` renders one
+and ``rows``; for the 3-D vehicle (MODEL.md section 13) ``drawing3d`` (its hull posed in 3-D,
+wheels at their deflections, noses, arrows at the contacts), ``shapes3d`` (its running gear),
+``pose`` (orientation from yaw, pitch, roll), ``ground`` (the ground it runs on) and ``contact``
+(where its wheels touch that ground). None of them imports MuJoCo: the ground comes as data
+(``trackforce.mj.ground_shapes.Ground``, in the geometry of a 3-D run). Open a recording with ``rerun out.rrd``; ``tools/screenshot_rrd.py`` renders one
 to PNG without a display.
 
 Recording is an optional extra (``pip install 'trackforce[rerun]'``: rerun-sdk and pyarrow, about

@@ -1,5 +1,7 @@
 """What a recording draws, and in which colours and scales: the vehicle in 3-D (``world/<vehicle>``),
 its ground paths (``world/path``), the plotted columns (``plots``) and boxes (``world/obstacles``).
+This is the planar vehicle's drawing; the 3-D vehicle's (MODEL.md section 13) is ``drawing3d``'s,
+with its ground under ``world/ground`` (``ground``).
 
 Static entities under ``world/<vehicle>`` (logged once, in the body frame, so the one transform
 on ``world/<vehicle>`` moves them all; shapes as in ``shapes``):

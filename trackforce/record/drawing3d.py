@@ -88,8 +88,7 @@ def log_vehicle_shape_3d(rec, geometry, root: str) -> None:
         rec.log(f"{root}/wheels_{side}", rr.Cylinders3D.from_fields(
             lengths=np.full(n, 0.8 * width), radii=np.full(n, r_w - t), rotation_axis_angles=_axles(n)),
             static=True)
-        length = float(np.sum(np.hypot(*np.diff(shapes3d.belt_loop(
-            geometry, side, shapes3d.wheel_rest(geometry, side)[:, 2]), axis=0).T)))
+        length = shapes3d.belt_length(geometry, side)
         rec.log(f"{root}/track_{side}", rr.Boxes3D.from_fields(
             half_sizes=[[0.45 * length / k, 0.5 * width, 0.5 * t]], colors=[BELT_COLOR], fill_mode="solid"),
             static=True)

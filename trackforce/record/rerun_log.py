@@ -18,7 +18,11 @@ m), ``y_right``, ``y_left`` (m), ``shoe_length``, ``shoe_width`` (m), ``cells`` 
 ``cog_height`` (m), ``sensor`` (x, y), ``hull_size`` (length, width, height, m); optional
 ``wheel_radius`` and ``sprocket_radius`` (m, the declared ones; else the wheels are drawn 0.4
 × the closest wheel spacing, at most 0.3 m and at most half the CoG height, the sprockets 0.8 of
-that), ``mass`` and ``gravity`` (shading of the loaded shoes).
+that), ``mass`` and ``gravity`` (shading of the loaded shoes). A 3-D vehicle's geometry also has
+``gear3d`` (``trackforce.mj.geometry.Gear3D``: wheel rest positions, track ends, noses) and
+``ground`` (``trackforce.mj.ground_shapes.Ground`` or None); its columns must then hold ``z``,
+``roll``, ``pitch`` (``drawing3d``), and the ground is drawn when the file is complete
+(``ground``, round the run's paths).
 
 Writing: a regular file (or a new path) is written to a temporary name in the target folder and
 renamed when complete; on any exception the temporary file is removed and ``path`` is left as it

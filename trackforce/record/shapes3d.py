@@ -14,12 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import shapes
 from .checks import SIDES
 
-CIRCLE_POINTS = 36
-"""Points per wheel of the belt's outline: 10 degree steps, within 1.4 mm of the circle for
-r = 0.3 m."""
+LOOP_POINTS = 360
+"""Directions in which the belt's loop is traced (``belt_loops``): 1 degree apart."""
 
 
 def wheel_count(geometry, side: str) -> int:
@@ -52,35 +50,55 @@ def end_wheels(geometry, side: str) -> np.ndarray:
     return np.array([e[:3], e[3:]], dtype=np.float64)
 
 
-def belt_loop(geometry, side: str, wheel_z: np.ndarray) -> np.ndarray:
-    """(m, 2) closed pitch line in x-z of the belt round the road wheels (axles at x =
-    ``wheel_x_<side>``, z = ``wheel_z`` (n,)) and the end wheels."""
+def belt_loops(geometry, side: str, wheel_z: np.ndarray) -> np.ndarray:
+    """(N, LOOP_POINTS + 1, 2): closed pitch lines in x-z, counter-clockwise, of the belt round
+    the road wheels (axles at x = ``wheel_x_<side>``, z = ``wheel_z`` (N, n)) and the end wheels.
+
+    The loop is the convex hull of the wheels' pitch circles, traced by its support points: in
+    each of ``LOOP_POINTS`` directions u the farthest point c + r u of any circle. Where the
+    farthest circle changes, the line jumps straight from one to the next: the belt's free run
+    along their common tangent (within r (1 - cos(half a step)), 0.01 mm for r = 0.3 m)."""
     t = belt_thickness(geometry)
     r_w = float(geometry.gear3d.wheel_radius)
-    xs = wheel_rest(geometry, side)[:, 0]
-    circles = [(x, z, r_w - 0.5 * t) for x, z in zip(xs, wheel_z)]
-    circles += [(x, z, r - 0.5 * t) for x, z, r in end_wheels(geometry, side)]
-    return shapes.hull_of_circles(circles, CIRCLE_POINTS)
+    ends = end_wheels(geometry, side)
+    n = wheel_z.shape[1]
+    x = np.concatenate([wheel_rest(geometry, side)[:, 0], ends[:, 0]])
+    r = np.concatenate([np.full(n, r_w), ends[:, 2]]) - 0.5 * t
+    z = np.concatenate([wheel_z, np.broadcast_to(ends[:, 1], (wheel_z.shape[0], 2))], axis=1)
+    a = np.linspace(0.0, 2.0 * np.pi, LOOP_POINTS, endpoint=False)
+    ca, sa = np.cos(a), np.sin(a)
+    reach = x[None, :, None] * ca + z[:, :, None] * sa + r[None, :, None]     # (N, circles, directions)
+    far = np.argmax(reach, axis=1)
+    loop = np.stack([x[far] + r[far] * ca, np.take_along_axis(z, far, axis=1) + r[far] * sa], axis=-1)
+    return np.concatenate([loop, loop[:, :1]], axis=1)
 
 
 def belt_links(geometry, side: str, wheel_z: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
     """Centres (N, count, 3) and pitch angles (N, count) [rad about y] of ``count`` belt links
-    spaced evenly along the loop round the wheels at heights ``wheel_z`` (N, n)."""
-    y = float(getattr(geometry, f"y_{side}"))
-    centres = np.empty((wheel_z.shape[0], count, 3))
-    angles = np.empty((wheel_z.shape[0], count))
-    for k, z in enumerate(wheel_z):
-        xz, a = shapes.spaced(belt_loop(geometry, side, z), count)
-        centres[k, :, 0], centres[k, :, 1], centres[k, :, 2] = xz[:, 0], y, xz[:, 1]
-        angles[k] = a
-    return centres, angles
+    spaced evenly along the loop round the wheels at heights ``wheel_z`` (N, n), each at the
+    middle of its share of the loop's length, turned along the loop there."""
+    loop = belt_loops(geometry, side, wheel_z)
+    seg = np.diff(loop, axis=1)
+    s = np.concatenate([np.zeros((loop.shape[0], 1)), np.cumsum(np.hypot(seg[..., 0], seg[..., 1]), axis=1)], axis=1)
+    at = (np.arange(count) + 0.5)[None, :] * s[:, -1:] / count
+    i = np.clip((s[:, None, :] <= at[:, :, None]).sum(axis=-1) - 1, 0, seg.shape[1] - 1)
+    s0 = np.take_along_axis(s, i, axis=1)
+    d = np.take_along_axis(seg, i[..., None], axis=1)
+    f = (at - s0) / np.maximum(np.hypot(d[..., 0], d[..., 1]), 1e-12)
+    xz = np.take_along_axis(loop, i[..., None], axis=1) + f[..., None] * d
+    centres = np.stack([xz[..., 0], np.full_like(f, float(getattr(geometry, f"y_{side}"))), xz[..., 1]], axis=-1)
+    return centres, np.arctan2(-d[..., 1], d[..., 0])
+
+
+def belt_length(geometry, side: str) -> float:
+    """m: the belt's pitch line at rest."""
+    loop = belt_loops(geometry, side, wheel_rest(geometry, side)[None, :, 2])[0]
+    return float(np.sum(np.hypot(*np.diff(loop, axis=0).T)))
 
 
 def link_count(geometry, side: str) -> int:
     """The number of belt links: about half a shoe length apart round the loop at rest."""
-    loop = belt_loop(geometry, side, wheel_rest(geometry, side)[:, 2])
-    length = float(np.sum(np.hypot(*np.diff(loop, axis=0).T)))
-    return max(8, int(round(length / (0.5 * float(geometry.shoe_length)))))
+    return max(8, int(round(belt_length(geometry, side) / (0.5 * float(geometry.shoe_length)))))
 
 
 def noses(geometry) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

@@ -3,17 +3,17 @@
     python tools/pictures_3d.py                    # docs/img/step_steer_3d.png, ramp_15deg.png, bumps_3ms.png
     python tools/pictures_3d.py --out /tmp/pics --keep /tmp/runs   # elsewhere; keep scenarios and .rrd
 
-Three scenarios, written to a temporary folder (with their ground files) and run with
-``trackforce run S.toml --rrd`` (the recording a user gets), then rendered by
-``tools/screenshot_rrd.py`` (needs ``xvfb`` and ``mesa-vulkan-drivers``, see there) at half size
-in 256 colours:
+Three scenarios, run with ``trackforce run S.toml --rrd`` (the recording a user gets) and
+rendered by ``tools/screenshot_rrd.py`` (needs ``xvfb`` and ``mesa-vulkan-drivers``, see there)
+at half size in 256 colours:
 
-- ``step_steer_3d``: ``examples/step_steer.toml`` with ``[vehicle] body = "3d"`` on the flat
-  floor, at 9.3 s (the steady turn, the vehicle's left side towards the follow view's eye);
-- ``ramp_15deg``: a 10 m long 15 deg ramp (a tilted box) from flat ground up to a plateau 2.6 m
-  high, climbed at 2.5 m/s, at 6 s (halfway up);
-- ``bumps_3ms``: the +-0.1 m egg-crate bumps at 1 m wavelength (``mj.ground.bumps``: 60 x 20 m,
-  5 cm cells) crossed at 3 m/s, at 8 s.
+- ``step_steer_3d``: ``examples/step_steer.toml`` with ``[vehicle] body = "3d"`` (written to a
+  temporary folder) on the flat floor, at 9.3 s: the steady turn, the vehicle's left side
+  towards the follow view's eye;
+- ``ramp_15deg``: ``examples/ramp_climb.toml``, the 15 deg ramp climbed at 2 m/s, at 5 s
+  (halfway up);
+- ``bumps_3ms``: ``examples/bumps.toml``, the +-0.1 m egg-crate bumps at 1 m wavelength crossed
+  at 3 m/s, at its end (10 s).
 
 About two minutes (three runs, three renders of about 30 s each).
 """
@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
-import math
 import os
 import subprocess
 import sys
@@ -46,101 +45,19 @@ def step_steer_3d() -> str:
     return text.replace('[vehicle]\nmodel = "paper"\n', '[vehicle]\nmodel = "paper"\nbody = "3d"\n')
 
 
-def ramp_ground(angle_deg: float = 15.0, length: float = 10.0, half_width: float = 4.0,
-                thickness: float = 1.0, plateau: float = 12.0) -> str:
-    """MJCF of a floor, a ramp from x = 0 rising at ``angle_deg`` over ``length`` [m] along its
-    slope (a box tilted about y) and a plateau at its top."""
-    a = math.radians(angle_deg)
-    top = length * math.sin(a)
-    cx = 0.5 * length * math.cos(a) + 0.5 * thickness * math.sin(a)
-    cz = 0.5 * top - 0.5 * thickness * math.cos(a)
-    px = length * math.cos(a) + 0.5 * plateau - 0.01
-    return f"""<mujoco model="ramp">
-  <asset>
-    <texture type="2d" name="floor" builtin="checker" rgb1=".25 .26 .25" rgb2=".2 .21 .2" width="300" height="300"/>
-    <material name="floor" texture="floor" texrepeat="5 5"/>
-  </asset>
-  <worldbody>
-    <geom name="floor" type="plane" size="0 0 0.05" material="floor"/>
-    <geom name="ramp" type="box" size="{0.5 * length:.6g} {half_width:.6g} {0.5 * thickness:.6g}"
-          pos="{cx:.6g} 0 {cz:.6g}" euler="0 {-angle_deg:.6g} 0" rgba="0.55 0.5 0.4 1"/>
-    <geom name="plateau" type="box" size="{0.5 * plateau:.6g} {half_width:.6g} {0.5 * top:.6g}"
-          pos="{px:.6g} 0 {0.5 * top:.6g}" rgba="0.48 0.45 0.37 1"/>
-  </worldbody>
-  <compiler angle="degree"/>
-</mujoco>
-"""
-
-
-RAMP = """# A 15 deg ramp climbed at 2.5 m/s: flat run-up, the ramp, the plateau; stop there.
-[run]
-duration = 12.0
-
-[vehicle]
-model = "paper"
-body = "3d"
-
-[ground]
-mjcf = "ramp.xml"
-
-[initial]
-x = -8.0
-
-[input]
-time  = [0.0, 1.0, 9.0, 10.0]
-right = [0.0, 2.5, 2.5, 0.0]
-left  = [0.0, 2.5, 2.5, 0.0]
-"""
-
-BUMPS = """# The +-0.1 m egg-crate bumps (1 m wavelength) crossed at 3 m/s.
-[run]
-duration = 8.0
-
-[vehicle]
-model = "paper"
-body = "3d"
-
-[ground]
-mjcf = "bumps.xml"
-
-[initial]
-x = -25.0
-vx = 3.0
-
-[input]
-time  = [0.0, 8.0]
-right = [3.0, 3.0]
-left  = [3.0, 3.0]
-"""
-
-
-def bumps_ground() -> str:
-    import mujoco
-
-    from trackforce.mj import ground
-
-    spec = mujoco.MjSpec()
-    ground.bumps(spec)
-    return spec.to_xml()
-
-
 def scenarios(folder: Path) -> list[tuple[str, Path, float | None]]:
     """(picture name, scenario file, time shown [s] or None for the end) of each picture."""
-    (folder / "ramp.xml").write_text(ramp_ground())
-    (folder / "bumps.xml").write_text(bumps_ground())
-    out = []
-    for name, text, at in (("step_steer_3d", step_steer_3d(), 9.3), ("ramp_15deg", RAMP, 6.0),
-                           ("bumps_3ms", BUMPS, None)):
-        path = folder / f"{name}.toml"
-        path.write_text(text)
-        out.append((name, path, at))
-    return out
+    step_steer = folder / "step_steer_3d.toml"
+    step_steer.write_text(step_steer_3d())
+    return [("step_steer_3d", step_steer, 9.3),
+            ("ramp_15deg", ROOT / "examples" / "ramp_climb.toml", 5.0),
+            ("bumps_3ms", ROOT / "examples" / "bumps.toml", None)]
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=str(ROOT / "docs" / "img"), help="folder of the pictures")
-    ap.add_argument("--keep", default=None, help="write the scenarios and recordings here (kept)")
+    ap.add_argument("--keep", default=None, help="keep the derived scenario and the recordings in this folder")
     ap.add_argument("--only", action="append", default=[], help="make only this picture (repeatable)")
     args = ap.parse_args(argv)
     tool = _screenshot_tool()

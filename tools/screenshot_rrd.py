@@ -50,7 +50,8 @@ def render(rrd, png, width: int = 1600, height: int = 1000, timeout: float = 300
         raise RuntimeError("screenshot_rrd needs " + "; ".join(lacking))
     env = dict(os.environ, WGPU_BACKEND="vulkan", VK_ICD_FILENAMES=str(ICD))
     png = Path(png).resolve()
-    cmd = ["xvfb-run", "-a", "-s", f"-screen 0 {width}x{height}x24", "rerun", str(Path(rrd).resolve()),
+    # the screen twice the window: the pointer, at the screen's centre, is off the window (no hover)
+    cmd = ["xvfb-run", "-a", "-s", f"-screen 0 {2 * width}x{2 * height}x24", "rerun", str(Path(rrd).resolve()),
            "--screenshot-to", str(png), "--window-size", f"{width}x{height}"]
     with tempfile.TemporaryDirectory() as home:   # the viewer's own state stays out of the user's
         proc = subprocess.run(cmd, env={**env, "XDG_DATA_HOME": home, "XDG_CONFIG_HOME": home},

@@ -267,3 +267,70 @@ def test_a_planar_recording_has_no_3d_entities(tmp_path):
 
     entities = read_rrd(write_rrd(synthetic_columns(201), tmp_path / "p.rrd", geometry=Geometry()))
     assert not [e for e in entities if e.startswith("/world/ground") or e.endswith("/noses")]
+
+
+def test_every_ground_kind_is_drawn_where_it_is(tmp_path):
+    """The contact tests' scene (a tilted finite plane, a turned box on a static body, a sphere, a
+    capsule, a cylinder, a mesh wedge, the bumps): each geom drawn at its place and size."""
+    from test_record_contact import WEDGE, scene
+
+    from trackforce.mj.ground_shapes import ground_of
+    from trackforce.record import ground as drawn
+
+    model = scene().compile()
+    desc = ground_of(model)
+    rec = rr.RecordingStream("trackforce")
+    rec.save(tmp_path / "g.rrd")
+    drawn.log_ground(rec, desc, (0.0, 120.0, -2.0, 2.0))
+    rec.flush()
+    rec.disconnect()
+    entities = read_rrd(tmp_path / "g.rrd")
+    geoms = {g.name: g for g in desc.geoms}
+    plane = static(entities, "/world/ground/plane", "Mesh3D:vertex_positions")
+    np.testing.assert_allclose((plane - geoms["plane"].pos) @ geoms["plane"].rot[:, 2], 0.0, atol=1e-5)
+    local = (plane - geoms["plane"].pos) @ geoms["plane"].rot
+    assert np.abs(local[:, :2]).max() == pytest.approx(5.0)           # a finite plane: its own size
+    box = static(entities, "/world/ground/box", "Mesh3D:vertex_positions")
+    g = geoms["box"]
+    np.testing.assert_allclose(np.abs((box - g.pos) @ g.rot), np.tile([2.0, 1.0, 0.5], (24, 1)), atol=1e-5)
+    wedge = static(entities, "/world/ground/wedge", "Mesh3D:vertex_positions")
+    np.testing.assert_allclose(np.sort(wedge[:, 0]), np.sort(WEDGE[:, 0] + 100.0), atol=1e-5)
+    np.testing.assert_allclose(static(entities, "/world/ground/rock", "Ellipsoids3D:half_sizes"), [[0.8] * 3])
+    log = geoms["log"]
+    start = static(entities, "/world/ground/log", "Capsules3D:translations")[0]
+    np.testing.assert_allclose(start, log.pos - 1.5 * log.rot[:, 2], atol=1e-6)
+    assert static(entities, "/world/ground/log", "Capsules3D:lengths")[0] == pytest.approx(3.0)
+    assert static(entities, "/world/ground/drum", "Cylinders3D:lengths")[0] == pytest.approx(1.6)
+    bumps = static(entities, "/world/ground/bumps", "Mesh3D:vertex_positions")
+    assert bumps[:, 0].min() == pytest.approx(116.0) and bumps[:, 0].max() == pytest.approx(124.0)
+    assert "/world/ground/sphere" not in entities                    # the free wheel is no ground
+
+
+def test_a_scene_recording_of_a_3d_vehicle_in_a_loop(tmp_path):
+    """Tracks on a 3-D vehicle with the plugin, ``geometries_of`` and ``SceneRecording``: the ground
+    is drawn once, the vehicle under ``world/a`` with its wheels at their deflections."""
+    import trackforce
+    from trackforce.record import SceneRecording, geometries_of
+
+    spec = mujoco.MjSpec()
+    spec.option.timestep = 0.001
+    spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
+    trackforce.add_vehicle(spec, "paper", prefix="a/", body="3d")
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    tracks = trackforce.Tracks(model)
+    geometries = geometries_of(tracks)
+    assert geometries["a/"].gear3d is not None and geometries["a/"].ground is not None
+    deflections = []
+    with SceneRecording(tmp_path / "loop.rrd", geometries, log_rate=100.0) as rec:
+        for n in range(301):
+            data.ctrl[:] = 2.0 * min(1.0, data.time)
+            row = tracks.outputs(data, "a/")
+            rec.append_all(data.time, {"a/": row})
+            deflections.append(row["deflection_right_1"])
+            mujoco.mj_step(model, data)
+    entities = read_rrd(tmp_path / "loop.rrd")
+    assert [e for e in entities if e.startswith("/world/ground/")] == ["/world/ground/floor", "/world/ground/floor/grid"]
+    times, centres = per_row(entities, "/world/a/wheels_right", "Cylinders3D:centers")
+    rest = geometries["a/"].gear3d.wheel_rest[0][2]
+    np.testing.assert_allclose(centres[:, 0, 2] - rest, np.array(deflections)[::10], atol=1e-6)

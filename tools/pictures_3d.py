@@ -21,7 +21,6 @@ About two minutes (three runs, three renders of about 30 s each).
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import os
 import subprocess
 import sys
@@ -29,13 +28,6 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def _screenshot_tool():
-    spec = importlib.util.spec_from_file_location("screenshot_rrd", ROOT / "tools" / "screenshot_rrd.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
 
 
 def step_steer_3d() -> str:
@@ -60,7 +52,8 @@ def main(argv=None) -> int:
     ap.add_argument("--keep", default=None, help="keep the derived scenario and the recordings in this folder")
     ap.add_argument("--only", action="append", default=[], help="make only this picture (repeatable)")
     args = ap.parse_args(argv)
-    tool = _screenshot_tool()
+    sys.path.insert(0, str(ROOT / "tools"))
+    import screenshot_rrd as tool
     if tool.missing():
         print("pictures_3d: needs " + "; ".join(tool.missing()), file=sys.stderr)
         return 2

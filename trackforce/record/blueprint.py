@@ -1,18 +1,19 @@
 """The layout a recording opens on (rerun's default blueprint), sized for a laptop screen.
 
 Top row, in two halves: the map, the paths of every vehicle seen from straight above (the
-paper's X-Y trajectories, Figs. 6b, 8 and 10b; over a 3-D vehicle's drawn ground), and the 3-D view that follows the vehicle
-(``EyeControls3D(tracking_entity=...)``) from behind and above (a 3-D vehicle: lower and more
-from the side, ``EYE_3D``, over its drawn ground instead of the viewer's grid), its name stating
-the arrow scales. Bottom row: tabs of time series side by side (``PANEL_TABS``): motion (speeds
-and yaw rate; yaw angle; side-slip and curvature), loads per track, tensions and track forces,
-the sprocket torques and powers, and a 3-D vehicle's body (height, roll and pitch, suspension
-deflections; the tab its recording opens on). Each plot's legend sits in its top right corner over a band the
-plot's initial y range leaves free (the curves fill the lower part), or is hidden (the names
-show on hover) when it would need more than ``LEGEND_MAX_ENTRIES`` lines. A scene with several
-vehicles gets one follow view per vehicle (tabs), one map with all of them, and panels that
-hold the same quantity of every vehicle. The time panel opens following the latest time (the
-end of the run); the blueprint and selection panels are collapsed.
+paper's X-Y trajectories, Figs. 6b, 8 and 10b; over a 3-D vehicle's drawn ground), and the 3-D
+view that follows the vehicle (``EyeControls3D(tracking_entity=...)``) from behind and above (a
+3-D vehicle: lower and more from the side, ``EYE_3D``, over its drawn ground instead of the
+viewer's grid), its name stating the arrow scales. Bottom row: tabs of time series side by side
+(``PANEL_TABS``): motion (speeds and yaw rate; yaw angle; side-slip and curvature), loads per
+track, tensions and track forces, the sprocket torques and powers, and a 3-D vehicle's body
+(height, roll and pitch, suspension deflections; the tab its recording opens on). Each plot's
+legend sits in its top right corner over a band the plot's initial y range leaves free (the
+curves fill the lower part), or is hidden (the names show on hover) when it would need more than
+``LEGEND_MAX_ENTRIES`` lines. A scene with several vehicles gets one follow view per vehicle
+(tabs), one map with all of them, and panels that hold the same quantity of every vehicle. The
+time panel opens following the latest time (the end of the run); the blueprint and selection
+panels are collapsed.
 """
 
 from __future__ import annotations
@@ -92,7 +93,7 @@ class VehicleView:
     label: str | None = None   # the vehicle's name in a scene
     base: float = 0.0          # m: the ground's height under the start (a 3-D vehicle's z - H)
     grid: bool = True          # the follow view shows the viewer's grid (not over a drawn ground)
-    eye: tuple = (-1.0, -0.5, 0.55)   # the follow eye: behind, left, up [follow distances]
+    eye: tuple = (-1.0, -0.5, 0.55)   # the follow eye from the start: along x, y (hull), up [follow distances]
 
 
 def panels(tabs, vehicles) -> list:
@@ -179,12 +180,13 @@ def blueprint(vehicles, scene: bool = False, extra_bounds=()):
         name=f"{v.label or 'vehicle'} (followed; {SCALES_TEXT})", origin="/world",
         contents=["+ /world/**"], line_grid=rrb.LineGrid3D(visible=v.grid),
         eye_controls=follow_eye(v)) for v in vehicles]
-    contents = ["+ /world/path/**", "+ /world/obstacles/**", "+ /world/ground/**"]
+    grid = all(v.grid for v in vehicles)
+    contents = ["+ /world/path/**", "+ /world/obstacles/**"] + ([] if grid else ["+ /world/ground/**"])
     for v in vehicles:
         contents += [f"+ /{v.root}/**", f"- /{v.root}/shear/**", f"- /{v.root}/load/**"]
     top_down = rrb.Spatial3DView(name="map: ground paths from above (CoG yellow, sensor magenta)",
                                  origin="/world", contents=contents,
-                                 line_grid=rrb.LineGrid3D(visible=all(v.grid for v in vehicles)),
+                                 line_grid=rrb.LineGrid3D(visible=grid),
                                  eye_controls=map_eye(union([v.bounds for v in vehicles] + list(extra_bounds))))
     tabs, names = [], []
     for tab, views in panels(SCENE_PANEL_TABS if scene else PANEL_TABS, vehicles):

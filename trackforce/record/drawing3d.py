@@ -38,6 +38,7 @@ from .checks import SIDES
 from .drawing import (COG_COLOR, HULL_COLOR, LIFTED_COLOR, LOAD_COLOR, LOAD_SCALE, PATH_Z, SENSOR_COLOR,
                       SHEAR_COLOR, SHEAR_SCALE, SHOE_DARK, SPROCKET_COLOR, TIMELINE, WHEEL_COLOR, BELT_COLOR,
                       shoe_colors, static_shoe_load)
+from .drawing import _axles_along_y as axles_along_y
 
 POSE_COLUMNS = ("x", "y", "z", "yaw", "pitch", "roll")
 """The columns a 3-D vehicle's recording needs (``physics.outputs.THREE_D_COLUMNS``)."""
@@ -61,12 +62,6 @@ def check_columns_3d(cols) -> None:
         raise ValueError(f"columns lack {missing}, which a 3-D vehicle's recording needs")
 
 
-def _axles(n: int):
-    import rerun as rr
-
-    return [rr.RotationAxisAngle(axis=[1, 0, 0], degrees=90.0)] * n
-
-
 def log_vehicle_shape_3d(rec, geometry, root: str) -> None:
     """The static part of a 3-D vehicle's drawing under ``root``, hull frame."""
     import rerun as rr
@@ -84,9 +79,9 @@ def log_vehicle_shape_3d(rec, geometry, root: str) -> None:
         rec.log(f"{root}/sprockets_{side}", rr.Cylinders3D(
             lengths=np.full(2, 0.8 * width), radii=ends[:, 2] - t,
             centers=np.column_stack([ends[:, 0], np.full(2, y), ends[:, 1]]),
-            rotation_axis_angles=_axles(2), colors=[SPROCKET_COLOR]), static=True)
+            rotation_axis_angles=axles_along_y(2), colors=[SPROCKET_COLOR]), static=True)
         rec.log(f"{root}/wheels_{side}", rr.Cylinders3D.from_fields(
-            lengths=np.full(n, 0.8 * width), radii=np.full(n, r_w - t), rotation_axis_angles=_axles(n)),
+            lengths=np.full(n, 0.8 * width), radii=np.full(n, r_w - t), rotation_axis_angles=axles_along_y(n)),
             static=True)
         length = shapes3d.belt_length(geometry, side)
         rec.log(f"{root}/track_{side}", rr.Boxes3D.from_fields(

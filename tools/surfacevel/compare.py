@@ -1,6 +1,6 @@
 """trackforce's 3-D hull and MuJoCo's surfacevel tank side by side, on the same manoeuvres (issue 24, item 8).
 
-    python tools/surfacevel/compare.py             # the markdown table (1.5-2.5 minutes on a loaded 2-core machine)
+    python tools/surfacevel/compare.py             # the markdown table (1-2.5 minutes on a loaded 2-core machine)
     python tools/surfacevel/compare.py --json      # the same figures as JSON
     python tools/surfacevel/compare.py --short     # the main figures in 15 lines
     python tools/surfacevel/compare.py --from-json res.json --short    # an earlier --json run, formatted
@@ -118,7 +118,8 @@ def ramp() -> dict:
 
 def park(grade: float) -> dict:
     """Parked with tracks at zero on a tilted plane of ``grade`` [deg] for both: the creep [mm/s]
-    after SETTLE (followed to LONG while above HOLD) and how far it slid first [mm]; beyond
+    after SETTLE (followed to LONG while above HOLD), how far it slid first and where it ends
+    [mm down the slope from where it was released]; beyond
     atan mu, the acceleration down the slope [m/s^2] over SLIDE."""
     from trackforce.mj.ground import slope_frame
 
@@ -140,6 +141,7 @@ def park(grade: float) -> dict:
         first = r["t"] <= SLID_S
         s = (r["pos"][first] - r["pos"][0]) @ downhill
         out[name] = dict(creep=rate, late=rigs.creep(r, downhill, window), window=window, slid=float(1e3 * s.max()),
+                         end=float(1e3 * (r["pos"][-1] - r["pos"][0]) @ downhill), end_t=float(r["t"][-1]),
                          pitch=float(np.degrees(r["pitch"][-1])))
     out["coulomb"] = G * (math.sin(math.radians(grade)) - MU * math.cos(math.radians(grade)))
     return out
@@ -227,7 +229,8 @@ def _park_row(grade: str, p: dict) -> tuple:
                 f"g (sin θ − μ cos θ) = {p['coulomb']:.3f}; the hull slides nose up {h['pitch']:.0f}°")
     cells = [_mm(v["creep"]) + (f" ({_mm(v['late'])})" if v["window"][0] != SETTLE else "") for v in (h, t)]
     return (f"{grade}°: creep over {SETTLE:g}–{SETTLE + CREEP:g} s, mm/s", *cells,
-            f"slid in the first {SLID_S:g} s: {h['slid']:.0f} mm (hull), {t['slid']:.0f} mm (tank)")
+            f"slid in the first {SLID_S:g} s: {h['slid']:.0f} mm (hull), {t['slid']:.0f} mm (tank); "
+            f"the hull ends {h['end']:.0f} mm down at {h['end_t']:g} s")
 
 
 def table(res: dict) -> str:

@@ -81,16 +81,18 @@ class Batch:
         w = self.world
         if nstep == 0:       # the final-state features alone: keep the actuators' ctrl as they are
             ctrl = np.array([[d.ctrl[w.decl.actuators[0]], d.ctrl[w.decl.actuators[1]]] for d in self.datas])
+        serial = self.n == 1 or self.threads == 1 or numba.config.NUMBA_NUM_THREADS == 1
+        step = kernel.advance_serial if serial else kernel.advance
         before = numba.get_num_threads()
-        if self.threads is not None:
+        if self.threads is not None and not serial:
             numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
         try:
-            kernel.advance(self._models, self._datas, self._ctrl, self._sens, self._qpos, self._qvel, self._warn,
+            step(self._models, self._datas, self._ctrl, self._sens, self._qpos, self._qvel, self._warn,
                            _NWARNING, np.ascontiguousarray(active, bool), np.ascontiguousarray(ctrl, float),
                            nstep, w.row_adr, w.index, w.real, w.shoe_x, w.shoe_y, self.rows, self.nrows,
                            self.features, self.slip_energy, self.stop)
         finally:
-            if self.threads is not None:
+            if self.threads is not None and not serial:
                 numba.set_num_threads(before)
 
     def valid_rows(self, i: int) -> np.ndarray:

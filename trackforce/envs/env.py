@@ -18,24 +18,13 @@ from gymnasium import spaces
 
 from . import config as cfg
 from .batch import Batch
-from .task import OBSERVATION, OBSERVATION_3D, Episodes
+from .task import Episodes
 from .world import World
 
 
-def observation_space(world: World) -> spaces.Box:
-    """The Box of the observation (``task.OBSERVATION``; float32): the fractions in [0, 1], roll
-    and pitch in [-pi, pi], the rest unbounded."""
-    names = [n for n, _, _ in (OBSERVATION_3D if world.body3d else OBSERVATION)]
-    low = np.full(len(names), -np.inf, np.float32)
-    high = np.full(len(names), np.inf, np.float32)
-    for k, name in enumerate(names):
-        if name in ("remaining", "time_left"):
-            low[k], high[k] = 0.0, 1.0
-        elif name in ("roll", "pitch"):
-            low[k], high[k] = -np.pi, np.pi
-        elif name == "distance":
-            low[k] = 0.0
-    return spaces.Box(low, high, dtype=np.float32)
+def observation_space(episodes: Episodes) -> spaces.Box:
+    """The Box of the observation (``task.OBSERVATION``; float32, bounds ``Episodes._bounds``)."""
+    return spaces.Box(episodes.low, episodes.high, dtype=np.float32)
 
 
 ACTION_SPACE = spaces.Box(-1.0, 1.0, (2,), np.float32)
@@ -56,7 +45,7 @@ class TrackedEnv(gym.Env):
         self.world = World(self.config)
         self.batch = Batch(self.world, 1)
         self.episodes = Episodes(self.world, self.batch)
-        self.observation_space = observation_space(self.world)
+        self.observation_space = observation_space(self.episodes)
         self.action_space = ACTION_SPACE
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": round(1.0 / self.world.period, 6)}

@@ -141,8 +141,7 @@ def _slip_power(row, index, shoe_x, shoe_y):
     return p
 
 
-@njit(cache=True, nogil=True, parallel=True)
-def advance(models, datas, ctrl_adr, sens_adr, qpos_adr, qvel_adr, warn_adr, nwarn, active, ctrl, nstep,
+def _advance(models, datas, ctrl_adr, sens_adr, qpos_adr, qvel_adr, warn_adr, nwarn, active, ctrl, nstep,
             row_adr, index, real, shoe_x, shoe_y, rows, nrows, features, slip_energy, stop):
     """Step every active environment ``nstep`` times.
 
@@ -195,3 +194,9 @@ def advance(models, datas, ctrl_adr, sens_adr, qpos_adr, qvel_adr, warn_adr, nwa
         slip_energy[i] = energy
         stop[i] = code
         _features(f64_ptr(qpos_adr[i]), f64_ptr(qvel_adr[i]), c, index, real, features[i])
+
+
+advance = njit(cache=True, nogil=True, parallel=True)(_advance)
+"""``_advance`` on numba's threads (``prange`` over the environments)."""
+advance_serial = njit(cache=True, nogil=True)(_advance)
+"""``_advance`` on the calling thread (one environment, or ``threads=1``): the same arithmetic."""

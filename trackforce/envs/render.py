@@ -72,11 +72,11 @@ class Renderer:
             kind = "done" if k < episodes.target[i] else "target" if k == episodes.target[i] else "ahead"
             z = episodes.heights[i, k] if w.ground is not None else 0.0
             mujoco.mjv_initGeom(scene.geoms[scene.ngeom], mujoco.mjtGeom.mjGEOM_CYLINDER,
-                                np.array([w.config.reach * b, w.config.reach * b, 0.02 * b]),
-                                np.array([x, y, z + 0.02 * b]), np.eye(3).ravel(), np.array(_COLOURS[kind], np.float32))
+                                np.array([w.config.reach * b, 0.01 * b, 0.0]),
+                                np.array([x, y, z + 0.01 * b]), np.eye(3).ravel(), np.array(_COLOURS[kind], np.float32))
             scene.ngeom += 1
             mujoco.mjv_initGeom(scene.geoms[scene.ngeom], mujoco.mjtGeom.mjGEOM_CYLINDER,
-                                np.array([0.05 * b, 0.05 * b, 0.6 * b]), np.array([x, y, z + 0.6 * b]),
+                                np.array([0.04 * b, 0.6 * b, 0.0]), np.array([x, y, z + 0.6 * b]),
                                 np.eye(3).ravel(), np.array(_COLOURS[kind], np.float32))
             scene.ngeom += 1
 

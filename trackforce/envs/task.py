@@ -70,6 +70,23 @@ class Episodes:
         self.steps = np.zeros(n, np.int64)
         self.distance = np.zeros(n)
         self.terrains = [world.base_terrain] * n
+        self.low, self.high = self._bounds()
+
+    def _bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """The observation's bounds (float32; observations are clipped to them): speeds within
+        4 ``max_speed`` (the yaw rate within 8 ``max_speed`` / B), positions within the area plus
+        twice the distance ``max_speed`` covers in the time limit, the shares in [0, 1], roll and
+        pitch in [-pi, pi], heights within twice the heightfield's range."""
+        w, c = self.world, self.config
+        v = 4.0 * c.speed
+        far = c.area * w.tread + 2.0 * c.speed * c.episode_time(w.tread)
+        high = [v, v, 2.0 * v / w.tread, v, v, far, far, far, far, far, 1.0, 1.0]
+        low = [-h for h in high[:9]] + [0.0, 0.0, 0.0]
+        if w.body3d:
+            dz = 4.0 * w.zmax
+            high += [math.pi, math.pi, v, dz]
+            low += [-math.pi, -math.pi, -v, -dz]
+        return np.array(low, np.float32), np.array(high, np.float32)
 
     # -- reset -------------------------------------------------------------------------------------
     def reset(self, i: int, rng) -> np.ndarray:
@@ -175,7 +192,7 @@ class Episodes:
             cols += [f[:, kernel.F_ROLL], f[:, kernel.F_PITCH], f[:, kernel.F_VZ], self.heights[idx, t] - under]
         obs = np.stack(cols, axis=1)
         obs = np.where(np.isfinite(obs), obs, 0.0)        # a diverged state ends the episode; its obs stay finite
-        return obs.astype(np.float32)
+        return np.clip(obs.astype(np.float32), self.low, self.high)
 
     def info(self, i: int, k: int | None = None) -> dict:
         """Environment i's info (INFO's keys, Python scalars); ``k``: its position in the last

@@ -54,7 +54,7 @@ class TrackedVectorEnv(VectorEnv):
         self.batch = Batch(self.world, num_envs, threads)
         self.episodes = Episodes(self.world, self.batch)
         self.num_envs = num_envs
-        self.single_observation_space = observation_space(self.world)
+        self.single_observation_space = observation_space(self.episodes)
         self.single_action_space = ACTION_SPACE
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)

@@ -73,11 +73,15 @@ class World:
         spec = mujoco.MjSpec()
         spec.option.timestep = dt
         spec.visual.global_.offheight, spec.visual.global_.offwidth = RENDER_SIZE
-        spec.visual.headlight.ambient = [0.4, 0.4, 0.4]
+        spec.visual.headlight.ambient = [0.3, 0.3, 0.3]
+        spec.worldbody.add_light(name="sun", type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, pos=[0, 0, 50], dir=[0.3, 0.4, -1.0],
+                                 diffuse=[0.6, 0.6, 0.6], castshadow=False)
         spec.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
                          rgb1=[0.32, 0.36, 0.30], rgb2=[0.38, 0.42, 0.35], width=256, height=256)
         spec.add_material(name="grid", textures=["", "grid"], texrepeat=[1, 1], texuniform=True)
         self.ground = config.ground
+        self.zmax = 0.0
+        """[m] the heightfield's surface spans -zmax ... +zmax (0: flat ground)."""
         scale = mass / PAPER_MASS
         drive = {} if config.drivetrain == "kinematic" else {
             "sprocket_inertia": 40.0 * scale, "servo_gain": 2.0e4 * scale, "torque_limit": torque}
@@ -159,13 +163,13 @@ class World:
         b = self._tread_of(spec)
         half = g.half_size * b
         n = int(math.ceil(2.0 * half / r_w)) + 1
-        self._zmax = (2.0 * g.hill_height + g.bump_height) * b
+        self.zmax = (2.0 * g.hill_height + g.bump_height) * b
         self._grid = np.linspace(-half, half, n)
         self.half_size = half
-        spec.add_hfield(name=HFIELD, size=[half, half, 2.0 * self._zmax, 0.1 * b], nrow=n, ncol=n,
+        spec.add_hfield(name=HFIELD, size=[half, half, 2.0 * self.zmax, 0.1 * b], nrow=n, ncol=n,
                         userdata=[0.5] * (n * n))
         spec.worldbody.add_geom(name=HFIELD, type=mujoco.mjtGeom.mjGEOM_HFIELD, hfieldname=HFIELD,
-                                pos=[0.0, 0.0, -self._zmax], rgba=[0.42, 0.45, 0.36, 1])
+                                pos=[0.0, 0.0, -self.zmax], material="grid")
 
     def _tread_of(self, spec: mujoco.MjSpec) -> float:
         probe = mujoco.MjSpec.from_file(str(vehicle_path(self.config.vehicle) if self.config.vehicle in builtin_names()
@@ -195,7 +199,7 @@ class World:
             z += h * np.exp(-((x - cx) ** 2 + (y - cy) ** 2) / (2.0 * s * s))
         a, wl, px, py = surface[-1]
         z += a * np.sin(2 * math.pi * x / wl + px) * np.sin(2 * math.pi * y / wl + py)
-        return np.clip(z, -self._zmax, self._zmax)
+        return np.clip(z, -self.zmax, self.zmax)
 
     def set_ground(self, model: mujoco.MjModel, surface: np.ndarray) -> None:
         """Write the surface into ``model``'s heightfield (elevations 0 ... 1 over its z range)."""
@@ -203,4 +207,4 @@ class World:
         z = self.ground_height(surface, x, y)
         h = model.hfield(HFIELD).id
         adr, n = int(model.hfield_adr[h]), int(model.hfield_nrow[h] * model.hfield_ncol[h])
-        model.hfield_data[adr:adr + n] = ((z + self._zmax) / (2.0 * self._zmax)).ravel()
+        model.hfield_data[adr:adr + n] = ((z + self.zmax) / (2.0 * self.zmax)).ravel()

@@ -15,8 +15,10 @@ lost between calls.
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
+
 import mujoco
-import numba
 import numpy as np
 
 from ..mj.plugin import fields
@@ -34,6 +36,11 @@ class PluginInactive(RuntimeError):
 class Batch:
     """``n`` environments of ``world``: their models, data, and the outputs of the last step.
 
+    ``threads`` (None: one per core this process may use) threads step a contiguous share of
+    the environments each, every one in one call of the compiled ``kernel.advance`` that
+    releases the GIL (Python threads, not numba's: on a busy machine a spinning thread pool lost
+    half the throughput).
+
     Attributes after ``advance``: ``rows`` (n, frame_skip, ncol) every physics step's plugin row
     (valid up to ``nrows``), ``features`` (n, kernel.FEATURES) of the final states,
     ``slip_energy`` (n,) [J] and ``stop`` (n,) (``kernel.NO_STOP`` ...).
@@ -42,7 +49,11 @@ class Batch:
     def __init__(self, world: World, n: int, threads: int | None = None):
         self.world = world
         self.n = n
-        self.threads = threads
+        cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+        self.threads = max(1, min(n, cores if threads is None else int(threads)))
+        bounds = np.linspace(0, n, self.threads + 1).round().astype(int)
+        self._shares = [slice(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:])]
+        self._pool = ThreadPoolExecutor(self.threads - 1) if self.threads > 1 else None
         self.models = [world.copy() for _ in range(n)]
         self.datas = [mujoco.MjData(m) for m in self.models]
         addr = lambda xs: np.array(xs, dtype=np.int64)          # noqa: E731
@@ -81,19 +92,30 @@ class Batch:
         w = self.world
         if nstep == 0:       # the final-state features alone: keep the actuators' ctrl as they are
             ctrl = np.array([[d.ctrl[w.decl.actuators[0]], d.ctrl[w.decl.actuators[1]]] for d in self.datas])
-        serial = self.n == 1 or self.threads == 1 or numba.config.NUMBA_NUM_THREADS == 1
-        step = kernel.advance_serial if serial else kernel.advance
-        before = numba.get_num_threads()
-        if self.threads is not None and not serial:
-            numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
-        try:
-            step(self._models, self._datas, self._ctrl, self._sens, self._qpos, self._qvel, self._warn,
-                           _NWARNING, np.ascontiguousarray(active, bool), np.ascontiguousarray(ctrl, float),
-                           nstep, w.row_adr, w.index, w.real, w.shoe_x, w.shoe_y, self.rows, self.nrows,
-                           self.features, self.slip_energy, self.stop)
-        finally:
-            if self.threads is not None and not serial:
-                numba.set_num_threads(before)
+        active = np.ascontiguousarray(active, bool)
+        ctrl = np.ascontiguousarray(ctrl, float)
+
+        def share(s: slice) -> None:
+            kernel.advance(self._models[s], self._datas[s], self._ctrl[s], self._sens[s], self._qpos[s],
+                           self._qvel[s], self._warn[s], _NWARNING, active[s], ctrl[s], nstep, w.row_adr, w.index,
+                           w.real, w.shoe_x, w.shoe_y, self.rows[s], self.nrows[s], self.features[s],
+                           self.slip_energy[s], self.stop[s])
+
+        shares = [s for s in self._shares if active[s].any()]
+        if self._pool is None or len(shares) <= 1:
+            for s in shares:
+                share(s)
+            return
+        futures = [self._pool.submit(share, s) for s in shares[1:]]
+        share(shares[0])
+        for f in futures:
+            f.result()
+
+    def close(self) -> None:
+        """Stop the threads (the environments stay usable on the calling thread)."""
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
 
     def valid_rows(self, i: int) -> np.ndarray:
         """Environment i's rows of its last step (a view): one per physics step that ran."""

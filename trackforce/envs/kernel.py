@@ -5,20 +5,21 @@ ground are its own). ``advance`` runs, on numba's threads and without the GIL, f
 environment: the actuators' ctrl set once, ``frame_skip`` calls of MuJoCo's own ``mj_step``
 (the engine plugin computes the track forces inside it), each step's plugin row copied out of
 ``sensordata``; then what the task needs of the final state (``FEATURES``) and of the rows (the
-slip energy, the first stop). One call steps all N vehicles; no Python runs per physics step.
+slip energy, the first stop). One call steps all the vehicles it is given (``batch`` gives each
+of its threads a share of them: the call releases the GIL); no Python runs per physics step.
 
 ``mj_step`` is MuJoCo's C function resolved by name in the ``libmujoco`` the ``mujoco`` package
 ships (``mj.plugin.raw`` makes it visible to LLVM), so numba's cache holds no process address.
 An environment's arithmetic depends on its own data alone, in a fixed order: a batch of N steps
-each environment bit for bit as a batch of one does, and as ``mujoco.mj_step(m, d, nstep)``
-does (tests/test_envs_vector.py).
+each environment bit for bit as a batch of one does, on any number of threads, and as
+``mujoco.mj_step(m, d, nstep)`` does (tests/test_envs.py, tests/test_envs_vector.py).
 """
 
 from __future__ import annotations
 
 import math
 
-from numba import njit, prange, types
+from numba import njit, types
 
 from ..mj.plugin import raw  # noqa: F401  (libmujoco's symbols for LLVM)
 from ..mj.plugin.layout import Status
@@ -141,7 +142,8 @@ def _slip_power(row, index, shoe_x, shoe_y):
     return p
 
 
-def _advance(models, datas, ctrl_adr, sens_adr, qpos_adr, qvel_adr, warn_adr, nwarn, active, ctrl, nstep,
+@njit(cache=True, nogil=True)
+def advance(models, datas, ctrl_adr, sens_adr, qpos_adr, qvel_adr, warn_adr, nwarn, active, ctrl, nstep,
             row_adr, index, real, shoe_x, shoe_y, rows, nrows, features, slip_energy, stop):
     """Step every active environment ``nstep`` times.
 
@@ -158,7 +160,7 @@ def _advance(models, datas, ctrl_adr, sens_adr, qpos_adr, qvel_adr, warn_adr, nw
     """
     ncol = rows.shape[2]
     dt = real[R_DT]
-    for i in prange(models.shape[0]):
+    for i in range(models.shape[0]):
         if not active[i]:
             continue
         c = f64_ptr(ctrl_adr[i])
@@ -195,8 +197,3 @@ def _advance(models, datas, ctrl_adr, sens_adr, qpos_adr, qvel_adr, warn_adr, nw
         stop[i] = code
         _features(f64_ptr(qpos_adr[i]), f64_ptr(qvel_adr[i]), c, index, real, features[i])
 
-
-advance = njit(cache=True, nogil=True, parallel=True)(_advance)
-"""``_advance`` on numba's threads (``prange`` over the environments)."""
-advance_serial = njit(cache=True, nogil=True)(_advance)
-"""``_advance`` on the calling thread (one environment, or ``threads=1``): the same arithmetic."""

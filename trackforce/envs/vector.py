@@ -133,6 +133,9 @@ class TrackedVectorEnv(VectorEnv):
             out["_" + key] = there.copy()
         return out
 
+    def close_extras(self, **kwargs) -> None:
+        self.batch.close()
+
     def rows(self, i: int) -> np.ndarray:
         """Sub-environment i's plugin rows of the last step (a copy; columns: ``world.columns``)."""
         return self.batch.valid_rows(i).copy()

@@ -8,6 +8,13 @@ from trackforce.bench import ALIASES
 
 KEYS = {"bare_nstep_us", "plugin_nstep_us", "bare_python_loop_us", "plugin_python_loop_us", "material_nstep_us",
         "wheel_workaround_us", "rollout_speedup_2_threads", "state_bytes_per_vehicle"}
+try:
+    import gymnasium  # noqa: F401
+
+    KEYS |= {"env_steps_per_s_single", "env_steps_per_s_vector_64", "env_steps_per_s_sync_64",
+             "env_vector_over_sync_64", "env_vector_over_raw_physics"}     # trackforce.envs.bench
+except ImportError:
+    pass
 
 
 def test_bench_json_has_every_figure_and_the_old_keys_as_aliases(capsys):

@@ -24,6 +24,8 @@ per-round ratios. The bare scene is the same scene with the vehicle's engine plu
                                ``repeats`` adjacent pairs, order alternating
     state_bytes_per_vehicle    the plugin state of one vehicle (the track history and all it
                                remembers: what mj_getState(mjSTATE_FULLPHYSICS) carries for it)
+    env_*                      the Gymnasium environments' throughput (``trackforce.envs.bench``;
+                               None without the extra ``gym``)
 
 Older keys stay as aliases of the nearest figure (``ALIASES``): ``compiled_step_us`` (the
 numba loop calling mj_step, gone: the plugin inside mj_step(nstep) replaced it),
@@ -64,6 +66,10 @@ RATIOS = {  # the goals of issues #6 and #12, as ratios of the timings
     "material_over_paper": ("material_nstep_us", "plugin_nstep_us"),                     # <= 1.5
     "wheels_over_compiled": ("wheel_workaround_us", "plugin_nstep_us"),                  # >= 4
 }
+
+ENV_KEYS = ("env_steps_per_s_single", "env_steps_per_s_vector_64", "env_steps_per_s_sync_64",
+            "env_vector_over_sync_64", "env_vector_over_raw_physics")
+"""The environments' figures (``trackforce.envs.bench``), None without gymnasium."""
 
 ALIASES = {  # an older key: the figure it now reports
     "compiled_step_us": "plugin_nstep_us",
@@ -222,6 +228,12 @@ def run(steps=2000, repeats=25):
             res[k] = medians[ref] * statistics.median(x / y for x, y in zip(samples[k], samples[ref]))
     res["rollout_speedup_2_threads"] = rollout_speedup(steps, pairs=repeats)
     res["state_bytes_per_vehicle"] = state_bytes_per_vehicle()
+    try:
+        from .envs.bench import figures as env_figures   # the extra gym
+    except ImportError:
+        res.update(dict.fromkeys(ENV_KEYS))
+    else:
+        res.update(env_figures(steps, repeats))
     # The ratios of the goals, as medians of the per-round ratios.
     for name, (a, b) in RATIOS.items():
         if samples[a][0] is not None and samples[b][0] is not None:
@@ -243,6 +255,8 @@ def report(res) -> str:
             lines.append(f"{k:28s} (not available)")
         elif k.endswith("_us") or k.endswith("_us_median"):
             lines.append(f"{k:28s} {v:8.3f} µs/step")
+        elif k.startswith("env_steps_per_s"):
+            lines.append(f"{k:28s} {v:8.0f} env-steps/s")
         elif k == "state_bytes_per_vehicle":
             lines.append(f"{k:28s} {v / 1e3:8.1f} kB")
         else:
@@ -261,6 +275,8 @@ def report(res) -> str:
         lines.append(f"wheel workaround / plugin       {r('wheels_over_compiled'):.2f}  (goal >= 4)")
     lines.append(f"rollout, two threads over one   {r('rollout_speedup_2_threads'):.2f}  (goal >= 1.8)")
     lines.append(f"state per vehicle               {r('state_bytes_per_vehicle') / 1e3:.1f} kB  (goal <= 65.5 kB)")
+    lines.append(f"vector env / SyncVectorEnv, 64  {r('env_vector_over_sync_64'):.2f}  (goal >= 5)")
+    lines.append(f"vector env / raw physics        {r('env_vector_over_raw_physics'):.2f}  (goal <= 1.3)")
     return "\n".join(lines)
 
 

@@ -165,6 +165,16 @@ def test_a_diverged_state_terminates_with_the_failure_penalty_and_finite_observa
     assert np.all(np.isfinite(obs)) and env.observation_space.contains(obs)
 
 
+def test_a_plugin_that_applies_no_force_is_an_error_not_an_outcome():
+    from trackforce.envs.batch import PluginInactive
+
+    env = gymnasium.make("trackforce/Waypoints-v0")
+    env.reset(seed=0)
+    env.unwrapped.batch.models[0].opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_ACTUATION
+    with pytest.raises(PluginInactive, match="actuation is disabled"):
+        env.step(np.zeros(2, np.float32))
+
+
 def test_truncation_at_the_time_limit():
     env = gymnasium.make("trackforce/Waypoints-v0", time_limit=0.55)
     env.reset(seed=0)
@@ -205,14 +215,18 @@ def test_drivetrains_report_the_sprockets_track_speeds(drivetrain):
         assert u.world.action_scale == pytest.approx(0.5 * u.world.mass * 9.81 * r_s, rel=0.01)
 
 
-def test_the_library_vehicles_scale_the_task():
-    env = gymnasium.make("trackforce/Waypoints-v0", vehicle="ugv")
+@pytest.mark.parametrize("env_id, vehicle, dt, speed", [
+    ("trackforce/Waypoints-v0", "ugv", 0.00025, 0.6), ("trackforce/Waypoints-v0", "m113", 0.001, 6.0),
+    ("trackforce/Terrain-v0", "ugv", 0.00025, 0.6)])
+def test_the_library_vehicles_scale_the_task(env_id, vehicle, dt, speed):
+    env = gymnasium.make(env_id, vehicle=vehicle)
     u = env.unwrapped
-    assert u.world.timestep == 0.00025 and u.world.frame_skip == 400 and u.world.action_scale == 0.6
+    assert u.world.timestep == dt and u.world.frame_skip == round(0.1 / dt) and u.world.action_scale == speed
     obs, info = env.reset(seed=0)
-    assert 4 * u.world.tread <= info["distance"] <= 7 * u.world.tread
-    obs, *_ = env.step(np.array([1.0, 1.0], np.float32))
-    assert 0.05 < obs[0] < 0.6
+    assert 3 * u.world.tread <= info["distance"] <= 7 * u.world.tread
+    for _ in range(3):
+        obs, *_ = env.step(np.array([1.0, 1.0], np.float32))
+    assert 0.05 * speed < obs[0] < speed and env.observation_space.contains(obs)
 
 
 @pytest.mark.parametrize("options, word", [

@@ -79,7 +79,8 @@ REAL_SIZE = _r.size
 
 NO_STOP, STOP_ROLLOVER, STOP_DIVERGED = 0, 1, 2
 """``stop`` of an environment: none, the kernel's rollover status, or the state or the forces
-diverged (the kernel's status 2, the plugin's DIVERGED, or a MuJoCo warning)."""
+diverged (the kernel's status 2, the plugin's DIVERGED, or a MuJoCo warning); negative: the
+plugin applied no force (-1 - its Status: parameters that do not fit, a disabled stage)."""
 
 
 @njit(cache=True, nogil=True)
@@ -189,7 +190,7 @@ def advance(models, datas, ctrl_adr, sens_adr, qpos_adr, qvel_adr, warn_adr, nwa
             elif rows[i, t, index[I_STATUS]] == 1.0 or plugin == Status.ROLLOVER:
                 code = STOP_ROLLOVER
             elif plugin != Status.OK:
-                code = -int(plugin)              # the plugin served no force: the caller says why
+                code = -1 - int(plugin)          # the plugin served no force (negative): the caller says why
             if code != NO_STOP:
                 break
         nrows[i] = ran

@@ -226,7 +226,7 @@ def test_the_library_vehicles_scale_the_task(env_id, vehicle, dt, speed):
     assert 3 * u.world.tread <= info["distance"] <= 7 * u.world.tread
     for _ in range(3):
         obs, *_ = env.step(np.array([1.0, 1.0], np.float32))
-    assert 0.05 * speed < obs[0] < speed and env.observation_space.contains(obs)
+    assert 0.05 * speed < obs[0] < 1.5 * speed and env.observation_space.contains(obs)   # downhill: faster than the tracks
 
 
 @pytest.mark.parametrize("options, word", [

@@ -5,6 +5,7 @@ import json
 import os
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -52,7 +53,6 @@ def test_rgb_array_frames_follow_the_vehicle_and_leave_the_trajectory_alone():
         assert r["same_obs"], env_id                                # rendering never changes a step
 
 
-@pytest.mark.filterwarnings("ignore:.*GLFW")
 def test_without_opengl_render_says_how_to_get_it():
     import mujoco
 
@@ -62,7 +62,8 @@ def test_without_opengl_render_says_how_to_get_it():
     env.reset(seed=0)
     from trackforce.envs.render import RenderUnavailable
 
-    with pytest.raises(RenderUnavailable, match="MUJOCO_GL=egl"):
+    with pytest.raises(RenderUnavailable, match="MUJOCO_GL=egl"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")             # glfw's own note that there is no display
         env.render()
     assert mujoco is not None
 

@@ -25,8 +25,8 @@ def test_wheel_runs_a_builtin_vehicle(tmp_path):
     meta = zipfile.ZipFile(wheels[0]).read(next(n for n in names if n.endswith(".dist-info/METADATA"))).decode()
     requires = [line.split(":", 1)[1].strip() for line in meta.splitlines() if line.startswith("Requires-Dist:")]
     rerun = [r for r in requires if r.startswith("rerun-sdk")]
-    # recording only with an extra: `rerun`, and `test` (hatchling expands its trackforce[rerun])
-    assert sorted(rerun) == ["rerun-sdk<0.42,>=0.41; extra == 'rerun'",
+    # recording only with an extra: `rerun`, and `rl` and `test` (hatchling expands their trackforce[rerun])
+    assert sorted(rerun) == ["rerun-sdk<0.42,>=0.41; extra == 'rerun'", "rerun-sdk<0.42,>=0.41; extra == 'rl'",
                              "rerun-sdk<0.42,>=0.41; extra == 'test'"], requires
 
     # A fresh environment that sees the already installed dependencies but not this checkout.

@@ -121,7 +121,7 @@ def main(argv=None) -> int:
     ap.add_argument("--out-dir", type=Path, default=Path("results/rl"))
     ap.add_argument("--minutes", type=float, default=13.0, help="training's wall-time budget")
     ap.add_argument("--envs", type=int, default=16)
-    ap.add_argument("--threads", type=int, default=2, help="numba threads stepping the vehicles")
+    ap.add_argument("--threads", type=int, default=2, help="threads stepping the vehicles")
     ap.add_argument("--eval-every", type=int, default=40_000)
     ap.add_argument("--eval-seeds", type=int, default=20)
     ap.add_argument("--final-seeds", type=int, default=100)

@@ -1,7 +1,7 @@
 """The compiled step of many environments at once: ``advance`` (numba, threads, no GIL).
 
 Each environment is one vehicle in its own ``MjData`` (and its own ``MjModel``: its terrain and
-ground are its own). ``advance`` runs, on numba's threads and without the GIL, for every active
+ground are its own). ``advance`` runs, compiled and without the GIL, for every active
 environment: the actuators' ctrl set once, ``frame_skip`` calls of MuJoCo's own ``mj_step``
 (the engine plugin computes the track forces inside it), each step's plugin row copied out of
 ``sensordata``; then what the task needs of the final state (``FEATURES``) and of the rows (the
@@ -21,11 +21,12 @@ import math
 
 from numba import njit, types
 
-from ..mj.plugin import raw  # noqa: F401  (libmujoco's symbols for LLVM)
+from ..mj.plugin import raw
 from ..mj.plugin.layout import Status
 from ..physics.named import Fields
 from ..physics.ptr import f64_ptr, i32_ptr
 
+_LIBMUJOCO = raw.library      # importing raw made libmujoco's symbols visible to LLVM
 mj_step = types.ExternalFunction("mj_step", types.void(types.intp, types.intp))
 """``void mj_step(const mjModel*, mjData*)``, pointers as 64-bit integers."""
 

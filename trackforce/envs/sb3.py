@@ -24,7 +24,7 @@ from .vector import TrackedVectorEnv
 
 class TrackforceVecEnv(VecEnv):
     """A trackforce vector environment as an SB3 ``VecEnv`` (``env_id``: a registered id;
-    ``threads``: numba threads, None: one per core; ``options``: the environment's options)."""
+    ``threads``: threads stepping the vehicles, None: one per core; ``options``: the environment's options)."""
 
     def __init__(self, env_id: str, num_envs: int, *, threads: int | None = None, **options):
         spec = gymnasium.spec(env_id)

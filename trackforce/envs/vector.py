@@ -1,5 +1,6 @@
-"""The vector environments: N vehicles stepped in one compiled call (``kernel.advance`` on numba's
-threads, MuJoCo's ``mj_step`` inside, no GIL and no Python per physics step).
+"""The vector environments: N vehicles stepped by the compiled ``kernel.advance`` (one call per
+thread, each thread a share of the vehicles; MuJoCo's ``mj_step`` inside, no GIL and no Python
+per physics step).
 
     envs = gymnasium.make_vec("trackforce/Waypoints-v0", num_envs=64)     # its vector_entry_point
     obs, infos = envs.reset(seed=0)                  # sub-environment i is seeded with 0 + i
@@ -34,7 +35,7 @@ _DTYPES = {"is_success": bool, "waypoint": np.int64, "stop": object}
 
 class TrackedVectorEnv(VectorEnv):
     """``num_envs`` tracked vehicles (the options of the single environment, plus ``threads``:
-    numba threads for the step, None: numba's default, one per core; ``autoreset_mode``)."""
+    the threads that step the vehicles, each a share of them, None: one per core; ``autoreset_mode``)."""
 
     DEFAULTS: dict = cfg.WAYPOINTS
 

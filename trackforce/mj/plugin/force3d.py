@@ -9,12 +9,12 @@ arguments and the same duties:
    ground geom) and the terrain there (the ground's ``tf_ground_<geom>`` if it has one, else the
    vehicle's ``tf_terrain``), written into the kernel's inputs in ``diag``;
 2. ``physics.hull3d.evaluate_3d``;
-3. outputs: each wheel's ``xfrc_applied`` row, its shoe's force at its contact point (with the
-   shoe's moment about the normal) plus the tension's pull towards the hull at the wheel's centre;
-   the force body's row (on the hull): the noses' forces at their contact points and the pulls'
-   reactions; a drivetrain's sprocket reactions added to ``qfrc_passive``; the row. A diverged
-   state clears every one of those rows. trackforce owns the wheels' ``xfrc_applied`` rows (push
-   the hull, not a wheel).
+3. outputs (``_apply``): the force body's ``xfrc_applied`` row, the shoes' forces at their
+   contact points (with their moments about the normals) and the noses', as one wrench; added to
+   ``qfrc_passive`` (computed afresh by MuJoCo each evaluation, before either stage the force
+   stage runs in): each suspension slide's part, its shoe's force along the slide and the
+   tension's pull on an end wheel, and a drivetrain's sprocket reactions; the row. A diverged
+   state clears the wrench and adds nothing. ``qfrc_applied`` stays the user's.
 """
 
 from __future__ import annotations
@@ -24,19 +24,20 @@ import math
 from numba import njit
 
 from ...physics import hull3d, outputs, step
-from ...physics.layout import (CONTACT_C, CONTACT_F, CONTACT_FR, CONTACT_INVK, CONTACT_MN, CONTACT_MU, CONTACT_N,
-                               G_F1, G_F2, G_PULL, G_STATUS, NOSEC_C, NOSEC_F, NOSEC_LOAD, NOSEC_MU, NOSEC_N, NOSES,
-                               P_FR, P_K, P_MU, P_RS, P_SENSOR, P_WHEEL_ADR, SHOE_LOAD, SIG_PSI, contact_adr,
+from ...physics.layout import (CONTACT_C, CONTACT_F, CONTACT_FR, CONTACT_INVK, CONTACT_MU, CONTACT_N,
+                               G_F1, G_F2, G_FXB, G_FYB, G_FZB, G_MXB, G_MYB, G_MZ, G_PULL, G_STATUS, NOSEC_C,
+                               NOSEC_LOAD, NOSEC_MU, NOSEC_N, NOSES,
+                               P_FR, P_K, P_MU, P_RS, P_SENSOR, SHOE_LOAD, SIG_PSI, contact_adr,
                                head_adr, nose_adr, shoe_adr, shoes_num, wheels_num)
 from ...physics.ptr import address, f64_ptr, i32_ptr
 from . import fields
-from .fields import DATA
-from .layout import (CONTACT_ROW, CR_C, CR_GEOM, CR_LOAD, CR_N, GROUND_FR, GROUND_GEOM, GROUND_K, GROUND_MU,
-                     GROUND_ROW, PAR_BODY, PAR_CACHE_ADR, PAR_CONTACT_ADR, PAR_DIAG_NUM, PAR_DOF, PAR_GROUND_ADR,
-                     PAR_GROUND_NUM, PAR_HISTORY_ADR, PAR_HULL, PAR_ROW_ADR, PAR_SENSED, PAR_SENSOR_Z, PAR_SPROCKET,
-                     PAR_WHEEL_ADR, ST_CONTACTS, WHEEL_BODY, WHEEL_QPOS, WHEEL_ROW, Status)
+from .fields import DATA, MODEL
+from ..declare import TERRAIN_FRICTION, TERRAIN_MOTION_RESISTANCE, TERRAIN_SHEAR_MODULUS
+from .layout import (CONTACT_ROW, CR_C, CR_LOAD, CR_N, CR_TERRAIN, PAR_BODY, PAR_CACHE_ADR, PAR_CONTACT_ADR,
+                     PAR_DOF, PAR_HISTORY_ADR, PAR_HULL, PAR_ROW_ADR, PAR_SENSED, PAR_SENSOR_Z, PAR_SPROCKET,
+                     PAR_WHEEL_ADR, ST_CONTACTS, WHEEL_DOF, WHEEL_QPOS, WHEEL_ROW, Status)
 from .contacts import seed_contacts
-from .raw import mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at
+from .raw import int_elem, mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at
 
 fields.require("mjData", {"xpos": "mjtNum*", "xmat": "mjtNum*", "xipos": "mjtNum*", "qpos": "mjtNum*",
                           "qvel": "mjtNum*", "time": "mjtNum", "qfrc_passive": "mjtNum*", "xfrc_applied": "mjtNum*"})
@@ -44,6 +45,7 @@ fields.require("mjData", {"xpos": "mjtNum*", "xmat": "mjtNum*", "xipos": "mjtNum
 _D_XPOS, _D_XMAT, _D_XIPOS = DATA["xpos"], DATA["xmat"], DATA["xipos"]
 _D_QPOS, _D_QVEL, _D_TIME, _D_QFRC_PASSIVE = DATA["qpos"], DATA["qvel"], DATA["time"], DATA["qfrc_passive"]
 _D_XFRC = DATA["xfrc_applied"]
+_M_NUMADR, _M_NUMDATA = MODEL["numeric_adr"], MODEL["numeric_data"]
 
 
 @njit(cache=True, inline="always")
@@ -52,14 +54,13 @@ def _wrench(d, body):
 
 
 @njit(cache=True, inline="always")
-def _terrain(p, par, geom):
-    """(mu, 1/K, f_r) of ground geom ``geom``: its own (GROUND_* rows), else the vehicle's."""
-    rows = int(p[PAR_GROUND_ADR])
-    for k in range(int(p[PAR_GROUND_NUM])):
-        row = rows + GROUND_ROW * k
-        if p[row + GROUND_GEOM] == geom:
-            return p[row + GROUND_MU], 1.0 / p[row + GROUND_K], p[row + GROUND_FR]
-    return par[P_MU], 1.0 / par[P_K], par[P_FR]
+def _terrain(m, par, numeric):
+    """(mu, 1/K, f_r) of a contact row's ground: its numeric tf_ground_<geom> (id ``numeric``,
+    ``contacts.ground_terrain``; the order of ``mj.declare``'s TERRAIN_*), else the vehicle's."""
+    if numeric < 0.0:
+        return par[P_MU], 1.0 / par[P_K], par[P_FR]
+    t = f64_ptr(pointer_at(m, _M_NUMDATA) + 8 * int_elem(m, _M_NUMADR, int(numeric)))
+    return t[TERRAIN_FRICTION], 1.0 / t[TERRAIN_SHEAR_MODULUS], t[TERRAIN_MOTION_RESISTANCE]
 
 
 @njit(cache=True, inline="always")
@@ -68,7 +69,7 @@ def _to_world(rm, x, y, z):
 
 
 @njit(cache=True)
-def _contact_inputs(p, par, st, diag):
+def _contact_inputs(m, p, par, st, diag):
     """The last step's contact rows and the terrain there into the kernel's inputs in diag."""
     ntot = shoes_num(par)
     rows = int(p[PAR_CONTACT_ADR])
@@ -80,7 +81,7 @@ def _contact_inputs(p, par, st, diag):
         for a in range(3):
             diag[oc + a * ntot + k] = st[row + CR_C + a]
             diag[on + a * ntot + k] = st[row + CR_N + a]
-        mu, inv_k, fr = _terrain(p, par, st[row + CR_GEOM])
+        mu, inv_k, fr = _terrain(m, par, st[row + CR_TERRAIN])
         diag[omu + k], diag[oik + k], diag[ofr + k] = mu, inv_k, fr
     nload, nc, nn, nmu = nose_adr(par, NOSEC_LOAD), nose_adr(par, NOSEC_C), nose_adr(par, NOSEC_N), \
         nose_adr(par, NOSEC_MU)
@@ -90,17 +91,13 @@ def _contact_inputs(p, par, st, diag):
         for a in range(3):
             diag[nc + a * NOSES + k] = st[row + CR_C + a]
             diag[nn + a * NOSES + k] = st[row + CR_N + a]
-        diag[nmu + k] = _terrain(p, par, st[row + CR_GEOM])[0]
+        diag[nmu + k] = _terrain(m, par, st[row + CR_TERRAIN])[0]
 
 
 @njit(cache=True)
 def _clear(d, p, par):
-    """Zero every row the 3-D force stage writes: the wheels' and the force body's."""
-    wheels = int(p[PAR_WHEEL_ADR])
-    for k in range(shoes_num(par)):
-        w = _wrench(d, int(p[wheels + WHEEL_ROW * k + WHEEL_BODY]))
-        for a in range(6):
-            w[a] = 0.0
+    """Zero the force body's row (the slides' forces are added to qfrc_passive, which MuJoCo
+    computes afresh each evaluation: there is nothing of them to clear)."""
     w = _wrench(d, int(p[PAR_BODY]))
     for a in range(6):
         w[a] = 0.0
@@ -108,27 +105,20 @@ def _clear(d, p, par):
 
 @njit(cache=True)
 def _apply(d, p, par, diag, o, rm):
-    """The evaluation's forces into the wheels' and the force body's xfrc_applied rows (world)."""
+    """The evaluation's forces into MuJoCo (world frame). A road wheel moves relative to the hull
+    only along its slide, so a force F at a point c of the wheel is the same generalised force as
+    F at c on the hull plus F . z (the slide's axis, the hull's z) on the slide: the wrench of
+    every shoe's and nose's force (``hull3d.hull_wrench``, about the hull's origin ``o``) goes into
+    the force body's ``xfrc_applied`` row, moved to the force body's centre of mass where MuJoCo
+    applies it, and each slide's part, with the tension's pull on the end wheels towards the hull
+    (internal: it acts on the slide alone), is added to the slide's ``qfrc_passive``."""
     ntot = shoes_num(par)
     n1 = wheels_num(par, 0)
     wheels = int(p[PAR_WHEEL_ADR])
-    xipos = f64_ptr(pointer_at(d, _D_XIPOS))
-    oc, of, on, omn = contact_adr(par, CONTACT_C), contact_adr(par, CONTACT_F), contact_adr(par, CONTACT_N), \
-        contact_adr(par, CONTACT_MN)
-    ux, uy, uz = rm[2], rm[5], rm[8]                    # the hull's z axis, world frame
-    body = int(p[PAR_BODY])
-    hx, hy, hz = xipos[3 * body], xipos[3 * body + 1], xipos[3 * body + 2]
-    hf0 = hf1 = hf2 = ht0 = ht1 = ht2 = 0.0             # the force body's wrench about its xipos
+    qfrc = f64_ptr(pointer_at(d, _D_QFRC_PASSIVE))
+    ofz = contact_adr(par, CONTACT_F) + 2 * ntot
     for k in range(ntot):
-        wb = int(p[wheels + WHEEL_ROW * k + WHEEL_BODY])
-        fx, fy, fz = _to_world(rm, diag[of + k], diag[of + ntot + k], diag[of + 2 * ntot + k])
-        cx, cy, cz = _to_world(rm, diag[oc + k], diag[oc + ntot + k], diag[oc + 2 * ntot + k])
-        nx, ny, nz = _to_world(rm, diag[on + k], diag[on + ntot + k], diag[on + 2 * ntot + k])
-        cx, cy, cz = cx + o[0], cy + o[1], cz + o[2]
-        wx, wy, wz = xipos[3 * wb], xipos[3 * wb + 1], xipos[3 * wb + 2]
-        rx, ry, rz = cx - wx, cy - wy, cz - wz
-        mn = diag[omn + k]
-        pull = 0.0                                     # the tensions' pulls on the end wheels
+        pull = 0.0                             # the tensions' pulls on the end wheels
         if k == 0:
             pull = diag[G_PULL]
         elif k == n1 - 1:
@@ -137,37 +127,15 @@ def _apply(d, p, par, diag, o, rm):
             pull = diag[G_PULL + 2]
         elif k == ntot - 1:
             pull = diag[G_PULL + 3]
-        w = _wrench(d, wb)
-        w[0] = fx + pull * ux
-        w[1] = fy + pull * uy
-        w[2] = fz + pull * uz
-        w[3] = ry * fz - rz * fy + mn * nx
-        w[4] = rz * fx - rx * fz + mn * ny
-        w[5] = rx * fy - ry * fx + mn * nz
-        if pull != 0.0:                                # its reaction on the hull, at the wheel's centre
-            hf0 -= pull * ux
-            hf1 -= pull * uy
-            hf2 -= pull * uz
-            ax, ay, az = wx - hx, wy - hy, wz - hz
-            ht0 -= pull * (ay * uz - az * uy)
-            ht1 -= pull * (az * ux - ax * uz)
-            ht2 -= pull * (ax * uy - ay * ux)
-    nc, nf = nose_adr(par, NOSEC_C), nose_adr(par, NOSEC_F)
-    for k in range(NOSES):
-        fx, fy, fz = _to_world(rm, diag[nf + k], diag[nf + NOSES + k], diag[nf + 2 * NOSES + k])
-        if fx == 0.0 and fy == 0.0 and fz == 0.0:
-            continue
-        cx, cy, cz = _to_world(rm, diag[nc + k], diag[nc + NOSES + k], diag[nc + 2 * NOSES + k])
-        ax, ay, az = cx + o[0] - hx, cy + o[1] - hy, cz + o[2] - hz
-        hf0 += fx
-        hf1 += fy
-        hf2 += fz
-        ht0 += ay * fz - az * fy
-        ht1 += az * fx - ax * fz
-        ht2 += ax * fy - ay * fx
+        qfrc[int(p[wheels + WHEEL_ROW * k + WHEEL_DOF])] += diag[ofz + k] + pull
+    body = int(p[PAR_BODY])
+    xipos = f64_ptr(pointer_at(d, _D_XIPOS))
+    ax, ay, az = xipos[3 * body] - o[0], xipos[3 * body + 1] - o[1], xipos[3 * body + 2] - o[2]
+    fx, fy, fz = _to_world(rm, diag[G_FXB], diag[G_FYB], diag[G_FZB])
+    mx, my, mz = _to_world(rm, diag[G_MXB], diag[G_MYB], diag[G_MZ])
     w = _wrench(d, body)
-    w[0], w[1], w[2], w[3], w[4], w[5] = hf0, hf1, hf2, ht0, ht1, ht2
-
+    w[0], w[1], w[2] = fx, fy, fz
+    w[3], w[4], w[5] = mx - (ay * fz - az * fy), my - (az * fx - ax * fz), mz - (ax * fy - ay * fx)
 
 @njit(cache=True)
 def _write_row(d, p, par, diag, row, t, o, rm, vx, vy, vz, om, r_s):
@@ -210,7 +178,7 @@ def force_stage_3d(m, d, p, st, par, vt1, vt2, diag):
     t = f64_ptr(d + _D_TIME)[0]
     if st[ST_CONTACTS] != 1.0:
         seed_contacts(m, d, p, par, st)              # before the first constraint solve
-    _contact_inputs(p, par, st, diag)
+    _contact_inputs(m, p, par, st, diag)
     hull3d.evaluate_3d(par, hist, cache, diag, t, vx, vy, vz, wx, wy, wz, vt1, vt2, o[0], o[1], o[2], rm[8])
     r_s = par[P_RS]
     if p[PAR_SENSED] != 0.0:

@@ -1,9 +1,6 @@
 """The layout a recording opens on (rerun's default blueprint), sized for a laptop screen.
 
 Top row, in two halves: the map, the paths of every vehicle seen from straight above (the
-"""The layout a recording opens on (rerun's default blueprint), sized for a laptop screen.
-
-Top row, in two halves: the map, the paths of every vehicle seen from straight above (the
 paper's X-Y trajectories, Figs. 6b, 8 and 10b) with the vehicles' outlines on the ground and
 X and Y axes in metres (``map_view``: only what lies flat, so nothing leans; over a 3-D
 vehicle's drawn ground), and the 3-D view that follows the vehicle

@@ -6,8 +6,9 @@ tools/wheel_workaround/README.md are run in order in one copy (a later command m
 earlier one wrote, as a reader would); ``trackforce`` is this checkout's code. Not run here:
 ``pip install`` (the environment is installed already) and ``python -m pytest`` of the whole
 suite (it is this suite). Run only with TRACKFORCE_LONG=1, since they take a minute or more:
-``trackforce bench`` and the sweep on a Ray instance (which starts one) and the peer model's
-own tests.
+``trackforce bench``, the sweeps on a Ray instance (which starts one) and on Warp (which
+compiles its kernels), the peer model's own tests and the PPO training (13 minutes, and the rl extra,
+not in the test extra).
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 READMES = ("README.md", "examples/README.md", "examples/fit/README.md", "tools/wheel_workaround/README.md")
 NOT_RUN = ("python -m pip install", "python -m pytest")
-LONG = ("trackforce bench", "--backend ray", "--backend warp", "tests/test_wheel_workaround.py")
+LONG = ("trackforce bench", "--backend ray", "--backend warp", "tests/test_wheel_workaround.py", "train_ppo.py")
 LONG_VARIABLE = "TRACKFORCE_LONG"
 
 

@@ -216,6 +216,9 @@ def _report(args, scenarios, targets, results) -> int:
             rounded = rate_note(scn, result)
             if rounded:
                 note(rounded)
+            if result.info.get("uneven"):      # a planar hull on a slope or a step: once per run
+                note(f"{scn.path}: {result.info['uneven']}: the planar model assumes flat, level ground and "
+                     f"meets it as a wall; set [vehicle] body = \"3d\" (MODEL.md section 13)")
             print(summary(scn, result, stats), file=summary_stream, flush=True)
         failures = evaluate(scn.expect, stats)
         if not args.quiet:

@@ -190,7 +190,7 @@ def advance(models, datas, ctrl_adr, sens_adr, qpos_adr, qvel_adr, warn_adr, nwa
                 code = STOP_DIVERGED
             elif rows[i, t, index[I_STATUS]] == 1.0 or plugin == Status.ROLLOVER:
                 code = STOP_ROLLOVER
-            elif plugin != Status.OK:
+            elif plugin != Status.OK and plugin != Status.UNEVEN:     # UNEVEN: forces applied
                 code = -1 - int(plugin)          # the plugin served no force (negative): the caller says why
             if code != NO_STOP:
                 break

@@ -89,6 +89,9 @@ class Stepping:
         if sid < 0:
             raise ValueError(f"the vehicle {prefix or '(no prefix)'} has no plugin sensor {prefix + SENSOR_SUFFIX!r} "
                              f"(add it with trackforce.add_vehicle or trackforce.mj.plugin.attach)")
+        if model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_SENSOR:
+            raise ValueError('sensors are disabled in <option><flag> (sensor="disable"): the run reads its rows from '
+                             f"the plugin sensor {prefix + SENSOR_SUFFIX!r}; enable them")
         self.model, self.data, self.prefix = model, data, prefix
         self.decl = read_vehicle(model, prefix) if decl is None else decl
         self.columns = self.decl.columns()
@@ -148,7 +151,7 @@ class Stepping:
     def _first_bad(self, sens: np.ndarray) -> int:
         """Index of the first row whose evaluation reports a stop (sets ``stopped``), or -1."""
         plugin = sens[:, self._status]
-        bad = np.flatnonzero(plugin != Status.OK)
+        bad = np.flatnonzero((plugin != Status.OK) & (plugin != Status.UNEVEN))   # UNEVEN: forces applied
         if not len(bad):
             return -1
         k = int(bad[0])

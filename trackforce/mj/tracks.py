@@ -20,7 +20,7 @@ from ..physics.step import ROLLOVER_TIME, STATUS_DIVERGED, STATUS_OK, STATUS_ROL
 from .declare import DeclarationError, check_data, find_prefixes, read_vehicle
 from .geometry import vehicle_geometry
 from .parameters import implicit_integrator, vehicle_parameters
-from .plugin.layout import PAR_SENSED, PAR_SUFFIX, REFUSALS
+from .plugin.layout import PAR_SENSED, PAR_SUFFIX, REFUSALS, Status
 from .plugin.report import status
 from .plugin.params import options_of, pack
 from .plugin.state import has_plugin, parameters, row, vehicle_state
@@ -102,8 +102,9 @@ class Tracks:
         """The SCENARIO.md columns of one vehicle at the current state (row semantics: the forces
         that are applied over the coming step): the force stage run on a copy of ``data``
         (``mj_forward``, and for a vehicle without the plugin ``mj.debug.Driver.apply``), so
-        ``data`` is untouched. Warns once per vehicle when its ``status`` column reports a
-        rollover or a non-finite state."""
+        ``data`` is untouched. Warns once per vehicle when its ``status`` column reports
+        anything but OK: a rollover, a non-finite state, a planar hull on a slope or a step
+        (UNEVEN), a refusal."""
         self._prefix(prefix)
         self._check_data(data)
         if not self._attached[prefix]:
@@ -123,7 +124,7 @@ class Tracks:
         out = dict(zip(self._columns[prefix], row(self.model, probe, prefix).tolist()))
         if out["status"] != STATUS_OK and prefix not in self._warned_status:
             self._warned_status.add(prefix)
-            if out["status"] in REFUSALS:       # no force: the model says why
+            if out["status"] in REFUSALS or out["status"] == Status.UNEVEN:   # the model and the state say why
                 warnings.warn(f"trackforce: vehicle {prefix or '(no prefix)'}: {status(self.model, probe, prefix)} "
                               f"(warned once per vehicle)", stacklevel=2)
             else:

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..mj import mujoco_warnings, plugin
+from ..mj.plugin.report import uneven_contact_text
 from ..mj.geometry import Geometry, vehicle_geometry
 from ..mj.stepping import PluginInactive, Stepping
 from ..physics.params import Vehicle
@@ -58,6 +59,9 @@ class RunResult:
     steps: int
     stats: ColumnStats = field(default_factory=ColumnStats)
     info: dict = field(default_factory=dict)
+    """What the run chose and met: ``v_eps`` [m/s] (MODEL.md section 2), ``uneven`` (a planar
+    hull's first contact with a slope or a step, in words: ``plugin.report.uneven_contact_text``;
+    "" if none)."""
     row_rate: float = math.nan
     """Hz: output rows per simulated second (``spec.effective_rate``)."""
     compile_time: float = 0.0
@@ -159,7 +163,8 @@ def _run_scenario(scn, progress, sink, keep, stop, start, notice) -> RunResult:
         columns = {name: out[:, k].copy() for k, name in enumerate(names)}
     return RunResult(scenario=scn, columns=columns, wall_time=wall, vehicle=decl.vehicle,
                      geometry=geometry, timestep=dt, steps=n_steps, stats=stats,
-                     info={"v_eps": plugin.slip_speed_eps(model, decl.prefix)}, row_rate=1.0 / (stride * dt),
+                     info={"v_eps": plugin.slip_speed_eps(model, decl.prefix),
+                           "uneven": uneven_contact_text(model, data, decl.prefix)}, row_rate=1.0 / (stride * dt),
                      compile_time=compile_time)
 
 

@@ -16,8 +16,9 @@ installed package), ``watch`` (what the packed parameters depend on in the model
 (``status``, ``status_code``).
 
 A vehicle's status is one number everywhere (``Status``: the sensor's last value, the row's
-``status`` column, ``status_code``): 0 OK, 1 ROLLOVER, 2 DIVERGED, 3 PENDING, and from 4 on the
-refusals, in which the model keeps the vehicle from any force (each also one line in MuJoCo's
+``status`` column, ``status_code``): 0 OK, 1 ROLLOVER, 2 DIVERGED, 3 UNEVEN (a planar hull touches
+a slope or a step: forces still applied, MuJoCo's log says it once; ``uneven``), 4 PENDING, and
+from 5 on the refusals, in which the model keeps the vehicle from any force (each also one line in MuJoCo's
 log, once per model): UNPACKED, STALE (the model changed after packing: ``refresh`` or a new
 MjData packs it again), INVALID, GRAVITY, UNDERSIZED, NOSTACK, SKIPPED.
 """

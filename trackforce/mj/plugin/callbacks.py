@@ -37,7 +37,8 @@ import math
 from ...physics.layout import S_VALID
 from ...physics.ptr import address, f64_ptr
 from . import fields, mjplugin
-from .checks import block_of, instance_name, mark_row, parameters_fit, refuse, stage_of, stage_skipped
+from .checks import (block_of, body_3d_blind, instance_name, mark_row, parameters_fit, refuse, stage_of, stage_skipped,
+                     warn_once)
 from .contacts import read_contacts
 from .fields import DATA, MODEL
 from .force import force_stage
@@ -77,7 +78,7 @@ def compute_instance(m, d, instance, capability):
         refuse(m, d, name, st, f64_ptr(0), Status.UNPACKED)
         return
     stage = stage_of(p)
-    if stage_skipped(m, stage):
+    if stage_skipped(m, stage) or body_3d_blind(m, p):
         refuse(m, d, name, st, p, Status.SKIPPED)
         return
     if capability != stage:
@@ -101,6 +102,8 @@ def compute_instance(m, d, instance, capability):
         else:
             st[ST_STATUS] = code
             mark_row(d, st, p, code)        # the row's status column: the stage's, not the kernel's
+            if code == Status.UNEVEN:
+                warn_once(name, p, code)    # a planar hull on a slope or a step (uneven)
 
 
 @njit(cache=True)

@@ -20,7 +20,7 @@ from . import fields, mjplugin
 from ...physics.outputs import BASE_COLUMNS
 from .fields import DATA, MODEL, OPTION
 from .force import WRENCH_SIZE, clear_force, wrench_row
-from .layout import (FORMAT, INSTANCE_SUFFIX, PAR_BODY, PAR_FORMAT, PAR_GRAVITY, PAR_HEADER, PAR_HULL,
+from .layout import (FORMAT, INSTANCE_SUFFIX, PAR_BODY, PAR_CONTACT_NUM, PAR_FORMAT, PAR_GRAVITY, PAR_HEADER, PAR_HULL,
                      PAR_INTEGRATOR, PAR_NBODY, PAR_NNUMERICDATA, PAR_NQ, PAR_NSITE, PAR_NU, PAR_NV, PAR_ROW_ADR,
                      PAR_ROW_NUM, PAR_SPROCKET, PAR_STATUS_COLUMN, PAR_SUFFIX, PAR_TIMESTEP, PAR_WARNED, PAR_WATCH_ADR,
                      PAR_WATCH_END, PAR_WATCH_NUM, PAR_WATCH_VALUES, ST_FORCED, ST_HEADER, ST_NUMERIC, ST_STATUS,
@@ -158,6 +158,13 @@ def stage_skipped(m, stage):
 
 
 @njit(cache=True)
+def body_3d_blind(m, p):
+    """Whether the vehicle of block ``p`` is a 3-D hull in a model whose ``<option><flag>``
+    disable what it stands on (``mjplugin.DSBL_3D``: contacts, constraints, springs, dampers)."""
+    return p[PAR_CONTACT_NUM] > 0 and (i32_ptr(m + _M_DISABLE)[0] & mjplugin.DSBL_3D_ANY) != 0
+
+
+@njit(cache=True)
 def stage_of(p):
     """The force stage of the vehicle of block ``p``: PASSIVE for a drivetrain, else ACTUATOR."""
     return mjplugin.PLUGIN_PASSIVE if p[PAR_SPROCKET] >= 0 else mjplugin.PLUGIN_ACTUATOR
@@ -165,7 +172,8 @@ def stage_of(p):
 
 @njit(cache=True)
 def log_refusal(name, code):
-    """One line in MuJoCo's log (``mju_warning``) saying why the vehicle gets no force."""
+    """One line in MuJoCo's log (``mju_warning``) saying why the vehicle gets no force (UNEVEN:
+    why its forces are those of flat ground)."""
     if code == Status.UNPACKED:
         log_warning(name, "no parameters for this vehicle in the model (its numeric tf_par is missing or was "
                           "never packed): no track force")
@@ -186,7 +194,12 @@ def log_refusal(name, code):
         log_warning(name, "the mjData stack has no room for the scratch: no track force; raise <size memory=...>")
     elif code == Status.SKIPPED:
         log_warning(name, "the model's <option><flag> skip the stage where its track forces are computed "
-                          "(actuation, or both spring and damper, disabled): no track force")
+                          "(actuation, or both spring and damper, disabled), or, for a 3-D hull, disable contact, "
+                          "constraint, spring or damper: no track force; trackforce.mj.plugin.status names the flag")
+    elif code == Status.UNEVEN:
+        log_warning(name, "the hull touches a slope or a step (a contact normal within 45 deg of vertical): the "
+                          "planar model assumes flat, level ground and meets it as a wall; declare the vehicle with "
+                          "body=\"3d\" (MODEL.md section 13). Forces still applied; said once per model")
 
 
 @njit(cache=True)
@@ -208,8 +221,15 @@ def refuse(m, d, name, st, p, code):
         return
     if p[PAR_NBODY] == size_at(m, _M_NBODY) and 0 <= p[PAR_BODY] < p[PAR_NBODY]:
         clear_force(d, p)
+    warn_once(name, p, code)
+
+
+@njit(cache=True)
+def warn_once(name, p, code):
+    """``log_refusal`` once per model and status (``PAR_WARNED`` of the model's own block: a flag,
+    the same from any thread)."""
     if p[PAR_WARNED] != code:
-        p[PAR_WARNED] = code             # the model's own block: a flag, the same from any thread
+        p[PAR_WARNED] = code
         log_refusal(name, code)
 
 
@@ -222,7 +242,7 @@ def mark_row(d, st, p, code):
     if row_adr < ST_HEADER or not 0 <= col < row_num:
         return
     row = f64_ptr(address(st) + 8 * row_adr)
-    if not (code == Status.OK or code == Status.ROLLOVER or code == Status.DIVERGED):
+    if not (code == Status.OK or code == Status.ROLLOVER or code == Status.DIVERGED or code == Status.UNEVEN):
         for i in range(row_num):
             row[i] = math.nan
         row[_T_COLUMN] = f64_ptr(d + _D_TIME)[0]

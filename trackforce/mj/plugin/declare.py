@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import mujoco
 
-from ...physics import outputs
 from ...physics.params import Options
 from .. import declare
 from .layout import (FORCE_BODY_SUFFIX, INSTANCE_SUFFIX, OPTION_KEYS, OPTIONS_SUFFIX, PAR_ROW_NUM, PAR_STATE_NUM, PAR_SUFFIX,
@@ -123,7 +122,6 @@ def detach(spec: mujoco.MjSpec, prefix: str = "") -> None:
 
 def output_columns(model: mujoco.MjModel, prefix: str = "") -> list[str]:
     """Names of the values of the sensor ``<p>tf_outputs``: ``Tracks.columns``, then "plugin_status"."""
-    vehicle = declare.read_vehicle(model, prefix).vehicle
     return declare.read_vehicle(model, prefix).columns() + ["plugin_status"]
 
 

@@ -34,9 +34,11 @@ from . import fields
 from .fields import DATA
 from .contacts import read_contacts
 from .force3d import force_stage_3d
-from .layout import (PAR_ACTUATOR, PAR_BODY, PAR_CACHE_ADR, PAR_DIAG_NUM, PAR_DOF, PAR_HISTORY_ADR, PAR_KERNEL_ADR,
-                     PAR_CONTACT_NUM, PAR_QPOS, PAR_ROW_ADR, PAR_SENSED, PAR_SPROCKET, Status)
+from .layout import (PAR_ACTUATOR, PAR_BODY, PAR_CACHE_ADR, PAR_DIAG_NUM, PAR_DOF, PAR_HISTORY_ADR, PAR_HULL,
+                     PAR_KERNEL_ADR, PAR_CONTACT_NUM, PAR_QPOS, PAR_ROW_ADR, PAR_SENSED, PAR_SPROCKET, ST_UNEVEN_GEOM,
+                     ST_UNEVEN_TIME, Status)
 from .raw import mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at, size_at
+from .uneven import uneven_contact
 
 fields.require("mjData", {"time": "mjtNum", "qpos": "mjtNum*", "qvel": "mjtNum*", "ctrl": "mjtNum*",
                           "xfrc_applied": "mjtNum*", "qfrc_passive": "mjtNum*",
@@ -99,14 +101,15 @@ def force_stage(m, d, p, st):
     if int(par[P_BODY]) == BODY_3D:
         status = force_stage_3d(m, d, p, st, par, vt1, vt2, diag)
     else:
-        status = _planar(d, p, st, par, vt1, vt2, diag)
+        status = _planar(m, d, p, st, par, vt1, vt2, diag)
     mj_freeStack(d)
     return status
 
 
 @njit(cache=True)
-def _planar(d, p, st, par, vt1, vt2, diag):
-    """The planar hull's stage: MODEL.md sections 2-9 on the hull's three planar joints."""
+def _planar(m, d, p, st, par, vt1, vt2, diag):
+    """The planar hull's stage: MODEL.md sections 2-9 on the hull's three planar joints; UNEVEN
+    for a step that would be OK while the hull touches a slope or a step (``uneven``)."""
     qpos = f64_ptr(pointer_at(d, _D_QPOS))
     qvel = f64_ptr(pointer_at(d, _D_QVEL))
     r_s = par[P_RS]
@@ -139,7 +142,22 @@ def _planar(d, p, st, par, vt1, vt2, diag):
         qfrc = f64_ptr(pointer_at(d, _D_QFRC_PASSIVE))
         qfrc[spr1] += -r_s * f1
         qfrc[int(p[PAR_SPROCKET + 1])] += -r_s * f2
-    return Status.ROLLOVER if kernel == step.STATUS_ROLLOVER else Status.OK
+    if kernel == step.STATUS_ROLLOVER:
+        return Status.ROLLOVER
+    return Status.UNEVEN if _on_uneven_ground(m, d, p, st, t) else Status.OK
+
+
+@njit(cache=True)
+def _on_uneven_ground(m, d, p, st, t):
+    """Whether the planar hull touches ground it would have to climb (``uneven.uneven_contact``);
+    the first such contact's geom and time stay in the state (``ST_UNEVEN_*``) until a reset."""
+    geom = uneven_contact(m, d, int(p[PAR_HULL]))
+    if geom < 0:
+        return False
+    if st[ST_UNEVEN_GEOM] == 0.0:
+        st[ST_UNEVEN_GEOM] = geom + 1.0
+        st[ST_UNEVEN_TIME] = t
+    return True
 
 
 @njit(cache=True)

@@ -105,6 +105,8 @@ ST_CONTACTS = _st.add()          # the 3-D hull: 1 once a step's constraint solv
 ST_WARNED = _st.add()            # the Status last written to MuJoCo's log for a model without tf_par
 ST_LAYOUT = _st.add()            # PAR_HISTORY_NUM of the packing the history was kept for (another: rebuilt)
 ST_FORCED = _st.add()            # 1 + the body id whose xfrc_applied row the last evaluation wrote (0: none)
+ST_UNEVEN_GEOM = _st.add()       # a planar hull: 1 + the geom of its first contact on uneven ground (0: none yet)
+ST_UNEVEN_TIME = _st.add()       # the data's time of that contact [s]
 ST_HEADER = _st.size
 
 
@@ -149,6 +151,7 @@ Status = codes("Status", [
     "OK",                       # forces applied (the status column's 0, physics.step.STATUS_OK)
     "ROLLOVER",                 # a track carried no load for step.ROLLOVER_TIME: forces still applied
     "DIVERGED",                 # the state or the forces diverged: no force
+    "UNEVEN",                   # a planar hull touches a slope or a step (``uneven``): forces still applied
     "PENDING",                  # not evaluated since the MjData was made or reset
     # No force, for a reason in the model (MuJoCo's log says it once per model):
     "UNPACKED",                 # no <p>tf_par, or never packed (declare the vehicle with attach)
@@ -160,7 +163,7 @@ Status = codes("Status", [
     "SKIPPED",                  # the model's <option><flag> skip the vehicle's force stage
 ])
 """A vehicle's status: the state's ``ST_STATUS``, the last value of the sensor and the ``status``
-column of its row, one number everywhere (0, 1, 2 are the kernel's own)."""
+column of its row, one number everywhere (0, 1, 2 are the kernel's own; 0 to 3 apply force)."""
 REFUSALS = tuple(range(Status.UNPACKED, len(Status)))
 """The statuses in which the model keeps the force stage from applying any force."""
 

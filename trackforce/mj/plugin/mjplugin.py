@@ -29,6 +29,13 @@ DSBL_DAMPER = int(mujoco.mjtDisableBit.mjDSBL_DAMPER)
 DSBL_ACTUATION = int(mujoco.mjtDisableBit.mjDSBL_ACTUATION)
 """The ``opt.disableflags`` bits that skip the plugin's force stages (passive: both spring and
 damper; actuator: actuation)."""
+DSBL_3D = {"contact": int(mujoco.mjtDisableBit.mjDSBL_CONTACT),
+           "constraint": int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT),
+           "spring": DSBL_SPRING, "damper": DSBL_DAMPER}
+"""The ``<option><flag>`` attributes (and bits) without which a 3-D hull has no normal loads
+(MuJoCo's contacts and their constraint forces, MODEL.md section 13) or no suspension (its joint
+springs and dampers): any of them disabled refuses the vehicle (SKIPPED)."""
+DSBL_3D_ANY = sum(DSBL_3D.values())
 
 _SCALARS = {"int": ctypes.c_int, "const char*": ctypes.c_char_p}
 

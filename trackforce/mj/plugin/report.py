@@ -11,9 +11,11 @@ from __future__ import annotations
 import mujoco
 
 from ...physics.step import ROLLOVER_TIME
-from .layout import INSTANCE_SUFFIX, PAR_HEADER, PAR_SPROCKET, PAR_SUFFIX, ST_STATUS, Status
-from .mjplugin import DSBL_ACTUATION, DSBL_DAMPER, DSBL_SPRING
+from .layout import (INSTANCE_SUFFIX, PAR_CONTACT_NUM, PAR_HEADER, PAR_SPROCKET, PAR_SUFFIX, ST_STATUS, ST_UNEVEN_GEOM, ST_UNEVEN_TIME,
+                     Status)
+from .mjplugin import DSBL_3D, DSBL_ACTUATION, DSBL_DAMPER, DSBL_SPRING
 from .params import packing_error
+from .uneven import UNEVEN_NORMAL_DEG
 from .state import parameters, vehicle_state
 from .watch import changes
 
@@ -21,6 +23,9 @@ _WHY = {
     "ROLLOVER": (f"a track has carried no load for {ROLLOVER_TIME:g} s: the vehicle is rolling over "
                  f"(forces still applied)"),
     "DIVERGED": "the state or the forces diverged: no force applied",
+    "UNEVEN": ("{uneven}: the planar model assumes flat, level ground and meets a slope or a step as a wall "
+               "(forces still applied, as on flat ground); declare the vehicle with body=\"3d\" (add_vehicle(..., "
+               "body=\"3d\"), [vehicle] body = \"3d\"; MODEL.md section 13)"),
     "PENDING": "not evaluated since the MjData was made or reset (step it)",
     "UNPACKED": f"the model has no packed numeric <p>{PAR_SUFFIX} for this vehicle: no force (declare it with attach)",
     "STALE": ("the model changed after the parameters were packed{changed}: no force; call "
@@ -54,8 +59,21 @@ def status(model: mujoco.MjModel, data: mujoco.MjData, prefix: str = "") -> str:
     since = f" ({'; '.join(changed)})" if changed else " (packed again since then: the next step applies force)"
     why = _WHY[word].format(changed=since,
                             error=packing_error(model, prefix) or "(it packs now: call refresh(model))",
-                            skipped=_skipped_stage(model, prefix))
+                            skipped=_skipped_stage(model, prefix), uneven=uneven_contact_text(model, data, prefix))
     return f"{name}: {word}: {why}"
+
+
+def uneven_contact_text(model: mujoco.MjModel, data: mujoco.MjData, prefix: str = "") -> str:
+    """Where and when the planar hull first touched a slope or a step since the MjData was made
+    or reset (``uneven``), or "" if it has not."""
+    st = vehicle_state(model, data, prefix)
+    if len(st) <= ST_UNEVEN_TIME or st[ST_UNEVEN_GEOM] <= 0:
+        return ""
+    geom = int(st[ST_UNEVEN_GEOM]) - 1
+    name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, geom) if geom < model.ngeom else None
+    what = f"geom {name!r}" if name else f"geom {geom}"
+    return (f"the hull touches ground within {UNEVEN_NORMAL_DEG:g} deg of level ({what}, first at "
+            f"t = {st[ST_UNEVEN_TIME]:.3f} s)")
 
 
 def _skipped_stage(model: mujoco.MjModel, prefix: str) -> str:
@@ -66,6 +84,12 @@ def _skipped_stage(model: mujoco.MjModel, prefix: str) -> str:
     k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, prefix + PAR_SUFFIX)
     driven = k >= 0 and parameters(model, prefix)[PAR_SPROCKET] >= 0
     flags = int(model.opt.disableflags)
+    blind = [name for name, bit in DSBL_3D.items() if flags & bit]
+    if k >= 0 and blind and parameters(model, prefix)[PAR_CONTACT_NUM] > 0:
+        flags_text = ", ".join(f'{n}="disable"' for n in blind)
+        return (f"{' and '.join(blind)} disabled in <option><flag> ({flags_text}): "
+                f"a 3-D hull stands on MuJoCo's contacts and their constraint forces, sprung by its joints' springs "
+                f"and dampers (MODEL.md section 13): no force; enable {'them' if len(blind) > 1 else 'it'}")
     if driven and flags & DSBL_SPRING and flags & DSBL_DAMPER:
         return ("both spring and damper are disabled in <option><flag>, so MuJoCo skips the passive stage where "
                 "a drivetrain's track forces are computed: no force; enable either")

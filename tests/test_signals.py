@@ -67,3 +67,25 @@ def test_signal_stops_the_run_and_leaves_nothing(tmp_path, sig, status, several)
     assert len(err.strip().splitlines()) == 1, err
     expected = names + (["results"] if several else [])
     assert _all_files(tmp_path) == sorted(expected)
+
+
+def test_an_interrupt_inside_the_plugins_init_is_not_lost(monkeypatch):
+    """Ctrl-C while ``mujoco.MjData(model)`` runs the plugin's init (a ctypes callback, which would
+    print and drop the exception) comes out of ``new_data`` once MuJoCo has returned."""
+    import mujoco
+
+    from trackforce.mj.plugin import registration
+    from trackforce.mj.scene import add_vehicle
+
+    assert registration.register()
+    spec = mujoco.MjSpec()
+    add_vehicle(spec, "paper", prefix="a/", history=0.5)
+    model = spec.compile()
+
+    def interrupted(*args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(registration, "init_instance", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        registration.new_data(model)
+    registration.raise_interrupt()            # raised once: nothing left over

@@ -39,13 +39,24 @@ def idle():
         _local.idle = was
 
 
+def _raise_interrupt() -> None:
+    """An interrupt that landed in the plugin's init while MuJoCo called it (``registration``)."""
+    from .plugin.registration import raise_interrupt   # registration imports this module
+
+    raise_interrupt()
+
+
 def probe_data(model: mujoco.MjModel) -> mujoco.MjData:
     """``mujoco.MjData(model)`` with nothing packed."""
     with idle():
-        return mujoco.MjData(model)
+        data = mujoco.MjData(model)
+    _raise_interrupt()
+    return data
 
 
 def probe_copy(data: mujoco.MjData) -> mujoco.MjData:
     """``copy.copy(data)`` with nothing packed."""
     with idle():
-        return copy.copy(data)
+        out = copy.copy(data)
+    _raise_interrupt()
+    return out

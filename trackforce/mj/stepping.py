@@ -18,7 +18,6 @@ import numpy as np
 from mujoco import rollout as mj_rollout
 from numba import njit
 
-from ..physics import outputs
 from .declare import Declared, read_vehicle
 from .plugin.layout import SENSOR_SUFFIX, Status, sensor_status
 

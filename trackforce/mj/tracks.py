@@ -15,7 +15,6 @@ import warnings
 
 import mujoco
 
-from ..physics import outputs
 from ..physics.step import ROLLOVER_TIME, STATUS_DIVERGED, STATUS_OK, STATUS_ROLLOVER
 from .declare import DeclarationError, check_data, find_prefixes, read_vehicle
 from .geometry import vehicle_geometry

@@ -24,9 +24,9 @@ import numpy as np
 from ..mj import body3d, declare, edit, placement, plugin, refit
 from ..mj.declare import DeclarationError
 from ..mj.plugin import layout as plugin_layout
+from ..mj.plugin.registration import new_data
 from ..mj.scene import set_drivetrain
 from ..mj.vehicles import bare_scene_path, builtin_names
-from ..physics import outputs
 from . import ground3d, resize
 from .spec import InputProfile, Scenario, ScenarioError, TerrainSpec
 
@@ -179,7 +179,7 @@ def prepare(scn: Scenario) -> Prepared:
     from .load import check_expect_columns
 
     model, prefix = _compiled(scn)
-    data = mujoco.MjData(model)               # packed in _compiled: the plugin's init finds them fit
+    data = new_data(model)                    # packed in _compiled: the plugin's init finds them fit
     decl = declare.read_vehicle(model, prefix)
     columns = decl.columns()
     check_expect_columns(scn, columns)

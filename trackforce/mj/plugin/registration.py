@@ -24,15 +24,39 @@ _KEEP: list = []      # everything MuJoCo points to, alive for the process
 _SLOT: int | None = None
 _NOTICE_GIVEN = False
 _LOCK = threading.Lock()   # runs on several threads build at once: one registers, the others wait
+_INTERRUPTS: list[BaseException] = []   # caught in _init (signals reach the main thread only)
 
 
 def _init(m_ptr, d_ptr, instance):
-    """``init``: must return 0 (MuJoCo turns -1 into mju_error) and must not raise (ctypes would print)."""
+    """``init``: must return 0 (MuJoCo turns -1 into mju_error) and must not raise (ctypes would print
+    the exception and drop it). An interrupt that lands here (Ctrl-C, or SIGTERM as the CLI's
+    ``Terminated``, while ``mujoco.MjData(model)`` packs) is kept and raised again by
+    ``raise_interrupt`` once MuJoCo has returned, so it is not lost."""
     try:
         init_instance(m_ptr, instance)   # a model it cannot pack from gets a refusal (status says why)
     except Exception:            # noqa: BLE001 - never raised into MuJoCo: the block is left as it was,
         pass                     # which compute refuses (UNPACKED, STALE) and status() explains
+    except BaseException as interrupt:   # KeyboardInterrupt, Terminated: for the caller, after MuJoCo
+        if threading.current_thread() is threading.main_thread():
+            _INTERRUPTS.append(interrupt)   # where signal handlers run; elsewhere it is no signal's
     return 0
+
+
+def raise_interrupt() -> None:
+    """Raise the interrupt that arrived while MuJoCo called ``init`` (``_init``), if one did; call
+    it right after making an MjData (``new_data``). Only the main thread raises it (the thread
+    that took the signal); other threads leave it there."""
+    if _INTERRUPTS and threading.current_thread() is threading.main_thread():
+        interrupt = _INTERRUPTS.pop()
+        _INTERRUPTS.clear()
+        raise interrupt
+
+
+def new_data(model: mujoco.MjModel) -> mujoco.MjData:
+    """``mujoco.MjData(model)``, raising an interrupt that arrived while its plugin was initialised."""
+    data = mujoco.MjData(model)
+    raise_interrupt()
+    return data
 
 
 def registered() -> bool:

@@ -63,7 +63,7 @@ class FakeRunner:
             names = list(cols)
             sink(names, np.column_stack([cols[n] for n in names]))
         return types.SimpleNamespace(columns=cols if keep else {}, wall_time=self.wall_time, scenario=scn,
-                                     stats=ExpectStats.of(cols), row_rate=2.0, timestep=0.5)
+                                     stats=ExpectStats.of(cols), row_rate=2.0, timestep=0.5, info={})
 
     def run_many(self, scenarios, threads=None, sinks=None, keeps=None, *, starts=None, notice=None):
         out = []

@@ -5,7 +5,7 @@
                   -> slip velocity at each cell's ground point (section 4, ``ground_point_slip``)
                   -> shear stress, holding at rest (section 6, ``holding_shear``)
                   -> shoe forces on the terrain under each shoe, motion resistance per shoe
-                     (sections 6-7: ``terrain_shoe_forces``, ``shoe_resistance``)
+                     (sections 6-7: ``shear.shoe_forces`` with mu per shoe, ``shoe_resistance``)
                   -> each shoe's force in its contact's tangent plane (``contact_forces``), the
                      track noses' saturated shear (``nose_forces``)
                   -> the track tensions' pulls on the end wheels (section 8, Eqs. 28-43)
@@ -53,12 +53,11 @@ from .layout import (CELL_JX, CELL_JY, CELL_SHEAR, CELL_SLIP, CELL_UMZ, CELL_UX,
                      G_STATUS, G_SYNC, G_T, G_UNLOADED, G_VT1, G_VT2, G_VX, G_VY, GEOM_XC, GEOM_YC, NOSE_DIR,
                      NOSE_ROW, NOSE_TRACK, NOSEC_C, NOSEC_F, NOSEC_LOAD, NOSEC_MU, NOSEC_N, NOSES, P_CELL_ADR, P_KX,
                      P_KY, P_NOSE_ADR, P_SIN_APPROACH, P_SIN_DEPARTURE, P_SLIP, P_TP, P_VEPS, P_Y,
-                     S_FRESH, S_HEADCS, S_HEADF, S_PREVF, SHOE_LOAD, SHOE_MZ, SHOE_QX, SHOE_QY, SHOE_UMZ, SHOE_UX,
-                     SHOE_UY, SIG_PSI, cell_adr, cells_num, contact_adr, head_adr, nose_adr, shoe_adr, shoes_num,
+                     S_FRESH, S_HEADCS, S_HEADF, S_PREVF, SHOE_LOAD, SHOE_MZ, SHOE_QX, SHOE_QY, SIG_PSI, cell_adr, cells_num, contact_adr, head_adr, nose_adr, shoe_adr, shoes_num,
                      wheels_num)
 from .loads import track_tensions
 from .ptr import fptr_at
-from .shear import V_ZERO, shoe_sums, slip_speed
+from .shear import V_ZERO, shoe_forces, shoe_sums, slip_speed
 from .slip import SLIP_MATERIAL, slip_displacement, slip_velocity
 from .step import (DIVERGED_POSITION, DIVERGED_SPEED, DIVERGED_YAW_RATE, STATUS_DIVERGED, STATUS_OK,
                    STATUS_ROLLOVER, rollover)
@@ -116,30 +115,6 @@ def holding_shear(par, st, diag):
         diag[ouy + cc] = uy
         diag[oum + cc] = par[oxc + cc] * uy - par[oyc + cc] * ux
     shoe_sums(par, diag)
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def terrain_shoe_forces(par, diag):
-    """Eqs. 57-64 per shoe on the terrain under it: Q_ij = mu_ij P_ij / (kx ky) times its unit
-    sums (SHOE_QX, SHOE_QY, SHOE_MZ about the CoG); F_j = sum_i Qx_ij into G_F1, G_F2."""
-    nper = int(par[P_KX]) * int(par[P_KY])
-    op, omu = shoe_adr(par, SHOE_LOAD), contact_adr(par, CONTACT_MU)
-    oqx, oqy, omz = shoe_adr(par, SHOE_QX), shoe_adr(par, SHOE_QY), shoe_adr(par, SHOE_MZ)
-    osx, osy, osm = shoe_adr(par, SHOE_UX), shoe_adr(par, SHOE_UY), shoe_adr(par, SHOE_UMZ)
-    n1 = wheels_num(par, 0)
-    f1 = f2 = 0.0
-    for shoe in range(shoes_num(par)):
-        load = diag[op + shoe]
-        k = diag[omu + shoe] * load / nper if load > 0.0 else 0.0
-        qx = k * diag[osx + shoe]
-        diag[oqx + shoe] = qx
-        diag[oqy + shoe] = k * diag[osy + shoe]
-        diag[omz + shoe] = k * diag[osm + shoe]
-        if shoe < n1:
-            f1 += qx
-        else:
-            f2 += qx
-    diag[G_F1], diag[G_F2] = f1, f2
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -303,7 +278,7 @@ def evaluate_3d(par, st, dq, diag, t, vx, vy, vz, wx, wy, wz, vt1, vt2, x, y, z,
     slip_velocity(par, diag, vx, vy, wz, vt1, vt2)            # section 4, at the CoG's velocity
     ground_point_slip(par, diag, wx, wy)                      # ... and the cells' ground points'
     holding_shear(par, st, diag)                              # section 6, with the hold
-    terrain_shoe_forces(par, diag)                            # section 6
+    shoe_forces(par, diag, contact_adr(par, CONTACT_MU))      # section 6: mu of each shoe's terrain
     shoe_resistance(par, diag, vx, wy, wz)                    # section 7
     contact_forces(par, diag)                                 # section 13: in the contact planes
     nose_forces(par, diag, vx, vy, vz, wx, wy, wz, vt1, vt2)

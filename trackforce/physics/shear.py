@@ -107,12 +107,15 @@ def shoe_sums(par, diag):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def shoe_forces(par, diag):
+def shoe_forces(par, diag, mu_adr=-1):
     """Shoe forces and moments about the CoG (Eqs. 57-64) from the shoe loads (SHOE_LOAD) and
     the unit sums of ``shear_stress``: Q_ij = mu P_ij / (kx ky) times the shoe's sums, into
     SHOE_QX, SHOE_QY, SHOE_MZ; a lifted shoe (P_ij <= 0) makes no force. Then each track's
-    tractive force F_j = sum_i Qx_ij into G_F1, G_F2 (Eqs. 28-39 use it next step)."""
-    scale = par[P_MU] / (int(par[P_KX]) * int(par[P_KY]))
+    tractive force F_j = sum_i Qx_ij into G_F1, G_F2 (Eqs. 28-39 use it next step). mu is the
+    vehicle's terrain P_MU, or, with ``mu_adr`` >= 0 (the 3-D hull, MODEL.md section 13), each
+    shoe's own terrain at ``diag[mu_adr + shoe]``."""
+    nper = int(par[P_KX]) * int(par[P_KY])
+    scale = par[P_MU] / nper
     op, oqx, oqy, omz = (shoe_adr(par, SHOE_LOAD), shoe_adr(par, SHOE_QX), shoe_adr(par, SHOE_QY),
                          shoe_adr(par, SHOE_MZ))
     osx, osy, osm = shoe_adr(par, SHOE_UX), shoe_adr(par, SHOE_UY), shoe_adr(par, SHOE_UMZ)
@@ -121,7 +124,9 @@ def shoe_forces(par, diag):
     f2 = 0.0
     for shoe in range(shoes_num(par)):
         load = diag[op + shoe]
-        k = scale * load if load > 0.0 else 0.0
+        k = 0.0
+        if load > 0.0:
+            k = scale * load if mu_adr < 0 else diag[mu_adr + shoe] * load / nper
         qx = k * diag[osx + shoe]
         diag[oqx + shoe] = qx
         diag[oqy + shoe] = k * diag[osy + shoe]

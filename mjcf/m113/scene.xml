@@ -9,7 +9,7 @@
   <extension>
     <plugin plugin="trackforce.tracks">
       <instance name="tf_plugin">
-        <config key="nstate" value="8136" />
+        <config key="nstate" value="8138" />
         <config key="noutput" value="83" />
       </instance>
     </plugin>

@@ -72,9 +72,10 @@ def hull3d(hfield: bool = False) -> tuple[mujoco.MjModel, mujoco.MjData]:
         ground.bumps(spec, **HFIELD)
     else:
         spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
-    add_vehicle(spec, "paper", body="3d", pos=(-25.0, 0.0) if hfield else (0.0, 0.0))
+    prefix = add_vehicle(spec, "paper", prefix="a/", body="3d", pos=(-25.0, 0.0) if hfield else (0.0, 0.0))
     if hfield:
-        spec.body("hull").pos = [spec.body("hull").pos[0], 0.0, 1.028 + HFIELD["amplitude"]]
+        hull = spec.body(prefix + "hull")
+        hull.pos = [hull.pos[0], 0.0, 1.028 + HFIELD["amplitude"]]
     model = spec.compile()
     data = mujoco.MjData(model)
     data.ctrl[:] = (HFIELD_SPEED, HFIELD_SPEED) if hfield else SPEEDS

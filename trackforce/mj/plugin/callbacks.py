@@ -160,10 +160,11 @@ def advance_instance(m, d, instance):
     if adr == 0:
         return
     p = f64_ptr(adr)
+    if size <= PAR_CONTACT_NUM or p[PAR_CONTACT_NUM] <= 0:
+        return                              # a planar hull: nothing to read (and no checks to repeat)
     if not parameters_fit(m, p, size) or p[PAR_REFUSED] != 0.0 or nstate < p[PAR_STATE_NUM]:
         return
-    if p[PAR_CONTACT_NUM] > 0:
-        read_contacts(m, d, p, st)
+    read_contacts(m, d, p, st)
 
 
 @cfunc(types.void(types.voidptr, types.voidptr, types.int32), cache=True, error_model="numpy")

@@ -1,9 +1,10 @@
 """The planar vehicle knows when it is out of its depth (issue 24, item 6; ``mj.plugin.uneven``),
 and a 3-D hull is refused in a model whose flags take away what it stands on (item 2).
 
-A planar hull that touches ground within 45 deg of level (a ramp, a step's edge) reports
-Status.UNEVEN (forces still applied) in the sensor, ``status``, ``Tracks.outputs`` and
-``trackforce run``, and MuJoCo's log says so once; a wall (a horizontal normal) does not."""
+A planar hull that touches a slope (a contact normal within 45 deg of vertical) or a step (an
+obstacle whose top is below its CoG) reports Status.UNEVEN (forces still applied) in the sensor,
+``status``, ``Tracks.outputs`` and ``trackforce run``, and MuJoCo's log says so once; a wall
+taller than the CoG does not."""
 
 from __future__ import annotations
 
@@ -49,6 +50,8 @@ def _model(obstacle: str | None, body: str = "planar", flags: int = 0) -> mujoco
         spec.worldbody.add_geom(name="ramp", **_ramp_geom())
     elif obstacle == "wall":              # a vertical face at x = 6 m, 4 m tall: the hull meets it head on
         spec.worldbody.add_geom(name="wall", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.5, 4.0, 2.0], pos=[6.5, 0.0, 2.0])
+    elif obstacle == "step":              # 0.6 m at x = 6 m: above the hull's 0.45 m clearance, below its 1.028 m CoG
+        spec.worldbody.add_geom(name="step", type=mujoco.mjtGeom.mjGEOM_BOX, size=[3.0, 4.0, 0.3], pos=[9.0, 0.0, 0.3])
     add_vehicle(spec, "paper", prefix="a/", history=1.0, body=body)
     return spec.compile()
 
@@ -95,6 +98,17 @@ def test_a_planar_hull_on_a_ramp_says_so_once_and_keeps_its_forces():
     assert len(caught) == 1 and 'body="3d"' in str(caught[0].message)      # Tracks: once per vehicle
     mujoco.mj_resetData(model, data)
     assert uneven_contact_text(model, data, "a/") == ""                     # a reset forgets it
+
+
+def test_a_step_below_the_cog_is_one_the_planar_hull_cannot_climb():
+    model = _model("step")
+    data = mujoco.MjData(model)
+    with mujoco_warnings.recording():
+        codes = _drive(model, data, 3000)
+    assert codes[0] == Status.OK and codes[-1] == Status.UNEVEN
+    assert data.qpos[0] == pytest.approx(6.0 - 2.6, abs=0.05)              # its front face against the step's
+    assert {abs(data.contact[i].frame[0]) for i in range(data.ncon)} == {1.0}  # horizontal normals: a step, not a slope
+    assert "'step'" in status(model, data, "a/")
 
 
 @pytest.mark.parametrize("obstacle", [None, "wall"])

@@ -197,8 +197,9 @@ def log_refusal(name, code):
                           "(actuation, or both spring and damper, disabled), or, for a 3-D hull, disable contact, "
                           "constraint, spring or damper: no track force; trackforce.mj.plugin.status names the flag")
     elif code == Status.UNEVEN:
-        log_warning(name, "the hull touches a slope or a step (a contact normal within 45 deg of vertical): the "
-                          "planar model assumes flat, level ground and meets it as a wall; declare the vehicle with "
+        log_warning(name, "the hull touches a slope or a step (a contact normal within 45 deg of vertical, or an "
+                          "obstacle whose top is below the CoG): the planar model assumes flat, level ground and "
+                          "meets it as a wall; declare the vehicle with "
                           "body=\"3d\" (MODEL.md section 13). Forces still applied; said once per model")
 
 

@@ -28,7 +28,7 @@ import math
 from numba import njit
 
 from ...physics import outputs, step
-from ...physics.layout import BODY_3D, G_F1, G_F2, G_FX, G_FY, G_MZ, G_STATUS, G_VX, G_VY, P_BODY, P_RS, P_YAW0
+from ...physics.layout import BODY_3D, G_F1, G_F2, G_FX, G_FY, G_MZ, G_STATUS, G_VX, G_VY, P_BODY, P_H, P_RS, P_YAW0
 from ...physics.ptr import address, f64_ptr, i32_ptr
 from . import fields
 from .fields import DATA
@@ -40,12 +40,12 @@ from .layout import (PAR_ACTUATOR, PAR_BODY, PAR_CACHE_ADR, PAR_DIAG_NUM, PAR_DO
 from .raw import mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at, size_at
 from .uneven import uneven_contact
 
-fields.require("mjData", {"time": "mjtNum", "qpos": "mjtNum*", "qvel": "mjtNum*", "ctrl": "mjtNum*",
+fields.require("mjData", {"time": "mjtNum", "qpos": "mjtNum*", "qvel": "mjtNum*", "ctrl": "mjtNum*", "xipos": "mjtNum*",
                           "xfrc_applied": "mjtNum*", "qfrc_passive": "mjtNum*",
                           "narena": "mjtSize", "pstack": "size_t", "parena": "size_t"})
 
 _D_TIME, _D_QPOS, _D_QVEL, _D_CTRL = DATA["time"], DATA["qpos"], DATA["qvel"], DATA["ctrl"]
-_D_XFRC, _D_QFRC_PASSIVE = DATA["xfrc_applied"], DATA["qfrc_passive"]
+_D_XFRC, _D_QFRC_PASSIVE, _D_XIPOS = DATA["xfrc_applied"], DATA["qfrc_passive"], DATA["xipos"]
 _D_NARENA, _D_PSTACK, _D_PARENA = DATA["narena"], DATA["pstack"], DATA["parena"]
 
 WRENCH_SIZE = 6
@@ -144,14 +144,16 @@ def _planar(m, d, p, st, par, vt1, vt2, diag):
         qfrc[int(p[PAR_SPROCKET + 1])] += -r_s * f2
     if kernel == step.STATUS_ROLLOVER:
         return Status.ROLLOVER
-    return Status.UNEVEN if _on_uneven_ground(m, d, p, st, t) else Status.OK
+    return Status.UNEVEN if _on_uneven_ground(m, d, p, st, par, t) else Status.OK
 
 
 @njit(cache=True)
-def _on_uneven_ground(m, d, p, st, t):
+def _on_uneven_ground(m, d, p, st, par, t):
     """Whether the planar hull touches ground it would have to climb (``uneven.uneven_contact``);
     the first such contact's geom and time stay in the state (``ST_UNEVEN_*``) until a reset."""
-    geom = uneven_contact(m, d, int(p[PAR_HULL]))
+    hull = int(p[PAR_HULL])
+    h = par[P_H]
+    geom = uneven_contact(m, d, hull, f64_ptr(pointer_at(d, _D_XIPOS))[3 * hull + 2] - h, h)
     if geom < 0:
         return False
     if st[ST_UNEVEN_GEOM] == 0.0:

@@ -72,8 +72,8 @@ def uneven_contact_text(model: mujoco.MjModel, data: mujoco.MjData, prefix: str 
     geom = int(st[ST_UNEVEN_GEOM]) - 1
     name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, geom) if geom < model.ngeom else None
     what = f"geom {name!r}" if name else f"geom {geom}"
-    return (f"the hull touches ground within {UNEVEN_NORMAL_DEG:g} deg of level ({what}, first at "
-            f"t = {st[ST_UNEVEN_TIME]:.3f} s)")
+    return (f"the hull touches a slope or a step ({what}, first at t = {st[ST_UNEVEN_TIME]:.3f} s: a contact "
+            f"normal within {UNEVEN_NORMAL_DEG:g} deg of vertical, or an obstacle whose top is below the CoG)")
 
 
 def _skipped_stage(model: mujoco.MjModel, prefix: str) -> str:

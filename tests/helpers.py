@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import importlib.util
+import subprocess
+import sys
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -39,3 +42,27 @@ def same_summary(a: dict, b: dict, skip=()) -> None:
             assert a[name].tolist() == b[name].tolist(), name
         else:
             np.testing.assert_array_equal(a[name], b[name], err_msg=name)
+
+
+def saved_and_reloaded(spec, path: Path, ctrl, nstep: int, load: str = "trackforce.load_model({path!r})"):
+    """Save ``spec`` as XML at ``path``, step it here ``nstep`` steps at ``ctrl``, and the saved file
+    in a fresh interpreter (loaded by ``load``, a Python expression with ``{path!r}``) the same
+    way; the two qpos (here, there) as lists of floats."""
+    import mujoco
+
+    model = spec.compile()
+    path.write_text(spec.to_xml())
+    data = mujoco.MjData(model)
+    data.ctrl[:] = ctrl
+    mujoco.mj_step(model, data, nstep=nstep)
+    code = textwrap.dedent(f"""
+        import mujoco, trackforce
+        m = {load.format(path=str(path))}
+        d = mujoco.MjData(m)
+        d.ctrl[:] = {tuple(ctrl)!r}
+        mujoco.mj_step(m, d, nstep={nstep})
+        print(repr([float(v) for v in d.qpos]))
+    """)
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    return [float(v) for v in data.qpos], eval(res.stdout)

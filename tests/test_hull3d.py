@@ -4,9 +4,6 @@ paper's vehicle, through the engine plugin (and the debug path, bit for bit)."""
 from __future__ import annotations
 
 import copy
-import subprocess
-import sys
-import textwrap
 
 import mujoco
 import mujoco.rollout
@@ -18,12 +15,12 @@ from trackforce.mj import ground
 from trackforce.mj.debug import Driver
 from trackforce.mj.plugin.layout import CONTACT_ROW, CR_LOAD, CR_N, PAR_CONTACT_ADR, PAR_CONTACT_NUM
 from trackforce.mj.plugin.state import parameters, vehicle_state
-from trackforce.mj.stepping import profile_value
 from trackforce.physics.reference import normal_loads
 from trackforce.scenario.runner import run_scenario
 from trackforce.scenario.spec import InputProfile, OutputSpec, Scenario, VehicleSpec
 
 from conftest import make_paper_vehicle
+from helpers import saved_and_reloaded
 
 G = 9.81
 M = 13200.0
@@ -244,23 +241,8 @@ def test_forward_and_rk4_do_not_read_the_loads_twice():
 
 
 def test_saved_xml_steps_the_same_in_a_new_process(tmp_path):
-    spec = _scene()
-    model = spec.compile()
-    path = tmp_path / "scene3d.xml"
-    path.write_text(spec.to_xml())
-    data = mujoco.MjData(model)
-    data.ctrl[:] = (2.0, 3.0)
-    mujoco.mj_step(model, data, nstep=700)
-    res = subprocess.run([sys.executable, "-c", textwrap.dedent(f"""
-        import mujoco, trackforce
-        m = trackforce.load_model({str(path)!r})
-        d = mujoco.MjData(m)
-        d.ctrl[:] = (2.0, 3.0)
-        mujoco.mj_step(m, d, nstep=700)
-        print(repr([float(v) for v in d.qpos]))
-    """)], capture_output=True, text=True, timeout=300)
-    assert res.returncode == 0, res.stderr
-    np.testing.assert_allclose(eval(res.stdout), data.qpos, rtol=0, atol=1e-9)
+    here, there = saved_and_reloaded(_scene(), tmp_path / "scene3d.xml", (2.0, 3.0), 700)
+    np.testing.assert_allclose(there, here, rtol=0, atol=1e-9)
 
 
 def test_a_ground_geom_with_its_own_terrain():

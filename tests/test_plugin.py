@@ -20,6 +20,8 @@ from trackforce.mj.scene import add_vehicle
 from trackforce.mj.stepping import profile_value
 from trackforce.mj.tracks import Tracks
 
+from helpers import saved_and_reloaded
+
 HISTORY = 1.0     # [s] a short horizon keeps plugin_state small (7069 doubles for the paper vehicle)
 STEER = (np.array([0.0, 0.5, 1.0, 1.0, 2.0]), np.array([0.0, 3.0, 3.0, 2.0, 2.0]), np.array([0.0, 3.0, 3.0, 4.0, 4.0]))
 """A step steer: time [s], right and left track speeds [m/s]."""
@@ -193,23 +195,8 @@ def _python(code, **env):
 @pytest.mark.parametrize("load", ["trackforce.load_model({path!r})",
                                   "trackforce.register() and mujoco.MjModel.from_xml_path({path!r})"])
 def test_saved_xml_reloads_in_a_new_process_and_steps_the_same(tmp_path, load):
-    spec = _scene()
-    model = spec.compile()
-    path = tmp_path / "scene.xml"
-    path.write_text(spec.to_xml())
-    data = mujoco.MjData(model)
-    data.ctrl[:] = (2.0, 4.0)
-    mujoco.mj_step(model, data, nstep=700)
-    out = _python(f"""
-        import mujoco
-        import trackforce
-        m = {load.format(path=str(path))}
-        d = mujoco.MjData(m)
-        d.ctrl[:] = (2.0, 4.0)
-        mujoco.mj_step(m, d, nstep=700)
-        print(repr([float(v) for v in d.qpos]))
-    """).stdout
-    assert eval(out) == [float(v) for v in data.qpos]
+    here, there = saved_and_reloaded(_scene(), tmp_path / "scene.xml", (2.0, 4.0), 700, load)
+    assert there == here
 
 
 def test_a_model_without_vehicle_steps_as_without_trackforce():

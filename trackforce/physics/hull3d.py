@@ -47,20 +47,18 @@ from numba import njit
 
 from .fastmath import one_minus_exp
 from .history import SYNC_INTERMEDIATE, sync
-from .layout import (CELL_JX, CELL_JY, CELL_SHEAR, CELL_SLIP, CELL_UMZ, CELL_UX, CELL_UY, CELL_VSX, CELL_VSY,
-                     CONTACT_C, CONTACT_F, CONTACT_FR, CONTACT_INVK, CONTACT_MN, CONTACT_MU, CONTACT_N, CONTACT_RES,
-                     G_F1, G_F2, G_FXB, G_FYB, G_FZB, G_LIFT1, G_LIFT2, G_MXB, G_MYB, G_MZ, G_PULL, G_R1, G_R2,
-                     G_STATUS, G_SYNC, G_T, G_UNLOADED, G_VT1, G_VT2, G_VX, G_VY, GEOM_XC, GEOM_YC, NOSE_DIR,
-                     NOSE_ROW, NOSE_TRACK, NOSEC_C, NOSEC_F, NOSEC_LOAD, NOSEC_MU, NOSEC_N, NOSES, P_CELL_ADR, P_KX,
-                     P_KY, P_NOSE_ADR, P_SIN_APPROACH, P_SIN_DEPARTURE, P_SLIP, P_TP, P_VEPS, P_Y,
-                     S_FRESH, S_HEADCS, S_HEADF, S_PREVF, SHOE_LOAD, SHOE_MZ, SHOE_QX, SHOE_QY, SIG_PSI, cell_adr, cells_num, contact_adr, head_adr, nose_adr, shoe_adr, shoes_num,
-                     wheels_num)
+from .layout import (CELL_JX, CELL_JY, CELL_SLIP, CELL_VSX, CELL_VSY, CONTACT_C, CONTACT_F, CONTACT_FR, CONTACT_INVK,
+                     CONTACT_MN, CONTACT_MU, CONTACT_N, CONTACT_RES, G_F1, G_F2, G_FXB, G_FYB, G_FZB, G_MXB, G_MYB,
+                     G_MZ, G_PULL, G_R1, G_R2, G_T, NOSE_DIR, NOSE_ROW, NOSE_TRACK, NOSEC_C, NOSEC_F, NOSEC_LOAD,
+                     NOSEC_MU, NOSEC_N, NOSES, P_KX, P_KY, P_NOSE_ADR, P_SIN_APPROACH, P_SIN_DEPARTURE, P_SLIP, P_TP,
+                     P_VEPS, P_Y, S_FRESH, S_HEADCS, S_HEADF, S_PREVF, SHOE_LOAD, SHOE_MZ, SHOE_QX, SHOE_QY, SIG_PSI,
+                     cell_adr, cells_num, contact_adr, head_adr, nose_adr, shoe_adr, shoes_num, wheels_num)
 from .loads import track_tensions
 from .ptr import fptr_at
-from .shear import V_ZERO, shoe_forces, shoe_sums, slip_speed
+from .shear import V_ZERO, shoe_forces, shoe_sums, slip_speed, store_unit_force, unit_force_adr
 from .slip import SLIP_MATERIAL, slip_displacement, slip_velocity
 from .step import (DIVERGED_POSITION, DIVERGED_SPEED, DIVERGED_YAW_RATE, STATUS_DIVERGED, STATUS_OK,
-                   STATUS_ROLLOVER, rollover)
+                   STATUS_ROLLOVER, rollover, store_track_state)
 from .window import contact_window
 
 J_ZERO = 1e-12
@@ -90,15 +88,13 @@ def holding_shear(par, st, diag):
     the per-shoe sums (``shear.shoe_sums``)."""
     ncell = cells_num(par)
     nper = int(par[P_KX]) * int(par[P_KY])
-    geom = int(par[P_CELL_ADR])
-    oxc, oyc = geom + GEOM_XC * ncell, geom + GEOM_YC * ncell
     veps = par[P_VEPS]
     ch, sh = 1.0, 0.0
     if int(par[P_SLIP]) == SLIP_MATERIAL:
         ch, sh = st[S_HEADCS], st[S_HEADCS + 1]
-    oj, osh, ovx, ovy = cell_adr(par, CELL_SLIP), cell_adr(par, CELL_SHEAR), cell_adr(par, CELL_VSX), cell_adr(par, CELL_VSY)
+    oj, ovx, ovy = cell_adr(par, CELL_SLIP), cell_adr(par, CELL_VSX), cell_adr(par, CELL_VSY)
     ojx, ojy, oik = cell_adr(par, CELL_JX), cell_adr(par, CELL_JY), contact_adr(par, CONTACT_INVK)
-    oux, ouy, oum = cell_adr(par, CELL_UX), cell_adr(par, CELL_UY), cell_adr(par, CELL_UMZ)
+    adr = unit_force_adr(par)
     for cc in range(ncell):
         j = diag[oj + cc]
         s = one_minus_exp(j * diag[oik + cc // nper])
@@ -110,10 +106,7 @@ def holding_shear(par, st, diag):
             jx, jy = diag[ojx + cc], diag[ojy + cc]
             ux = -s * vsx / speed - hold * (ch * jx + sh * jy)
             uy = -s * vsy / speed - hold * (ch * jy - sh * jx)
-        diag[osh + cc] = s
-        diag[oux + cc] = ux
-        diag[ouy + cc] = uy
-        diag[oum + cc] = par[oxc + cc] * uy - par[oyc + cc] * ux
+        store_unit_force(par, diag, adr, cc, s, ux, uy)
     shoe_sums(par, diag)
 
 
@@ -292,12 +285,7 @@ def evaluate_3d(par, st, dq, diag, t, vx, vy, vz, wx, wy, wz, vt1, vt2, x, y, z,
             and math.sqrt(wx * wx + wy * wy + wz * wz) <= DIVERGED_YAW_RATE
             and abs(x) <= DIVERGED_POSITION and abs(y) <= DIVERGED_POSITION and abs(z) <= DIVERGED_POSITION):
         status = STATUS_DIVERGED
-    diag[G_LIFT1], diag[G_LIFT2] = lift1, lift2
-    diag[G_UNLOADED] = unloaded
-    diag[G_STATUS] = status
-    diag[G_VX], diag[G_VY] = vx, vy
-    diag[G_VT1], diag[G_VT2] = vt1, vt2
-    diag[G_SYNC] = code
+    store_track_state(diag, lift1, lift2, unloaded, status, vx, vy, vt1, vt2, code)
     diag[G_FXB], diag[G_FYB], diag[G_FZB] = fx, fy, fz
     diag[G_MXB], diag[G_MYB], diag[G_MZ] = mx, my, mz
     if code != SYNC_INTERMEDIATE:

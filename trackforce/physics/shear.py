@@ -64,23 +64,41 @@ def shear_stress(par, diag):
     A pass over contiguous arrays with independent iterations: it vectorises (the exponential,
     the square root, the division)."""
     ncell = cells_num(par)
-    geom = int(par[P_CELL_ADR])
-    oxc, oyc = geom + GEOM_XC * ncell, geom + GEOM_YC * ncell
     veps = par[P_VEPS]
     inv_k = 1.0 / par[P_K]
-    oj, osh, ovx, ovy = cell_adr(par, CELL_SLIP), cell_adr(par, CELL_SHEAR), cell_adr(par, CELL_VSX), cell_adr(par, CELL_VSY)
-    oux, ouy, oum = cell_adr(par, CELL_UX), cell_adr(par, CELL_UY), cell_adr(par, CELL_UMZ)
+    oj, ovx, ovy = cell_adr(par, CELL_SLIP), cell_adr(par, CELL_VSX), cell_adr(par, CELL_VSY)
+    adr = unit_force_adr(par)
     for cc in range(ncell):
         s = one_minus_exp(diag[oj + cc] * inv_k)
         vsx, vsy = diag[ovx + cc], diag[ovy + cc]
         w = unit_weight(s, slip_speed(vsx, vsy, veps))
         ux = -w * vsx
         uy = -w * vsy
-        diag[osh + cc] = s
-        diag[oux + cc] = ux
-        diag[ouy + cc] = uy
-        diag[oum + cc] = par[oxc + cc] * uy - par[oyc + cc] * ux
+        store_unit_force(par, diag, adr, cc, s, ux, uy)
     shoe_sums(par, diag)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def unit_force_adr(par):
+    """Where ``store_unit_force`` writes and reads, found once per pass (par and diag are both
+    float64 arrays, so a loop that read them from par after writing diag could not hoist them):
+    CELL_SHEAR, CELL_UX, CELL_UY, CELL_UMZ in diag, the cell centres GEOM_XC, GEOM_YC in par."""
+    ncell = cells_num(par)
+    geom = int(par[P_CELL_ADR])
+    return (cell_adr(par, CELL_SHEAR), cell_adr(par, CELL_UX), cell_adr(par, CELL_UY), cell_adr(par, CELL_UMZ),
+            geom + GEOM_XC * ncell, geom + GEOM_YC * ncell)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def store_unit_force(par, diag, adr, cc, s, ux, uy):
+    """Cell cc's shear factor s into CELL_SHEAR, its unit force (ux, uy) into CELL_UX, CELL_UY and
+    its unit moment about the CoG, xc uy - yc ux [m], into CELL_UMZ (both hulls' shear passes);
+    adr from ``unit_force_adr``."""
+    osh, oux, ouy, oum, oxc, oyc = adr
+    diag[osh + cc] = s
+    diag[oux + cc] = ux
+    diag[ouy + cc] = uy
+    diag[oum + cc] = par[oxc + cc] * uy - par[oyc + cc] * ux
 
 
 @njit(cache=True, error_model="numpy", inline="always")

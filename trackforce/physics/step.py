@@ -148,6 +148,19 @@ def evaluate(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2):
     evaluate_p(fptr(par), fptr(st), iptr(dq), fptr(diag), t, x, y, psi, vxw, vyw, om, vt1, vt2)
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def store_track_state(diag, lift1, lift2, unloaded, status, vx, vy, vt1, vt2, code):
+    """What both hulls' steps report besides their wrench: the lift-off lengths [m] (G_LIFT1,
+    G_LIFT2), the time unloaded [s] (G_UNLOADED), the status (G_STATUS), the body-frame velocity
+    [m/s] (G_VX, G_VY), the track speeds [m/s] (G_VT1, G_VT2) and what history.sync did (G_SYNC)."""
+    diag[G_LIFT1], diag[G_LIFT2] = lift1, lift2
+    diag[G_UNLOADED] = unloaded
+    diag[G_STATUS] = status
+    diag[G_VX], diag[G_VY] = vx, vy
+    diag[G_VT1], diag[G_VT2] = vt1, vt2
+    diag[G_SYNC] = code
+
+
 @njit(cache=True, error_model="numpy")
 def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2):
     """The model at time t [s] for a hull at (x, y, psi) [m, m, rad] moving at world-frame
@@ -179,13 +192,8 @@ def evaluate_p(par, st, dq, diag, t, x, y, psi, vxw, vyw, om, vt1, vt2):
     status = STATUS_ROLLOVER if unloaded >= ROLLOVER_TIME - 1e-9 else STATUS_OK
     if diverged(fxb, fyb, mzb, vx, vy, om, x, y, psi):
         status = STATUS_DIVERGED
-    diag[G_LIFT1], diag[G_LIFT2] = lift1, lift2
-    diag[G_UNLOADED] = unloaded
-    diag[G_STATUS] = status
+    store_track_state(diag, lift1, lift2, unloaded, status, vx, vy, vt1, vt2, code)
     diag[G_AX], diag[G_AY] = ax, ay
-    diag[G_VX], diag[G_VY] = vx, vy
-    diag[G_VT1], diag[G_VT2] = vt1, vt2
-    diag[G_SYNC] = code
     diag[G_FXB], diag[G_FYB] = fxb, fyb
     diag[G_FX] = c * fxb - s * fyb                            # body -> world at the current yaw
     diag[G_FY] = s * fxb + c * fyb

@@ -52,6 +52,10 @@ def _model(obstacle: str | None, body: str = "planar", flags: int = 0) -> mujoco
         spec.worldbody.add_geom(name="wall", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.5, 4.0, 2.0], pos=[6.5, 0.0, 2.0])
     elif obstacle == "step":              # 0.6 m at x = 6 m: above the hull's 0.45 m clearance, below its 1.028 m CoG
         spec.worldbody.add_geom(name="step", type=mujoco.mjtGeom.mjGEOM_BOX, size=[3.0, 4.0, 0.3], pos=[9.0, 0.0, 0.3])
+    elif obstacle == "crate":             # a free 1.5 m, 400 kg crate at x = 6 m: taller than the CoG, shoved aside
+        crate = spec.worldbody.add_body(name="crate", pos=[6.0 + 2.6 + 0.75, 0.8, 0.75])
+        crate.add_freejoint()
+        crate.add_geom(name="crate", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.75, 0.75, 0.75], mass=400.0)
     add_vehicle(spec, "paper", prefix="a/", history=1.0, body=body)
     return spec.compile()
 
@@ -111,14 +115,17 @@ def test_a_step_below_the_cog_is_one_the_planar_hull_cannot_climb():
     assert "'step'" in status(model, data, "a/")
 
 
-@pytest.mark.parametrize("obstacle", [None, "wall"])
-def test_flat_ground_and_a_wall_are_no_slope(obstacle):
+@pytest.mark.parametrize("obstacle", [None, "wall", "crate"])
+def test_flat_ground_a_wall_and_a_tall_crate_are_no_slope(obstacle):
     model = _model(obstacle)
     data = mujoco.MjData(model)
     codes = _drive(model, data, 3000)
     assert set(codes) == {Status.OK}
     if obstacle == "wall":
         assert data.ncon > 0 and data.qpos[0] < 3.5                        # it did meet the wall
+    if obstacle == "crate":
+        crate = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "crate")
+        assert data.xpos[crate, 0] > 6.0 + 2.6 + 0.75 + 0.3                 # it did shove the crate
     assert uneven_contact_text(model, data, "a/") == ""
 
 

@@ -9,11 +9,13 @@ between a geom of the hull's subtree and a geom outside it:
 
 - a slope: its contact normal is closer to vertical than ``UNEVEN_NORMAL_DEG`` (the ground
   rises under the hull's edge);
-- a step: the normal is not, but the other geom's highest contact with the hull lies below the
-  hull's CoG height above the ground plane (z of the CoG minus H): an obstacle low enough that a
-  tracked vehicle meets it with its tracks, not with a wall of its hull (a box face against the
-  hull's front gives horizontal normals, whatever its height). A wall that reaches above the CoG
-  is something a planar hull may meet, and is not reported.
+- a step: the normal is not, but the other geom's top (the highest point of its bounding box,
+  ``geom_aabb``, in the world: a box face against the hull's front gives horizontal normals
+  whatever its height) lies below the hull's CoG height above the ground plane (z of the CoG
+  minus H): an obstacle low enough that a tracked vehicle meets it with its tracks, not with a
+  wall of its hull. A wall, or a crate, that reaches above the CoG is something a planar hull may
+  meet or push, and is not reported. (The geom's top, not its highest contact with the hull: a
+  1.5 m crate shoved by the hull's lower edge touches it only below the CoG.)
 
 The force stage then reports ``Status.UNEVEN`` (forces still applied, as the planar model
 computes them) and MuJoCo's log says once that the planar model assumes flat ground and points
@@ -35,14 +37,15 @@ from . import fields
 from .fields import CONTACT, CONTACT_SIZE, DATA, MODEL
 from .raw import int_elem, pointer_at
 
-fields.require("mjData", {"ncon": "int", "contact": "mjContact*"})
-fields.require("mjModel", {"geom_bodyid": "int*", "body_parentid": "int*"})
-fields.require("mjContact", {"pos": "mjtNum[3]", "frame": "mjtNum[9]", "geom1": "int", "geom2": "int",
+fields.require("mjData", {"ncon": "int", "contact": "mjContact*", "geom_xpos": "mjtNum*", "geom_xmat": "mjtNum*"})
+fields.require("mjModel", {"geom_bodyid": "int*", "body_parentid": "int*", "geom_aabb": "mjtNum*"})
+fields.require("mjContact", {"frame": "mjtNum[9]", "geom1": "int", "geom2": "int",
                              "exclude": "int"})
 
 _D_NCON, _D_CONTACT = DATA["ncon"], DATA["contact"]
-_M_GEOM_BODY, _M_PARENT = MODEL["geom_bodyid"], MODEL["body_parentid"]
-_C_POS, _C_FRAME = CONTACT["pos"], CONTACT["frame"]
+_M_GEOM_BODY, _M_PARENT, _M_AABB = MODEL["geom_bodyid"], MODEL["body_parentid"], MODEL["geom_aabb"]
+_D_GEOM_XPOS, _D_GEOM_XMAT = DATA["geom_xpos"], DATA["geom_xmat"]
+_C_FRAME = CONTACT["frame"]
 _C_GEOM1, _C_GEOM2, _C_EXCLUDE = CONTACT["geom1"], CONTACT["geom2"], CONTACT["exclude"]
 
 UNEVEN_NORMAL_DEG = 45.0
@@ -73,6 +76,19 @@ def _hull_contact(m, c, hull):
     return g2 if ours1 else g1
 
 
+@njit(cache=True, inline="always")
+def geom_top(m, d, g):
+    """The height [m] of the highest point of geom g's bounding box (``geom_aabb``: centre and
+    half-sizes in the geom's frame) at its pose of the step (``geom_xpos``, ``geom_xmat``)."""
+    aabb = f64_ptr(pointer_at(m, _M_AABB))
+    rot = f64_ptr(pointer_at(d, _D_GEOM_XMAT))
+    top = f64_ptr(pointer_at(d, _D_GEOM_XPOS))[3 * g + 2]
+    for k in range(3):
+        r = rot[9 * g + 6 + k]                     # row z of the geom's rotation
+        top += r * aabb[6 * g + k] + abs(r) * aabb[6 * g + 3 + k]
+    return top
+
+
 @njit(cache=True)
 def uneven_contact(m, d, hull, ground_z, cog_height):
     """The geom (outside the hull's subtree) of the first active contact of the step between the
@@ -87,11 +103,6 @@ def uneven_contact(m, d, hull, ground_z, cog_height):
             continue
         if abs(f64_ptr(c + _C_FRAME)[2]) > _COS_UNEVEN:    # the frame's first row is the normal
             return other
-        top = -math.inf
-        for k in range(ncon):                     # the other geom's highest contact with the hull
-            ck = base + CONTACT_SIZE * k
-            if _hull_contact(m, ck, hull) == other:
-                top = max(top, f64_ptr(ck + _C_POS)[2])
-        if top - ground_z < cog_height:
+        if geom_top(m, d, other) - ground_z < cog_height:
             return other
     return -1

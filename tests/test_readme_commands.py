@@ -3,7 +3,9 @@ the text around it says, and leaves ``git status`` clean (whatever it writes is 
 
 The ``bash`` blocks of README.md, examples/README.md, examples/fit/README.md and
 tools/wheel_workaround/README.md are run in order in one copy (a later command may use what an
-earlier one wrote, as a reader would); ``trackforce`` is this checkout's code. Not run here:
+earlier one wrote, as a reader would); ``trackforce`` is this checkout's code, imported from here
+rather than from the copy: the same files, whose numba cache (keyed by their path) the rest of
+the suite has warmed, where the copy's would compile every kernel again (80 s). Not run here:
 ``pip install`` (the environment is installed already) and ``python -m pytest`` of the whole
 suite (it is this suite). Run only with TRACKFORCE_LONG=1, since they take a minute or more:
 ``trackforce bench``, the sweeps on a Ray instance (which starts one) and on Warp (which
@@ -68,9 +70,10 @@ def ran(tmp_path_factory):
     copy = _clean_copy(folder)
     bin_dir = folder / "bin"
     bin_dir.mkdir()
-    (bin_dir / "trackforce").write_text(f"#!/bin/sh\nexec {shlex.quote(sys.executable)} -m trackforce \"$@\"\n")
+    # -P: the copy (the working directory) is not put first on sys.path, so trackforce comes from here
+    (bin_dir / "trackforce").write_text(f"#!/bin/sh\nexec {shlex.quote(sys.executable)} -P -m trackforce \"$@\"\n")
     (bin_dir / "trackforce").chmod(0o755)
-    env = {**os.environ, "PYTHONPATH": str(copy), "PATH": f"{bin_dir}{os.pathsep}{os.environ['PATH']}"}
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "PATH": f"{bin_dir}{os.pathsep}{os.environ['PATH']}"}
     results = []
     for readme, command in all_commands():
         if command.startswith(NOT_RUN) or (any(k in command for k in LONG) and not os.environ.get(LONG_VARIABLE)):

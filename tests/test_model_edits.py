@@ -47,12 +47,13 @@ def _readers(model, data, tracks):
     value, the row's status column, Tracks.outputs' status column."""
     sensor = model.sensor("a/tf_outputs")
     end = int(sensor.adr[0] + sensor.dim[0])
+    row_status = int(sensor.adr[0]) + tracks.columns("a/").index("status")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         outputs = tracks.outputs(data, "a/")["status"]
     word = status(model, data, "a/").split(": ")[1]
     return {"code": status_code(model, data, "a/"), "word": Status._fields.index(word),
-            "sensor": data.sensordata[end - 1], "row": data.sensordata[end - 2], "outputs": outputs}
+            "sensor": data.sensordata[end - 1], "row": data.sensordata[row_status], "outputs": outputs}
 
 
 def _refused(model, data, tracks, word):
@@ -173,6 +174,40 @@ def test_mass_inertia_and_geometry_edits_are_refused_then_honoured(edit, what, m
     assert what in status(model, data, "a/")
     after = _drive(model, mujoco.MjData(model))   # packed for the edited model (no mj_setConst needed)
     assert np.all(np.isfinite(after)) and (after != before).any() == moves
+
+
+def _nose_turned(m):
+    """The right front nose turned to 45 deg down (a unit quaternion about y)."""
+    m.geom_quat[m.geom("a/nose_right_front").id] = (math.cos(math.pi / 8), 0.0, math.sin(math.pi / 8), 0.0)
+
+
+def _wheels_heavier(m):
+    """Every road wheel 300 kg (the 3-D hull's wheels must stay alike)."""
+    for i in range(m.nbody):
+        if m.body(i).name.startswith("a/wheel_"):
+            m.body_mass[i] = 300.0
+
+
+@pytest.mark.parametrize("edit, what", [
+    (_nose_turned, "geom_quat[a/nose_right_front]"),
+    (_wheels_heavier, "body_mass[a/wheel_right_1]"),
+    (lambda m: m.numeric("a/tf_terrain").data.__setitem__(0, 0.3), "numeric a/tf_terrain[0]: 0.9 -> 0.3"),
+])
+def test_a_3d_hull_edit_is_refused_then_honoured(edit, what):
+    spec = mujoco.MjSpec()
+    spec.option.timestep = 0.001
+    spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
+    trackforce.add_vehicle(spec, "paper", prefix="a/", history=HISTORY, body="3d")
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    tracks = trackforce.Tracks(model)
+    _drive(model, data)
+    edit(model)
+    _refused(model, data, tracks, "STALE")
+    assert what in status(model, data, "a/")
+    refresh(model)
+    _drive(model, data, 10)
+    assert status_code(model, data, "a/") == Status.OK
 
 
 def test_a_mass_edit_then_mj_setconst_equals_a_model_compiled_with_that_mass():

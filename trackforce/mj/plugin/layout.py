@@ -177,6 +177,7 @@ WATCHED = (
     ("site_pos", "nsite", 3), ("site_size", "nsite", 3),   # shoes and sensor
     ("qpos0", "nq", 1), ("dof_armature", "nv", 1),         # the planar joints; the sprockets
     ("actuator_gear", "nu", 6), ("actuator_biasprm", "nu", 10),   # the track actuators (servo gain)
+    ("geom_quat", "ngeom", 4),             # the 3-D hull's track noses (the direction their belt runs)
 )
 """The watch list of a block: ``PAR_WATCH_NUM`` spans (field index in WATCHED, byte offset of its
 first value in the model's ``buffer``, count) of ``WATCH_SPAN`` doubles each from

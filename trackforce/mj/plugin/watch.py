@@ -3,9 +3,10 @@
 The packing (``params``) reads more of a compiled model than the ``layout.PAR_*`` signature names:
 the vehicle's ``tf_*`` numerics (terrain, CoG height, pretension, cells, angles), the masses,
 inertias and frames of the hull's subtree, the shoe and sensor sites, the planar joints' qpos0,
-the sprockets' armature and the track actuators' gear and bias. Each of those is a span of an
-``mjModel`` array (``layout.WATCHED``); the block keeps the spans and their values as they were
-packed, and the compiled ``compute`` compares them bit for bit at every evaluation, so an edit of
+the sprockets' armature, the track actuators' gear and bias, and a 3-D hull's nose orientations
+(``geom_quat``). Each of those is a span of an ``mjModel`` array (``layout.WATCHED``); the block
+keeps the spans and their values as they were packed, and the compiled ``compute`` compares them
+bit for bit at every evaluation, so an edit of
 any of them after compiling is seen at the next step (``Status.STALE``: no force until the
 parameters are packed again). ``changes`` says, in words, what was edited.
 
@@ -21,6 +22,7 @@ import numpy as np
 import ctypes
 
 from ..declare import NUMERICS, signature, subtree
+from ..declare3d import NOSES
 from .fields import MODEL
 from .layout import (PAR_GRAVITY, PAR_HEADER, PAR_INTEGRATOR, PAR_NBODY, PAR_NNUMERICDATA, PAR_NQ, PAR_NSITE, PAR_NU,
                      PAR_NV, PAR_TIMESTEP, PAR_WATCH_ADR, PAR_WATCH_NUM, WATCH_SPAN, WATCHED)
@@ -29,7 +31,7 @@ _FIELD = {name: k for k, (name, _, _) in enumerate(WATCHED)}
 _BODY_FIELDS = ("body_mass", "body_inertia", "body_ipos", "body_iquat", "body_pos", "body_quat")
 _SITE_FIELDS = ("site_pos", "site_size")
 _OBJECT = {"numeric_data": None, "body": mujoco.mjtObj.mjOBJ_BODY, "site": mujoco.mjtObj.mjOBJ_SITE,
-           "qpos0": None, "dof": None, "actuator": mujoco.mjtObj.mjOBJ_ACTUATOR}
+           "qpos0": None, "dof": None, "actuator": mujoco.mjtObj.mjOBJ_ACTUATOR, "geom": mujoco.mjtObj.mjOBJ_GEOM}
 _SIGNATURE = (("opt.timestep", PAR_TIMESTEP), ("opt.gravity[0]", PAR_GRAVITY), ("opt.gravity[1]", PAR_GRAVITY + 1),
               ("opt.gravity[2]", PAR_GRAVITY + 2), ("opt.integrator", PAR_INTEGRATOR), ("nq", PAR_NQ), ("nv", PAR_NV),
               ("nu", PAR_NU), ("nbody", PAR_NBODY), ("nsite", PAR_NSITE), ("nnumericdata", PAR_NNUMERICDATA))
@@ -90,6 +92,10 @@ def watch_list(model: mujoco.MjModel, prefix: str) -> tuple[np.ndarray, np.ndarr
         if a >= 0:
             add("actuator_gear", a)
             add("actuator_biasprm", a)
+    for name in NOSES:                      # a 3-D hull's (a planar one has none)
+        g = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, prefix + name)
+        if g >= 0:
+            add("geom_quat", g)
     merged = _merged(spans)
     table = np.array([(f, _offset(model, f) + 8 * s, n) for f, s, n in merged], dtype=float).reshape(-1, WATCH_SPAN)
     values = np.concatenate([_flat(model, f)[s:s + n] for f, s, n in merged]) if merged else np.zeros(0)

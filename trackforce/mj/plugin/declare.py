@@ -142,5 +142,11 @@ def without_plugin(spec: mujoco.MjSpec) -> mujoco.MjSpec:
         words.update({USERDATA_KEY: int(bare.nuserdata), "nstate": instance.config["nstate"]})
         bare.add_text(name=prefix + OPTIONS_SUFFIX, data=options_text(words))
         bare.nuserdata = int(bare.nuserdata) + int(instance.config["nstate"])
+        force = bare.body(prefix + FORCE_BODY_SUFFIX)
+        if force is not None:
+            # The force body still names the instance: without this, the compile follows that
+            # reference into the deleted instance ("body_plugin out of bounds", or a segfault,
+            # now and then). Only ``active`` may be written (setting its names crashed MuJoCo 4.0.1).
+            force.plugin.active = False
         bare.delete(instance)
     return bare

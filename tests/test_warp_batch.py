@@ -232,11 +232,3 @@ def test_two_vehicles_in_one_scene_match_the_plugin():
         assert abs(w["yaw"][1] - c["yaw"]) <= PATH_TOL * abs(c["yaw"] - batch.outputs(p)["yaw"][0]), p
 
 
-def test_a_3d_hull_is_refused_naming_the_mode():
-    plugin.register()
-    spec = mujoco.MjSpec()
-    spec.option.timestep = 0.001
-    spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
-    trackforce.add_vehicle(spec, "paper", prefix="a/", body="3d")
-    with pytest.raises(ValueError, match="3-D hull"):
-        Batch(spec, 1, "cpu")

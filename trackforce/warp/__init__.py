@@ -8,14 +8,18 @@
 
 The extra ``warp`` (``pip install 'trackforce[warp]'``: mujoco-warp 4.0.x and warp-lang)
 provides MuJoCo Warp; without it importing this package raises ``WarpUnavailable`` (an
-ImportError) saying how to install it. The planar mode (MODEL.md sections 2-9) runs here.
+ImportError) saying how to install it. Both modes run here: the planar hull (MODEL.md sections
+2-9) and the 3-D hull on MuJoCo Warp's contacts (section 13).
 
 Modules, one per stage as the reference model (``physics.reference``) and the numba kernels
 (``physics.step``) name them: ``kinematics`` (``body_velocity``, ``slip_velocity``), ``history``
 (the knots, ``sync``), ``window`` (``contact_window``), ``displacement`` (``slip_displacement``),
 ``loads`` (``normal_loads``), ``shear`` (``shear_stress``, ``shoe_forces``, ``motion_resistance``),
 ``model`` (``load_inputs``, ``wrench``, ``rollover``, ``diverged``, ``evaluate``, ``write_row``);
-``kernels`` (the Warp kernels), ``scene`` (the spec without the
+the 3-D hull's ``contacts`` (the wheels' and noses' loads of each step's constraint solve) and
+``hull3d`` (``ground_point_slip``, ``holding_shear``, ``shoe_resistance``, ``contact_forces``,
+``nose_forces``, ``tension_pulls``, ``hull_wrench``, ``evaluate_3d``, ``write_row_3d``, as
+``physics.hull3d`` names them); ``kernels`` and ``kernels3d`` (the Warp kernels), ``scene`` (the spec without the
 plugin), ``params`` (per-world parameters), ``inputs`` (commands, profiles, states, parameters),
 ``batch`` (``Batch``), ``scenarios`` (scenario files as worlds of one batch), ``bench``.
 """

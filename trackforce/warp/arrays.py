@@ -9,8 +9,8 @@ compared slot for slot.
 
 from __future__ import annotations
 
-from ..physics.layout import (CELL_BLOCKS, G_HEADER, NSIG, P_CELL_NUM, P_COL_NUM, P_WHEEL_NUM,
-                              SHOE_BLOCKS)
+from ..physics.layout import (CELL_BLOCKS, CONTACT_BLOCKS, G_HEADER, NOSES, NSIG, P_CELL_NUM, P_COL_NUM,
+                              P_WHEEL_NUM, SHOE_BLOCKS)
 from .device import wp
 
 f64 = wp.float64
@@ -71,3 +71,15 @@ def window_adr(par: Rows, r: int, col: int) -> int:
 def head_adr(par: Rows, r: int) -> int:
     """Offset in diag of the signals now (``physics.layout.head_adr``)."""
     return window_adr(par, r, int(par[r, P_COL_NUM]))
+
+
+@wp.func
+def contact_adr(par: Rows, r: int, block: int) -> int:
+    """Offset in diag of the 3-D hull's CONTACT_* ``block`` (``physics.layout.contact_adr``)."""
+    return head_adr(par, r) + NSIG + block * shoes_num(par, r)
+
+
+@wp.func
+def nose_adr(par: Rows, r: int, block: int) -> int:
+    """Offset in diag of the 3-D hull's NOSEC_* ``block`` (``physics.layout.nose_adr``)."""
+    return contact_adr(par, r, CONTACT_BLOCKS) + block * NOSES

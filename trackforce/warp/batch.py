@@ -11,7 +11,10 @@ vehicles' plugin instances and sensors (``mj.plugin.without_plugin``), and the f
 as Warp kernels (``kernels.force_stage``) from MuJoCo Warp's physics callbacks: kinematic tracks
 in the control callback (after ``ctrl`` is final, before the actuation stage), drivetrains in
 the passive callback (the sprocket reactions go into ``qfrc_passive``), the world-frame wrench
-into the ``xfrc_applied`` row of each vehicle's force body, as the plugin does. Every vehicle's
+into the ``xfrc_applied`` row of each vehicle's force body, as the plugin does. A 3-D hull
+(MODEL.md section 13) reads its wheels' loads after each step from MuJoCo Warp's contacts and
+constraint forces (``contacts``, the plugin's ``advance``) and its force stage
+(``kernels3d.force_stage_3d``) also adds each suspension slide's part to ``qfrc_passive``. Every vehicle's
 history, parameters, outputs and status are arrays of the batch (``arrays``), so a batch can be
 a sweep or a randomised RL batch (``set_parameters``). The history commits once per step on each
 world's integer step counter, which ``step`` advances; RK4's stages and ``outputs`` do not
@@ -24,11 +27,15 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from ..mj import ground
 from ..mj.declare import read_vehicle
-from ..physics import history, layout, outputs
+from ..mj.plugin.layout import CONTACT_ROW
+from ..physics import history, layout
 from ..physics.params import Options
 from ..physics.window import cache_size
+from . import contacts
 from . import kernels as K
+from . import kernels3d as K3
 from .device import mjw, resolve, wp
 from .inputs import Inputs
 from .loads import MAX_WHEELS
@@ -92,17 +99,18 @@ class Batch(Inputs):
         self.dt = float(self.model.opt.timestep)
         first = [pack_row(self.model, WorldVehicle(d, d.terrain, opts[d.prefix]))
                  for d in self._base]
-        for d, p in zip(self._base, first):
-            if int(p[layout.P_BODY]) != layout.BODY_PLANAR:
-                raise ValueError(f"Batch: vehicle {d.prefix!r} has the 3-D hull (MODEL.md section 13); the Warp batch "
-                                 f"runs the planar hull so far")
+        self._three_d = [int(p[layout.P_BODY]) == layout.BODY_3D for p in first]
+        if any(self._three_d) and ground.terrains(self.model):
+            raise ValueError("Batch: the scene gives ground geoms their own terrain (tf_ground_<geom>), which the "
+                             "Warp batch's 3-D hull does not read yet: give the vehicles' terrain per world with "
+                             "set_parameters instead")
         self._npar = max(p.size for p in first)
         self._worlds = [[WorldVehicle(d, d.terrain, opts[d.prefix]) for d in self._base] for _ in range(self.nworld)]
         self._par = np.zeros((self.nworld * self.nveh, self._npar))
         for w in range(self.nworld):
             for v, p in enumerate(first):
                 self._par[w * self.nveh + v, :p.size] = p
-        self._columns = [outputs.column_names(d.vehicle.right.n, d.vehicle.left.n) for d in self._base]
+        self._columns = [d.columns() for d in self._base]
         self.device = resolve(device)
         with wp.ScopedDevice(self.device):
             self._allocate(first)
@@ -148,6 +156,8 @@ class Batch(Inputs):
         if np.any(adr[:, K.A_BODY] < 0):
             raise ValueError("Batch: a vehicle has no force body <p>tf_force (build the scene with add_vehicle)")
         self._adr = wp.array(adr, dtype=i32)
+        if any(self._three_d):
+            self._allocate_3d(rows, adr[:, K.A_BODY])
         self._prof = [wp.zeros((rows, 1), dtype=f64) for _ in range(3)]
         self._plen = wp.zeros(rows, dtype=i32)
         self._cmd = wp.zeros((self.nworld, 2), dtype=wp.float32)
@@ -158,6 +168,25 @@ class Batch(Inputs):
         self.bytes_per_vehicle = self.state_bytes_per_vehicle + 8 * (self._npar + ndiag + ncol + 4)
         """Everything the batch keeps per vehicle on the device [bytes]: the state, the parameters,
         the scratch and outputs, the row, the pose (Table 1: 71 896 B; 4 096 vehicles in 294 MB)."""
+
+    def _allocate_3d(self, rows: int, force_bodies) -> None:
+        """The 3-D hulls' arrays: addresses, contact rows and their accumulator (``contacts``)."""
+        f64, i32 = wp.float64, wp.int32
+        self._adr3 = wp.array(K3.table(self._base, force_bodies), dtype=i32)
+        sensor_z = [0.0] * self.nveh
+        for v, d in enumerate(self._base):
+            sid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, d.prefix + "sensor")
+            if sid >= 0 and d.body3d is not None:           # the hull frame's origin is the CoG
+                sensor_z[v] = float(self.model.site_pos[sid][2])
+        self._sensor_z = wp.array(sensor_z, dtype=f64)
+        self._rows_of = wp.array(contacts.geom_rows(self.model, self._base), dtype=i32)
+        self._hull3 = wp.array([d.hull for d in self._base], dtype=i32)
+        self._contacts = wp.zeros((rows, contacts.ROWS_MAX * CONTACT_ROW), dtype=f64)
+        self._acc = wp.zeros((rows, contacts.ROWS_MAX * contacts.ACC_ROW), dtype=f64)
+        self._filled = wp.zeros(rows, dtype=i32)
+
+    def _contact_arrays(self):
+        return self._par_wp, self._hull3, self._rows_of, self._acc, self._contacts, self._filled
 
     # -------------------------------------------------------------------------------------- callbacks
     def _stage(self, kind: str) -> int:
@@ -176,10 +205,17 @@ class Batch(Inputs):
     def _launch(self, stage: int, apply: int) -> None:
         d = self.data
         rows, slot = self._target
-        wp.launch(K.force_stage, dim=(self.nworld, self.nveh),
-                  inputs=[self._par_wp, self._st, self._dq, self._diag, rows, slot, self._steps, self._heads,
-                          self._pose, self._adr, d.qpos, d.qvel, d.ctrl, d.xfrc_applied, d.qfrc_passive, stage, apply,
-                          self._shadow])
+        if not all(self._three_d):
+            wp.launch(K.force_stage, dim=(self.nworld, self.nveh),
+                      inputs=[self._par_wp, self._st, self._dq, self._diag, rows, slot, self._steps, self._heads,
+                              self._pose, self._adr, d.qpos, d.qvel, d.ctrl, d.xfrc_applied, d.qfrc_passive, stage,
+                              apply, self._shadow])
+        if any(self._three_d):
+            contacts.seed(self.model, d, *self._contact_arrays())      # before the first constraint solve
+            wp.launch(K3.force_stage_3d, dim=(self.nworld, self.nveh),
+                      inputs=[self._par_wp, self._st, self._dq, self._diag, rows, slot, self._steps, self._heads,
+                              self._adr3, self._sensor_z, self._contacts, d.xpos, d.xmat, d.xipos, d.qpos, d.qvel,
+                              d.ctrl, d.xfrc_applied, d.qfrc_passive, stage, apply])
 
     def _end_step(self, advance: int) -> None:
         wp.launch(K.end_step, dim=self.nworld,
@@ -194,6 +230,8 @@ class Batch(Inputs):
             self._target = (self._rows, 0) if record is None else (record, k)
             self._calls["control"] = self._calls["passive"] = 0
             mjw.step(self.mjw_model, self.data)
+            if any(self._three_d):             # the 3-D hulls' loads of this step's solve (C: advance)
+                contacts.read(self.model, self.data, *self._contact_arrays())
             self._end_step(1)
         self._target = (self._rows, 0)
         self._calls["control"] = self._calls["passive"] = 0
@@ -276,6 +314,8 @@ class Batch(Inputs):
         v = self._vehicle(prefix)
         with wp.ScopedDevice(self.device):
             self._target = (self._rows, 0)
+            if any(self._three_d):        # the 3-D hulls' pose: after a step, d.xpos is the step's start's
+                mjw.kinematics(self.mjw_model, self.data)
             self._launch(K.STAGE_FIRST, K.APPLY_NONE)
         if as_warp:
             return self._rows[0]
@@ -317,4 +357,6 @@ class Batch(Inputs):
             mjw.reset_data(self.mjw_model, self.data, reset=mask)
             wp.launch(K.reset_worlds, dim=self.nworld,
                       inputs=[mask, self._steps, self._clock, self._st, self._heads, self._pose, self.nveh])
+            if any(self._three_d):
+                wp.launch(contacts.forget, dim=self.nworld, inputs=[mask, self._filled, self.nveh])
             self._end_step(0)

@@ -3,12 +3,14 @@ parameters (``Batch``'s methods for them; the arrays are the batch's, see ``batc
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 
+from ..mj import placement
 from ..physics import layout
 from . import kernels as K
 from .device import wp
-from .params import changed, hull_mass_properties, pack_row
+from .params import TERRAIN_FIELDS, changed, hull_mass_properties, pack_row
 
 __all__ = ["Inputs"]
 
@@ -70,12 +72,48 @@ class Inputs:
         """The hull state of vehicle ``prefix`` in ``worlds`` (SCENARIO.md's [initial]: ground-frame
         CoG position x, y [m], yaw [rad], body-frame velocity vx, vy [m/s], yaw rate [rad/s];
         scalars or one per world; None keeps the value), and with a drivetrain the sprockets'
-        speeds from ``track_speeds`` (right, left) [m/s]. Call after ``reset``: the history is
-        rebuilt at this state at the next evaluation."""
+        speeds from ``track_speeds`` (right, left) [m/s]. A 3-D hull (MODEL.md section 13) is set
+        on the ground there as a scenario's initial state sets it (``mj.placement.place``: on the
+        plane fitted under its wheels, its slides at rest; a value None keeps the world's x, y and
+        heading and zeroes the velocities). Call after ``reset``: the history is rebuilt at this
+        state at the next evaluation."""
         v = self._vehicle(prefix)
         d = self._base[v]
         idx = self._world_list(worlds)
         qpos, qvel = self.data.qpos.numpy(), self.data.qvel.numpy()
+        if d.body3d is not None:
+            self._place_3d(d, idx, qpos, qvel, x=x, y=y, yaw=yaw, vx=vx, vy=vy, omega=omega)
+        else:
+            self._set_planar(v, d, idx, qpos, qvel, x=x, y=y, yaw=yaw, vx=vx, vy=vy, omega=omega)
+        if track_speeds is not None and d.sprockets[0] >= 0:
+            vt = np.broadcast_to(np.asarray(track_speeds, float), (len(idx), 2))
+            r_s = self._par[idx * self.nveh + v, layout.P_RS]
+            qvel[idx, d.sprockets[0]] = vt[:, 0] / r_s
+            qvel[idx, d.sprockets[1]] = vt[:, 1] / r_s
+        with wp.ScopedDevice(self.device):
+            self.data.qpos.assign(qpos)
+            self.data.qvel.assign(qvel)
+
+    def _place_3d(self, d, idx, qpos, qvel, **state) -> None:
+        """The 3-D vehicle ``d`` set on the ground in ``worlds`` (``mj.placement.place``, as a
+        scenario's initial state: the hull on the plane fitted under its wheels, the slides at 0),
+        on the host, from each world's state (a value None keeps the world's: the CoG's x, y and
+        heading, zero velocities)."""
+        data = mujoco.MjData(self.model)
+        adr = d.body3d.free_qpos[0]
+        for k, w in enumerate(idx):
+            data.qpos[:], data.qvel[:] = qpos[w], qvel[w]
+            quat = qpos[w, adr + 3:adr + 7]
+            now = {"x": qpos[w, adr], "y": qpos[w, adr + 1],
+                   "yaw": 2.0 * np.arctan2(quat[3], quat[0]), "vx": 0.0, "vy": 0.0, "omega": 0.0}
+            given = {key: now[key] if value is None else float(np.broadcast_to(value, idx.shape)[k])
+                     for key, value in state.items()}
+            placement.place(self.model, data, d, given["x"], given["y"], given["yaw"], given["vx"], given["vy"],
+                            given["omega"])
+            qpos[w], qvel[w] = data.qpos, data.qvel
+
+    def _set_planar(self, v, d, idx, qpos, qvel, *, x, y, yaw, vx, vy, omega) -> None:
+        """The planar hull's joints in ``worlds`` (``set_state``) and the batch's float64 pose."""
         pose = self._pose.numpy()
         rows = idx * self.nveh + v
         qx, qy, qyaw = d.qpos
@@ -99,14 +137,7 @@ class Inputs:
             qvel[idx, dy] = s * bvx + c * bvy
         if omega is not None:
             qvel[idx, dyaw] = omega
-        if track_speeds is not None and d.sprockets[0] >= 0:
-            vt = np.broadcast_to(np.asarray(track_speeds, float), (len(idx), 2))
-            r_s = self._par[rows, layout.P_RS]
-            qvel[idx, d.sprockets[0]] = vt[:, 0] / r_s
-            qvel[idx, d.sprockets[1]] = vt[:, 1] / r_s
         with wp.ScopedDevice(self.device):
-            self.data.qpos.assign(qpos)
-            self.data.qvel.assign(qvel)
             self._pose.assign(pose)
 
     def set_parameters(self, worlds=None, prefix: str | None = None, **fields) -> None:
@@ -115,9 +146,14 @@ class Inputs:
         or ``terrain=`` a ``Terrain``), the vehicle (``mass``, ``yaw_inertia``, ``cog_height``,
         ``pretension``, ``shoe_length``, ``shoe_width``, ``sensor``, ``sprocket_radius``, or
         ``vehicle=`` a ``physics.Vehicle`` of the same wheels and cells). Mass and yaw inertia go to
-        MuJoCo Warp's hull too. v_eps follows each world's default unless the options set it."""
+        MuJoCo Warp's hull too. v_eps follows each world's default unless the options set it. A 3-D
+        hull takes the terrain only (its mass and running gear are the model's bodies: ValueError)."""
         v = self._vehicle(prefix)
         idx = self._world_list(worlds)
+        if self._base[v].body3d is not None and set(fields) - set(TERRAIN_FIELDS) - {"terrain"}:
+            raise ValueError(f"Batch.set_parameters: vehicle {self._base[v].prefix!r} has the 3-D hull (MODEL.md "
+                             f"section 13), whose mass, geometry and running gear are the compiled model's bodies: "
+                             f"per world it takes the terrain only ({', '.join(('terrain',) + TERRAIN_FIELDS)})")
         new = changed([self._worlds[w][v] for w in idx], fields)
         base = self._base[v]
         m = self.mjw_model

@@ -18,7 +18,7 @@ more than its float32 rounding allows was set from outside and is taken as it is
 from __future__ import annotations
 
 from ..physics.history import SYNC_ADVANCED, SYNC_INTERMEDIATE, SYNC_REBUILT, SYNC_SAME
-from ..physics.layout import G_F1, G_F2, G_FX, G_FY, G_MZ, P_DT, P_RS, P_YAW0, S_VALID
+from ..physics.layout import BODY_3D, G_F1, G_F2, G_FX, G_FY, G_MZ, P_BODY, P_DT, P_RS, P_YAW0, S_VALID
 from ..physics.step import STATUS_DIVERGED
 from .arrays import Hints, Rows, f64
 from .device import wp
@@ -64,8 +64,11 @@ def profile_value(time: wp.array2d(dtype=wp.float64), values: wp.array2d(dtype=w
 
 
 @wp.func
-def _when(stage: int, now: int, head: int) -> int:
-    """What the evaluation is to the history (``history.sync``'s ``when``)."""
+def when(stage: int, now: int, head: int, valid: f64) -> int:
+    """What the evaluation is to the history (``history.sync``'s ``when``) at step ``now`` of a
+    vehicle whose head is at step ``head``, its history valid (``valid``: S_VALID) or not."""
+    if valid != f64(1.0):
+        return SYNC_REBUILT
     if stage == STAGE_RK4_MID:
         return SYNC_INTERMEDIATE
     if now == head:
@@ -73,6 +76,25 @@ def _when(stage: int, now: int, head: int) -> int:
     if now == head + 1:
         return SYNC_ADVANCED
     return SYNC_REBUILT
+
+
+@wp.func
+def instant(stage: int, steps: wp.array(dtype=wp.int32), heads: wp.array(dtype=wp.int32), st: Rows, w: int, r: int):
+    """(now, told): the step an evaluation at ``stage`` of row r in world w is at (RK4's last stage:
+    the next one) and what it is to the history (``when``)."""
+    now = steps[w]
+    if stage == STAGE_RK4_LAST:
+        now = now + 1
+    return now, when(stage, now, heads[r], st[r, S_VALID])
+
+
+@wp.func
+def evaluated(apply: int, sprocket: int) -> bool:
+    """Whether a launch for ``apply`` evaluates a vehicle whose first sprocket dof is ``sprocket``
+    (-1: kinematic tracks, else a drivetrain)."""
+    if apply == APPLY_KINEMATIC:
+        return sprocket < 0
+    return apply != APPLY_DRIVETRAIN or sprocket >= 0
 
 
 @wp.func
@@ -101,19 +123,12 @@ def force_stage(par: Rows, st: Rows, dq: Hints, diag: Rows, rows: wp.array3d(dty
     w, v = wp.tid()
     nveh = adr.shape[0]
     r = w * nveh + v
+    if int(par[r, P_BODY]) == BODY_3D or not evaluated(apply, adr[v, A_SPR1]):   # 3-D: kernels3d
+        return
     driven = adr[v, A_SPR1] >= 0
-    if apply == APPLY_KINEMATIC and driven:
-        return
-    if apply == APPLY_DRIVETRAIN and not driven:
-        return
-    now = steps[w]
-    if stage == STAGE_RK4_LAST:
-        now = now + 1
-    when = _when(stage, now, heads[r])
-    if st[r, S_VALID] != f64(1.0):
-        when = SYNC_REBUILT
+    now, told = instant(stage, steps, heads, st, w, r)
     dt = par[r, P_DT]
-    advanced = when == SYNC_ADVANCED
+    advanced = told == SYNC_ADVANCED
     x = _pose(pose, r, 0, f64(qpos[w, adr[v, A_QX]]), dt * f64(qvel[w, adr[v, A_DX]]), advanced, shadow)
     y = _pose(pose, r, 1, f64(qpos[w, adr[v, A_QY]]), dt * f64(qvel[w, adr[v, A_DY]]), advanced, shadow)
     yaw = _pose(pose, r, 2, f64(qpos[w, adr[v, A_QYAW]]), dt * f64(qvel[w, adr[v, A_DYAW]]), advanced, shadow)
@@ -133,7 +148,7 @@ def force_stage(par: Rows, st: Rows, dq: Hints, diag: Rows, rows: wp.array3d(dty
         vt1 = f64(ctrl[w, adr[v, A_ACT1]])
         vt2 = f64(ctrl[w, adr[v, A_ACT2]])
     psi = yaw + par[r, P_YAW0]
-    status = evaluate(par, st, dq, diag, r, when, f64(now) * dt, x, y, psi, f64(qvel[w, adr[v, A_DX]]),
+    status = evaluate(par, st, dq, diag, r, told, f64(now) * dt, x, y, psi, f64(qvel[w, adr[v, A_DX]]),
                       f64(qvel[w, adr[v, A_DY]]), om, vt1, vt2)
     if stage != STAGE_RK4_MID:
         heads[r] = now

@@ -93,7 +93,7 @@ def loaded_forces(par: Rows, r: int, diag: Rows, ax: f64, ay: f64, f1: f64, f2: 
     """Sections 8, 6, 7, 9 for given load inputs: the normal loads, the shoe forces, the motion
     resistances and the wrench. Returns (liftoff_right, liftoff_left, Fx, Fy, Mz)."""
     lift1, lift2 = normal_loads(par, r, ax, ay, f1, f2, diag, shoe_adr(par, r, SHOE_LOAD), G_T)
-    shoe_forces(par, r, diag)
+    shoe_forces(par, r, diag, -1)
     motion_resistance(par, r, diag, vx, om)
     fxb, fyb, mzb = wrench(par, r, diag)
     return lift1, lift2, fxb, fyb, mzb

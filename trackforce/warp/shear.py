@@ -104,11 +104,13 @@ def shoe_sums(par: Rows, r: int, diag: Rows):
 
 
 @wp.func
-def shoe_forces(par: Rows, r: int, diag: Rows):
+def shoe_forces(par: Rows, r: int, diag: Rows, mu_adr: int):
     """Shoe forces and moments Q_ij = mu P_ij / (kx ky) times the shoe's unit sums (Eqs. 57-64; a
     lifted shoe makes none) into SHOE_QX, SHOE_QY, SHOE_MZ, and each track's tractive force
-    F_j = sum_i Qx_ij into G_F1, G_F2 (``physics.shear.shoe_forces``)."""
-    scale = par[r, P_MU] / f64(int(par[r, P_KX]) * int(par[r, P_KY]))
+    F_j = sum_i Qx_ij into G_F1, G_F2 (``physics.shear.shoe_forces``): mu the vehicle's terrain's
+    (``mu_adr`` < 0) or each shoe's own at diag[r, mu_adr + shoe] (the 3-D hull, MODEL.md section 13)."""
+    nper = f64(int(par[r, P_KX]) * int(par[r, P_KY]))
+    scale = par[r, P_MU] / nper
     n = shoes_num(par, r)
     n1 = int(par[r, P_WHEEL_NUM])
     o = shoe_adr(par, r, 0)                     # shoe block b of shoe i: o + b n + i
@@ -119,6 +121,8 @@ def shoe_forces(par: Rows, r: int, diag: Rows):
         k = f64(0.0)
         if load > f64(0.0):
             k = scale * load
+            if mu_adr >= 0:
+                k = diag[r, mu_adr + i] * load / nper
         qx = k * diag[r, o + SHOE_UX * n + i]
         diag[r, o + SHOE_QX * n + i] = qx
         diag[r, o + SHOE_QY * n + i] = k * diag[r, o + SHOE_UY * n + i]

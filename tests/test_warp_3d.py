@@ -1,7 +1,7 @@
 """The 3-D hull (MODEL.md section 13) in the Warp batch (``trackforce.warp``) on Warp's CPU device
 against the engine plugin (plain ``mujoco.mj_step`` on the same spec): a step steer on flat
 ground, holding and climbing a 10 deg grade, a batch of two terrains equal to its single runs,
-sum P = m g at rest, and the refusal of grounds with their own terrain (issue 27).
+sum P = m g at rest, a ground with its own terrain, and set_state's placement (issue 27).
 
 Tolerances, measured (22 December 2026, paper vehicle, 1 ms, Euler): MuJoCo Warp's float32
 contacts and constraint solve give the wheels' normal loads within 2.5e-6 m g of C's float64
@@ -146,11 +146,20 @@ def test_at_rest_the_loads_carry_the_weight():
     assert abs(w["pitch"][0]) < np.radians(0.05) and abs(w["roll"][0]) < np.radians(0.05)
 
 
-def test_a_ground_with_its_own_terrain_is_refused():
-    spec = _scene()
-    ground.set_terrain(spec, "floor", trackforce.Terrain(0.5, 0.05, 0.0))
-    with pytest.raises(ValueError, match="tf_ground_"):
-        Batch(spec, 1, "cpu")
+def test_a_ground_with_its_own_terrain_matches_the_plugin():
+    """The floor's tf_ground_floor (mu 0.5, K 5 cm, f_r 0.05) under the shoes instead of the
+    vehicle's terrain (0.9, 7.5 cm, 0): the step steer turns less, as the plugin's does."""
+    def scene():
+        spec = _scene()
+        ground.set_terrain(spec, "floor", trackforce.Terrain(0.5, 0.05, 0.05))
+        return spec
+
+    steps = 2000
+    c, path = _plugin_run(scene(), STEER, steps)
+    w = _warp_run(scene(), STEER, steps)
+    _same_state(w, c, path, "floor terrain")
+    plain = _warp_run(_scene(), STEER, steps)
+    assert abs(plain["yaw"][0] - w["yaw"][0]) > 0.05 and c["resistance_right"] < 0.0
 
 
 def test_set_state_places_the_hull_on_the_ground_and_set_parameters_takes_the_terrain_only():

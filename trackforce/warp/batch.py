@@ -27,9 +27,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from ..mj import ground
 from ..mj.declare import read_vehicle
-from ..mj.plugin.layout import CONTACT_ROW
 from ..physics import history, layout
 from ..physics.params import Options
 from ..physics.window import cache_size
@@ -100,10 +98,6 @@ class Batch(Inputs):
         first = [pack_row(self.model, WorldVehicle(d, d.terrain, opts[d.prefix]))
                  for d in self._base]
         self._three_d = [int(p[layout.P_BODY]) == layout.BODY_3D for p in first]
-        if any(self._three_d) and ground.terrains(self.model):
-            raise ValueError("Batch: the scene gives ground geoms their own terrain (tf_ground_<geom>), which the "
-                             "Warp batch's 3-D hull does not read yet: give the vehicles' terrain per world with "
-                             "set_parameters instead")
         self._npar = max(p.size for p in first)
         self._worlds = [[WorldVehicle(d, d.terrain, opts[d.prefix]) for d in self._base] for _ in range(self.nworld)]
         self._par = np.zeros((self.nworld * self.nveh, self._npar))
@@ -157,7 +151,7 @@ class Batch(Inputs):
             raise ValueError("Batch: a vehicle has no force body <p>tf_force (build the scene with add_vehicle)")
         self._adr = wp.array(adr, dtype=i32)
         if any(self._three_d):
-            self._allocate_3d(rows, adr[:, K.A_BODY])
+            self._allocate_3d(adr[:, K.A_BODY])
         self._prof = [wp.zeros((rows, 1), dtype=f64) for _ in range(3)]
         self._plen = wp.zeros(rows, dtype=i32)
         self._cmd = wp.zeros((self.nworld, 2), dtype=wp.float32)
@@ -167,9 +161,12 @@ class Batch(Inputs):
         the default 30 s: 64 208 + 160; the plugin's 65 040 add its status and output row)."""
         self.bytes_per_vehicle = self.state_bytes_per_vehicle + 8 * (self._npar + ndiag + ncol + 4)
         """Everything the batch keeps per vehicle on the device [bytes]: the state, the parameters,
-        the scratch and outputs, the row, the pose (Table 1: 71 896 B; 4 096 vehicles in 294 MB)."""
+        the scratch and outputs, the row, the pose (Table 1: 71 896 B; 4 096 vehicles in 294 MB);
+        with a 3-D hull also the contact rows and their accumulator (``contacts.Arrays``)."""
+        if any(self._three_d):
+            self.bytes_per_vehicle += self._contact.bytes_per_vehicle
 
-    def _allocate_3d(self, rows: int, force_bodies) -> None:
+    def _allocate_3d(self, force_bodies) -> None:
         """The 3-D hulls' arrays: addresses, contact rows and their accumulator (``contacts``)."""
         f64, i32 = wp.float64, wp.int32
         self._adr3 = wp.array(K3.table(self._base, force_bodies), dtype=i32)
@@ -179,14 +176,7 @@ class Batch(Inputs):
             if sid >= 0 and d.body3d is not None:           # the hull frame's origin is the CoG
                 sensor_z[v] = float(self.model.site_pos[sid][2])
         self._sensor_z = wp.array(sensor_z, dtype=f64)
-        self._rows_of = wp.array(contacts.geom_rows(self.model, self._base), dtype=i32)
-        self._hull3 = wp.array([d.hull for d in self._base], dtype=i32)
-        self._contacts = wp.zeros((rows, contacts.ROWS_MAX * CONTACT_ROW), dtype=f64)
-        self._acc = wp.zeros((rows, contacts.ROWS_MAX * contacts.ACC_ROW), dtype=f64)
-        self._filled = wp.zeros(rows, dtype=i32)
-
-    def _contact_arrays(self):
-        return self._par_wp, self._hull3, self._rows_of, self._acc, self._contacts, self._filled
+        self._contact = contacts.Arrays(self.model, self._base, self.nworld, self._par_wp)
 
     # -------------------------------------------------------------------------------------- callbacks
     def _stage(self, kind: str) -> int:
@@ -211,11 +201,11 @@ class Batch(Inputs):
                               self._pose, self._adr, d.qpos, d.qvel, d.ctrl, d.xfrc_applied, d.qfrc_passive, stage,
                               apply, self._shadow])
         if any(self._three_d):
-            contacts.seed(self.model, d, *self._contact_arrays())      # before the first constraint solve
+            contacts.seed(d, self._contact)      # before the first constraint solve
             wp.launch(K3.force_stage_3d, dim=(self.nworld, self.nveh),
                       inputs=[self._par_wp, self._st, self._dq, self._diag, rows, slot, self._steps, self._heads,
-                              self._adr3, self._sensor_z, self._contacts, d.xpos, d.xmat, d.xipos, d.qpos, d.qvel,
-                              d.ctrl, d.xfrc_applied, d.qfrc_passive, stage, apply])
+                              self._adr3, self._sensor_z, self._contact.contacts, self._contact.terrain, d.xpos,
+                              d.xmat, d.xipos, d.qpos, d.qvel, d.ctrl, d.xfrc_applied, d.qfrc_passive, stage, apply])
 
     def _end_step(self, advance: int) -> None:
         wp.launch(K.end_step, dim=self.nworld,
@@ -231,7 +221,7 @@ class Batch(Inputs):
             self._calls["control"] = self._calls["passive"] = 0
             mjw.step(self.mjw_model, self.data)
             if any(self._three_d):             # the 3-D hulls' loads of this step's solve (C: advance)
-                contacts.read(self.model, self.data, *self._contact_arrays())
+                contacts.read(self.data, self._contact)
             self._end_step(1)
         self._target = (self._rows, 0)
         self._calls["control"] = self._calls["passive"] = 0
@@ -358,5 +348,5 @@ class Batch(Inputs):
             wp.launch(K.reset_worlds, dim=self.nworld,
                       inputs=[mask, self._steps, self._clock, self._st, self._heads, self._pose, self.nveh])
             if any(self._three_d):
-                wp.launch(contacts.forget, dim=self.nworld, inputs=[mask, self._filled, self.nveh])
+                wp.launch(contacts.forget, dim=self.nworld, inputs=[mask, self._contact.filled, self.nveh])
             self._end_step(0)

@@ -18,8 +18,10 @@ the load its spring was set for), as ``mj.plugin.contacts.seed_contacts`` does.
 A contact's normal force is its first constraint row (the wheels' and noses' geoms are
 frictionless, condim 1), or, should a ground's priority give it more dimensions, as MuJoCo's
 ``mj_contactForce`` reads it (elliptic: the first row; pyramidal: the sum of the pyramid's rows).
-The sums are atomic adds (their order, and so their last bits, may vary on a GPU). The ground's
-own terrain (``tf_ground_<geom>``) is not read: the batch refuses models that have one.
+The sums are atomic adds (their order, and so their last bits, may vary on a GPU). Each row
+also keeps the other geom of its strongest contact (the first such contact: ``pick``) and, if that
+ground has its own terrain (``tf_ground_<geom>``, ``ground_table``), that geom as CR_TERRAIN, whose
+row of the table the force stage reads (the plugin keeps the numeric's id there instead).
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from ..mj import ground
 from ..mj.plugin.layout import CONTACT_ROW, CR_C, CR_GEOM, CR_LOAD, CR_N, CR_TERRAIN
 from ..physics.layout import BODY_3D, LOAD_REST, LOAD_TERMS, NOSES, P_BODY, P_LOAD_ADR
 from ..physics.named import Fields
@@ -36,7 +39,7 @@ from .loads import MAX_WHEELS
 
 wp.set_module_options({"enable_backward": False})
 
-__all__ = ["ROWS_MAX", "geom_rows", "read", "seed"]
+__all__ = ["ROWS_MAX", "geom_rows", "ground_table", "read", "seed"]
 
 ROWS_MAX = 2 * MAX_WHEELS + NOSES
 """Contact rows a vehicle can have: a road wheel's sphere each, then the four noses."""
@@ -45,8 +48,11 @@ _acc = Fields()
 ACC_LOAD = _acc.add()            # sum of the row's contacts' normal forces [N]
 ACC_C = _acc.add(3)              # sum of force x contact point, world frame [N m]
 ACC_N = _acc.add(3)              # sum of force x normal out of the ground, world frame [N]
+ACC_STRONGEST = _acc.add()       # the largest of the row's contacts' forces [N]
 ACC_ROW = _acc.size
 """A row of the accumulator ``finish`` consumes (and zeroes)."""
+NO_CONTACT = 2 ** 31 - 1
+"""``first``: no contact yet (the index of a row's first strongest contact is kept by atomic min)."""
 
 
 def geom_rows(model: mujoco.MjModel, decls) -> np.ndarray:
@@ -61,6 +67,17 @@ def geom_rows(model: mujoco.MjModel, decls) -> np.ndarray:
     return out
 
 
+def ground_table(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
+    """The grounds' own terrains (``mj.ground.terrains``): per geom its (mu, 1/K, f_r) (zeros for
+    a geom without one) and whether it has one (1, else -1)."""
+    table = np.zeros((model.ngeom, 3))
+    has = np.full(model.ngeom, -1, dtype=np.int32)
+    for g, t in ground.terrains(model).items():
+        table[g] = t.friction, 1.0 / t.shear_modulus, t.motion_resistance
+        has[g] = 1
+    return table, has
+
+
 @wp.func
 def _rest_load(par: Rows, r: int, row: int) -> f64:
     """Wheel ``row``'s load at rest (section 8's load table), 0 for a nose."""
@@ -69,62 +86,89 @@ def _rest_load(par: Rows, r: int, row: int) -> f64:
     return par[r, int(par[r, P_LOAD_ADR]) + LOAD_TERMS * row + LOAD_REST]
 
 
+@wp.func
+def weight(i: int, nacon: wp.array(dtype=wp.int32), worldid: wp.array(dtype=wp.int32),
+           geom: wp.array(dtype=wp.vec2i), efc_address: wp.array2d(dtype=wp.int32), dim: wp.array(dtype=wp.int32),
+           efc_force: wp.array2d(dtype=wp.float32), rows_of: wp.array(dtype=wp.int32), nveh: int, par: Rows,
+           filled: wp.array(dtype=wp.int32), elliptic: int, rest: int):
+    """Contact i's (batch row r, contact row, sign of its normal out of the ground, weight f): f its
+    normal force of the last constraint solve, or (``rest``, for vehicles not ``filled`` yet) the
+    wheel's rest load; f = 0 for a contact of no wheel or nose, or not a constraint."""
+    r = int(-1)
+    row = int(-1)
+    sign = f64(1.0)                      # the frame's normal points from geom[0] to geom[1]
+    f = f64(0.0)
+    if i < nacon[0] and efc_address[i, 0] >= 0:
+        g = geom[i]
+        code = int(-1)
+        if g[1] >= 0:
+            code = rows_of[g[1]]
+        if code < 0:
+            sign = f64(-1.0)
+            if g[0] >= 0:
+                code = rows_of[g[0]]
+        if code >= 0:
+            w = worldid[i]
+            r = w * nveh + code // ROWS_MAX
+            row = code - ROWS_MAX * (code // ROWS_MAX)
+            if rest != 0:
+                if filled[r] == 0:
+                    f = _rest_load(par, r, row)
+            else:
+                adr = efc_address[i, 0]
+                f = f64(efc_force[w, adr])
+                n = dim[i]
+                if n > 1 and elliptic == 0:
+                    for k in range(1, 2 * (n - 1)):
+                        f = f + f64(efc_force[w, efc_address[i, k]])
+    return r, row, sign, f
+
+
 @wp.kernel
 def accumulate(nacon: wp.array(dtype=wp.int32), worldid: wp.array(dtype=wp.int32),
                geom: wp.array(dtype=wp.vec2i), efc_address: wp.array2d(dtype=wp.int32),
                dim: wp.array(dtype=wp.int32), pos: wp.array(dtype=wp.vec3), frame: wp.array(dtype=wp.mat33),
                efc_force: wp.array2d(dtype=wp.float32), rows_of: wp.array(dtype=wp.int32), nveh: int, par: Rows,
                filled: wp.array(dtype=wp.int32), elliptic: int, rest: int, acc: Rows):
-    """Contact i into its wheel's or nose's accumulator row: weight f its normal force of the last
-    constraint solve, or (``rest``, for vehicles not ``filled`` yet) the wheel's rest load."""
+    """Contact i into its wheel's or nose's accumulator row (``weight``): f, f c, f n, max f."""
     i = wp.tid()
-    if i >= nacon[0]:
-        return
-    adr = efc_address[i, 0]
-    if adr < 0:
-        return
-    g = geom[i]
-    code = int(-1)
-    sign = f64(1.0)                      # the frame's normal points from geom[0] to geom[1]
-    if g[1] >= 0:
-        code = rows_of[g[1]]
-    if code < 0:
-        sign = f64(-1.0)
-        if g[0] >= 0:
-            code = rows_of[g[0]]
-        if code < 0:
-            return
-    w = worldid[i]
-    r = w * nveh + code // ROWS_MAX
-    row = code - ROWS_MAX * (code // ROWS_MAX)
-    f = f64(0.0)
-    if rest != 0:
-        if filled[r] != 0:
-            return
-        f = _rest_load(par, r, row)
-    else:
-        f = f64(efc_force[w, adr])
-        n = dim[i]
-        if n > 1 and elliptic == 0:
-            for k in range(1, 2 * (n - 1)):
-                f = f + f64(efc_force[w, efc_address[i, k]])
+    r, row, sign, f = weight(i, nacon, worldid, geom, efc_address, dim, efc_force, rows_of, nveh, par, filled,
+                             elliptic, rest)
     if not f > f64(0.0):
         return
     o = ACC_ROW * row
     p = pos[i]
     fr = frame[i]
     wp.atomic_add(acc, r, o + ACC_LOAD, f)
+    wp.atomic_max(acc, r, o + ACC_STRONGEST, f)
     for k in range(3):
         wp.atomic_add(acc, r, o + ACC_C + k, f * f64(p[k]))
         wp.atomic_add(acc, r, o + ACC_N + k, f * sign * f64(fr[0, k]))
 
 
 @wp.kernel
+def pick(nacon: wp.array(dtype=wp.int32), worldid: wp.array(dtype=wp.int32), geom: wp.array(dtype=wp.vec2i),
+         efc_address: wp.array2d(dtype=wp.int32), dim: wp.array(dtype=wp.int32),
+         efc_force: wp.array2d(dtype=wp.float32), rows_of: wp.array(dtype=wp.int32), nveh: int, par: Rows,
+         filled: wp.array(dtype=wp.int32), elliptic: int, rest: int, acc: Rows, first: wp.array2d(dtype=wp.int32)):
+    """Each row's first strongest contact (the plugin keeps the first of the largest weight)."""
+    i = wp.tid()
+    r, row, sign, f = weight(i, nacon, worldid, geom, efc_address, dim, efc_force, rows_of, nveh, par, filled,
+                             elliptic, rest)
+    if f > f64(0.0) and f == acc[r, ACC_ROW * row + ACC_STRONGEST]:
+        wp.atomic_min(first, r, row, i)
+
+
+@wp.kernel
 def finish(par: Rows, hull: wp.array(dtype=wp.int32), xpos: wp.array2d(dtype=wp.vec3),
-           xmat: wp.array2d(dtype=wp.mat33), acc: Rows, contacts: Rows, filled: wp.array(dtype=wp.int32), rest: int):
+           xmat: wp.array2d(dtype=wp.mat33), geom: wp.array(dtype=wp.vec2i), rows_of: wp.array(dtype=wp.int32),
+           has_terrain: wp.array(dtype=wp.int32), acc: Rows, first: wp.array2d(dtype=wp.int32), contacts: Rows,
+           filled: wp.array(dtype=wp.int32), rest: int):
     """Vehicle v of world w: its accumulated rows into its contact rows (CR_*: load, mean point and
-    normal in the hull frame of the pose the contacts were found at); the accumulator zeroed. A
-    rest seed leaves a filled vehicle's rows alone and marks none filled; a read marks it filled."""
+    normal in the hull frame of the pose the contacts were found at, the other geom of the first
+    strongest contact and, if it has its own terrain, that geom again as CR_TERRAIN); the
+    accumulator zeroed. A rest seed leaves a filled vehicle's rows alone and marks none filled; a
+    read marks it filled."""
     w, v = wp.tid()
     nveh = hull.shape[0]
     r = w * nveh + v
@@ -151,8 +195,18 @@ def finish(par: Rows, hull: wp.array(dtype=wp.int32), xpos: wp.array2d(dtype=wp.
             for k in range(3):
                 contacts[r, c + CR_C + k] = point[k]
                 contacts[r, c + CR_N + k] = normal[k]
+            g = wp.vec2i(-1, -1)
+            if first[r, row] != NO_CONTACT:
+                g = geom[first[r, row]]
+            other = g[0]
+            if other >= 0 and rows_of[other] == v * ROWS_MAX + row:
+                other = g[1]
+            contacts[r, c + CR_GEOM] = f64(other)
+            if other >= 0 and has_terrain[other] > 0:
+                contacts[r, c + CR_TERRAIN] = f64(other)
         for k in range(ACC_ROW):
             acc[r, a + k] = f64(0.0)
+        first[r, row] = NO_CONTACT
     if rest == 0:
         filled[r] = 1
 
@@ -166,22 +220,45 @@ def forget(mask: wp.array(dtype=wp.bool), filled: wp.array(dtype=wp.int32), nveh
             filled[w * nveh + v] = 0
 
 
-def _launch(m, d, par, hull, rows_of, acc, contacts, filled, rest: int) -> None:
-    nveh = hull.shape[0]
+class Arrays:
+    """A batch's contact arrays: ``par`` (the vehicles' parameters), ``hull`` (each vehicle's hull
+    body), ``rows_of`` (``geom_rows``), ``has_terrain`` (``ground_table``), the accumulator, the
+    first strongest contacts, the contact rows and ``filled`` (per batch row)."""
+
+    def __init__(self, model: mujoco.MjModel, decls, nworld: int, par):
+        rows = nworld * len(decls)
+        self.par = par
+        self.hull = wp.array([d.hull for d in decls], dtype=wp.int32)
+        self.rows_of = wp.array(geom_rows(model, decls), dtype=wp.int32)
+        table, has = ground_table(model)
+        self.terrain = wp.array(table, dtype=wp.float64)
+        self.has_terrain = wp.array(has, dtype=wp.int32)
+        self.acc = wp.zeros((rows, ROWS_MAX * ACC_ROW), dtype=wp.float64)
+        self.first = wp.full((rows, ROWS_MAX), NO_CONTACT, dtype=wp.int32)
+        self.contacts = wp.zeros((rows, ROWS_MAX * CONTACT_ROW), dtype=wp.float64)
+        self.filled = wp.zeros(rows, dtype=wp.int32)
+        self.elliptic = int(model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC)
+        self.bytes_per_vehicle = ROWS_MAX * (8 * (ACC_ROW + CONTACT_ROW) + 4) + 4
+        """[bytes] the accumulator, first contacts, contact rows and ``filled`` of one vehicle."""
+
+
+def _launch(d, a: Arrays, rest: int) -> None:
+    nveh = a.hull.shape[0]
     c = d.contact
-    elliptic = int(m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC)
-    wp.launch(accumulate, dim=d.naconmax,
-              inputs=[d.nacon, c.worldid, c.geom, c.efc_address, c.dim, c.pos, c.frame, d.efc.force, rows_of, nveh,
-                      par, filled, elliptic, rest, acc])
-    wp.launch(finish, dim=(d.nworld, nveh), inputs=[par, hull, d.xpos, d.xmat, acc, contacts, filled, rest])
+    weights = [d.nacon, c.worldid, c.geom, c.efc_address, c.dim]
+    common = [d.efc.force, a.rows_of, nveh, a.par, a.filled, a.elliptic, rest, a.acc]
+    wp.launch(accumulate, dim=d.naconmax, inputs=weights + [c.pos, c.frame] + common)
+    wp.launch(pick, dim=d.naconmax, inputs=weights + common + [a.first])
+    wp.launch(finish, dim=(d.nworld, nveh), inputs=[a.par, a.hull, d.xpos, d.xmat, c.geom, a.rows_of, a.has_terrain,
+                                                    a.acc, a.first, a.contacts, a.filled, rest])
 
 
-def read(m, d, par, hull, rows_of, acc, contacts, filled) -> None:
-    """The wheels' and noses' loads of the step just solved into ``contacts`` (the module
-    docstring); ``m``: the host MjModel (its cone), ``d``: MuJoCo Warp's data."""
-    _launch(m, d, par, hull, rows_of, acc, contacts, filled, 0)
+def read(d, arrays: Arrays) -> None:
+    """The wheels' and noses' loads of the step just solved into the contact rows (the module
+    docstring); ``d``: MuJoCo Warp's data."""
+    _launch(d, arrays, 0)
 
 
-def seed(m, d, par, hull, rows_of, acc, contacts, filled) -> None:
+def seed(d, arrays: Arrays) -> None:
     """The rest loads at the contacts just found, for the vehicles not filled since their reset."""
-    _launch(m, d, par, hull, rows_of, acc, contacts, filled, 1)
+    _launch(d, arrays, 1)

@@ -6,7 +6,8 @@ the passive one), over every vehicle of every world, acting on the 3-D ones only
 1. inputs: the hull's pose (``d.xpos``, ``d.xmat``) and its free joint's velocities (linear in
    the world frame, turned into the hull's; angular in the hull's), the track speeds, and the
    contact rows of the last step (``contacts``: load, point, normal per wheel and nose) with the
-   vehicle's terrain, written into the evaluation's inputs in ``diag``;
+   terrain there (the ground's own, ``tf_ground_<geom>``, else the vehicle's), written into the
+   evaluation's inputs in ``diag``;
 2. ``hull3d.evaluate_3d`` in float64;
 3. outputs: the shoes' and noses' forces as one wrench into the force body's ``xfrc_applied`` row
    (moved from the hull's origin to the force body's centre of mass, where MuJoCo applies it),
@@ -26,7 +27,7 @@ from ..physics.layout import (BODY_3D, CONTACT_C, CONTACT_F, CONTACT_FR, CONTACT
                               G_F1, G_F2, G_FXB, G_FYB, G_FZB, G_MXB, G_MYB, G_MZ, G_PULL, NOSEC_C, NOSEC_LOAD,
                               NOSEC_MU, NOSEC_N, NOSES, P_BODY, P_DT, P_FR, P_K, P_MU, P_RS, P_SENSOR, P_WHEEL_NUM,
                               SHOE_LOAD)
-from ..mj.plugin.layout import CONTACT_ROW, CR_C, CR_LOAD, CR_N
+from ..mj.plugin.layout import CONTACT_ROW, CR_C, CR_LOAD, CR_N, CR_TERRAIN
 from ..physics.named import Fields
 from ..physics.step import STATUS_DIVERGED
 from .arrays import Hints, Rows, contact_adr, f64, nose_adr, shoe_adr, shoes_num
@@ -66,28 +67,37 @@ def table(decls, force_bodies) -> np.ndarray:
 
 
 @wp.func
-def contact_inputs(par: Rows, r: int, contacts: Rows, diag: Rows):
-    """The last step's contact rows (``contacts``) and the vehicle's terrain into the evaluation's
+def ground_terrain(par: Rows, r: int, contacts: Rows, row: int, terrain: Rows) -> wp.vec3d:
+    """(mu, 1/K, f_r) of contact row ``row``'s ground: its own (``contacts.ground_table``, the
+    geom in CR_TERRAIN), else the vehicle's (``force3d._terrain``)."""
+    g = int(contacts[r, CONTACT_ROW * row + CR_TERRAIN])
+    if g >= 0:
+        return wp.vec3d(terrain[g, 0], terrain[g, 1], terrain[g, 2])
+    return wp.vec3d(par[r, P_MU], f64(1.0) / par[r, P_K], par[r, P_FR])
+
+
+@wp.func
+def contact_inputs(par: Rows, r: int, contacts: Rows, terrain: Rows, diag: Rows):
+    """The last step's contact rows (``contacts``) and the terrain there into the evaluation's
     inputs in diag: SHOE_LOAD, CONTACT_C, CONTACT_N, CONTACT_MU, CONTACT_INVK, CONTACT_FR, NOSEC_*."""
     ntot = shoes_num(par, r)
-    mu = par[r, P_MU]
-    inv_k = f64(1.0) / par[r, P_K]
     for k in range(ntot):
         row = CONTACT_ROW * k
         diag[r, shoe_adr(par, r, SHOE_LOAD) + k] = contacts[r, row + CR_LOAD]
         for a in range(3):
             diag[r, contact_adr(par, r, CONTACT_C + a) + k] = contacts[r, row + CR_C + a]
             diag[r, contact_adr(par, r, CONTACT_N + a) + k] = contacts[r, row + CR_N + a]
-        diag[r, contact_adr(par, r, CONTACT_MU) + k] = mu
-        diag[r, contact_adr(par, r, CONTACT_INVK) + k] = inv_k
-        diag[r, contact_adr(par, r, CONTACT_FR) + k] = par[r, P_FR]
+        t = ground_terrain(par, r, contacts, k, terrain)
+        diag[r, contact_adr(par, r, CONTACT_MU) + k] = t[0]
+        diag[r, contact_adr(par, r, CONTACT_INVK) + k] = t[1]
+        diag[r, contact_adr(par, r, CONTACT_FR) + k] = t[2]
     for k in range(NOSES):
         row = CONTACT_ROW * (ntot + k)
         diag[r, nose_adr(par, r, NOSEC_LOAD) + k] = contacts[r, row + CR_LOAD]
         for a in range(3):
             diag[r, nose_adr(par, r, NOSEC_C + a) + k] = contacts[r, row + CR_C + a]
             diag[r, nose_adr(par, r, NOSEC_N + a) + k] = contacts[r, row + CR_N + a]
-        diag[r, nose_adr(par, r, NOSEC_MU) + k] = mu
+        diag[r, nose_adr(par, r, NOSEC_MU) + k] = ground_terrain(par, r, contacts, ntot + k, terrain)[0]
 
 
 @wp.func
@@ -109,7 +119,7 @@ def _pull(par: Rows, r: int, diag: Rows, k: int) -> f64:
 @wp.kernel
 def force_stage_3d(par: Rows, st: Rows, dq: Hints, diag: Rows, rows: wp.array3d(dtype=wp.float64), slot: int,
                    steps: wp.array(dtype=wp.int32), heads: wp.array(dtype=wp.int32),
-                   adr: wp.array2d(dtype=wp.int32), sensor_z: wp.array(dtype=wp.float64), contacts: Rows,
+                   adr: wp.array2d(dtype=wp.int32), sensor_z: wp.array(dtype=wp.float64), contacts: Rows, terrain: Rows,
                    xpos: wp.array2d(dtype=wp.vec3), xmat: wp.array2d(dtype=wp.mat33),
                    xipos: wp.array2d(dtype=wp.vec3), qpos: wp.array2d(dtype=wp.float32),
                    qvel: wp.array2d(dtype=wp.float32), ctrl: wp.array2d(dtype=wp.float32),
@@ -139,7 +149,7 @@ def force_stage_3d(par: Rows, st: Rows, dq: Hints, diag: Rows, rows: wp.array3d(
     else:
         vt1 = f64(ctrl[w, adr[v, B_ACTUATOR]])
         vt2 = f64(ctrl[w, adr[v, B_ACTUATOR + 1]])
-    contact_inputs(par, r, contacts, diag)
+    contact_inputs(par, r, contacts, terrain, diag)
     status = evaluate_3d(par, st, dq, diag, r, code, f64(now) * dt, vel, omega, vt1, vt2, o, rm[2, 2])
     if stage != STAGE_RK4_MID:
         heads[r] = now

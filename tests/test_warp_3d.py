@@ -45,12 +45,13 @@ DEFLECTION_TOL = 1e-5
 """[m] suspension deflections and the CoG's height (the heave's float32 jitter: measured 1.5e-6)."""
 
 
-def _scene(gravity=(0.0, 0.0, -G)):
+def _scene(gravity=(0.0, 0.0, -G), integrator=mujoco.mjtIntegrator.mjINT_EULER, drivetrain="kinematic"):
     spec = mujoco.MjSpec()
     spec.option.timestep = 1e-3
     spec.option.gravity = list(gravity)
+    spec.option.integrator = integrator
     spec.worldbody.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
-    trackforce.add_vehicle(spec, "paper", prefix="a/", body="3d")
+    trackforce.add_vehicle(spec, "paper", prefix="a/", body="3d", drivetrain=drivetrain)
     return spec
 
 
@@ -111,6 +112,19 @@ def test_a_step_steer_on_flat_ground_matches_the_plugin():
     w = _warp_run(_scene(), STEER, steps)
     assert path > 11.0 and c["yaw"] < -0.8            # it turned
     _same_state(w, c, path, "step steer")
+
+
+@pytest.mark.parametrize("integrator, drivetrain", [(mujoco.mjtIntegrator.mjINT_IMPLICITFAST, "kinematic"),
+                                                    (mujoco.mjtIntegrator.mjINT_RK4, "kinematic"),
+                                                    (mujoco.mjtIntegrator.mjINT_EULER, "servo")])
+def test_other_integrators_and_a_drivetrain_match_the_plugin(integrator, drivetrain):
+    """1.5 s of the step steer with implicitfast, with RK4 (whose stages leave the history and the
+    contact rows as they are), and with a servo drivetrain (the passive callback; the sprockets'
+    reactions in qfrc_passive): measured within 8.7e-6 m over 6.3 m."""
+    steps = 1500
+    c, path = _plugin_run(_scene(integrator=integrator, drivetrain=drivetrain), STEER, steps)
+    w = _warp_run(_scene(integrator=integrator, drivetrain=drivetrain), STEER, steps)
+    _same_state(w, c, path, f"integrator {integrator}, {drivetrain}")
 
 
 @pytest.mark.parametrize("speed", [0.0, 1.0])

@@ -5,6 +5,7 @@ displacement, shear, wrench) in both slip models, with re-evaluations, RK4 stage
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -26,6 +27,8 @@ from trackforce.physics.packing import pack  # noqa: E402
 from trackforce.physics.params import Options, Terrain  # noqa: E402
 
 import warp_stages as ws  # noqa: E402
+from kernels import Kernel3d  # noqa: E402
+from test_reference_3d import noses_of  # noqa: E402
 
 TOL = 1e-12
 
@@ -153,3 +156,70 @@ def test_evaluations_along_a_trajectory_equal_numba(slip, iterations):
         t = (k + 1) * dt
         assert c == c and s == s
     assert diag[L.G_LIFT1] + diag[L.G_LIFT2] >= 0
+
+
+def _state_3d(rng, vehicle, t: float) -> ref.Hull3d:
+    """A random 3-D state at t [s] (as tests/test_reference_3d.py draws them): track speeds, a slip
+    near zero or large, pitch, roll and yaw rates, tilted normals, a terrain per shoe, some shoes
+    and noses unloaded."""
+    h = vehicle.cog_height
+
+    def contact(x, y, z, loaded):
+        polar, azimuth = rng.uniform(0.0, 1.0), rng.uniform(-math.pi, math.pi)
+        normal = (math.sin(polar) * math.cos(azimuth), math.sin(polar) * math.sin(azimuth), math.cos(polar))
+        terrain = Terrain(rng.uniform(0.2, 1.2), rng.uniform(0.01, 0.2), rng.uniform(0.0, 0.1))
+        load = rng.uniform(1.0, 3.0e4) if loaded and rng.uniform() < 0.85 else 0.0
+        return ref.Contact(load, (x + rng.uniform(-0.2, 0.2), y + rng.uniform(-0.1, 0.1), z), normal, terrain)
+
+    shoes = tuple(contact(x, tr.y, -h + rng.uniform(-0.1, 0.1), True) for tr in vehicle.tracks for x in tr.wheel_x)
+    noses = tuple(contact(x + dx, tr.y, -h + 0.3, rng.uniform() < 0.5) for tr in vehicle.tracks
+                  for x, dx in ((tr.wheel_x[0], 0.4), (tr.wheel_x[-1], -0.4)))
+    vt1, vt2 = rng.uniform(-6.0, 6.0, 2)
+    slip = rng.choice([0.0, 1e-3, 3.0]) * rng.uniform(-1.0, 1.0, 2)
+    v = (0.5 * (vt1 + vt2) + slip[0], slip[1], rng.uniform(-0.5, 0.5))
+    return ref.Hull3d(t, v, tuple(rng.uniform(-1.0, 1.0, 3)), (vt1, vt2), shoes, noses)
+
+
+@pytest.mark.parametrize("slip", ["paper", "material"])
+def test_3d_evaluations_equal_numba(slip):
+    """The 3-D hull's evaluation (``hull3d.evaluate_3d``: history in the hull's plane, windows by
+    travel, the hold, contact-plane forces, noses, pulls, wrench) on random contact states one
+    step apart, with mj_forward's repeats, RK4's midpoint stages and a jump in time; the state
+    and every output slot against the numba kernel's."""
+    vehicle = make_paper_vehicle()
+    dt = 2e-3
+    kernel = Kernel3d(vehicle, Terrain(), Options(slip=slip, slip_speed_eps=0.0169, history=2.0), dt,
+                      noses_of(vehicle))
+    warp = ws.WarpKernel(kernel.par, kernel.st.size, kernel.dq.size, kernel.diag.size)
+    par = kernel.par
+    wild = L.cell_adr(par, L.CELL_BLOCKS)          # the window signals: the other track's travel is not set
+    keep = np.ones(kernel.diag.size, bool)
+    for col in range(L.columns_num(par)):
+        j = int(par[int(par[L.P_COL_ADR]) + L.COL_SIZE * col + L.COL_TRACK])
+        keep[wild + L.NSIG * col + L.SIG_S1 + 1 - j] = False
+    mg = vehicle.mass * vehicle.gravity
+    dscale, sscale = _scales(par, mg, dt)
+    n = L.shoes_num(par)
+    for block, count in ((L.CONTACT_RES, 1), (L.CONTACT_F, 3), (L.CONTACT_MN, 1)):   # forces [N], moments [N m]
+        dscale[L.contact_adr(par, block):L.contact_adr(par, block) + count * n] = mg
+    dscale[L.nose_adr(par, L.NOSEC_F):L.nose_adr(par, L.NOSEC_F) + 3 * L.NOSES] = mg
+    dscale[[L.G_FZB, L.G_MXB, L.G_MYB, *range(L.G_PULL, L.G_PULL + 4)]] = mg
+    rng = np.random.default_rng(27)
+    hull = _state_3d(rng, vehicle, 0.0)
+    for k in range(400):
+        t = k * dt + (10.0 if k >= 300 else 0.0)  # a jump in time: the history starts again
+        when = SYNC_REBUILT if k in (0, 300) else SYNC_ADVANCED
+        if k % 3 == 0:                             # a new contact state now and then, else the same
+            hull = _state_3d(rng, vehicle, t)
+        calls = [(when, t)]
+        if k % 50 == 25:                           # mj_forward twice, then RK4's midpoint stage
+            calls += [(SYNC_SAME, t), (SYNC_SAME, t), (SYNC_INTERMEDIATE, t + 0.5 * dt)]
+        for code, time in calls:
+            at = dataclasses.replace(hull, t=time)
+            kernel._inputs(at)
+            inputs = kernel.diag.copy()
+            kernel.evaluate(at)
+            wdiag, wst = warp.evaluate_3d(code, time, at.v, at.w, at.Vt[0], at.Vt[1], inputs)
+            assert wdiag[L.G_SYNC] == kernel.diag[L.G_SYNC] == code, f"step {k}: sync"
+            close(wst, kernel.st, f"step {k}: state", sscale)
+            close(wdiag[keep], kernel.diag[keep], f"step {k}: outputs", dscale[keep])

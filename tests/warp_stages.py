@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from trackforce.warp import kinematics, loads, model, shear
+from trackforce.warp import hull3d, kinematics, loads, model, shear
 from trackforce.warp.arrays import Hints, Rows, f64
 from trackforce.warp.device import wp
 
@@ -21,6 +21,16 @@ def k_evaluate(par: Rows, st: Rows, dq: Hints, diag: Rows, hull: Rows, when: int
     """model.evaluate of row 0 at hull[0] = (t, x, y, psi, vxw, vyw, om, vt1, vt2)."""
     status[0] = model.evaluate(par, st, dq, diag, 0, when, hull[0, 0], hull[0, 1], hull[0, 2], hull[0, 3],
                                hull[0, 4], hull[0, 5], hull[0, 6], hull[0, 7], hull[0, 8])
+
+
+@wp.kernel
+def k_evaluate_3d(par: Rows, st: Rows, dq: Hints, diag: Rows, hull: Rows, when: int, status: wp.array(dtype=int)):
+    """hull3d.evaluate_3d of row 0 at hull[0] = (t, vx, vy, vz, wx, wy, wz, vt1, vt2), its contact
+    inputs in diag already, the CoG at the origin, the hull upright."""
+    v = wp.vec3d(hull[0, 1], hull[0, 2], hull[0, 3])
+    w = wp.vec3d(hull[0, 4], hull[0, 5], hull[0, 6])
+    status[0] = hull3d.evaluate_3d(par, st, dq, diag, 0, when, hull[0, 0], v, w, hull[0, 7], hull[0, 8],
+                                   wp.vec3d(), f64(1.0))
 
 
 @wp.kernel
@@ -70,8 +80,16 @@ class WarpKernel:
 
     def evaluate(self, when: int, t, x, y, psi, vxw, vyw, om, vt1, vt2) -> tuple[np.ndarray, np.ndarray]:
         """(diag, st) after the evaluation."""
-        self.hull.assign(np.array([[t, x, y, psi, vxw, vyw, om, vt1, vt2]]))
-        wp.launch(k_evaluate, dim=1, inputs=[self.par, self.st, self.dq, self.diag, self.hull, when, self.status],
+        return self._run(k_evaluate, when, [t, x, y, psi, vxw, vyw, om, vt1, vt2])
+
+    def evaluate_3d(self, when: int, t, v, w, vt1, vt2, inputs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(diag, st) after ``hull3d.evaluate_3d`` with diag = ``inputs`` before (the contacts)."""
+        self.diag.assign(inputs[None, :])
+        return self._run(k_evaluate_3d, when, [t, *v, *w, vt1, vt2])
+
+    def _run(self, kernel, when: int, hull: list) -> tuple[np.ndarray, np.ndarray]:
+        self.hull.assign(np.array([hull]))
+        wp.launch(kernel, dim=1, inputs=[self.par, self.st, self.dq, self.diag, self.hull, when, self.status],
                   device="cpu")
         return self.diag.numpy()[0], self.st.numpy()[0]
 

@@ -190,3 +190,27 @@ def test_set_state_places_the_hull_on_the_ground_and_set_parameters_takes_the_te
     np.testing.assert_allclose(batch.data.qvel.numpy()[1], data.qvel, atol=1e-6)
     with pytest.raises(ValueError, match="terrain only"):
         batch.set_parameters(mass=12000.0)
+
+
+def test_a_planar_and_a_3d_vehicle_in_one_scene_match_the_plugin():
+    """Both kernels in one batch, each evaluating its own hulls (two worlds, the same commands)."""
+    def scene():
+        spec = _scene()
+        trackforce.add_vehicle(spec, "paper", prefix="p/", pos=(0.0, 8.0))
+        return spec
+
+    commands = {"a/": (3.0, 4.0), "p/": (4.0, 3.0)}
+    batch = Batch(scene(), 2, "cpu")
+    model = scene().compile()
+    data = mujoco.MjData(model)
+    for p, speeds in commands.items():
+        batch.set_ctrl(np.array([speeds]), prefix=p)
+        data.ctrl[[model.actuator(p + "track_right").id, model.actuator(p + "track_left").id]] = speeds
+    batch.step(1000)
+    mujoco.mj_step(model, data, nstep=1000)
+    tracks = trackforce.Tracks(model)
+    for p in commands:
+        w, c = batch.outputs(p), tracks.outputs(data, p)
+        assert w["x"][0] == w["x"][1] and w["status"][0] == 0.0, p
+        assert np.hypot(w["x"][0] - c["x"], w["y"][0] - c["y"]) <= PATH_TOL * 3.5, p     # about 3.5 m driven
+        assert abs(w["yaw"][0] - c["yaw"]) <= YAW_TOL * abs(c["yaw"]), p

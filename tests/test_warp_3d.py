@@ -214,3 +214,22 @@ def test_a_planar_and_a_3d_vehicle_in_one_scene_match_the_plugin():
         assert w["x"][0] == w["x"][1] and w["status"][0] == 0.0, p
         assert np.hypot(w["x"][0] - c["x"], w["y"][0] - c["y"]) <= PATH_TOL * 3.5, p     # about 3.5 m driven
         assert abs(w["yaw"][0] - c["yaw"]) <= YAW_TOL * abs(c["yaw"]), p
+
+
+def test_reset_seeds_its_worlds_again():
+    """A reset world starts again as a new batch does (the rest loads before its first solve; until
+    its next step no loads: MuJoCo Warp's contacts are still the old pose's, as the plugin has
+    none after mj_resetData)."""
+    profile = np.array([[0.0, 0.3, 9.0], [0.0, 2.0, 2.0], [0.0, 3.0, 3.0]])
+    batch = Batch(_scene(), 2, "cpu")
+    batch.set_profile(profile)
+    batch.step(300)
+    batch.reset([1])
+    first = batch.outputs()
+    batch.step(300)
+    fresh = _warp_run(_scene(), profile, 300)
+    again = batch.outputs()
+    for col, values in fresh.items():
+        np.testing.assert_allclose(again[col][1], values[0], rtol=1e-12, atol=1e-12, err_msg=col)
+    assert first["x"][0] > 0.1 and again["x"][0] > again["x"][1]
+    assert first["load_right_1"][1] == 0.0 and first["contact_right_1"][1] == 0.0     # no solve since the reset

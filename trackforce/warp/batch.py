@@ -201,7 +201,7 @@ class Batch(Inputs):
                               self._pose, self._adr, d.qpos, d.qvel, d.ctrl, d.xfrc_applied, d.qfrc_passive, stage,
                               apply, self._shadow])
         if any(self._three_d):
-            contacts.seed(d, self._contact)      # before the first constraint solve
+            contacts.seed(d, self._contact, apply != K.APPLY_NONE)      # before the first constraint solve
             wp.launch(K3.force_stage_3d, dim=(self.nworld, self.nveh),
                       inputs=[self._par_wp, self._st, self._dq, self._diag, rows, slot, self._steps, self._heads,
                               self._adr3, self._sensor_z, self._contact.contacts, self._contact.terrain, d.xpos,
@@ -348,5 +348,5 @@ class Batch(Inputs):
             wp.launch(K.reset_worlds, dim=self.nworld,
                       inputs=[mask, self._steps, self._clock, self._st, self._heads, self._pose, self.nveh])
             if any(self._three_d):
-                wp.launch(contacts.forget, dim=self.nworld, inputs=[mask, self._contact.filled, self.nveh])
+                contacts.forget_worlds(mask, self._contact)
             self._end_step(0)

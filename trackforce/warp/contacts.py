@@ -11,9 +11,10 @@ normal (out of the ground), kept in hull coordinates (at the pose the contacts w
 them (``kernels3d``): a one-step lag. No contact: P = 0.
 
 Before the first constraint solve (a new batch, a reset) a vehicle's rows hold nothing yet
-(``filled`` 0): ``seed`` (launched before each force evaluation; a no-op once filled) fills them
-from the contacts MuJoCo Warp has just found with each touching wheel's load at rest (section 8,
-the load its spring was set for), as ``mj.plugin.contacts.seed_contacts`` does.
+(``filled`` NEW or RESET): ``seed`` (launched before each force evaluation; a no-op once filled)
+fills them from the contacts MuJoCo Warp has just found with each touching wheel's load at rest
+(section 8, the load its spring was set for), as ``mj.plugin.contacts.seed_contacts`` does;
+after a reset only inside a step (until its collision the contacts are the old pose's).
 
 A contact's normal force is its first constraint row (the wheels' and noses' geoms are
 frictionless, condim 1), or, should a ground's priority give it more dimensions, as MuJoCo's
@@ -51,6 +52,12 @@ ACC_N = _acc.add(3)              # sum of force x normal out of the ground, worl
 ACC_STRONGEST = _acc.add()       # the largest of the row's contacts' forces [N]
 ACC_ROW = _acc.size
 """A row of the accumulator ``finish`` consumes (and zeroes)."""
+READ, SEED, SEED_IN_STEP = 0, 1, 2
+"""What a pass over the contacts is (its ``rest``): the read after a step; a seed of the rest
+loads from ``outputs`` (for vehicles new in the batch only: after a reset MuJoCo Warp's contacts
+are the old pose's until the next step's collision), or inside a step (also for reset ones)."""
+FILLED, NEW, RESET = 1, 0, -1
+"""``filled``: the rows hold a solve's loads; not yet, in a new batch; not yet, since a reset."""
 NO_CONTACT = 2 ** 31 - 1
 """``first``: no contact yet (the index of a row's first strongest contact is kept by atomic min)."""
 
@@ -87,6 +94,12 @@ def _rest_load(par: Rows, r: int, row: int) -> f64:
 
 
 @wp.func
+def seeding(filled: wp.array(dtype=wp.int32), r: int, rest: int) -> bool:
+    """Whether a seed pass ``rest`` (SEED, SEED_IN_STEP) fills row r's contact rows."""
+    return filled[r] == NEW or (filled[r] == RESET and rest == SEED_IN_STEP)
+
+
+@wp.func
 def weight(i: int, nacon: wp.array(dtype=wp.int32), worldid: wp.array(dtype=wp.int32),
            geom: wp.array(dtype=wp.vec2i), efc_address: wp.array2d(dtype=wp.int32), dim: wp.array(dtype=wp.int32),
            efc_force: wp.array2d(dtype=wp.float32), rows_of: wp.array(dtype=wp.int32), nveh: int, par: Rows,
@@ -111,8 +124,8 @@ def weight(i: int, nacon: wp.array(dtype=wp.int32), worldid: wp.array(dtype=wp.i
             w = worldid[i]
             r = w * nveh + code // ROWS_MAX
             row = code - ROWS_MAX * (code // ROWS_MAX)
-            if rest != 0:
-                if filled[r] == 0:
+            if rest != READ:
+                if seeding(filled, r, rest):
                     f = _rest_load(par, r, row)
             else:
                 adr = efc_address[i, 0]
@@ -174,7 +187,7 @@ def finish(par: Rows, hull: wp.array(dtype=wp.int32), xpos: wp.array2d(dtype=wp.
     r = w * nveh + v
     if int(par[r, P_BODY]) != BODY_3D:
         return
-    if rest != 0 and filled[r] != 0:
+    if rest != READ and not seeding(filled, r, rest):
         return
     o = wp.vec3d(xpos[w, hull[v]])
     rt = wp.transpose(wp.mat33d(xmat[w, hull[v]]))          # world -> hull
@@ -189,7 +202,7 @@ def finish(par: Rows, hull: wp.array(dtype=wp.int32), xpos: wp.array2d(dtype=wp.
         if load > f64(0.0):
             point = rt * (wp.vec3d(acc[r, a + ACC_C], acc[r, a + ACC_C + 1], acc[r, a + ACC_C + 2]) / load - o)
             normal = rt * wp.normalize(wp.vec3d(acc[r, a + ACC_N], acc[r, a + ACC_N + 1], acc[r, a + ACC_N + 2]))
-            if rest != 0:
+            if rest != READ:
                 load = _rest_load(par, r, row)       # each touching wheel's own load, once
             contacts[r, c + CR_LOAD] = load
             for k in range(3):
@@ -207,17 +220,21 @@ def finish(par: Rows, hull: wp.array(dtype=wp.int32), xpos: wp.array2d(dtype=wp.
         for k in range(ACC_ROW):
             acc[r, a + k] = f64(0.0)
         first[r, row] = NO_CONTACT
-    if rest == 0:
-        filled[r] = 1
+    if rest == READ:
+        filled[r] = FILLED
 
 
 @wp.kernel
-def forget(mask: wp.array(dtype=wp.bool), filled: wp.array(dtype=wp.int32), nveh: int):
-    """Worlds in ``mask`` have their vehicles' contact rows seeded again (a reset)."""
+def forget(mask: wp.array(dtype=wp.bool), filled: wp.array(dtype=wp.int32), contacts: Rows, nveh: int):
+    """Worlds in ``mask`` (a reset) have their vehicles' contact rows cleared, to be seeded again at
+    the next step (as ``mj_resetData`` leaves the plugin no contacts to seed from before it)."""
     w = wp.tid()
     if mask[w]:
         for v in range(nveh):
-            filled[w * nveh + v] = 0
+            r = w * nveh + v
+            filled[r] = RESET
+            for k in range(contacts.shape[1]):
+                contacts[r, k] = f64(0.0)
 
 
 class Arrays:
@@ -256,9 +273,15 @@ def _launch(d, a: Arrays, rest: int) -> None:
 def read(d, arrays: Arrays) -> None:
     """The wheels' and noses' loads of the step just solved into the contact rows (the module
     docstring); ``d``: MuJoCo Warp's data."""
-    _launch(d, arrays, 0)
+    _launch(d, arrays, READ)
 
 
-def seed(d, arrays: Arrays) -> None:
-    """The rest loads at the contacts just found, for the vehicles not filled since their reset."""
-    _launch(d, arrays, 1)
+def seed(d, arrays: Arrays, in_step: bool) -> None:
+    """The rest loads at the contacts just found, for the vehicles not filled yet (``in_step``: an
+    evaluation inside a step, after its collision; else ``outputs``', for new vehicles only)."""
+    _launch(d, arrays, SEED_IN_STEP if in_step else SEED)
+
+
+def forget_worlds(mask, arrays: Arrays) -> None:
+    """``forget`` the worlds of ``mask``."""
+    wp.launch(forget, dim=mask.shape[0], inputs=[mask, arrays.filled, arrays.contacts, arrays.hull.shape[0]])

@@ -13,6 +13,9 @@ are about five times those."""
 
 from __future__ import annotations
 
+import dataclasses
+from pathlib import Path
+
 import mujoco
 import numpy as np
 import pytest
@@ -24,6 +27,7 @@ from trackforce.mj import ground, placement  # noqa: E402
 from trackforce.mj.declare import read_vehicle  # noqa: E402
 from trackforce.mj.stepping import profile_value  # noqa: E402
 from trackforce.warp import Batch  # noqa: E402
+from trackforce.warp import scenarios as wsc  # noqa: E402
 
 G = 9.81
 M = 13200.0
@@ -233,3 +237,16 @@ def test_reset_seeds_its_worlds_again():
         np.testing.assert_allclose(again[col][1], values[0], rtol=1e-12, atol=1e-12, err_msg=col)
     assert first["x"][0] > 0.1 and again["x"][0] > again["x"][1]
     assert first["load_right_1"][1] == 0.0 and first["contact_right_1"][1] == 0.0     # no solve since the reset
+
+
+def test_a_3d_scenario_runs_as_the_warp_sweep_runs_it():
+    """examples/park_grade.toml (20 deg, parked) for 2 s through ``warp.scenarios`` (``sweep --backend
+    warp``: set_state places the hull) against ``run_scenario``: measured within 4.9e-7 m."""
+    scn = trackforce.load_scenario(Path(__file__).resolve().parent.parent / "examples" / "park_grade.toml")
+    scn = dataclasses.replace(scn, duration=2.0)
+    c = trackforce.run_scenario(scn).columns
+    (w,), (run,) = wsc.columns([scn], device="cpu")
+    assert run.stopped == -1 and np.array_equal(w["t"], c["t"])
+    assert np.hypot(w["x"] - c["x"], w["y"] - c["y"]).max() <= 1e-5
+    assert np.abs(w["z"] - c["z"]).max() <= DEFLECTION_TOL
+    assert -0.1 < c["x"][-1] < -0.01                    # it slid while the shear built up

@@ -33,6 +33,14 @@ PREFIX = "v/"
 HFIELD = "ground"
 """Terrain-v0's heightfield geom and asset."""
 RENDER_SIZE = (480, 640)
+_NROLE = int(mujoco.mjtTextureRole.mjNTEXROLE)
+
+
+def _rgb_roles(texture: str) -> list[str]:
+    """A material's texture names, one per role, ``texture`` as its RGB: all ``mjNTEXROLE`` of
+    them (MuJoCo 4.0.1's ``MjSpec.copy`` keeps a shorter list, which the copy cannot compile)."""
+    return ["", texture] + [""] * (_NROLE - 2)
+
 """(height, width) [px] of ``render()``'s frames (the model's offscreen buffer is this size)."""
 
 
@@ -78,7 +86,7 @@ class World:
                                  diffuse=[0.6, 0.6, 0.6], castshadow=False)
         spec.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
                          rgb1=[0.32, 0.36, 0.30], rgb2=[0.38, 0.42, 0.35], width=256, height=256)
-        spec.add_material(name="grid", textures=["", "grid"], texrepeat=[1, 1], texuniform=True)
+        spec.add_material(name="grid", textures=_rgb_roles("grid"), texrepeat=[1, 1], texuniform=True)
         self.ground = config.ground
         self.zmax = 0.0
         """[m] the heightfield's surface spans -zmax ... +zmax (0: flat ground)."""
@@ -95,6 +103,8 @@ class World:
                 self._add_heightfield(spec, config.ground, r_w, mass)
                 add_vehicle(spec, config.vehicle, prefix=PREFIX, body="3d", drivetrain=config.drivetrain, **drive)
             self.model = ground.compile_quietly(spec)
+        self.spec = spec
+        """The scene as built (the Warp backend puts it on the device without the plugin)."""
         self.decl = declare.read_vehicle(self.model, PREFIX)
         v = self.decl.vehicle
         self.tread = float(v.left.y - v.right.y)

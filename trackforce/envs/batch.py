@@ -33,7 +33,24 @@ class PluginInactive(RuntimeError):
     """The engine plugin applied no force to a vehicle (its status says why): not a task outcome."""
 
 
-class Batch:
+class Outputs:
+    """What a step of ``n`` environments of ``world`` reports (``Batch``'s attributes, the Warp
+    backend's too): ``rows`` (n, frame_skip, ncol), ``nrows``, ``features``, ``slip_energy`` [J],
+    ``stop``."""
+
+    def __init__(self, world: World, n: int):
+        self.rows = np.zeros((n, world.frame_skip, len(world.columns)))
+        self.nrows = np.zeros(n, np.int64)
+        self.features = np.zeros((n, kernel.FEATURES))
+        self.slip_energy = np.zeros(n)
+        self.stop = np.zeros(n, np.int64)
+
+    def valid_rows(self, i: int) -> np.ndarray:
+        """Environment i's rows of its last step (a view): one per physics step that ran."""
+        return self.rows[i, :self.nrows[i]]
+
+
+class Batch(Outputs):
     """``n`` environments of ``world``: their models, data, and the outputs of the last step.
 
     ``threads`` (None: one per core this process may use) threads step a contiguous share of
@@ -64,12 +81,19 @@ class Batch:
         self._qpos = addr([d.qpos.ctypes.data for d in self.datas])
         self._qvel = addr([d.qvel.ctypes.data for d in self.datas])
         self._warn = addr([d._address + fields.DATA["warning"] for d in self.datas])
-        ncol = len(world.columns)
-        self.rows = np.zeros((n, world.frame_skip, ncol))
-        self.nrows = np.zeros(n, np.int64)
-        self.features = np.zeros((n, kernel.FEATURES))
-        self.slip_energy = np.zeros(n)
-        self.stop = np.zeros(n, np.int64)
+        Outputs.__init__(self, world, n)
+
+    def set_terrain(self, i: int, terrain) -> None:
+        """Environment i's terrain (mu, K, f_r: a ``Terrain``) from its next step on."""
+        self.world.set_terrain(self.models[i], terrain)
+
+    def set_ground(self, i: int, surface: np.ndarray) -> None:
+        """Environment i's heightfield (``World.draw_ground``'s surface; Terrain-v0)."""
+        self.world.set_ground(self.models[i], surface)
+
+    def place(self, i: int, x: float, y: float, yaw: float) -> None:
+        """Reset environment i and put its vehicle's CoG at rest at (x, y) [m], heading ``yaw`` [rad]."""
+        self.world.place(self.models[i], self.datas[i], x, y, yaw)
 
     def observe(self, i: int) -> None:
         """Fill ``features[i]`` from environment i's current state without stepping it."""
@@ -116,7 +140,3 @@ class Batch:
         if self._pool is not None:
             self._pool.shutdown()
             self._pool = None
-
-    def valid_rows(self, i: int) -> np.ndarray:
-        """Environment i's rows of its last step (a view): one per physics step that ran."""
-        return self.rows[i, :self.nrows[i]]

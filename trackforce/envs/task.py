@@ -93,19 +93,18 @@ class Episodes:
         """Draw environment i's next episode from ``rng`` and put its vehicle at the start; returns
         its first observation (the info is ``info(i)``)."""
         w, c, b = self.world, self.config, self.world.tread
-        model, data = self.batch.models[i], self.batch.datas[i]
         terrain = c.terrain.draw(rng, w.base_terrain)     # draws only for the ranges
         if terrain != self.terrains[i]:
-            w.set_terrain(model, terrain)
+            self.batch.set_terrain(i, terrain)
             self.terrains[i] = terrain
         if w.ground is not None:
             self.surfaces[i] = w.draw_ground(rng)
-            w.set_ground(model, self.surfaces[i])
+            self.batch.set_ground(i, self.surfaces[i])
         yaw = float(rng.uniform(-math.pi, math.pi))
         self.waypoints[i] = self._route(rng, yaw, b)
         if w.ground is not None:
             self.heights[i] = w.ground_height(self.surfaces[i], self.waypoints[i, :, 0], self.waypoints[i, :, 1])
-        w.place(model, data, 0.0, 0.0, yaw)
+        self.batch.place(i, 0.0, 0.0, yaw)
         self.target[i] = 0
         self.steps[i] = 0
         self.batch.observe(i)

@@ -22,7 +22,11 @@ action; default 0.1 s of the vehicle's time step: 100 at 1 ms), ``terrain`` (mu,
 episode, for domain randomisation; default: the vehicle's own), ``waypoints``, ``leg``,
 ``turn_deg``, ``area``, ``reach``, ``max_speed`` [m/s], ``time_limit`` [s] (default: the longest
 route at a quarter of ``max_speed``; paper: 42 s), ``rewards`` (a dict of ``config.Rewards``'
-weights) and, for Terrain-v0, ``ground`` (a dict of ``config.Ground``'s fields).
+weights) and, for Terrain-v0, ``ground`` (a dict of ``config.Ground``'s fields). The vector
+environment (``make_vec``) also takes ``autoreset_mode``, ``backend`` ("cpu", the default: each
+vehicle in its own MjData stepped by MuJoCo's C ``mj_step`` on ``threads`` threads; "warp": all of
+them as the worlds of one ``trackforce.warp.Batch`` on the Warp ``device``, float32, Waypoints-v0
+only: ``warp_batch``) and ``threads`` (cpu) or ``device`` (warp).
 
 **Action**: ``Box(-1, 1, (2,), float32)``, (right, left): x ``max_speed`` (6 m/s for paper and
 m113, 0.6 m/s for ugv) of commanded track speed, or with ``drivetrain="torque"`` x r_s m g / 2 of

@@ -7,6 +7,8 @@ environment: the actuators' ctrl set once, ``frame_skip`` calls of MuJoCo's own 
 ``sensordata``; then what the task needs of the final state (``FEATURES``) and of the rows (the
 slip energy, the first stop). One call steps all the vehicles it is given (``batch`` gives each
 of its threads a share of them: the call releases the GIL); no Python runs per physics step.
+``summarise`` reports the same of rows recorded elsewhere (the Warp backend, ``warp_batch``),
+and ``state_features`` the final state's features of host arrays as well as of pointers.
 
 ``mj_step`` is MuJoCo's C function resolved by name in the ``libmujoco`` the ``mujoco`` package
 ships (``mj.plugin.raw`` makes it visible to LLVM), so numba's cache holds no process address.
@@ -85,8 +87,9 @@ plugin applied no force (-1 - its Status: parameters that do not fit, a disabled
 
 
 @njit(cache=True, nogil=True)
-def _features(qpos, qvel, ctrl, index, real, out):
-    """The task's view of one final state (``FEATURES``) from its qpos, qvel and ctrl pointers."""
+def state_features(qpos, qvel, ctrl, index, real, out):
+    """The task's view of one final state (``FEATURES``) from its qpos, qvel and ctrl (pointers
+    or arrays)."""
     q, v = index[I_QPOS], index[I_QVEL]
     if index[I_BODY3D]:
         w, a, b, c = qpos[q + 3], qpos[q + 4], qpos[q + 5], qpos[q + 6]
@@ -145,6 +148,40 @@ def _slip_power(row, index, shoe_x, shoe_y):
 
 
 @njit(cache=True, nogil=True)
+def _stop_code(row, index, warned):
+    """The stop (NO_STOP, STOP_ROLLOVER, STOP_DIVERGED or negative: no force) a step's row calls
+    for; ``warned``: MuJoCo raised a warning in the step."""
+    plugin = row[index[I_PLUGIN]]
+    if row[index[I_STATUS]] == 2.0 or plugin == Status.DIVERGED or warned:
+        return STOP_DIVERGED
+    if row[index[I_STATUS]] == 1.0 or plugin == Status.ROLLOVER:
+        return STOP_ROLLOVER
+    if plugin != Status.OK and plugin != Status.UNEVEN:     # UNEVEN: forces applied
+        return -1 - int(plugin)          # the plugin served no force (negative): the caller says why
+    return NO_STOP
+
+
+@njit(cache=True, nogil=True)
+def summarise(rows, index, shoe_x, shoe_y, dt, nrows, slip_energy, stop):
+    """What ``advance`` reports of its rows, from rows recorded elsewhere (the Warp backend):
+    rows (N, nstep, ncol) every step's row; fills nrows (the steps up to and including the first
+    stop, as ``advance`` stops there), slip_energy (N,) [J] over those steps, stop (N,)."""
+    for i in range(rows.shape[0]):
+        energy = 0.0
+        code = NO_STOP
+        ran = 0
+        for t in range(rows.shape[1]):
+            ran += 1
+            energy += _slip_power(rows[i, t], index, shoe_x, shoe_y) * dt
+            code = _stop_code(rows[i, t], index, False)
+            if code != NO_STOP:
+                break
+        nrows[i] = ran
+        slip_energy[i] = energy
+        stop[i] = code
+
+
+@njit(cache=True, nogil=True)
 def advance(models, datas, ctrl_adr, sens_adr, qpos_adr, qvel_adr, warn_adr, nwarn, active, ctrl, nstep,
             row_adr, index, real, shoe_x, shoe_y, rows, nrows, features, slip_energy, stop):
     """Step every active environment ``nstep`` times.
@@ -182,20 +219,14 @@ def advance(models, datas, ctrl_adr, sens_adr, qpos_adr, qvel_adr, warn_adr, nwa
             for j in range(ncol):
                 rows[i, t, j] = s[row_adr + j]
             energy += _slip_power(rows[i, t], index, shoe_x, shoe_y) * dt
-            plugin = rows[i, t, index[I_PLUGIN]]
             after = 0
             for k in range(nwarn):
                 after += w[2 * k + 1]
-            if rows[i, t, index[I_STATUS]] == 2.0 or plugin == Status.DIVERGED or after != warned:
-                code = STOP_DIVERGED
-            elif rows[i, t, index[I_STATUS]] == 1.0 or plugin == Status.ROLLOVER:
-                code = STOP_ROLLOVER
-            elif plugin != Status.OK and plugin != Status.UNEVEN:     # UNEVEN: forces applied
-                code = -1 - int(plugin)          # the plugin served no force (negative): the caller says why
+            code = _stop_code(rows[i, t], index, after != warned)
             if code != NO_STOP:
                 break
         nrows[i] = ran
         slip_energy[i] = energy
         stop[i] = code
-        _features(f64_ptr(qpos_adr[i]), f64_ptr(qvel_adr[i]), c, index, real, features[i])
+        state_features(f64_ptr(qpos_adr[i]), f64_ptr(qvel_adr[i]), c, index, real, features[i])
 

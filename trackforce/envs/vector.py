@@ -14,6 +14,11 @@ it in the step that ends it (the final observation and info in ``infos["final_ob
 has its own generator, seeded as Gymnasium seeds N single environments, and draws its episodes as
 a single environment does: the trajectories equal N ``gymnasium.make`` environments with the
 same seeds (``SyncVectorEnv``) bit for bit, observations, rewards, ends and infos.
+
+``backend="warp"`` (``device``: a Warp device name, None: Warp's default) steps the N vehicles as
+the N worlds of one ``trackforce.warp.Batch`` instead (``warp_batch.WarpBatch``, the same
+interface as ``batch.Batch``): the same episodes, rewards and ends, to float32 tolerance
+(tests/test_envs_warp.py); Waypoints-v0 only (Terrain-v0's heightfield per environment is refused).
 """
 
 from __future__ import annotations
@@ -35,13 +40,14 @@ _DTYPES = {"is_success": bool, "waypoint": np.int64, "stop": object}
 
 class TrackedVectorEnv(VectorEnv):
     """``num_envs`` tracked vehicles (the options of the single environment, plus ``threads``:
-    the threads that step the vehicles, each a share of them, None: one per core; ``autoreset_mode``)."""
+    the threads that step the vehicles, each a share of them, None: one per core; ``autoreset_mode``;
+    ``backend`` "cpu" or "warp" and the latter's ``device``)."""
 
     DEFAULTS: dict = cfg.WAYPOINTS
 
     def __init__(self, num_envs: int = 1, *, threads: int | None = None,
                  autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP, render_mode: str | None = None,
-                 **options):
+                 backend: str = "cpu", device=None, **options):
         if not (isinstance(num_envs, int) and num_envs >= 1):
             raise ValueError(f"num_envs must be a whole number >= 1, got {num_envs!r}")
         if render_mode is not None:
@@ -52,7 +58,7 @@ class TrackedVectorEnv(VectorEnv):
             raise ValueError(f"autoreset_mode must be NEXT_STEP or SAME_STEP, got {mode}")
         self.config = cfg.make_config(self.DEFAULTS, options)
         self.world = World(self.config)
-        self.batch = Batch(self.world, num_envs, threads)
+        self.batch = _batch(self.world, num_envs, backend, threads, device)
         self.episodes = Episodes(self.world, self.batch)
         self.num_envs = num_envs
         self.single_observation_space = observation_space(self.episodes)
@@ -140,6 +146,21 @@ class TrackedVectorEnv(VectorEnv):
     def rows(self, i: int) -> np.ndarray:
         """Sub-environment i's plugin rows of the last step (a copy; columns: ``world.columns``)."""
         return self.batch.valid_rows(i).copy()
+
+
+def _batch(world: World, n: int, backend: str, threads: int | None, device):
+    """The vehicles' stepper of the ``backend`` option: the CPU ``Batch`` or the ``WarpBatch``."""
+    if backend == "cpu":
+        if device is not None:
+            raise ValueError(f"option device={device!r} needs backend='warp' (the CPU backend runs on the host)")
+        return Batch(world, n, threads)
+    if backend == "warp":
+        if threads is not None:
+            raise ValueError("option threads applies to backend='cpu' (the Warp backend steps all worlds at once)")
+        from .warp_batch import WarpBatch
+
+        return WarpBatch(world, n, device)
+    raise ValueError(f"option backend must be 'cpu' or 'warp', got {backend!r}")
 
 
 class WaypointsVectorEnv(TrackedVectorEnv):

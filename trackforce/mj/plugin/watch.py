@@ -6,9 +6,9 @@ inertias and frames of the hull's subtree, the shoe and sensor sites, the planar
 the sprockets' armature, the track actuators' gear and bias, and a 3-D hull's nose orientations
 (``geom_quat``). Each of those is a span of an ``mjModel`` array (``layout.WATCHED``); the block
 keeps the spans and their values as they were packed, and the compiled ``compute`` compares them
-bit for bit at every evaluation, so an edit of
-any of them after compiling is seen at the next step (``Status.STALE``: no force until the
-parameters are packed again). ``changes`` says, in words, what was edited.
+bit for bit at every evaluation, so an edit of any of them after compiling is seen at the next
+step (``Status.STALE``: no force until the parameters are packed again). ``changes`` says, in
+words, what was edited.
 
     spans, values = watch_list(model, "a/")     # spans: rows (field, byte offset, count)
     changes(model, block)                        # ["numeric a/tf_terrain[0]: 0.9 -> 0.05", ...]

@@ -16,7 +16,10 @@ import pytest
 
 import trackforce
 from trackforce.mj import mujoco_warnings
+from trackforce.mj.debug import Driver
 from trackforce.mj.plugin import Status, output_columns, refresh, register, status, status_code
+from trackforce.mj.plugin.layout import PAR_WATCH_ADR
+from trackforce.mj.plugin.state import parameters
 
 HISTORY = 1.0     # [s] a short horizon keeps plugin_state small
 DRIVE = (3.0, 4.0)   # track speeds [m/s], right and left: a gentle right turn
@@ -27,12 +30,13 @@ def registered():
     assert register()
 
 
-def _spec(mu=0.9, dt=0.001, gravity=(0.0, 0.0, -9.81)):
+def _spec(mu=0.9, dt=0.001, gravity=(0.0, 0.0, -9.81), plugin=True):
     spec = mujoco.MjSpec()
     spec.option.timestep = dt
     spec.option.gravity = list(gravity)
     spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
-    trackforce.add_vehicle(spec, "paper", prefix="a/", history=HISTORY, terrain=trackforce.Terrain(friction=mu))
+    trackforce.add_vehicle(spec, "paper", prefix="a/", history=HISTORY, terrain=trackforce.Terrain(friction=mu),
+                           plugin=plugin)
     return spec
 
 
@@ -176,6 +180,39 @@ def test_mass_inertia_and_geometry_edits_are_refused_then_honoured(edit, what, m
     assert np.all(np.isfinite(after)) and (after != before).any() == moves
 
 
+def test_the_debug_path_follows_a_timestep_edit_as_the_plugin_does():
+    """The debug path packs an edited model at once; its history restarts with the new layout
+    as the plugin's does after refresh, so both go on bit for bit."""
+    model, debug = _spec().compile(), _spec(plugin=False).compile()
+    data, ddata = mujoco.MjData(model), mujoco.MjData(debug)
+    driver = Driver(debug)
+    ddata.ctrl[:] = DRIVE
+    _drive(model, data)
+    driver.step(ddata, 400)
+    np.testing.assert_array_equal(ddata.qpos, data.qpos)
+    model.opt.timestep = debug.opt.timestep = 0.002
+    refresh(model)
+    _drive(model, data, 300)
+    driver.step(ddata, 300)
+    np.testing.assert_array_equal(ddata.qpos, data.qpos)
+
+
+def test_the_debug_path_applies_no_force_for_a_vehicle_that_cannot_be_packed():
+    debug = _spec(plugin=False).compile()
+    data = mujoco.MjData(debug)
+    driver = Driver(debug)
+    data.ctrl[:] = DRIVE
+    driver.step(data, 100)
+    force = debug.body("a/tf_force").id
+    assert data.xfrc_applied[force].any()
+    debug.numeric("a/tf_terrain").data[0] = math.nan
+    with pytest.raises(ValueError, match="must be finite"):
+        driver.step(data)
+    driver.step(data, 10)                         # the caller went on: the block is a refusal
+    assert status_code(debug, data, "a/") == Status.INVALID
+    assert not data.xfrc_applied[force].any() and np.isfinite(data.qpos).all()
+
+
 def _nose_turned(m):
     """The right front nose turned to 45 deg down (a unit quaternion about y)."""
     m.geom_quat[m.geom("a/nose_right_front").id] = (math.cos(math.pi / 8), 0.0, math.sin(math.pi / 8), 0.0)
@@ -188,12 +225,12 @@ def _wheels_heavier(m):
             m.body_mass[i] = 300.0
 
 
-@pytest.mark.parametrize("edit, what", [
-    (_nose_turned, "geom_quat[a/nose_right_front]"),
-    (_wheels_heavier, "body_mass[a/wheel_right_1]"),
-    (lambda m: m.numeric("a/tf_terrain").data.__setitem__(0, 0.3), "numeric a/tf_terrain[0]: 0.9 -> 0.3"),
+@pytest.mark.parametrize("edit, what, moves", [
+    (_nose_turned, "geom_quat[a/nose_right_front]", False),     # on flat ground no nose touches
+    (_wheels_heavier, "body_mass[a/wheel_right_1]", True),
+    (lambda m: m.numeric("a/tf_terrain").data.__setitem__(0, 0.3), "numeric a/tf_terrain[0]: 0.9 -> 0.3", True),
 ])
-def test_a_3d_hull_edit_is_refused_then_honoured(edit, what):
+def test_a_3d_hull_edit_is_refused_then_honoured(edit, what, moves):
     spec = mujoco.MjSpec()
     spec.option.timestep = 0.001
     spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
@@ -201,13 +238,23 @@ def test_a_3d_hull_edit_is_refused_then_honoured(edit, what):
     model = spec.compile()
     data = mujoco.MjData(model)
     tracks = trackforce.Tracks(model)
+    before = _drive(model, mujoco.MjData(model))
+
+    def kernel_parameters():                      # the packed block without its watch list
+        block = parameters(model, "a/")
+        return block[:int(block[PAR_WATCH_ADR])].copy()
+
+    packed = kernel_parameters()
     _drive(model, data)
     edit(model)
     _refused(model, data, tracks, "STALE")
     assert what in status(model, data, "a/")
     refresh(model)
+    assert (kernel_parameters() != packed).any()  # packed from the edited model
     _drive(model, data, 10)
     assert status_code(model, data, "a/") == Status.OK
+    after = _drive(model, mujoco.MjData(model))
+    assert np.all(np.isfinite(after)) and (after != before).any() == moves
 
 
 def test_a_mass_edit_then_mj_setconst_equals_a_model_compiled_with_that_mass():

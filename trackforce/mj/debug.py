@@ -28,7 +28,7 @@ import mujoco
 from .declare import check_data, find_prefixes
 from .plugin.checks import mark_row_at, parameters_fit_at
 from .plugin.force import force_stage_at, read_contacts_at
-from .plugin.layout import PAR_STATE_NUM, ST_STATUS
+from .plugin.layout import PAR_BODY, PAR_STATE_NUM, REFUSALS, ST_STATUS
 from .plugin.params import pack
 from .plugin.state import has_plugin, parameters, vehicle_state
 
@@ -69,6 +69,8 @@ class Driver:
                 raise ValueError(f"trackforce.mj.debug.Driver: vehicle {prefix or '(no prefix)'}: userdata holds "
                                  f"{st.shape[0]} of the {int(p[PAR_STATE_NUM])} doubles its state needs")
             code = force_stage_at(self.model._address, data._address, p.ctypes.data, st.ctypes.data)
+            if code in REFUSALS and 0 <= p[PAR_BODY] < self.model.nbody:
+                data.xfrc_applied[int(p[PAR_BODY])] = 0.0     # no force, as the plugin refuses
             st[ST_STATUS] = code
             mark_row_at(data._address, st.ctypes.data, p.ctypes.data, code)
 

@@ -34,7 +34,6 @@ from numba import cfunc, njit, types
 
 import math
 
-from ...physics.layout import S_VALID
 from ...physics.ptr import address, f64_ptr
 from . import fields, mjplugin
 from .checks import (block_of, body_3d_blind, instance_name, mark_row, parameters_fit, refuse, stage_of, stage_skipped,
@@ -43,8 +42,8 @@ from .contacts import read_contacts
 from .fields import DATA, MODEL
 from .force import force_stage
 from .layout import (CONFIG_NOUTPUT, CONFIG_NSTATE, FORMAT, PAR_BODY, PAR_CONTACT_NUM, PAR_FORMAT, PAR_HEADER,
-                     PAR_HISTORY_ADR, PAR_HISTORY_NUM, PAR_REFUSED, PAR_ROW_ADR, PAR_ROW_NUM, PAR_STATE_NUM,
-                     ST_FORCED, ST_HEADER, ST_LAYOUT, ST_STATUS, Status)
+                     PAR_REFUSED, PAR_ROW_ADR, PAR_ROW_NUM, PAR_STATE_NUM, ST_FORCED, ST_HEADER, ST_STATUS,
+                     Status)
 from .raw import int_elem, pointer_at, size_at, u8_ptr, void_address
 
 fields.require("mjModel", {"plugin_stateadr": "int*", "plugin_statenum": "int*", "plugin_attr": "char*",
@@ -85,21 +84,14 @@ def compute_instance(m, d, instance, capability):
         return                              # the vehicle's own force stage does the rest
     if not parameters_fit(m, p, size):
         refuse(m, d, name, st, p, Status.STALE)
-    elif p[PAR_REFUSED] != 0.0:
-        refuse(m, d, name, st, p, int(p[PAR_REFUSED]))
-    elif nstate < p[PAR_STATE_NUM]:
+    elif p[PAR_REFUSED] == 0.0 and nstate < p[PAR_STATE_NUM]:
         refuse(m, d, name, st, p, Status.UNDERSIZED)
     else:
-        if st[ST_LAYOUT] != p[PAR_HISTORY_NUM]:
-            # Packed anew with another history layout (refresh after a time step change): the
-            # history restarts, as after a reset.
-            f64_ptr(address(st) + 8 * int(p[PAR_HISTORY_ADR]))[S_VALID] = 0.0
-            st[ST_LAYOUT] = p[PAR_HISTORY_NUM]
         code = force_stage(m, d, p, st)
-        st[ST_FORCED] = p[PAR_BODY] + 1.0
-        if code == Status.NOSTACK:
+        if code >= Status.UNPACKED:         # layout.REFUSALS: the block's own refusal, no stack room
             refuse(m, d, name, st, p, code)
         else:
+            st[ST_FORCED] = p[PAR_BODY] + 1.0
             st[ST_STATUS] = code
             mark_row(d, st, p, code)        # the row's status column: the stage's, not the kernel's
             if code == Status.UNEVEN:
@@ -162,8 +154,8 @@ def advance_instance(m, d, instance):
     p = f64_ptr(adr)
     if size <= PAR_CONTACT_NUM or p[PAR_CONTACT_NUM] <= 0:
         return                              # a planar hull: nothing to read (and no checks to repeat)
-    if not parameters_fit(m, p, size) or p[PAR_REFUSED] != 0.0 or nstate < p[PAR_STATE_NUM]:
-        return
+    if st[ST_STATUS] >= Status.PENDING:
+        return                              # this step's compute evaluated nothing (it checked the block)
     read_contacts(m, d, p, st)
 
 

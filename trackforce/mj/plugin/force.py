@@ -28,44 +28,36 @@ import math
 from numba import njit
 
 from ...physics import outputs, step
-from ...physics.layout import BODY_3D, G_F1, G_F2, G_FX, G_FY, G_MZ, G_STATUS, G_VX, G_VY, P_BODY, P_H, P_RS, P_YAW0
+from ...physics.layout import (BODY_3D, G_F1, G_F2, G_FX, G_FY, G_MZ, G_STATUS, G_VX, G_VY, P_BODY, P_H, P_RS, P_YAW0,
+                               S_VALID)
 from ...physics.ptr import address, f64_ptr, i32_ptr
 from . import fields
 from .fields import DATA
 from .contacts import read_contacts
 from .force3d import force_stage_3d
-from .layout import (PAR_ACTUATOR, PAR_BODY, PAR_CACHE_ADR, PAR_DIAG_NUM, PAR_DOF, PAR_HISTORY_ADR, PAR_HULL,
-                     PAR_KERNEL_ADR, PAR_CONTACT_NUM, PAR_QPOS, PAR_ROW_ADR, PAR_SENSED, PAR_SPROCKET, ST_UNEVEN_GEOM,
-                     ST_UNEVEN_TIME, Status)
+from .layout import (PAR_ACTUATOR, PAR_BODY, PAR_CACHE_ADR, PAR_CONTACT_NUM, PAR_DIAG_NUM, PAR_DOF, PAR_HISTORY_ADR,
+                     PAR_HISTORY_NUM, PAR_HULL, PAR_KERNEL_ADR, PAR_QPOS, PAR_REFUSED, PAR_ROW_ADR, PAR_SENSED,
+                     PAR_SPROCKET, ST_LAYOUT, ST_UNEVEN_GEOM, ST_UNEVEN_TIME, Status)
 from .raw import mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at, size_at
 from .uneven import uneven_contact
+from .wrench import clear_row, wrench_row
 
 fields.require("mjData", {"time": "mjtNum", "qpos": "mjtNum*", "qvel": "mjtNum*", "ctrl": "mjtNum*", "xipos": "mjtNum*",
-                          "xfrc_applied": "mjtNum*", "qfrc_passive": "mjtNum*",
+                          "qfrc_passive": "mjtNum*",
                           "narena": "mjtSize", "pstack": "size_t", "parena": "size_t"})
 
 _D_TIME, _D_QPOS, _D_QVEL, _D_CTRL = DATA["time"], DATA["qpos"], DATA["qvel"], DATA["ctrl"]
-_D_XFRC, _D_QFRC_PASSIVE, _D_XIPOS = DATA["xfrc_applied"], DATA["qfrc_passive"], DATA["xipos"]
+_D_QFRC_PASSIVE, _D_XIPOS = DATA["qfrc_passive"], DATA["xipos"]
 _D_NARENA, _D_PSTACK, _D_PARENA = DATA["narena"], DATA["pstack"], DATA["parena"]
 
-WRENCH_SIZE = 6
-"""Values of an ``xfrc_applied`` row: force (F_X, F_Y, F_Z) [N], then torque [N m], world frame."""
 STACK_MARGIN = 4096
 """[bytes] room kept free on the mjData stack beyond the scratch (frame mark, red zones, alignment)."""
-
-
-@njit(cache=True, inline="always")
-def wrench_row(d, body):
-    """Pointer to the ``xfrc_applied`` row of ``body`` in the mjData at ``d``."""
-    return f64_ptr(pointer_at(d, _D_XFRC) + 8 * WRENCH_SIZE * body)
 
 
 @njit(cache=True)
 def clear_force(d, p):
     """Zero the vehicle's wrench row (its force body's ``xfrc_applied``)."""
-    row = wrench_row(d, int(p[PAR_BODY]))
-    for k in range(WRENCH_SIZE):
-        row[k] = 0.0
+    clear_row(d, int(p[PAR_BODY]))
 
 
 @njit(cache=True)
@@ -89,7 +81,16 @@ def track_speeds(d, p, qvel, r_s):
 def force_stage(m, d, p, st):
     """Evaluate the vehicle of ``tf_par`` block ``p`` (a pointer) with state ``st`` (a pointer) in
     the model and data at addresses ``m``, ``d`` (see the module docstring); returns a Status.
-    The 3-D hull's stage is ``force3d.force_stage_3d``."""
+    The 3-D hull's stage is ``force3d.force_stage_3d``. A block that could not be packed
+    (``PAR_REFUSED``) or no room for the scratch returns that refusal and evaluates nothing; a
+    block packed anew with another history layout (a refresh after a time step change) restarts
+    the history, as after a reset. Both callers (the plugin's compute, the debug path) rely on
+    it."""
+    if p[PAR_REFUSED] != 0.0:
+        return int(p[PAR_REFUSED])
+    if st[ST_LAYOUT] != p[PAR_HISTORY_NUM]:
+        f64_ptr(address(st) + 8 * int(p[PAR_HISTORY_ADR]))[S_VALID] = 0.0
+        st[ST_LAYOUT] = p[PAR_HISTORY_NUM]
     ndiag = int(p[PAR_DIAG_NUM])
     if stack_room(d) < 8 * ndiag + STACK_MARGIN:
         return Status.NOSTACK

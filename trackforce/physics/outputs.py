@@ -6,7 +6,8 @@ hull, (sum Qx + R)/m, sum Qy/m and sum Mz/Iz (in a free run, exactly MuJoCo's); 
 MuJoCo's own contacts (walls, crates) are not in them. ``beta`` and ``kappa`` (the direction
 of travel and its rate of turn) are NaN, undefined, below ``V_DIRECTION`` (MODEL.md section 2,
 Decision). ``status`` is the evaluation's ``step.STATUS_*``: 0 ok, 1 rolling over (a track
-unloaded for ``step.ROLLOVER_TIME``), 2 diverged.
+unloaded for ``step.ROLLOVER_TIME``), 2 diverged; in a MuJoCo model the force stage then writes
+its own ``mj.plugin.layout.Status`` there (3 UNEVEN, a refusal's code: ``checks.mark_row``).
 """
 
 from __future__ import annotations

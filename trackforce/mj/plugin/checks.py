@@ -19,13 +19,14 @@ from ...physics.ptr import address, f64_ptr, i32_ptr
 from . import fields, mjplugin
 from ...physics.outputs import BASE_COLUMNS
 from .fields import DATA, MODEL, OPTION
-from .force import WRENCH_SIZE, clear_force, wrench_row
+from .force import clear_force
 from .layout import (FORMAT, INSTANCE_SUFFIX, PAR_BODY, PAR_CONTACT_NUM, PAR_FORMAT, PAR_GRAVITY, PAR_HEADER, PAR_HULL,
                      PAR_INTEGRATOR, PAR_NBODY, PAR_NNUMERICDATA, PAR_NQ, PAR_NSITE, PAR_NU, PAR_NV, PAR_ROW_ADR,
                      PAR_ROW_NUM, PAR_SPROCKET, PAR_STATUS_COLUMN, PAR_SUFFIX, PAR_TIMESTEP, PAR_WARNED, PAR_WATCH_ADR,
                      PAR_WATCH_END, PAR_WATCH_NUM, PAR_WATCH_VALUES, ST_FORCED, ST_HEADER, ST_NUMERIC, ST_STATUS,
                      ST_WARNED, WATCH_SPAN, WATCHED, Status)
 from .raw import i64_ptr, int_elem, log_warning, pointer_at, size_at, u8_ptr
+from .wrench import clear_row
 
 fields.require("mjModel", {"nq": "mjtSize", "nv": "mjtSize", "nu": "mjtSize", "nbody": "mjtSize",
                            "nnumeric": "mjtSize", "numeric_adr": "int*", "numeric_size": "int*",
@@ -210,8 +211,6 @@ def refuse(m, d, name, st, p, code):
     model (``PAR_WARNED``; in the state when the model has no block). ``name``: the address of
     the vehicle's name as a C string (its plugin instance's)."""
     st[ST_STATUS] = code
-    if address(p) != 0:
-        mark_row(d, st, p, code)
     if address(p) == 0:
         forced = int(st[ST_FORCED]) - 1          # no block to name the force body: the row last written
         if 0 <= forced < size_at(m, _M_NBODY):
@@ -220,6 +219,7 @@ def refuse(m, d, name, st, p, code):
             st[ST_WARNED] = code
             log_refusal(name, code)
         return
+    mark_row(d, st, p, code)
     if p[PAR_NBODY] == size_at(m, _M_NBODY) and 0 <= p[PAR_BODY] < p[PAR_NBODY]:
         clear_force(d, p)
     warn_once(name, p, code)
@@ -243,19 +243,11 @@ def mark_row(d, st, p, code):
     if row_adr < ST_HEADER or not 0 <= col < row_num:
         return
     row = f64_ptr(address(st) + 8 * row_adr)
-    if not (code == Status.OK or code == Status.ROLLOVER or code == Status.DIVERGED or code == Status.UNEVEN):
+    if code >= Status.PENDING:              # nothing evaluated: PENDING and the REFUSALS
         for i in range(row_num):
             row[i] = math.nan
         row[_T_COLUMN] = f64_ptr(d + _D_TIME)[0]
     row[col] = code
-
-
-@njit(cache=True)
-def clear_row(d, body):
-    """Zero the ``xfrc_applied`` row of ``body``."""
-    row = wrench_row(d, body)
-    for k in range(WRENCH_SIZE):
-        row[k] = 0.0
 
 
 @njit(cache=True)

@@ -38,19 +38,14 @@ from .layout import (CONTACT_ROW, CR_C, CR_LOAD, CR_N, CR_TERRAIN, PAR_BODY, PAR
                      PAR_WHEEL_ADR, ST_CONTACTS, WHEEL_DOF, WHEEL_QPOS, WHEEL_ROW, Status)
 from .contacts import seed_contacts
 from .raw import int_elem, mj_freeStack, mj_markStack, mj_stackAllocNum, pointer_at
+from .wrench import clear_row, wrench_row
 
 fields.require("mjData", {"xpos": "mjtNum*", "xmat": "mjtNum*", "xipos": "mjtNum*", "qpos": "mjtNum*",
-                          "qvel": "mjtNum*", "time": "mjtNum", "qfrc_passive": "mjtNum*", "xfrc_applied": "mjtNum*"})
+                          "qvel": "mjtNum*", "time": "mjtNum", "qfrc_passive": "mjtNum*"})
 
 _D_XPOS, _D_XMAT, _D_XIPOS = DATA["xpos"], DATA["xmat"], DATA["xipos"]
 _D_QPOS, _D_QVEL, _D_TIME, _D_QFRC_PASSIVE = DATA["qpos"], DATA["qvel"], DATA["time"], DATA["qfrc_passive"]
-_D_XFRC = DATA["xfrc_applied"]
 _M_NUMADR, _M_NUMDATA = MODEL["numeric_adr"], MODEL["numeric_data"]
-
-
-@njit(cache=True, inline="always")
-def _wrench(d, body):
-    return f64_ptr(pointer_at(d, _D_XFRC) + 8 * 6 * body)
 
 
 @njit(cache=True, inline="always")
@@ -95,15 +90,6 @@ def _contact_inputs(m, p, par, st, diag):
 
 
 @njit(cache=True)
-def _clear(d, p, par):
-    """Zero the force body's row (the slides' forces are added to qfrc_passive, which MuJoCo
-    computes afresh each evaluation: there is nothing of them to clear)."""
-    w = _wrench(d, int(p[PAR_BODY]))
-    for a in range(6):
-        w[a] = 0.0
-
-
-@njit(cache=True)
 def _apply(d, p, par, diag, o, rm):
     """The evaluation's forces into MuJoCo (world frame). A road wheel moves relative to the hull
     only along its slide, so a force F at a point c of the wheel is the same generalised force as
@@ -133,7 +119,7 @@ def _apply(d, p, par, diag, o, rm):
     ax, ay, az = xipos[3 * body] - o[0], xipos[3 * body + 1] - o[1], xipos[3 * body + 2] - o[2]
     fx, fy, fz = _to_world(rm, diag[G_FXB], diag[G_FYB], diag[G_FZB])
     mx, my, mz = _to_world(rm, diag[G_MXB], diag[G_MYB], diag[G_MZ])
-    w = _wrench(d, body)
+    w = wrench_row(d, body)
     w[0], w[1], w[2] = fx, fy, fz
     w[3], w[4], w[5] = mx - (ay * fz - az * fy), my - (az * fx - ax * fz), mz - (ax * fy - ay * fx)
 
@@ -184,7 +170,7 @@ def force_stage_3d(m, d, p, st, par, vt1, vt2, diag):
     if p[PAR_SENSED] != 0.0:
         _write_row(d, p, par, diag, f64_ptr(address(st) + 8 * int(p[PAR_ROW_ADR])), t, o, rm, vx, vy, vz, wz, r_s)
     if diag[G_STATUS] == step.STATUS_DIVERGED:
-        _clear(d, p, par)
+        clear_row(d, int(p[PAR_BODY]))   # the slides' forces are in qfrc_passive, computed afresh
         return Status.DIVERGED
     _apply(d, p, par, diag, o, rm)
     spr1 = int(p[PAR_SPROCKET])

@@ -163,14 +163,15 @@ Status = codes("Status", [
     "SKIPPED",                  # the model's <option><flag> skip the vehicle's force stage
 ])
 """A vehicle's status: the state's ``ST_STATUS``, the last value of the sensor and the ``status``
-column of its row, one number everywhere (0, 1, 2 are the kernel's own; 0 to 3 apply force)."""
+column of its row, one number everywhere (0, 1, 2 are the kernel's own; OK, ROLLOVER and UNEVEN
+apply force, DIVERGED and the REFUSALS do not)."""
 REFUSALS = tuple(range(Status.UNPACKED, len(Status)))
 """The statuses in which the model keeps the force stage from applying any force."""
 
 WATCHED = (
     # (mjModel array, its count field, values per element): what the packing reads from the
     # model beyond the PAR_* signature; packed blocks keep these values and the checks compare
-    # them (every count field but nnumericdata and nsite is also in the signature)
+    # them (every count field but nnumericdata, nsite and ngeom is also in the signature)
     ("numeric_data", "nnumericdata", 1),   # the vehicle's tf_* numerics (terrain, geometry)
     ("body_mass", "nbody", 1), ("body_inertia", "nbody", 3), ("body_ipos", "nbody", 3),
     ("body_iquat", "nbody", 4), ("body_pos", "nbody", 3), ("body_quat", "nbody", 4),

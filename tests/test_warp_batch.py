@@ -109,6 +109,7 @@ def test_graph_replay_equals_stepping():
     plain.step(150)
     stepped = _driven(Batch(spec, 2, "cpu"))
     stepped.step(150)                                 # nine 16-step graphs and six one-step replays
+    assert stepped.graphs                             # it did replay graphs (no fallback to plain launches)
     replayed = _driven(Batch(spec, 2, "cpu", graphs=False))
     graph = replayed.capture(50)
     for _ in range(3):
@@ -232,3 +233,19 @@ def test_two_vehicles_in_one_scene_match_the_plugin():
         assert abs(w["yaw"][1] - c["yaw"]) <= PATH_TOL * abs(c["yaw"] - batch.outputs(p)["yaw"][0]), p
 
 
+
+
+def test_a_compiled_bare_model_keeps_its_vehicles_options():
+    """A model compiled from ``without_plugin(spec)`` runs with the options its vehicles were added
+    with (their ``<p>tf_options``), as the spec itself does, not the defaults."""
+    from trackforce.physics.params import Options
+    from trackforce.warp.scene import bare_model
+
+    spec = mujoco.MjSpec()
+    spec.option.timestep = 0.001
+    spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05])
+    trackforce.add_vehicle(spec, "paper", prefix="a/", history=2.0, slip="material", load_iterations=2)
+    _, from_spec = bare_model(spec)
+    _, from_model = bare_model(plugin.without_plugin(spec).compile())
+    assert from_model == from_spec and from_spec["a/"] != Options()
+    assert (from_spec["a/"].history, from_spec["a/"].slip, from_spec["a/"].load_iterations) == (2.0, "material", 2)

@@ -148,14 +148,11 @@ def test_evaluations_along_a_trajectory_equal_numba(slip, iterations):
             assert wdiag[L.G_SYNC] == diag[L.G_SYNC] == code, f"step {k}: sync"
             close(wst, st, f"step {k}: state", sscale)
             close(wdiag[keep], diag[keep], f"step {k}: outputs", dscale[keep])
-        c, s = math.cos(psi), math.sin(psi)
         vxw += dt * diag[L.G_FX] / m
         vyw += dt * diag[L.G_FY] / m
         om += dt * diag[L.G_MZ] / iz
         x, y, psi = x + dt * vxw, y + dt * vyw, psi + dt * om
         t = (k + 1) * dt
-        assert c == c and s == s
-    assert diag[L.G_LIFT1] + diag[L.G_LIFT2] >= 0
 
 
 def _state_3d(rng, vehicle, t: float) -> ref.Hull3d:

@@ -30,13 +30,12 @@ STAGE_FIRST, STAGE_RK4_MID, STAGE_RK4_LAST = 0, 1, 2
 """Which force evaluation of a step a callback is: the first (``mj_forward``'s, or the only one
 of Euler and the implicit integrators), one of RK4's two midpoint stages (between the step's
 instants: the head is reused), RK4's last stage (at the next instant)."""
-APPLY_NONE, APPLY_KINEMATIC, APPLY_DRIVETRAIN, APPLY_ALL = 0, 1, 2, 3
+APPLY_NONE, APPLY_KINEMATIC, APPLY_DRIVETRAIN = 0, 1, 2
 """Which vehicles a launch evaluates and applies forces to: none applied (outputs only, every
 vehicle), those with kinematic tracks (the control callback), those with a drivetrain (the
-passive callback), all."""
+passive callback)."""
 
 A_QX, A_QY, A_QYAW, A_DX, A_DY, A_DYAW, A_ACT1, A_ACT2, A_SPR1, A_SPR2, A_BODY = range(11)
-ADDRESSES = 11
 """Columns of the per-vehicle address table: qpos and dof addresses of slide_x, slide_y, yaw, the
 track actuators, the sprocket dofs (-1: kinematic tracks) and the force body."""
 POSE_VALID = 3

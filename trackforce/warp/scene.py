@@ -8,36 +8,25 @@ import numpy as np
 
 from ..mj import plugin
 from ..mj.declare import find_prefixes
-from ..mj.plugin.layout import INSTANCE_SUFFIX, PLUGIN_NAME
-from ..mj.plugin.params import instance_name
+from ..mj.plugin.layout import INSTANCE_SUFFIX
+from ..mj.plugin.params import instance_name, options_of
 from ..physics.params import Options
 
 __all__ = ["bare_model"]
 
 
-def _options(config: dict) -> Options:
-    kw = {k: config[k] for k in ("history", "slip", "slip_speed_eps", "load_iterations") if k in config}
-    for k in ("history", "slip_speed_eps"):
-        if k in kw:
-            kw[k] = float(kw[k])
-    if "load_iterations" in kw:
-        kw["load_iterations"] = int(kw["load_iterations"])
-    return Options(**kw)
-
-
 def bare_model(source, options: Options | None = None) -> tuple[mujoco.MjModel, dict[str, Options]]:
-    """The compiled scene without the trackforce plugin, and each vehicle's options (the
-    plugin's config of a spec, else ``options``, else the defaults). A compiled model must not
-    have the plugin any more: MuJoCo Warp cannot run it."""
+    """The compiled scene without the trackforce plugin, and each vehicle's options (``options``,
+    else its own: ``mj.plugin.params.options_of``, the ``<p>tf_options`` that ``without_plugin``
+    writes from the plugin's config). A compiled model must not have the plugin any more: MuJoCo
+    Warp cannot run it."""
     if isinstance(source, mujoco.MjSpec):
-        config = {p.name[:-len(INSTANCE_SUFFIX)]: dict(p.config) for p in source.plugins
-                  if p.plugin_name == PLUGIN_NAME}
         plugin.register()                 # the spec still activates the plugin's extension
         bare = plugin.without_plugin(source)
         bare.nuserdata = int(source.nuserdata)   # no room for Tracks.apply's histories: not used
         model = bare.compile()
         prefixes = find_prefixes(model)
-        return model, {p: options or (_options(config[p]) if p in config else Options()) for p in prefixes}
+        return model, {p: options or options_of(model, p) for p in prefixes}
     if not isinstance(source, mujoco.MjModel):
         raise TypeError(f"Batch: expected a mujoco.MjSpec or MjModel, got {type(source).__name__}")
     names = [instance_name(source, i) for i in range(source.nplugin)]
@@ -46,4 +35,4 @@ def bare_model(source, options: Options | None = None) -> tuple[mujoco.MjModel, 
         raise ValueError(f"Batch: the model still has engine plugin instances ({', '.join(ours or names)}) or "
                          f"their sensors, which MuJoCo Warp cannot run: pass the MjSpec (the batch removes them) "
                          f"or compile trackforce.mj.plugin.without_plugin(spec)")
-    return source, {p: options or Options() for p in find_prefixes(source)}
+    return source, {p: options or options_of(source, p) for p in find_prefixes(source)}

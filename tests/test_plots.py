@@ -24,9 +24,9 @@ def test_a_zip_sweep_is_drawn_one_line_per_repeated_key_along_a_key_distinct_in_
     x, by, others = axes_of(sweep, None, None)
     assert (x, by, others) == ("input.scale_left", "input.scale_right", [])
     lines = {}
-    for r, left in zip(TURNS["input.scale_right"], TURNS["input.scale_left"]):
-        lines.setdefault(r, []).append(left)
-    assert all(len(set(v)) == len(v) for v in lines.values())    # no line goes back and forth
+    for line, along in zip(sweep.axes[by], sweep.axes[x]):       # the lines the chosen keys draw
+        lines.setdefault(line, []).append(along)
+    assert len(lines) == 2 and all(len(set(v)) == len(v) for v in lines.values())   # none goes back and forth
 
 
 def test_series_of_one_panel_have_distinct_colours():

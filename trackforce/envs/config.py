@@ -87,10 +87,6 @@ class TerrainDraw:
             values.append(v)
         return Terrain(*values)
 
-    @property
-    def fixed(self) -> bool:
-        return not any(isinstance(getattr(self, n), tuple) for n in self.NAMES)
-
 
 @dataclass(frozen=True)
 class Rewards:

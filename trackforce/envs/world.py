@@ -33,6 +33,7 @@ PREFIX = "v/"
 HFIELD = "ground"
 """Terrain-v0's heightfield geom and asset."""
 RENDER_SIZE = (480, 640)
+"""(height, width) [px] of ``render()``'s frames (the model's offscreen buffer is this size)."""
 _NROLE = int(mujoco.mjtTextureRole.mjNTEXROLE)
 
 
@@ -40,8 +41,6 @@ def _rgb_roles(texture: str) -> list[str]:
     """A material's texture names, one per role, ``texture`` as its RGB: all ``mjNTEXROLE`` of
     them (MuJoCo 4.0.1's ``MjSpec.copy`` keeps a shorter list, which the copy cannot compile)."""
     return ["", texture] + [""] * (_NROLE - 2)
-
-"""(height, width) [px] of ``render()``'s frames (the model's offscreen buffer is this size)."""
 
 
 def _vehicle_basics(vehicle: str) -> tuple[float, float, float, float]:
